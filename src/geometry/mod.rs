@@ -1,0 +1,6 @@
+//! The geometry kernel: exact predicates, vector helpers, mass properties and convex hulls.
+
+pub mod hull;
+pub mod mass;
+pub mod predicates;
+pub mod vector;

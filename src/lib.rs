@@ -1,0 +1,24 @@
+//! # grainkit
+//!
+//! Real grains (railway ballast, gravel, sand) from 3D scans to DEM-ready polyhedra, and new
+//! grains statistically equivalent to the scanned ones. A Rust library with a C ABI
+//! (`include/grainkit.h`) for DEM codes written in C, C++ and Fortran.
+//!
+//! Module map (each layer uses only the ones above it):
+//! - [`mesh`]: [`TriMesh`] and [`PointCloud`], file formats ([`mesh::io`]), topology,
+//!   validation ([`mesh::validate`]) and repair ([`mesh::repair`]), reference solids.
+//! - [`geometry`]: exact predicates, mass properties ([`geometry::mass`]), convex hull
+//!   ([`geometry::hull`]).
+//! - [`ffi`]: the C ABI, thin wrappers that hold no algorithms.
+
+pub mod error;
+pub mod ffi;
+pub mod geometry;
+pub mod mesh;
+
+pub use error::{GkError, Result};
+pub use geometry::hull::{convex_hull, ConvexHull};
+pub use geometry::mass::{mass_properties, MassProperties};
+pub use mesh::repair::{repair, RepairOptions, RepairSummary};
+pub use mesh::validate::{report, require_closed_oriented, MeshReport};
+pub use mesh::{PointCloud, TriMesh};
