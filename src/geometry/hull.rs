@@ -35,7 +35,8 @@ struct Face {
     alive: bool,
 }
 
-/// Convex hull of a point set. Errors: non-finite coordinates ([`GkError::InvalidArgument`]),
+/// Convex hull of a point set. Extents far from 1 (below 2⁻⁶⁰ or above 2⁶⁰) are rescaled by a
+/// power of two internally so that the predicates stay exact. Errors: non-finite coordinates ([`GkError::InvalidArgument`]),
 /// fewer than 4 points, or all points coincident, collinear or coplanar
 /// ([`GkError::Degenerate`]).
 pub fn convex_hull(points: &[Point3]) -> Result<ConvexHull> {
@@ -48,13 +49,29 @@ pub fn convex_hull(points: &[Point3]) -> Result<ConvexHull> {
     if points.len() > (u32::MAX - 1) as usize {
         return Err(GkError::InvalidArgument("too many points for u32 indices".into()));
     }
+    // The predicates are exact only without underflow or overflow of the determinant (about
+    // the cube of the extent): rescale far-off extents by a power of two, which is exact.
+    let scaled;
+    let work = match crate::mesh::bounding_box(points) {
+        Some((lo, hi)) => {
+            let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+            if extent > 0.0 && !(2f64.powi(-60)..2f64.powi(60)).contains(&extent) {
+                let s = 2f64.powi(-extent.log2().round() as i32);
+                scaled = points.iter().map(|p| p.map(|c| c * s)).collect::<Vec<_>>();
+                &scaled[..]
+            } else {
+                points
+            }
+        }
+        None => points,
+    };
     let all: Vec<u32> = (0..points.len() as u32).collect();
-    let first = quickhull(points, &all)?;
-    let extreme = extreme_vertices(points, &first);
+    let first = quickhull(work, &all)?;
+    let extreme = extreme_vertices(work, &first);
     if extreme.len() == vertex_set(&first).len() {
         return Ok(to_hull(points, &first));
     }
-    let second = quickhull(points, &extreme)?;
+    let second = quickhull(work, &extreme)?;
     Ok(to_hull(points, &second))
 }
 

@@ -101,17 +101,23 @@ pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> (TriMesh, RepairSummar
         s.dropped_duplicate_faces = before - faces.len();
     }
     if options.remove_unreferenced {
+        // Compact in vertex order, so a mesh without unreferenced vertices is unchanged.
+        let mut used = vec![false; vertices.len()];
+        for t in &faces {
+            for &v in t {
+                used[v as usize] = true;
+            }
+        }
         let mut new_index = vec![u32::MAX; vertices.len()];
         let mut kept = Vec::with_capacity(vertices.len());
-        for t in faces.iter_mut() {
-            for v in t.iter_mut() {
-                let slot = &mut new_index[*v as usize];
-                if *slot == u32::MAX {
-                    *slot = kept.len() as u32;
-                    kept.push(vertices[*v as usize]);
-                }
-                *v = *slot;
+        for (i, p) in vertices.iter().enumerate() {
+            if used[i] {
+                new_index[i] = kept.len() as u32;
+                kept.push(*p);
             }
+        }
+        for t in faces.iter_mut() {
+            *t = t.map(|v| new_index[v as usize]);
         }
         s.removed_unreferenced_vertices = vertices.len() - kept.len();
         vertices = kept;
