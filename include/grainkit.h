@@ -129,7 +129,7 @@ typedef struct {
   bool orientable;
   double signed_volume;
   size_t inverted_components;
-} gk_mesh_report;
+} gk_report;
 
 /**
  * Options of `gk_mesh_repair`; fill with `gk_repair_options_default` first.
@@ -278,7 +278,7 @@ gk_status gk_mesh_get_faces(const gk_mesh *mesh,
  * Validates the mesh (default weld tolerance 1e-9 of the bounding-box diagonal) and fills
  * `*out`. Never modifies the mesh.
  */
-gk_status gk_mesh_report(const gk_mesh *mesh, gk_mesh_report *out);
+gk_status gk_mesh_report(const gk_mesh *mesh, gk_report *out);
 
 /**
  * Fills `*out` with the default repair options (weld 1e-9, drop degenerate and duplicate

@@ -10,7 +10,10 @@ pub enum GkError {
     /// An argument is out of range, empty, non-finite or otherwise unusable.
     InvalidArgument(String),
     /// The operating system refused a file operation.
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     /// A file's content is malformed: `line` is 1-based where known (0 for binary data).
     Parse {
         path: PathBuf,

@@ -29,12 +29,21 @@ fn header_is_up_to_date() {
 
 #[test]
 fn every_function_is_documented() {
-    let header = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/grainkit.h")).unwrap();
+    let header =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/grainkit.h"))
+            .unwrap();
     let lines: Vec<&str> = header.lines().collect();
     for (i, l) in lines.iter().enumerate() {
         if l.contains(" gk_") && l.contains('(') && !l.trim_start().starts_with('*') {
-            let prev = lines[..i].iter().rev().find(|p| !p.trim().is_empty()).unwrap();
-            assert!(prev.trim_end().ends_with("*/"), "undocumented declaration: {l}");
+            let prev = lines[..i]
+                .iter()
+                .rev()
+                .find(|p| !p.trim().is_empty())
+                .unwrap();
+            assert!(
+                prev.trim_end().ends_with("*/"),
+                "undocumented declaration: {l}"
+            );
         }
     }
 }

@@ -42,7 +42,10 @@ fn check_hull(points: &[[f64; 3]]) -> grainkit::ConvexHull {
     let tris: Vec<[[f64; 3]; 3]> = (0..m.face_count()).map(|f| m.triangle(f)).collect();
     for p in points {
         for t in &tris {
-            assert!(orient3d(t[0], t[1], t[2], *p) <= 0.0, "point {p:?} outside the hull");
+            assert!(
+                orient3d(t[0], t[1], t[2], *p) <= 0.0,
+                "point {p:?} outside the hull"
+            );
         }
     }
     for (i, &src) in h.input_indices.iter().enumerate() {
@@ -59,7 +62,11 @@ fn random_points_in_a_cube() {
         let pts = random_points(n, seed);
         let h = check_hull(&pts);
         assert!(h.mesh.vertex_count() >= 4 && h.mesh.vertex_count() < n.max(5));
-        assert_eq!(h.mesh.face_count(), 2 * h.mesh.vertex_count() - 4, "simplicial, all extreme");
+        assert_eq!(
+            h.mesh.face_count(),
+            2 * h.mesh.vertex_count() - 4,
+            "simplicial, all extreme"
+        );
     }
 }
 
@@ -79,7 +86,10 @@ fn points_on_a_sphere_are_all_extreme() {
 fn ellipsoid_mesh_hull_is_itself() {
     let e = ellipsoid(3, 14.8, 12.85, 10.8);
     let h = check_hull(e.vertices());
-    let (a, b) = (mass_properties(&e).unwrap(), mass_properties(&h.mesh).unwrap());
+    let (a, b) = (
+        mass_properties(&e).unwrap(),
+        mass_properties(&h.mesh).unwrap(),
+    );
     assert!((a.volume - b.volume).abs() < 1e-12 * a.volume);
     assert!((a.area - b.area).abs() < 1e-12 * a.area);
 }
@@ -128,7 +138,13 @@ fn points_on_the_faces_of_a_box() {
 
 #[test]
 fn square_pyramid_with_collinear_edge_points() {
-    let mut pts = vec![[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [4.0, 4.0, 0.0], [0.0, 4.0, 0.0], [2.0, 2.0, 3.0]];
+    let mut pts = vec![
+        [0.0, 0.0, 0.0],
+        [4.0, 0.0, 0.0],
+        [4.0, 4.0, 0.0],
+        [0.0, 4.0, 0.0],
+        [2.0, 2.0, 3.0],
+    ];
     for k in 1..4 {
         let t = k as f64;
         pts.push([t, 0.0, 0.0]); // on a base edge
@@ -147,19 +163,45 @@ fn degenerate_inputs_are_errors() {
     };
     deg(&[[0.0; 3]; 3], "at least 4");
     deg(&[[1.0, 2.0, 3.0]; 10], "coincide");
-    deg(&(0..10).map(|i| [i as f64, 2.0 * i as f64, -(i as f64)]).collect::<Vec<_>>(), "collinear");
-    let plane: Vec<[f64; 3]> = (0..100).map(|i| [(i % 10) as f64, (i / 10) as f64, 0.0]).collect();
+    deg(
+        &(0..10)
+            .map(|i| [i as f64, 2.0 * i as f64, -(i as f64)])
+            .collect::<Vec<_>>(),
+        "collinear",
+    );
+    let plane: Vec<[f64; 3]> = (0..100)
+        .map(|i| [(i % 10) as f64, (i / 10) as f64, 0.0])
+        .collect();
     deg(&plane, "coplanar");
-    let tilted: Vec<[f64; 3]> = (0..50).map(|i| [i as f64, (i * i % 7) as f64, 3.0 - i as f64 - (i * i % 7) as f64]).collect();
+    let tilted: Vec<[f64; 3]> = (0..50)
+        .map(|i| {
+            [
+                i as f64,
+                (i * i % 7) as f64,
+                3.0 - i as f64 - (i * i % 7) as f64,
+            ]
+        })
+        .collect();
     deg(&tilted, "coplanar");
-    assert!(matches!(convex_hull(&[[0.0, 0.0, f64::NAN]; 5]), Err(GkError::InvalidArgument(_))));
+    assert!(matches!(
+        convex_hull(&[[0.0, 0.0, f64::NAN]; 5]),
+        Err(GkError::InvalidArgument(_))
+    ));
 }
 
 #[test]
 fn deterministic_and_thread_count_independent() {
     let pts = random_points(50000, 11);
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| convex_hull(&pts).unwrap());
-    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap().install(|| convex_hull(&pts).unwrap());
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| convex_hull(&pts).unwrap());
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap()
+        .install(|| convex_hull(&pts).unwrap());
     assert_eq!(one, two);
     assert_eq!(one, convex_hull(&pts).unwrap());
 }
@@ -174,6 +216,10 @@ fn tiny_and_huge_coordinates() {
         let pts: Vec<[f64; 3]> = base.iter().map(|p| p.map(|c| c * s)).collect();
         let h = convex_hull(&pts).unwrap();
         assert_eq!(h.input_indices, reference.input_indices);
-        assert_eq!(h.mesh.faces(), reference.mesh.faces(), "same combinatorics at scale 2^{e}");
+        assert_eq!(
+            h.mesh.faces(),
+            reference.mesh.faces(),
+            "same combinatorics at scale 2^{e}"
+        );
     }
 }

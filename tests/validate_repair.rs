@@ -20,7 +20,12 @@ fn union(a: &TriMesh, b: &TriMesh) -> TriMesh {
 
 fn shifted(m: &TriMesh, d: [f64; 3]) -> TriMesh {
     let (v, f) = m.clone().into_parts();
-    mesh(v.into_iter().map(|p| [p[0] + d[0], p[1] + d[1], p[2] + d[2]]).collect(), f)
+    mesh(
+        v.into_iter()
+            .map(|p| [p[0] + d[0], p[1] + d[1], p[2] + d[2]])
+            .collect(),
+        f,
+    )
 }
 
 /// A torus as an n × m quad grid, outward.
@@ -28,8 +33,15 @@ fn torus(n: u32, m: u32, big: f64, small: f64) -> TriMesh {
     let mut v = Vec::new();
     for i in 0..n {
         for j in 0..m {
-            let (u, w) = (2.0 * std::f64::consts::PI * i as f64 / n as f64, 2.0 * std::f64::consts::PI * j as f64 / m as f64);
-            v.push([(big + small * w.cos()) * u.cos(), (big + small * w.cos()) * u.sin(), small * w.sin()]);
+            let (u, w) = (
+                2.0 * std::f64::consts::PI * i as f64 / n as f64,
+                2.0 * std::f64::consts::PI * j as f64 / m as f64,
+            );
+            v.push([
+                (big + small * w.cos()) * u.cos(),
+                (big + small * w.cos()) * u.sin(),
+                small * w.sin(),
+            ]);
         }
     }
     let id = |i: u32, j: u32| (i % n) * m + (j % m);
@@ -47,19 +59,31 @@ fn torus(n: u32, m: u32, big: f64, small: f64) -> TriMesh {
 fn closed_meshes_euler_and_genus() {
     let r = report(&unit_cube());
     assert!(r.closed && r.manifold && r.oriented && r.orientable);
-    assert_eq!((r.components, r.euler_characteristic, r.genus), (1, 2, Some(0)));
-    assert_eq!((r.edges, r.boundary_edges, r.inverted_components), (18, 0, 0));
+    assert_eq!(
+        (r.components, r.euler_characteristic, r.genus),
+        (1, 2, Some(0))
+    );
+    assert_eq!(
+        (r.edges, r.boundary_edges, r.inverted_components),
+        (18, 0, 0)
+    );
     assert!(r.is_closed_oriented_manifold());
 
     let t = torus(24, 12, 3.0, 1.0);
     let r = report(&t);
     assert!(r.is_closed_oriented_manifold());
     assert_eq!((r.euler_characteristic, r.genus), (0, Some(1)));
-    assert!(mass_properties(&t).unwrap().volume > 0.0, "torus is outward");
+    assert!(
+        mass_properties(&t).unwrap().volume > 0.0,
+        "torus is outward"
+    );
 
     let two = union(&unit_cube(), &shifted(&icosphere(2, 1.0), [5.0, 0.0, 0.0]));
     let r = report(&two);
-    assert_eq!((r.components, r.euler_characteristic, r.genus), (2, 4, Some(0)));
+    assert_eq!(
+        (r.components, r.euler_characteristic, r.genus),
+        (2, 4, Some(0))
+    );
     let tt = union(&t, &shifted(&t, [20.0, 0.0, 0.0]));
     assert_eq!(report(&tt).genus, Some(2));
 }
@@ -84,7 +108,12 @@ fn open_and_non_manifold() {
     // Two tetrahedra sharing one vertex: a pinch.
     let tet = |o: [f64; 3]| {
         mesh(
-            vec![o, [o[0] + 1.0, o[1], o[2]], [o[0], o[1] + 1.0, o[2]], [o[0], o[1], o[2] + 1.0]],
+            vec![
+                o,
+                [o[0] + 1.0, o[1], o[2]],
+                [o[0], o[1] + 1.0, o[2]],
+                [o[0], o[1], o[2] + 1.0],
+            ],
             vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
         )
     };
@@ -110,13 +139,19 @@ fn orientation_defects_and_repair() {
     let r = report(&bad);
     assert_eq!(r.inconsistent_edges, 3);
     assert!(r.closed && !r.oriented && r.orientable);
-    assert!(require_closed_oriented(&bad).unwrap_err().to_string().contains("inconsistent orientation (3 edges)"));
+    assert!(require_closed_oriented(&bad)
+        .unwrap_err()
+        .to_string()
+        .contains("inconsistent orientation (3 edges)"));
     let (fixed, s) = repair(&bad, &RepairOptions::default());
     assert_eq!((s.reoriented_faces, s.flipped_components), (1, 0));
     assert_eq!(fixed, unit_cube());
 
     // Whole mesh inverted, plus a correct second component.
-    let inv = union(&icosphere(2, 1.0).flipped(), &shifted(&unit_cube(), [3.0, 0.0, 0.0]));
+    let inv = union(
+        &icosphere(2, 1.0).flipped(),
+        &shifted(&unit_cube(), [3.0, 0.0, 0.0]),
+    );
     let r = report(&inv);
     assert!(r.oriented && r.closed);
     assert_eq!(r.inverted_components, 1);
@@ -137,13 +172,21 @@ fn mobius_band_is_not_orientable() {
         let t = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
         for s in [-0.3, 0.3] {
             let w = s * (t / 2.0).cos();
-            v.push([(2.0 + w) * t.cos(), (2.0 + w) * t.sin(), s * (t / 2.0).sin()]);
+            v.push([
+                (2.0 + w) * t.cos(),
+                (2.0 + w) * t.sin(),
+                s * (t / 2.0).sin(),
+            ]);
         }
     }
     let mut f = Vec::new();
     for i in 0..n {
         let (a, b) = (2 * i, 2 * i + 1);
-        let (c, d) = if i + 1 < n { (2 * i + 2, 2 * i + 3) } else { (1, 0) }; // the half twist
+        let (c, d) = if i + 1 < n {
+            (2 * i + 2, 2 * i + 3)
+        } else {
+            (1, 0)
+        }; // the half twist
         f.push([a, c, b]);
         f.push([b, c, d]);
     }
@@ -179,12 +222,24 @@ fn soup_is_welded_and_cleaned() {
     let r = report(&soup);
     assert_eq!(r.duplicate_vertices, 36 - 8);
     assert_eq!(r.repeated_index_faces, 1);
-    assert_eq!(r.duplicate_faces, 2, "same vertex set in either orientation");
+    assert_eq!(
+        r.duplicate_faces, 2,
+        "same vertex set in either orientation"
+    );
     assert!(!r.closed);
-    let distinct: std::collections::HashSet<[u64; 3]> =
-        soup.vertices().iter().map(|p| p.map(f64::to_bits)).collect();
-    assert_eq!(report_with_tolerance(&soup, 0.0).duplicate_vertices, 36 - distinct.len());
-    assert!(distinct.len() > 9, "the perturbation makes extra exact positions");
+    let distinct: std::collections::HashSet<[u64; 3]> = soup
+        .vertices()
+        .iter()
+        .map(|p| p.map(f64::to_bits))
+        .collect();
+    assert_eq!(
+        report_with_tolerance(&soup, 0.0).duplicate_vertices,
+        36 - distinct.len()
+    );
+    assert!(
+        distinct.len() > 9,
+        "the perturbation makes extra exact positions"
+    );
 
     let (fixed, s) = repair(&soup, &RepairOptions::default());
     assert_eq!(s.welded_vertices, 28);
@@ -207,7 +262,10 @@ fn zero_area_faces_are_counted_and_dropped() {
     let r = report(&m);
     assert_eq!(r.zero_area_faces, 1);
     let (fixed, s) = repair(&m, &RepairOptions::default());
-    assert_eq!((s.dropped_zero_area_faces, s.removed_unreferenced_vertices), (1, 1));
+    assert_eq!(
+        (s.dropped_zero_area_faces, s.removed_unreferenced_vertices),
+        (1, 1)
+    );
     assert_eq!(fixed, unit_cube());
 }
 
@@ -217,13 +275,75 @@ fn repair_is_a_noop_on_a_good_mesh() {
     let (fixed, s) = repair(&m, &RepairOptions::default());
     assert!(s.is_noop());
     assert_eq!(fixed, m);
-    assert!(require_closed_oriented(&TriMesh::default()).unwrap_err().to_string().contains("no faces"));
+    assert!(require_closed_oriented(&TriMesh::default())
+        .unwrap_err()
+        .to_string()
+        .contains("no faces"));
 }
 
 #[test]
 fn construction_rejects_bad_data() {
     assert!(TriMesh::new(vec![[0.0, f64::NAN, 0.0]], vec![]).is_err());
-    assert!(TriMesh::new(vec![[0.0; 3]; 3], vec![[0, 1, 3]]).unwrap_err().to_string().contains("out of range"));
+    assert!(TriMesh::new(vec![[0.0; 3]; 3], vec![[0, 1, 3]])
+        .unwrap_err()
+        .to_string()
+        .contains("out of range"));
     assert!(TriMesh::from_flat(&[0.0; 4], &[]).is_err());
     assert!(grainkit::PointCloud::new(vec![[f64::INFINITY, 0.0, 0.0]]).is_err());
+}
+
+/// The fast gate (half-edge stars) and the full report (sorted edge table) must agree.
+fn cross_check(m: &TriMesh) {
+    use grainkit::mesh::halfedge::{closed_manifold_check, VertexStar};
+    let r = report(m);
+    let d = closed_manifold_check(m, &VertexStar::new(m));
+    assert_eq!(d.repeated_index_faces, r.repeated_index_faces);
+    assert_eq!(d.boundary_edges, r.boundary_edges);
+    assert_eq!(d.non_manifold_edges, r.non_manifold_edges);
+    assert_eq!(d.inconsistent_edges, r.inconsistent_edges);
+    if r.boundary_edges + r.non_manifold_edges + r.inconsistent_edges + r.repeated_index_faces == 0
+    {
+        assert_eq!(d.non_manifold_vertices, r.non_manifold_vertices);
+    }
+    assert_eq!(
+        require_closed_oriented(m).is_ok(),
+        r.is_closed_oriented_manifold() && r.faces > 0
+    );
+}
+
+#[test]
+fn fast_gate_agrees_with_the_full_report() {
+    let mut cases = vec![
+        unit_cube(),
+        unit_cube().flipped(),
+        torus(10, 7, 3.0, 1.0),
+        icosphere(3, 2.0),
+    ];
+    let (v, mut f) = unit_cube().into_parts();
+    f.pop();
+    cases.push(mesh(v.clone(), f.clone()));
+    f.push([0, 0, 1]);
+    cases.push(mesh(v.clone(), f));
+    let (v2, mut f2) = unit_cube().into_parts();
+    f2[3].swap(0, 1);
+    cases.push(mesh(v2.clone(), f2.clone()));
+    f2.push(f2[0]);
+    cases.push(mesh(v2, f2));
+    let (mut v3, mut f3) = unit_cube().into_parts();
+    v3.push([0.5, -1.0, -1.0]);
+    f3.push([0, 1, 8]);
+    cases.push(mesh(v3, f3));
+    // Pinch: two cubes sharing a corner (vertex 7 of the first = vertex 0 of the second).
+    let a = unit_cube();
+    let (mut v4, mut f4) = a.clone().into_parts();
+    let b = shifted(&a, [1.0, 1.0, 1.0]);
+    let map: Vec<u32> = (0..8).map(|i| if i == 0 { 7 } else { 8 + i - 1 }).collect();
+    v4.extend(b.vertices()[1..].iter().copied());
+    f4.extend(b.faces().iter().map(|t| t.map(|i| map[i as usize])));
+    let pinch = mesh(v4, f4);
+    assert_eq!(report(&pinch).non_manifold_vertices, 1);
+    cases.push(pinch);
+    for m in &cases {
+        cross_check(m);
+    }
 }

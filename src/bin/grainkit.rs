@@ -14,7 +14,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "grainkit", version, about = "Grains from 3D scans to DEM-ready polyhedra")]
+#[command(
+    name = "grainkit",
+    version,
+    about = "Grains from 3D scans to DEM-ready polyhedra"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -125,7 +129,9 @@ fn run(cmd: Command) -> Result<(), GkError> {
             ascii,
         } => {
             if !weld_tolerance.is_finite() {
-                return Err(GkError::InvalidArgument("weld tolerance must be finite".into()));
+                return Err(GkError::InvalidArgument(
+                    "weld tolerance must be finite".into(),
+                ));
             }
             let m = read_mesh(&input)?;
             let opts = RepairOptions {
@@ -194,7 +200,14 @@ fn info_json(m: &TriMesh) -> Value {
             obj.insert("principal_axes".into(), json!(mp.principal_axes));
         }
         Err(e) => {
-            for k in ["volume", "area", "centroid", "inertia", "principal_moments", "principal_axes"] {
+            for k in [
+                "volume",
+                "area",
+                "centroid",
+                "inertia",
+                "principal_moments",
+                "principal_axes",
+            ] {
                 obj.insert(k.into(), Value::Null);
             }
             obj.insert("mass_error".into(), json!(e.to_string()));
@@ -233,8 +246,16 @@ fn demo(out: &Path, json: bool) -> Result<(), GkError> {
     let ply = out.join("ellipsoid.ply");
     write_mesh(&ply, &fixed, &WriteOptions::default())?;
     let mp = mass_properties(&read_mesh(&ply)?)?;
-    check("ellipsoid volume (mm^3)", mp.volume, 4.0 / 3.0 * PI * a * b * c);
-    check("ellipsoid area (mm^2)", mp.area, primitives::ellipsoid_area(a, b, c));
+    check(
+        "ellipsoid volume (mm^3)",
+        mp.volume,
+        4.0 / 3.0 * PI * a * b * c,
+    );
+    check(
+        "ellipsoid area (mm^2)",
+        mp.area,
+        primitives::ellipsoid_area(a, b, c),
+    );
     // 2. The convex hull of a jittered cube lattice with duplicates is the cube.
     let mut pts = Vec::new();
     for i in 0..=10 {
@@ -247,18 +268,36 @@ fn demo(out: &Path, json: bool) -> Result<(), GkError> {
         }
     }
     let h = convex_hull(&pts)?;
-    write_mesh(out.join("lattice_hull.off"), &h.mesh, &WriteOptions::default())?;
+    write_mesh(
+        out.join("lattice_hull.off"),
+        &h.mesh,
+        &WriteOptions::default(),
+    )?;
     check("lattice hull vertices", h.mesh.vertex_count() as f64, 8.0);
-    check("lattice hull volume", mass_properties(&h.mesh)?.volume, 1000.0);
+    check(
+        "lattice hull volume",
+        mass_properties(&h.mesh)?.volume,
+        1000.0,
+    );
     // 3. An inward-facing sphere is flipped by repair.
     let s = primitives::icosphere(5, 10.0).flipped();
     let (s2, summary) = repair(&s, &RepairOptions::default());
     check("flipped components", summary.flipped_components as f64, 1.0);
-    check("sphere volume", mass_properties(&s2)?.volume, 4.0 / 3.0 * PI * 1000.0);
+    check(
+        "sphere volume",
+        mass_properties(&s2)?.volume,
+        4.0 / 3.0 * PI * 1000.0,
+    );
     if json {
-        println!("{}", serde_json::to_string_pretty(&json!(rows)).expect("json"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!(rows)).expect("json")
+        );
     } else {
-        println!("{:<28} {:>18} {:>18} {:>10}", "quantity", "grainkit", "analytic", "rel.err");
+        println!(
+            "{:<28} {:>18} {:>18} {:>10}",
+            "quantity", "grainkit", "analytic", "rel.err"
+        );
         for r in &rows {
             println!(
                 "{:<28} {:>18.9} {:>18.9} {:>10.2e}",

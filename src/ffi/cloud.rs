@@ -14,7 +14,10 @@ pub struct gk_cloud {
     pub(crate) inner: PointCloud,
 }
 
-fn out_cloud(out: *mut *mut gk_cloud, f: impl FnOnce() -> Result<PointCloud, FfiError>) -> gk_status {
+fn out_cloud(
+    out: *mut *mut gk_cloud,
+    f: impl FnOnce() -> Result<PointCloud, FfiError>,
+) -> gk_status {
     boundary(|| {
         let slot = deref_mut(out, "out")?;
         *slot = std::ptr::null_mut();
@@ -36,15 +39,25 @@ pub extern "C" fn gk_cloud_read(file: *const c_char, out: *mut *mut gk_cloud) ->
 pub extern "C" fn gk_cloud_write(cloud: *const gk_cloud, file: *const c_char) -> gk_status {
     boundary(|| {
         let c = deref(cloud, "cloud")?;
-        Ok(write_cloud(path(file, "path")?, &c.inner, &WriteOptions::default())?)
+        Ok(write_cloud(
+            path(file, "path")?,
+            &c.inner,
+            &WriteOptions::default(),
+        )?)
     })
 }
 
 /// Creates a cloud by copying `n_points` xyz triples (the caller keeps `xyz`).
 #[no_mangle]
-pub extern "C" fn gk_cloud_from_arrays(xyz: *const f64, n_points: usize, out: *mut *mut gk_cloud) -> gk_status {
+pub extern "C" fn gk_cloud_from_arrays(
+    xyz: *const f64,
+    n_points: usize,
+    out: *mut *mut gk_cloud,
+) -> gk_status {
     out_cloud(out, || {
-        let n = n_points.checked_mul(3).ok_or_else(|| invalid("n_points overflows"))?;
+        let n = n_points
+            .checked_mul(3)
+            .ok_or_else(|| invalid("n_points overflows"))?;
         Ok(PointCloud::from_flat(slice(xyz, n, "xyz")?)?)
     })
 }
@@ -72,13 +85,23 @@ pub extern "C" fn gk_cloud_get_points(
     capacity: usize,
     count: *mut usize,
 ) -> gk_status {
-    boundary(|| copy_out(deref(cloud, "cloud")?.inner.points().as_flattened(), xyz, capacity, count))
+    boundary(|| {
+        copy_out(
+            deref(cloud, "cloud")?.inner.points().as_flattened(),
+            xyz,
+            capacity,
+            count,
+        )
+    })
 }
 
 /// Convex hull of the cloud as a new closed, outward mesh in `*out` whose vertices are the
 /// extreme points. `GK_ERR_DEGENERATE` for fewer than 4 points or coplanar points.
 #[no_mangle]
-pub extern "C" fn gk_cloud_convex_hull(cloud: *const gk_cloud, out: *mut *mut gk_mesh) -> gk_status {
+pub extern "C" fn gk_cloud_convex_hull(
+    cloud: *const gk_cloud,
+    out: *mut *mut gk_mesh,
+) -> gk_status {
     boundary(|| {
         let slot = deref_mut(out, "out")?;
         *slot = std::ptr::null_mut();

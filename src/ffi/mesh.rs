@@ -1,7 +1,7 @@
 //! `gk_mesh`: triangle meshes across the C boundary (files, flat arrays, validation report,
 //! repair, mass properties, convex hull).
 
-use super::panic::{boundary, copy_out, deref, deref_mut, path, put, slice};
+use super::panic::{boundary, copy_out, deref, deref_mut, optional, path, put, slice};
 use super::status::{gk_status, invalid, FfiError};
 use crate::geometry::hull::convex_hull;
 use crate::geometry::mass::mass_properties;
@@ -24,7 +24,7 @@ pub const GK_WRITE_ASCII: u32 = 1;
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct gk_mesh_report {
+pub struct gk_report {
     pub vertices: usize,
     pub faces: usize,
     pub edges: usize,
@@ -130,7 +130,11 @@ pub extern "C" fn gk_mesh_read(file: *const c_char, out: *mut *mut gk_mesh) -> g
 /// Writes a mesh (format from the extension: .obj .ply .off .stl .xyz) through a temporary
 /// file renamed into place. `flags`: 0 or `GK_WRITE_ASCII`.
 #[no_mangle]
-pub extern "C" fn gk_mesh_write(mesh: *const gk_mesh, file: *const c_char, flags: u32) -> gk_status {
+pub extern "C" fn gk_mesh_write(
+    mesh: *const gk_mesh,
+    file: *const c_char,
+    flags: u32,
+) -> gk_status {
     boundary(|| {
         let m = deref(mesh, "mesh")?;
         if flags & !GK_WRITE_ASCII != 0 {
@@ -155,8 +159,20 @@ pub extern "C" fn gk_mesh_from_arrays(
     out: *mut *mut gk_mesh,
 ) -> gk_status {
     out_mesh(out, || {
-        let v = slice(xyz, n_vertices.checked_mul(3).ok_or_else(|| invalid("n_vertices overflows"))?, "xyz")?;
-        let f = slice(triangles, n_faces.checked_mul(3).ok_or_else(|| invalid("n_faces overflows"))?, "triangles")?;
+        let v = slice(
+            xyz,
+            n_vertices
+                .checked_mul(3)
+                .ok_or_else(|| invalid("n_vertices overflows"))?,
+            "xyz",
+        )?;
+        let f = slice(
+            triangles,
+            n_faces
+                .checked_mul(3)
+                .ok_or_else(|| invalid("n_faces overflows"))?,
+            "triangles",
+        )?;
         Ok(TriMesh::from_flat(v, f)?)
     })
 }
@@ -216,12 +232,12 @@ pub extern "C" fn gk_mesh_get_faces(
 /// Validates the mesh (default weld tolerance 1e-9 of the bounding-box diagonal) and fills
 /// `*out`. Never modifies the mesh.
 #[no_mangle]
-pub extern "C" fn gk_mesh_report(mesh: *const gk_mesh, out: *mut gk_mesh_report) -> gk_status {
+pub extern "C" fn gk_mesh_report(mesh: *const gk_mesh, out: *mut gk_report) -> gk_status {
     boundary(|| {
         let r = report(&deref(mesh, "mesh")?.inner);
         put(
             out,
-            gk_mesh_report {
+            gk_report {
                 vertices: r.vertices,
                 faces: r.faces,
                 edges: r.edges,
@@ -265,7 +281,7 @@ pub extern "C" fn gk_mesh_repair(
 ) -> gk_status {
     boundary(|| {
         let m = deref_mut(mesh, "mesh")?;
-        let opts = match unsafe { options.as_ref() } {
+        let opts = match optional(options) {
             None => RepairOptions::default(),
             Some(o) => {
                 if o.weld_tolerance.is_nan() {
@@ -329,7 +345,9 @@ pub extern "C" fn gk_mesh_mass_properties(
 /// Convex hull of the mesh's vertices as a new mesh in `*out` (free with `gk_mesh_free`).
 #[no_mangle]
 pub extern "C" fn gk_mesh_convex_hull(mesh: *const gk_mesh, out: *mut *mut gk_mesh) -> gk_status {
-    out_mesh(out, || Ok(convex_hull(deref(mesh, "mesh")?.inner.vertices())?.mesh))
+    out_mesh(out, || {
+        Ok(convex_hull(deref(mesh, "mesh")?.inner.vertices())?.mesh)
+    })
 }
 
 #[cfg(test)]

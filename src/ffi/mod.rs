@@ -12,6 +12,11 @@
 //!
 //! This layer converts and checks arguments and calls the library; it holds no algorithms.
 
+// Every entry point takes raw pointers from C, which cannot see Rust's `unsafe`: the pointer
+// contracts are documented on each function in the header; pointers are dereferenced only in
+// the helpers of `panic` and in the `_free` functions.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
 pub mod cloud;
 pub mod mesh;
 pub mod panic;

@@ -33,6 +33,12 @@ pub(crate) fn deref<'a, T>(p: *const T, name: &'static str) -> Result<&'a T, Ffi
     unsafe { p.as_ref() }.ok_or(FfiError::Null(name))
 }
 
+/// `Some(&*p)` for an optional argument, `None` when it is NULL.
+pub(crate) fn optional<'a, T>(p: *const T) -> Option<&'a T> {
+    // SAFETY: the caller promises p is NULL or points to a live object.
+    unsafe { p.as_ref() }
+}
+
 /// `&mut *p`, or a NULL error naming the argument.
 pub(crate) fn deref_mut<'a, T>(p: *mut T, name: &'static str) -> Result<&'a mut T, FfiError> {
     // SAFETY: as in `deref`, and the caller promises exclusive access.
@@ -40,7 +46,11 @@ pub(crate) fn deref_mut<'a, T>(p: *mut T, name: &'static str) -> Result<&'a mut 
 }
 
 /// A slice over `len` elements at `p`; NULL is allowed only when `len` is 0.
-pub(crate) fn slice<'a, T>(p: *const T, len: usize, name: &'static str) -> Result<&'a [T], FfiError> {
+pub(crate) fn slice<'a, T>(
+    p: *const T,
+    len: usize,
+    name: &'static str,
+) -> Result<&'a [T], FfiError> {
     if len == 0 {
         return Ok(&[]);
     }
@@ -112,7 +122,9 @@ mod tests {
     use crate::ffi::status::gk_last_error;
 
     fn last_error() -> String {
-        unsafe { CStr::from_ptr(gk_last_error()) }.to_string_lossy().into_owned()
+        unsafe { CStr::from_ptr(gk_last_error()) }
+            .to_string_lossy()
+            .into_owned()
     }
 
     #[test]
@@ -127,7 +139,10 @@ mod tests {
 
     #[test]
     fn errors_set_message_and_success_keeps_it() {
-        assert_eq!(boundary(|| Err(FfiError::Null("mesh"))), gk_status::GK_ERR_NULL);
+        assert_eq!(
+            boundary(|| Err(FfiError::Null("mesh"))),
+            gk_status::GK_ERR_NULL
+        );
         assert_eq!(last_error(), "argument 'mesh' is NULL");
         assert_eq!(boundary(|| Ok(())), gk_status::GK_OK);
         assert_eq!(last_error(), "argument 'mesh' is NULL");

@@ -47,7 +47,9 @@ pub fn convex_hull(points: &[Point3]) -> Result<ConvexHull> {
         )));
     }
     if points.len() > (u32::MAX - 1) as usize {
-        return Err(GkError::InvalidArgument("too many points for u32 indices".into()));
+        return Err(GkError::InvalidArgument(
+            "too many points for u32 indices".into(),
+        ));
     }
     // The predicates are exact only without underflow or overflow of the determinant (about
     // the cube of the extent): rescale far-off extents by a power of two, which is exact.
@@ -86,26 +88,27 @@ fn quickhull(pts: &[Point3], subset: &[u32]) -> Result<Vec<[u32; 3]>> {
     let [a, b, c, d] = initial_simplex(pts, subset)?;
     let p = |i: u32| pts[i as usize];
     let mut faces: Vec<Face> = Vec::new();
-    let new_face = |v: [u32; 3], faces: &mut Vec<Face>, free: &mut Vec<u32>, pool: &mut Vec<Vec<u32>>| {
-        let normal = cross(sub(p(v[1]), p(v[0])), sub(p(v[2]), p(v[0])));
-        let f = Face {
-            v,
-            adj: [NONE; 3],
-            normal,
-            outside: pool.pop().unwrap_or_default(),
-            alive: true,
+    let new_face =
+        |v: [u32; 3], faces: &mut Vec<Face>, free: &mut Vec<u32>, pool: &mut Vec<Vec<u32>>| {
+            let normal = cross(sub(p(v[1]), p(v[0])), sub(p(v[2]), p(v[0])));
+            let f = Face {
+                v,
+                adj: [NONE; 3],
+                normal,
+                outside: pool.pop().unwrap_or_default(),
+                alive: true,
+            };
+            match free.pop() {
+                Some(slot) => {
+                    faces[slot as usize] = f;
+                    slot
+                }
+                None => {
+                    faces.push(f);
+                    (faces.len() - 1) as u32
+                }
+            }
         };
-        match free.pop() {
-            Some(slot) => {
-                faces[slot as usize] = f;
-                slot
-            }
-            None => {
-                faces.push(f);
-                (faces.len() - 1) as u32
-            }
-        }
-    };
     let mut free: Vec<u32> = Vec::new();
     let mut pool: Vec<Vec<u32>> = Vec::new();
     // Outward faces of the tetrahedron with d below abc.
@@ -214,7 +217,9 @@ fn quickhull(pts: &[Point3], subset: &[u32]) -> Result<Vec<[u32; 3]>> {
                 .ok_or_else(|| GkError::Numerical("convex hull: broken adjacency".into()))?;
             hf.adj[k] = nf;
             if start_of[u as usize] != NONE || end_of[w as usize] != NONE {
-                return Err(GkError::Numerical("convex hull: horizon is not a simple cycle".into()));
+                return Err(GkError::Numerical(
+                    "convex hull: horizon is not a simple cycle".into(),
+                ));
             }
             start_of[u as usize] = nf;
             end_of[w as usize] = nf;
@@ -244,7 +249,10 @@ fn quickhull(pts: &[Point3], subset: &[u32]) -> Result<Vec<[u32; 3]>> {
             pool.push(std::mem::take(&mut f.outside));
             free.push(g);
         }
-        let cv: Vec<[Point3; 3]> = created.iter().map(|&nf| faces[nf as usize].v.map(p)).collect();
+        let cv: Vec<[Point3; 3]> = created
+            .iter()
+            .map(|&nf| faces[nf as usize].v.map(p))
+            .collect();
         for &q in &orphans {
             if q == eye {
                 continue;
@@ -325,7 +333,9 @@ fn link_initial(faces: &mut [Face]) {
         for e in 0..3 {
             let (u, w) = (faces[f].v[e], faces[f].v[(e + 1) % 3]);
             let g = (0..faces.len())
-                .find(|&g| g != f && (0..3).any(|k| faces[g].v[k] == w && faces[g].v[(k + 1) % 3] == u))
+                .find(|&g| {
+                    g != f && (0..3).any(|k| faces[g].v[k] == w && faces[g].v[(k + 1) % 3] == u)
+                })
                 .expect("tetrahedron faces share every edge");
             faces[f].adj[e] = g as u32;
         }
@@ -352,7 +362,9 @@ fn extreme_vertices(pts: &[Point3], tris: &[[u32; 3]]) -> Vec<u32> {
     let p = |i: u32| pts[i as usize];
     let coplanar = |s: u32, t: u32| {
         let [a, b, c] = tris[s as usize].map(p);
-        tris[t as usize].iter().all(|&v| orient3d(a, b, c, p(v)) == 0.0)
+        tris[t as usize]
+            .iter()
+            .all(|&v| orient3d(a, b, c, p(v)) == 0.0)
     };
     verts
         .iter()

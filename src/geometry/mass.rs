@@ -87,9 +87,7 @@ pub fn integrate(mesh: &TriMesh) -> Moments {
         m
     };
     let parts: Vec<Moments> = mesh.faces().par_chunks(CHUNK).map(chunk_sum).collect();
-    let mut m = parts
-        .iter()
-        .fold(Moments::default(), |acc, p| acc.merge(p));
+    let mut m = parts.iter().fold(Moments::default(), |acc, p| acc.merge(p));
     m.reference = reference;
     // Scale the accumulated sums: V = Σd6/6, ∫x = Σ d6 s / 24, ∫xxᵀ = Σ d6 (...) / 120.
     m.volume /= 6.0;
@@ -214,6 +212,7 @@ pub fn sym_eigen_ascending(m: &[[f64; 3]; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // 3×3 index loops read best as such
 mod tests {
     use super::*;
     use crate::mesh::primitives::*;
@@ -247,7 +246,11 @@ mod tests {
         let v = a * b * c;
         assert_relative_eq!(mp.volume, v, max_relative = 1e-12);
         assert_relative_eq!(mp.area, 2.0 * (a * b + b * c + c * a), max_relative = 1e-12);
-        let want = [v * (b * b + c * c) / 12.0, v * (a * a + c * c) / 12.0, v * (a * a + b * b) / 12.0];
+        let want = [
+            v * (b * b + c * c) / 12.0,
+            v * (a * a + c * c) / 12.0,
+            v * (a * a + b * b) / 12.0,
+        ];
         for k in 0..3 {
             assert_relative_eq!(mp.inertia[k][k], want[k], max_relative = 1e-9);
         }
@@ -266,7 +269,11 @@ mod tests {
         assert_relative_eq!(mp.area, 3f64.sqrt() * e * e, max_relative = 1e-14);
         // Isotropic inertia: I = m e² / 20 about any axis through the centroid.
         for k in 0..3 {
-            assert_relative_eq!(mp.principal_moments[k], v * e * e / 20.0, max_relative = 1e-12);
+            assert_relative_eq!(
+                mp.principal_moments[k],
+                v * e * e / 20.0,
+                max_relative = 1e-12
+            );
             assert!(mp.centroid[k].abs() < 1e-15);
         }
     }
@@ -279,7 +286,10 @@ mod tests {
             let err_v = (mp.volume / (4.0 / 3.0 * PI * 8.0) - 1.0).abs();
             let err_a = (mp.area / (4.0 * PI * 4.0) - 1.0).abs();
             let err_i = (mp.principal_moments[2] / (0.4 * 4.0 / 3.0 * PI * 32.0) - 1.0).abs();
-            assert!(err_v < last_err / 3.0, "volume error must fall ~4× per level");
+            assert!(
+                err_v < last_err / 3.0,
+                "volume error must fall ~4× per level"
+            );
             assert!(err_a < 4.0 * err_v && err_i < 4.0 * err_v);
             last_err = err_v;
         }
@@ -293,7 +303,11 @@ mod tests {
         let v = 4.0 / 3.0 * PI * a * b * c;
         assert_relative_eq!(mp.volume, v, max_relative = 1e-4);
         assert_relative_eq!(mp.area, ellipsoid_area(a, b, c), max_relative = 1e-4);
-        let want = [v * (b * b + c * c) / 5.0, v * (a * a + c * c) / 5.0, v * (a * a + b * b) / 5.0];
+        let want = [
+            v * (b * b + c * c) / 5.0,
+            v * (a * a + c * c) / 5.0,
+            v * (a * a + b * b) / 5.0,
+        ];
         for k in 0..3 {
             assert_relative_eq!(mp.principal_moments[k], want[k], max_relative = 2e-4);
             assert_relative_eq!(mp.principal_axes[k][k].abs(), 1.0, max_relative = 1e-9);
@@ -304,7 +318,12 @@ mod tests {
     fn frame_sign_convention_is_pose_invariant() {
         // A skewed solid (an irregular tetrahedron), rotated arbitrarily. Its principal
         // axes, mapped back by the rotation, must be the same signed axes.
-        let v = vec![[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 1.0]];
+        let v = vec![
+            [0.0, 0.0, 0.0],
+            [4.0, 0.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
         let base = TriMesh::new(v, vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]).unwrap();
         let mp0 = mass_properties(&base).unwrap();
         let r = rotation([0.3, -1.1, 0.7]);
@@ -324,7 +343,11 @@ mod tests {
     fn rotation(w: Point3) -> [[f64; 3]; 3] {
         let r = nalgebra::Rotation3::new(nalgebra::Vector3::new(w[0], w[1], w[2]));
         let m = r.matrix();
-        [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]]
+        [
+            [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+            [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+            [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+        ]
     }
 
     fn mat_vec(m: &[[f64; 3]; 3], p: Point3) -> Point3 {
@@ -336,7 +359,10 @@ mod tests {
         let (v, mut f) = unit_cube().into_parts();
         f.pop();
         let err = mass_properties(&TriMesh::new(v, f).unwrap()).unwrap_err();
-        assert!(err.to_string().contains("not closed (3 boundary edges)"), "{err}");
+        assert!(
+            err.to_string().contains("not closed (3 boundary edges)"),
+            "{err}"
+        );
         let err = mass_properties(&unit_cube().flipped()).unwrap_err();
         assert!(err.to_string().contains("non-positive volume"), "{err}");
     }

@@ -62,14 +62,23 @@ mod tests {
         assert!(orient3d(a, b, c, [1e10, 1e10, z]) > 0.0);
         assert!(orient3d(a, b, c, [1e10, 1e10, -z]) < 0.0);
         // Four points on the tilted plane x + y + z = 3 with exactly representable coordinates.
-        let p = [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 3.0], [0.5, 1.25, 1.25]];
+        let p = [
+            [3.0, 0.0, 0.0],
+            [0.0, 3.0, 0.0],
+            [0.0, 0.0, 3.0],
+            [0.5, 1.25, 1.25],
+        ];
         assert_eq!(orient3d(p[0], p[1], p[2], p[3]), 0.0);
     }
 
     #[test]
     fn collinear_exact() {
         assert!(collinear([0.0; 3], [1.0, 1.0, 1.0], [3.0, 3.0, 3.0]));
-        assert!(!collinear([0.0; 3], [1.0, 1.0, 1.0], [3.0, 3.0, 3.0 + 1e-15]));
+        assert!(!collinear(
+            [0.0; 3],
+            [1.0, 1.0, 1.0],
+            [3.0, 3.0, 3.0 + 1e-15]
+        ));
         assert!(collinear([1.0; 3], [1.0; 3], [1.0; 3]));
     }
 

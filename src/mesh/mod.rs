@@ -6,6 +6,7 @@
 //! topological properties (closed, manifold, oriented) are measured by [`validate`] and
 //! established, where possible, by [`repair`].
 
+pub mod halfedge;
 pub mod io;
 pub mod primitives;
 pub mod repair;
@@ -38,7 +39,11 @@ impl TriMesh {
             )));
         }
         let n = vertices.len() as u32;
-        if let Some((i, f)) = faces.iter().enumerate().find(|(_, f)| f.iter().any(|&v| v >= n)) {
+        if let Some((i, f)) = faces
+            .iter()
+            .enumerate()
+            .find(|(_, f)| f.iter().any(|&v| v >= n))
+        {
             return Err(GkError::InvalidArgument(format!(
                 "face {i} = {f:?} refers to a vertex out of range (mesh has {n} vertices)"
             )));

@@ -119,7 +119,10 @@ pub fn icosphere(levels: u32, radius: f64) -> TriMesh {
 /// An icosphere scaled to the ellipsoid with semi-axes `a, b, c` along x, y, z.
 pub fn ellipsoid(levels: u32, a: f64, b: f64, c: f64) -> TriMesh {
     let (v, f) = icosphere(levels, 1.0).into_parts();
-    let v = v.into_iter().map(|p| [p[0] * a, p[1] * b, p[2] * c]).collect();
+    let v = v
+        .into_iter()
+        .map(|p| [p[0] * a, p[1] * b, p[2] * c])
+        .collect();
     TriMesh::new(v, f).expect("valid ellipsoid")
 }
 
@@ -155,7 +158,8 @@ fn carlson_rf(mut x: f64, mut y: f64, mut z: f64) -> f64 {
             let (dx, dy, dz) = (1.0 - x / m, 1.0 - y / m, 1.0 - z / m);
             let e2 = dx * dy - dz * dz;
             let e3 = dx * dy * dz;
-            return (1.0 - e2 / 10.0 + e3 / 14.0 + e2 * e2 / 24.0 - 3.0 * e2 * e3 / 44.0) / m.sqrt();
+            return (1.0 - e2 / 10.0 + e3 / 14.0 + e2 * e2 / 24.0 - 3.0 * e2 * e3 / 44.0)
+                / m.sqrt();
         }
     }
     f64::NAN
@@ -179,7 +183,8 @@ fn carlson_rd(mut x: f64, mut y: f64, mut z: f64) -> f64 {
             let ec = ea - eb;
             let ed = ea - 6.0 * eb;
             let ee = ed + ec + ec;
-            let series = 1.0 + ed * (-3.0 / 14.0 + 9.0 / 88.0 * ed - 4.5 / 26.0 * dz * ee)
+            let series = 1.0
+                + ed * (-3.0 / 14.0 + 9.0 / 88.0 * ed - 4.5 / 26.0 * dz * ee)
                 + dz * (ee / 6.0 + dz * (-9.0 / 22.0 * ec + dz * 3.0 / 26.0 * ea));
             return 3.0 * sum + fac * series / (m * m.sqrt());
         }

@@ -71,7 +71,11 @@ pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> (TriMesh, RepairSummar
 
     if options.weld_tolerance >= 0.0 {
         let map = weld_map(&vertices, options.weld_tolerance);
-        s.welded_vertices = map.iter().enumerate().filter(|&(i, &m)| m as usize != i).count();
+        s.welded_vertices = map
+            .iter()
+            .enumerate()
+            .filter(|&(i, &m)| m as usize != i)
+            .count();
         for t in faces.iter_mut() {
             *t = t.map(|v| map[v as usize]);
         }

@@ -97,6 +97,24 @@ impl UnionFind {
         x
     }
 
+    /// A label per element, numbering the sets 0, 1, … in order of their first element, and
+    /// the number of sets.
+    pub fn labels(&mut self) -> (Vec<u32>, usize) {
+        let n = self.parent.len();
+        let mut label = vec![u32::MAX; n];
+        let mut root_label = vec![u32::MAX; n];
+        let mut count = 0u32;
+        for (x, l) in label.iter_mut().enumerate() {
+            let r = self.find(x as u32) as usize;
+            if root_label[r] == u32::MAX {
+                root_label[r] = count;
+                count += 1;
+            }
+            *l = root_label[r];
+        }
+        (label, count as usize)
+    }
+
     /// Joins the sets of `a` and `b`; the smaller root index becomes the root.
     pub fn union(&mut self, a: u32, b: u32) {
         let (ra, rb) = (self.find(a), self.find(b));
@@ -118,18 +136,7 @@ pub fn face_components(mesh: &TriMesh, edges: &EdgeTable) -> (Vec<u32>, usize) {
             uf.union(w[0].face, w[1].face);
         }
     }
-    let mut label = vec![u32::MAX; mesh.face_count()];
-    let mut root_label = vec![u32::MAX; mesh.face_count()];
-    let mut count = 0u32;
-    for f in 0..mesh.face_count() {
-        let r = uf.find(f as u32) as usize;
-        if root_label[r] == u32::MAX {
-            root_label[r] = count;
-            count += 1;
-        }
-        label[f] = root_label[r];
-    }
-    (label, count as usize)
+    uf.labels()
 }
 
 /// The number of vertices whose incident faces do not form a single umbrella (one fan joined

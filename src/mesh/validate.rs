@@ -2,6 +2,7 @@
 //! [`MeshReport`], and the [`require_closed_oriented`] gate of every computation that needs a
 //! closed, outward-oriented 2-manifold (mass properties, descriptors, DEM bodies).
 
+use super::halfedge::{closed_manifold_check, components, VertexStar};
 use super::topology::{
     consistent_orientation, face_components, non_manifold_vertex_count, EdgeTable,
 };
@@ -144,7 +145,11 @@ pub fn report_with_tolerance(mesh: &TriMesh, weld_tolerance: f64) -> MeshReport 
     }
     let referenced_count = referenced.iter().filter(|&&r| r).count();
     let map = weld_map(mesh.vertices(), weld_tolerance);
-    let duplicate_vertices = map.iter().enumerate().filter(|&(i, &m)| m as usize != i).count();
+    let duplicate_vertices = map
+        .iter()
+        .enumerate()
+        .filter(|&(i, &m)| m as usize != i)
+        .count();
     let zero_area_faces = mesh
         .faces()
         .iter()
@@ -210,7 +215,8 @@ pub fn require_closed_oriented(mesh: &TriMesh) -> Result<()> {
     if mesh.face_count() == 0 {
         return Err(GkError::InvalidMesh("mesh has no faces".into()));
     }
-    let t = topology(mesh);
+    let star = VertexStar::new(mesh);
+    let t = closed_manifold_check(mesh, &star);
     let mut problems = Vec::new();
     if t.repeated_index_faces > 0 {
         problems.push(format!(
@@ -219,16 +225,10 @@ pub fn require_closed_oriented(mesh: &TriMesh) -> Result<()> {
         ));
     }
     if t.boundary_edges > 0 {
-        problems.push(format!(
-            "not closed ({} boundary edges)",
-            t.boundary_edges
-        ));
+        problems.push(format!("not closed ({} boundary edges)", t.boundary_edges));
     }
     if t.non_manifold_edges > 0 {
         problems.push(format!("{} non-manifold edges", t.non_manifold_edges));
-    }
-    if t.non_manifold_vertices > 0 {
-        problems.push(format!("{} non-manifold vertices", t.non_manifold_vertices));
     }
     if t.inconsistent_edges > 0 {
         problems.push(format!(
@@ -236,13 +236,16 @@ pub fn require_closed_oriented(mesh: &TriMesh) -> Result<()> {
             t.inconsistent_edges
         ));
     }
+    if t.non_manifold_vertices > 0 {
+        problems.push(format!("{} non-manifold vertices", t.non_manifold_vertices));
+    }
     if problems.is_empty() {
-        let vols = component_volumes(mesh, &t.component_of_face, t.components);
+        let (labels, n) = components(mesh, &star);
+        let vols = component_volumes(mesh, &labels, n);
         let inverted = vols.iter().filter(|&&v| v <= 0.0).count();
         if inverted > 0 {
             problems.push(format!(
-                "{inverted} of {} components have non-positive volume (inward-facing)",
-                t.components
+                "{inverted} of {n} components have non-positive volume (inward-facing)"
             ));
         }
     }

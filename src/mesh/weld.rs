@@ -28,9 +28,7 @@ pub fn weld_map(points: &[Point3], relative_tolerance: f64) -> Vec<u32> {
                 for dz in -1..=1 {
                     if let Some(reps) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
                         for &r in reps {
-                            if norm(sub(points[r as usize], p)) <= h
-                                && best.is_none_or(|b| r < b)
-                            {
+                            if norm(sub(points[r as usize], p)) <= h && best.is_none_or(|b| r < b) {
                                 best = Some(r);
                             }
                         }

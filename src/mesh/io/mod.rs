@@ -49,16 +49,10 @@ impl Format {
 }
 
 /// Writer options.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct WriteOptions {
     /// PLY and STL: write ASCII instead of binary. Binary STL stores f32 coordinates.
     pub ascii: bool,
-}
-
-impl Default for WriteOptions {
-    fn default() -> Self {
-        WriteOptions { ascii: false }
-    }
 }
 
 /// Reads a triangle mesh; polygons are fan-triangulated and STL corners are welded exactly.
@@ -101,7 +95,11 @@ pub fn write_mesh(path: impl AsRef<Path>, mesh: &TriMesh, options: &WriteOptions
 }
 
 /// Writes a point cloud: XYZ, PLY (vertices only), OBJ or OFF (vertices, no faces).
-pub fn write_cloud(path: impl AsRef<Path>, cloud: &PointCloud, options: &WriteOptions) -> Result<()> {
+pub fn write_cloud(
+    path: impl AsRef<Path>,
+    cloud: &PointCloud,
+    options: &WriteOptions,
+) -> Result<()> {
     let path = path.as_ref();
     let format = Format::from_path(path)?;
     let as_mesh = || TriMesh::new(cloud.points().to_vec(), Vec::new());
@@ -191,7 +189,11 @@ pub(crate) fn parse_coord(path: &Path, line: usize, tok: Option<&str>) -> Result
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(GkError::parse(path, line, format!("non-finite coordinate {x}")))
+        Err(GkError::parse(
+            path,
+            line,
+            format!("non-finite coordinate {x}"),
+        ))
     }
 }
 

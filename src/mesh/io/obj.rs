@@ -16,7 +16,6 @@ pub fn read(path: &Path) -> Result<TriMesh> {
         triangulate: false,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| match e {
         tobj::LoadError::OpenFileFailed => GkError::io(

@@ -21,7 +21,11 @@ pub fn read(path: &Path) -> Result<TriMesh> {
     let mut toks = first.split_whitespace();
     let magic = toks.next().unwrap_or("");
     if !magic.ends_with("OFF") || magic.len() > 5 {
-        return Err(GkError::parse(path, ln, format!("not an OFF file (header '{magic}')")));
+        return Err(GkError::parse(
+            path,
+            ln,
+            format!("not an OFF file (header '{magic}')"),
+        ));
     }
     // The counts may follow the keyword on the same line.
     let rest: Vec<&str> = toks.collect();
@@ -40,7 +44,9 @@ pub fn read(path: &Path) -> Result<TriMesh> {
         return Err(GkError::parse(
             path,
             ln,
-            format!("header claims {nv} vertices and {nf} faces but the file has {available} lines"),
+            format!(
+                "header claims {nv} vertices and {nf} faces but the file has {available} lines"
+            ),
         ));
     }
     let mut vertices = Vec::with_capacity(nv);
@@ -84,7 +90,11 @@ pub fn read(path: &Path) -> Result<TriMesh> {
 }
 
 pub fn write(w: &mut dyn Write, mesh: &TriMesh) -> std::io::Result<()> {
-    writeln!(w, "OFF\n# written by grainkit {}", env!("CARGO_PKG_VERSION"))?;
+    writeln!(
+        w,
+        "OFF\n# written by grainkit {}",
+        env!("CARGO_PKG_VERSION")
+    )?;
     writeln!(w, "{} {} 0", mesh.vertex_count(), mesh.face_count())?;
     for v in mesh.vertices() {
         writeln!(w, "{} {} {}", fmt_f64(v[0]), fmt_f64(v[1]), fmt_f64(v[2]))?;

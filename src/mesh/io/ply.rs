@@ -275,8 +275,14 @@ pub fn read(path: &Path) -> Result<(TriMesh, PointCloud)> {
                         ),
                     ));
                 }
-                let vl = (el.name == "vertex").then(|| vertex_layout(path, el)).transpose()?;
-                let fl = if el.name == "face" { face_list_index(el) } else { None };
+                let vl = (el.name == "vertex")
+                    .then(|| vertex_layout(path, el))
+                    .transpose()?;
+                let fl = if el.name == "face" {
+                    face_list_index(el)
+                } else {
+                    None
+                };
                 if vl.is_some() {
                     vertices.reserve(el.count);
                 }
@@ -363,8 +369,14 @@ pub fn read(path: &Path) -> Result<(TriMesh, PointCloud)> {
                         ),
                     ));
                 }
-                let vl = (el.name == "vertex").then(|| vertex_layout(path, el)).transpose()?;
-                let fl = if el.name == "face" { face_list_index(el) } else { None };
+                let vl = (el.name == "vertex")
+                    .then(|| vertex_layout(path, el))
+                    .transpose()?;
+                let fl = if el.name == "face" {
+                    face_list_index(el)
+                } else {
+                    None
+                };
                 if vl.is_some() {
                     vertices.reserve(el.count);
                 }
@@ -430,7 +442,11 @@ pub fn read(path: &Path) -> Result<(TriMesh, PointCloud)> {
 
 /// Writes vertices (double) and triangles; binary little-endian unless `ascii`.
 pub fn write(w: &mut dyn Write, v: &[Point3], f: &[[u32; 3]], ascii: bool) -> std::io::Result<()> {
-    let fmt = if ascii { "ascii" } else { "binary_little_endian" };
+    let fmt = if ascii {
+        "ascii"
+    } else {
+        "binary_little_endian"
+    };
     write!(
         w,
         "ply\nformat {fmt} 1.0\ncomment written by grainkit {}\nelement vertex {}\n\
@@ -439,7 +455,11 @@ pub fn write(w: &mut dyn Write, v: &[Point3], f: &[[u32; 3]], ascii: bool) -> st
         v.len()
     )?;
     if !f.is_empty() {
-        write!(w, "element face {}\nproperty list uchar int vertex_indices\n", f.len())?;
+        write!(
+            w,
+            "element face {}\nproperty list uchar int vertex_indices\n",
+            f.len()
+        )?;
     }
     writeln!(w, "end_header")?;
     if ascii {

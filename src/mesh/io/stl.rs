@@ -14,7 +14,8 @@ use std::path::Path;
 pub fn read(path: &Path) -> Result<TriMesh> {
     let data = read_bytes(path)?;
     let corners = if data.len() >= 84
-        && data.len() as u64 == 84 + 50 * u32::from_le_bytes(data[80..84].try_into().unwrap()) as u64
+        && data.len() as u64
+            == 84 + 50 * u32::from_le_bytes(data[80..84].try_into().unwrap()) as u64
     {
         read_binary(path, &data)?
     } else if data
@@ -35,7 +36,11 @@ pub fn read(path: &Path) -> Result<TriMesh> {
             ),
         ));
     } else {
-        return Err(GkError::parse(path, 0, "not an STL file (too short, no 'solid')"));
+        return Err(GkError::parse(
+            path,
+            0,
+            "not an STL file (too short, no 'solid')",
+        ));
     };
     let map = exact_duplicate_map(&corners);
     // Keep representatives in order of first appearance.
@@ -65,7 +70,11 @@ fn read_binary(path: &Path, data: &[u8]) -> Result<Vec<Point3>> {
                 f32::from_le_bytes(rec[o..o + 4].try_into().unwrap()) as f64
             });
             if p.iter().any(|c| !c.is_finite()) {
-                return Err(GkError::parse(path, 0, format!("triangle {t} has a non-finite coordinate")));
+                return Err(GkError::parse(
+                    path,
+                    0,
+                    format!("triangle {t} has a non-finite coordinate"),
+                ));
             }
             corners.push(p);
         }
@@ -74,7 +83,8 @@ fn read_binary(path: &Path, data: &[u8]) -> Result<Vec<Point3>> {
 }
 
 fn read_ascii(path: &Path, data: &[u8]) -> Result<Vec<Point3>> {
-    let text = std::str::from_utf8(data).map_err(|_| GkError::parse(path, 0, "ASCII STL is not text"))?;
+    let text =
+        std::str::from_utf8(data).map_err(|_| GkError::parse(path, 0, "ASCII STL is not text"))?;
     let mut corners = Vec::new();
     let mut in_facet = 0usize; // vertices seen in the current facet
     let mut facet_line = 0;
@@ -117,7 +127,11 @@ fn read_ascii(path: &Path, data: &[u8]) -> Result<Vec<Point3>> {
         }
     }
     if facet_line != 0 || !ended {
-        return Err(GkError::parse(path, 0, "file ends before 'endsolid' (truncated?)"));
+        return Err(GkError::parse(
+            path,
+            0,
+            "file ends before 'endsolid' (truncated?)",
+        ));
     }
     Ok(corners)
 }
@@ -131,17 +145,32 @@ pub fn write(w: &mut dyn Write, mesh: &TriMesh, ascii: bool) -> std::io::Result<
         writeln!(w, "solid grainkit")?;
         for f in 0..mesh.face_count() {
             let n = normal(f);
-            writeln!(w, "  facet normal {} {} {}", fmt_f64(n[0]), fmt_f64(n[1]), fmt_f64(n[2]))?;
+            writeln!(
+                w,
+                "  facet normal {} {} {}",
+                fmt_f64(n[0]),
+                fmt_f64(n[1]),
+                fmt_f64(n[2])
+            )?;
             writeln!(w, "    outer loop")?;
             for p in mesh.triangle(f) {
-                writeln!(w, "      vertex {} {} {}", fmt_f64(p[0]), fmt_f64(p[1]), fmt_f64(p[2]))?;
+                writeln!(
+                    w,
+                    "      vertex {} {} {}",
+                    fmt_f64(p[0]),
+                    fmt_f64(p[1]),
+                    fmt_f64(p[2])
+                )?;
             }
             writeln!(w, "    endloop\n  endfacet")?;
         }
         writeln!(w, "endsolid grainkit")
     } else {
         let mut header = [b' '; 80];
-        let tag = format!("binary STL written by grainkit {}", env!("CARGO_PKG_VERSION"));
+        let tag = format!(
+            "binary STL written by grainkit {}",
+            env!("CARGO_PKG_VERSION")
+        );
         header[..tag.len()].copy_from_slice(tag.as_bytes());
         w.write_all(&header)?;
         let n = u32::try_from(mesh.face_count())

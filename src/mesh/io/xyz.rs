@@ -15,7 +15,9 @@ pub fn read(path: &Path) -> Result<PointCloud> {
         if l.is_empty() {
             continue;
         }
-        let mut t = l.split(|c: char| c == ',' || c.is_whitespace()).filter(|s| !s.is_empty());
+        let mut t = l
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|s| !s.is_empty());
         pts.push([
             parse_coord(path, i + 1, t.next())?,
             parse_coord(path, i + 1, t.next())?,

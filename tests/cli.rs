@@ -1,0 +1,150 @@
+//! The `grainkit` binary: JSON keys, file outputs, exit codes and one-line errors.
+
+use std::path::Path;
+use std::process::Command;
+
+fn grainkit(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_grainkit"))
+        .args(args)
+        .output()
+        .expect("run grainkit")
+}
+
+fn data(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+        .to_string_lossy()
+        .into_owned()
+}
+
+#[test]
+fn info_json_has_every_key() {
+    let out = grainkit(&["info", &data("trimesh_box.stl"), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "vertices",
+        "faces",
+        "closed",
+        "manifold",
+        "oriented",
+        "components",
+        "genus",
+        "volume",
+        "area",
+        "centroid",
+        "inertia",
+        "principal_moments",
+        "principal_axes",
+    ] {
+        assert!(v.get(k).is_some(), "missing key {k}");
+    }
+    assert_eq!(v["vertices"], 8);
+    assert_eq!(v["faces"], 12);
+    assert_eq!(v["genus"], 0);
+    assert_eq!(v["closed"], true);
+    assert!((v["volume"].as_f64().unwrap() - 3.0).abs() < 1e-12);
+    assert!((v["area"].as_f64().unwrap() - 17.0).abs() < 1e-12);
+    assert_eq!(v["inertia"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn info_on_an_open_mesh_reports_why_there_is_no_volume() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("open.off");
+    std::fs::write(
+        &p,
+        "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n",
+    )
+    .unwrap();
+    let out = grainkit(&["info", p.to_str().unwrap(), "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["closed"], false);
+    assert!(v["volume"].is_null());
+    assert!(v["mass_error"]
+        .as_str()
+        .unwrap()
+        .contains("4 boundary edges"));
+}
+
+#[test]
+fn hull_convert_repair() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |n: &str| dir.path().join(n).to_string_lossy().into_owned();
+    assert!(
+        grainkit(&["convert", &data("trimesh_capsule.stl"), &d("cap.ply")])
+            .status
+            .success()
+    );
+    assert!(grainkit(&["hull", &d("cap.ply"), "--out", &d("hull.obj")])
+        .status
+        .success());
+    let hull = grainkit::mesh::io::read_mesh(d("hull.obj")).unwrap();
+    assert!(grainkit::report(&hull).is_closed_oriented_manifold());
+    // Repair an inverted mesh.
+    let inv = grainkit::mesh::primitives::icosphere(2, 1.0).flipped();
+    grainkit::mesh::io::write_mesh(d("inv.off"), &inv, &Default::default()).unwrap();
+    let out = grainkit(&["repair", &d("inv.off"), "--out", &d("fixed.off"), "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["flipped_components"], 1);
+    assert_eq!(v["closed_oriented_manifold"], true);
+    // Hull of a point cloud file.
+    std::fs::write(d("pts.xyz"), "0 0 0\n1 0 0\n0 1 0\n0 0 1\n0.1 0.1 0.1\n").unwrap();
+    assert!(grainkit(&["hull", &d("pts.xyz"), "-o", &d("tet.stl")])
+        .status
+        .success());
+    assert_eq!(
+        grainkit::mesh::io::read_mesh(d("tet.stl"))
+            .unwrap()
+            .face_count(),
+        4
+    );
+}
+
+#[test]
+fn errors_are_one_line_with_exit_code_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.ply");
+    std::fs::write(
+        &bad,
+        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n",
+    )
+    .unwrap();
+    for args in [
+        vec!["info", "/no/such/file.ply"],
+        vec!["info", bad.to_str().unwrap()],
+        vec!["convert", &data("trimesh_box.stl"), "/tmp/x.vtk"],
+    ] {
+        let out = grainkit(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with("grainkit: error: "), "{err}");
+    }
+    assert_eq!(grainkit(&["frobnicate"]).status.code(), Some(2));
+    assert!(grainkit(&["--help"]).status.success());
+    assert!(grainkit(&["--version"]).status.success());
+}
+
+#[test]
+fn demo_runs_on_built_in_shapes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = grainkit(&["demo", "--out", dir.path().to_str().unwrap(), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for row in v.as_array().unwrap() {
+        assert!(row["relative_error"].as_f64().unwrap() < 1e-3, "{row}");
+    }
+    assert!(dir.path().join("lattice_hull.off").exists());
+}

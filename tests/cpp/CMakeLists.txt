@@ -1,0 +1,78 @@
+# C and C++ tests of the grainkit C ABI, cross-checked against CGAL. Build the library first
+# (cargo build --release), then:
+#   cmake -S tests/cpp -B tests/cpp/build && cmake --build tests/cpp/build && ctest --test-dir tests/cpp/build
+cmake_minimum_required(VERSION 3.16)
+project(grainkit_cpp_tests C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+get_filename_component(GRAINKIT_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+set(GRAINKIT_LIBRARY "${GRAINKIT_ROOT}/target/release/libgrainkit.so" CACHE FILEPATH "libgrainkit.so to test")
+if(NOT EXISTS "${GRAINKIT_LIBRARY}")
+  message(FATAL_ERROR "${GRAINKIT_LIBRARY} not found: run `cargo build --release` first")
+endif()
+
+# The way a user links grainkit: an imported shared library plus the two headers.
+add_library(grainkit SHARED IMPORTED)
+set_target_properties(grainkit PROPERTIES
+  IMPORTED_LOCATION "${GRAINKIT_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${GRAINKIT_ROOT}/include;${GRAINKIT_ROOT}/bindings/cpp")
+
+find_package(CGAL REQUIRED)
+find_package(Threads REQUIRED)
+
+set(WARN_C -Wall -Wextra -Werror -pedantic)
+set(DATA_DIR "${GRAINKIT_ROOT}/tests/data")
+
+add_executable(c_smoke c_smoke.c)
+target_compile_options(c_smoke PRIVATE ${WARN_C})
+target_link_libraries(c_smoke PRIVATE grainkit)
+
+add_executable(c_misuse c_misuse.c)
+target_compile_options(c_misuse PRIVATE ${WARN_C})
+target_link_libraries(c_misuse PRIVATE grainkit)
+
+add_executable(c_leak_canary c_leak_canary.c)
+target_link_libraries(c_leak_canary PRIVATE grainkit)
+
+add_executable(cpp_wrapper cpp_wrapper.cpp)
+target_compile_options(cpp_wrapper PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(cpp_wrapper PRIVATE grainkit Threads::Threads)
+
+add_executable(cgal_mass cgal_mass.cpp)
+target_link_libraries(cgal_mass PRIVATE grainkit CGAL::CGAL)
+
+add_executable(cgal_hull cgal_hull.cpp)
+target_link_libraries(cgal_hull PRIVATE grainkit CGAL::CGAL)
+
+# Benchmark against CGAL (not a test): ./bench_cgal
+add_executable(bench_cgal bench_cgal.cpp)
+target_link_libraries(bench_cgal PRIVATE grainkit CGAL::CGAL)
+
+enable_testing()
+add_test(NAME c_smoke COMMAND c_smoke "${DATA_DIR}")
+add_test(NAME c_misuse COMMAND c_misuse "${DATA_DIR}")
+add_test(NAME cpp_wrapper COMMAND cpp_wrapper "${DATA_DIR}")
+add_test(NAME cgal_mass_properties COMMAND cgal_mass "${DATA_DIR}")
+add_test(NAME cgal_convex_hull COMMAND cgal_hull)
+
+find_program(VALGRIND valgrind)
+if(VALGRIND)
+  foreach(t c_smoke c_misuse cpp_wrapper c_leak_canary)
+    add_test(NAME valgrind_${t}
+      COMMAND ${VALGRIND} --error-exitcode=99 --leak-check=full --show-leak-kinds=all
+              --errors-for-leak-kinds=definite,indirect,possible
+              --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp $<TARGET_FILE:${t}> "${DATA_DIR}")
+    set_tests_properties(valgrind_${t} PROPERTIES ENVIRONMENT "RAYON_NUM_THREADS=2")
+  endforeach()
+  # The canary leaks on purpose: valgrind must fail it.
+  set_tests_properties(valgrind_c_leak_canary PROPERTIES WILL_FAIL TRUE)
+else()
+  message(WARNING "valgrind not found: the memory-check tests are not registered")
+endif()

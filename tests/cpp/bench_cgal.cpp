@@ -1,0 +1,78 @@
+// Benchmark (not a test): grainkit against CGAL in one run, same inputs, best of 3.
+//   mass properties of a 1M-face mesh vs CGAL PMP::volume + PMP::area
+//   convex hull of 1e6 random points and of 1e6 points on a sphere vs CGAL::convex_hull_3
+// Prints times and ratios (CGAL time / grainkit time: > 1 means grainkit is faster).
+#include "cgal_common.hpp"
+
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/convex_hull_3.h>
+
+#include <chrono>
+#include <functional>
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Point = EPICK::Point_3;
+
+static double best_of_3(const std::function<void()>& f) {
+  double best = 1e300;
+  for (int i = 0; i < 3; ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+static void row(const char* what, double gk, double cgal) {
+  std::printf("%-52s grainkit %8.3f s   CGAL %8.3f s   CGAL/grainkit %6.2fx\n", what, gk, cgal, cgal / gk);
+}
+
+int main() {
+  // Torus with 1000 x 500 x 2 = 1,000,000 faces.
+  const int n = 1000, k = 500;
+  std::vector<double> v;
+  std::vector<std::uint32_t> f;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < k; ++j) {
+      double u = 2 * M_PI * i / n, w = 2 * M_PI * j / k;
+      v.insert(v.end(), {(3 + std::cos(w)) * std::cos(u), (3 + std::cos(w)) * std::sin(u), std::sin(w)});
+    }
+  auto id = [&](int i, int j) { return std::uint32_t((i % n) * k + (j % k)); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < k; ++j) {
+      f.insert(f.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  grainkit::Mesh mesh(v, f);
+  CGAL::Surface_mesh<Point> sm = to_cgal<EPICK>(mesh);
+  double vg = 0, vc = 0;
+  double t_gk = best_of_3([&] { vg = mesh.mass_properties().volume; });
+  double t_cg = best_of_3([&] { vc = PMP::volume(sm) + 0 * PMP::area(sm); (void)PMP::area(sm); });
+  std::printf("mesh: %zu faces, volume grainkit %.12g, CGAL %.12g\n", mesh.face_count(), vg, vc);
+  row("mass properties, 1M faces (grainkit: checked + full)", t_gk, t_cg);
+  double t_gk_b = best_of_3([&] { grainkit::Mesh m(v, f); vg = m.mass_properties().volume; });
+  double t_cg_b = best_of_3([&] {
+    CGAL::Surface_mesh<Point> s;
+    std::vector<CGAL::Surface_mesh<Point>::Vertex_index> vid;
+    for (std::size_t i = 0; i < v.size(); i += 3) vid.push_back(s.add_vertex(Point(v[i], v[i + 1], v[i + 2])));
+    for (std::size_t i = 0; i < f.size(); i += 3) s.add_face(vid[f[i]], vid[f[i + 1]], vid[f[i + 2]]);
+    vc = PMP::volume(s);
+    (void)PMP::area(s);
+  });
+  row("  from flat arrays (build mesh + volume + area)", t_gk_b, t_cg_b);
+
+  for (int which = 0; which < 2; ++which) {
+    auto xyz = which == 0 ? random_cube(1000000, 42) : random_sphere(1000000, 43);
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i < xyz.size(); i += 3) pts.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+    std::size_t hv = 0, cv = 0;
+    double tg = best_of_3([&] { hv = grainkit::Cloud(xyz).convex_hull().vertex_count(); });
+    double tc = best_of_3([&] {
+      CGAL::Surface_mesh<Point> ch;
+      CGAL::convex_hull_3(pts.begin(), pts.end(), ch);
+      cv = ch.number_of_vertices();
+    });
+    std::printf("hull vertices: grainkit %zu, CGAL %zu\n", hv, cv);
+    row(which == 0 ? "convex hull, 1e6 random points in a cube" : "convex hull, 1e6 points on a sphere", tg, tc);
+  }
+  return 0;
+}

@@ -1,0 +1,101 @@
+/* Plain C11 smoke test of the grainkit C API: read, report, mass properties, two-call
+ * arrays, write, hull. Usage: c_smoke DATA_DIR */
+#include <grainkit.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int failures = 0;
+#define CHECK(cond)                                                                   \
+  do {                                                                                \
+    if (!(cond)) {                                                                    \
+      fprintf(stderr, "%s:%d: CHECK failed: %s (last error: %s)\n", __FILE__, __LINE__, \
+              #cond, gk_last_error());                                                \
+      failures++;                                                                     \
+    }                                                                                 \
+  } while (0)
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    fprintf(stderr, "usage: c_smoke DATA_DIR\n");
+    return 2;
+  }
+  char path[4096];
+  snprintf(path, sizeof path, "%s/trimesh_box.stl", argv[1]);
+
+  CHECK(gk_abi_version() == GK_ABI_VERSION);
+  CHECK(strlen(gk_version()) > 0);
+
+  gk_mesh *box = NULL;
+  CHECK(gk_mesh_read(path, &box) == GK_OK);
+  CHECK(box != NULL);
+
+  size_t nv = 0, nf = 0;
+  CHECK(gk_mesh_vertex_count(box, &nv) == GK_OK && nv == 8);
+  CHECK(gk_mesh_face_count(box, &nf) == GK_OK && nf == 12);
+
+  gk_report r;
+  CHECK(gk_mesh_report(box, &r) == GK_OK);
+  CHECK(r.closed && r.manifold && r.oriented && r.genus == 0 && r.components == 1);
+  CHECK(r.euler_characteristic == 2);
+
+  gk_mass_properties mp;
+  CHECK(gk_mesh_mass_properties(box, &mp) == GK_OK);
+  CHECK(fabs(mp.volume - 3.0) < 1e-12);                 /* 3 x 2 x 0.5 */
+  CHECK(fabs(mp.area - 17.0) < 1e-12);
+  CHECK(fabs(mp.inertia[0] - 3.0 * (4.0 + 0.25) / 12.0) < 1e-12);
+  CHECK(fabs(mp.principal_moments[0] - 3.0 * (4.0 + 0.25) / 12.0) < 1e-12);
+  CHECK(fabs(fabs(mp.principal_axes[0]) - 1.0) < 1e-12); /* axis 0 along x, the longest */
+
+  /* Two-call pattern. */
+  size_t count = 0;
+  CHECK(gk_mesh_get_vertices(box, NULL, 0, &count) == GK_OK && count == 24);
+  double *xyz = malloc(count * sizeof *xyz);
+  CHECK(gk_mesh_get_vertices(box, xyz, count, &count) == GK_OK);
+  CHECK(gk_mesh_get_faces(box, NULL, 0, &count) == GK_OK && count == 36);
+  uint32_t *tri = malloc(count * sizeof *tri);
+  CHECK(gk_mesh_get_faces(box, tri, count, &count) == GK_OK);
+
+  /* Rebuild from the arrays, write and read back. */
+  gk_mesh *copy = NULL;
+  CHECK(gk_mesh_from_arrays(xyz, 8, tri, 12, &copy) == GK_OK);
+  const char *out = "c_smoke_out.ply";
+  CHECK(gk_mesh_write(copy, out, 0) == GK_OK);
+  gk_mesh *back = NULL;
+  CHECK(gk_mesh_read(out, &back) == GK_OK);
+  gk_mass_properties mp2;
+  CHECK(gk_mesh_mass_properties(back, &mp2) == GK_OK && mp2.volume == mp.volume);
+  remove(out);
+
+  /* Hull of a cloud: the box corners plus an interior point. */
+  double pts[27];
+  memcpy(pts, xyz, 24 * sizeof(double));
+  pts[24] = 0.1; pts[25] = 0.1; pts[26] = 0.1;
+  gk_cloud *cloud = NULL;
+  CHECK(gk_cloud_from_arrays(pts, 9, &cloud) == GK_OK);
+  gk_mesh *hull = NULL;
+  CHECK(gk_cloud_convex_hull(cloud, &hull) == GK_OK);
+  CHECK(gk_mesh_vertex_count(hull, &nv) == GK_OK && nv == 8);
+  CHECK(gk_mesh_mass_properties(hull, &mp2) == GK_OK && fabs(mp2.volume - 3.0) < 1e-12);
+
+  gk_repair_options opts;
+  CHECK(gk_repair_options_default(&opts) == GK_OK && opts.orient && opts.weld_tolerance > 0);
+  gk_repair_summary s;
+  CHECK(gk_mesh_repair(back, &opts, &s) == GK_OK && s.welded_vertices == 0);
+
+  free(xyz);
+  free(tri);
+  gk_mesh_free(box);
+  gk_mesh_free(copy);
+  gk_mesh_free(back);
+  gk_mesh_free(hull);
+  gk_cloud_free(cloud);
+  if (failures) {
+    fprintf(stderr, "c_smoke: %d failure(s)\n", failures);
+    return 1;
+  }
+  printf("c_smoke: all checks passed (grainkit %s)\n", gk_version());
+  return 0;
+}

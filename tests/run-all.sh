@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Every grainkit test, on a fresh machine too: installs what is missing, then runs
+#   1. cargo test (unit, integration, CLI, header staleness)
+#   2. the C/C++ suite (CMake + ctest: C11 smoke, misuse, C++ wrapper, CGAL cross-checks,
+#      valgrind memory checks) against target/release/libgrainkit.so
+#   3. the Python interop tests (pymeshlab, trimesh) with pytest
+#   4. linking a C program through the installed pkg-config file
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+section() { printf '\n==== %s ====\n' "$*"; }
+
+section "dependencies"
+missing=()
+command -v cmake >/dev/null || missing+=(cmake)
+command -v g++ >/dev/null || missing+=(g++)
+command -v make >/dev/null || missing+=(make)
+command -v valgrind >/dev/null || missing+=(valgrind)
+command -v pkg-config >/dev/null || missing+=(pkg-config)
+[ -f /usr/include/CGAL/convex_hull_3.h ] || missing+=(libcgal-dev)
+[ -d /usr/include/OpenMesh ] || missing+=(libopenmesh-dev)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy" 2>/dev/null; then
+  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy"
+  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy
+fi
+echo "cmake $(cmake --version | head -1 | awk '{print $3}'), g++ $(g++ -dumpversion), CGAL $(grep -m1 'define CGAL_VERSION ' /usr/include/CGAL/version.h | awk '{print $3}')"
+
+section "cargo test"
+cargo test --locked 2>&1
+
+section "cargo build --release (libgrainkit.so, grainkit CLI)"
+cargo build --release --locked 2>&1
+
+section "C/C++ suite (ctest)"
+build=tests/cpp/build
+cmake -S tests/cpp -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+if ! cmake --build "$build" -j "$(nproc)" >"$build/build.log" 2>&1; then
+  cat "$build/build.log"
+  exit 1
+fi
+grep -E 'Built target' "$build/build.log"
+(cd "$build" && ctest --output-on-failure -V)
+
+section "Python interop (pymeshlab, trimesh)"
+python3 -m pytest -q tests/python
+
+section "pkg-config link check"
+prefix=$(mktemp -d)
+scripts/install.sh "$prefix" >/dev/null
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
+# shellcheck disable=SC2046
+cc -std=c11 -Wall -Werror tests/cpp/c_smoke.c $(pkg-config --cflags --libs grainkit) -lm -o "$prefix/c_smoke"
+LD_LIBRARY_PATH="$prefix/lib" "$prefix/c_smoke" "$root/tests/data"
+rm -rf "$prefix"
+
+section "all grainkit tests passed"
