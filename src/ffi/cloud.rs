@@ -1,7 +1,7 @@
 //! `gk_cloud`: point clouds across the C boundary.
 
-use super::mesh::{gk_mesh, new_handle};
-use super::panic::{boundary, copy_out, deref, deref_mut, path, put, slice};
+use super::mesh::{gk_mesh, out_mesh};
+use super::panic::{boundary, copy_out, deref, free_handle, new_handle, path, put, slice};
 use super::status::{gk_status, invalid, FfiError};
 use crate::geometry::hull::convex_hull;
 use crate::mesh::io::{read_cloud, write_cloud, WriteOptions};
@@ -18,13 +18,7 @@ fn out_cloud(
     out: *mut *mut gk_cloud,
     f: impl FnOnce() -> Result<PointCloud, FfiError>,
 ) -> gk_status {
-    boundary(|| {
-        let slot = deref_mut(out, "out")?;
-        *slot = std::ptr::null_mut();
-        let c = f()?;
-        *slot = Box::into_raw(Box::new(gk_cloud { inner: c }));
-        Ok(())
-    })
+    new_handle(out, || Ok(gk_cloud { inner: f()? }))
 }
 
 /// Reads a point cloud: an .xyz file, or the vertices of a .ply/.obj/.off/.stl file. On
@@ -65,10 +59,7 @@ pub extern "C" fn gk_cloud_from_arrays(
 /// Releases a cloud. NULL is ignored.
 #[no_mangle]
 pub extern "C" fn gk_cloud_free(cloud: *mut gk_cloud) {
-    if !cloud.is_null() {
-        // SAFETY: the pointer came from Box::into_raw in this library (caller's promise).
-        drop(unsafe { Box::from_raw(cloud) });
-    }
+    free_handle(cloud)
 }
 
 /// Stores the number of points in `*count`.
@@ -102,11 +93,7 @@ pub extern "C" fn gk_cloud_convex_hull(
     cloud: *const gk_cloud,
     out: *mut *mut gk_mesh,
 ) -> gk_status {
-    boundary(|| {
-        let slot = deref_mut(out, "out")?;
-        *slot = std::ptr::null_mut();
-        let h = convex_hull(deref(cloud, "cloud")?.inner.points())?;
-        *slot = new_handle(h.mesh);
-        Ok(())
+    out_mesh(out, || {
+        Ok(convex_hull(deref(cloud, "cloud")?.inner.points())?.mesh)
     })
 }

@@ -1,7 +1,9 @@
 //! `gk_mesh`: triangle meshes across the C boundary (files, flat arrays, validation report,
 //! repair, mass properties, convex hull).
 
-use super::panic::{boundary, copy_out, deref, deref_mut, optional, path, put, slice};
+use super::panic::{
+    boundary, copy_out, deref, deref_mut, free_handle, new_handle, optional, path, put, slice,
+};
 use super::status::{gk_status, invalid, FfiError};
 use crate::geometry::hull::convex_hull;
 use crate::geometry::mass::mass_properties;
@@ -105,19 +107,12 @@ impl From<&RepairOptions> for gk_repair_options {
     }
 }
 
-pub(crate) fn new_handle(mesh: TriMesh) -> *mut gk_mesh {
-    Box::into_raw(Box::new(gk_mesh { inner: mesh }))
-}
-
-/// Stores a new handle in `*out` (NULL first, so failures leave NULL).
-fn out_mesh(out: *mut *mut gk_mesh, f: impl FnOnce() -> Result<TriMesh, FfiError>) -> gk_status {
-    boundary(|| {
-        let slot = deref_mut(out, "out")?;
-        *slot = std::ptr::null_mut();
-        let m = f()?;
-        *slot = new_handle(m);
-        Ok(())
-    })
+/// Stores a new mesh handle in `*out` (NULL on failure).
+pub(crate) fn out_mesh(
+    out: *mut *mut gk_mesh,
+    f: impl FnOnce() -> Result<TriMesh, FfiError>,
+) -> gk_status {
+    new_handle(out, || Ok(gk_mesh { inner: f()? }))
 }
 
 /// Reads a mesh file (format from the extension: .obj .ply .off .stl). On success `*out`
@@ -180,11 +175,7 @@ pub extern "C" fn gk_mesh_from_arrays(
 /// Releases a mesh. NULL is ignored.
 #[no_mangle]
 pub extern "C" fn gk_mesh_free(mesh: *mut gk_mesh) {
-    if !mesh.is_null() {
-        // SAFETY: the pointer came from Box::into_raw in this library (caller's promise), and
-        // dropping cannot unwind through C (TriMesh's drop only frees memory).
-        drop(unsafe { Box::from_raw(mesh) });
-    }
+    free_handle(mesh)
 }
 
 /// Stores the vertex count in `*count`.

@@ -33,6 +33,29 @@ pub(crate) fn deref<'a, T>(p: *const T, name: &'static str) -> Result<&'a T, Ffi
     unsafe { p.as_ref() }.ok_or(FfiError::Null(name))
 }
 
+/// Stores a new boxed handle made by `make` in `*out`; `*out` is NULL first, so a failure
+/// leaves NULL there.
+pub(crate) fn new_handle<T>(
+    out: *mut *mut T,
+    make: impl FnOnce() -> Result<T, FfiError>,
+) -> gk_status {
+    boundary(|| {
+        let slot = deref_mut(out, "out")?;
+        *slot = std::ptr::null_mut();
+        *slot = Box::into_raw(Box::new(make()?));
+        Ok(())
+    })
+}
+
+/// Drops a handle made by [`new_handle`]; NULL is ignored.
+pub(crate) fn free_handle<T>(p: *mut T) {
+    if !p.is_null() {
+        // SAFETY: p came from Box::into_raw in `new_handle` (the caller's promise) and is not
+        // used again; dropping our types only frees memory, so nothing unwinds into C.
+        drop(unsafe { Box::from_raw(p) });
+    }
+}
+
 /// `Some(&*p)` for an optional argument, `None` when it is NULL.
 pub(crate) fn optional<'a, T>(p: *const T) -> Option<&'a T> {
     // SAFETY: the caller promises p is NULL or points to a live object.

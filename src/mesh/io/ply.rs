@@ -183,15 +183,78 @@ fn face_list_index(el: &Element) -> Option<usize> {
     )
 }
 
+/// A source of property values, one record at a time: whitespace-separated tokens of an ASCII
+/// line, or the bytes of a binary body.
+trait Values {
+    /// Checks that `el.count` records can fit in what remains (before anything is allocated).
+    fn check_count(&self, el: &Element) -> Result<()>;
+    /// Moves to the next record.
+    fn start_record(&mut self, el: &Element) -> Result<()>;
+    /// The next value, of type `s`, called `what` in messages.
+    fn value(&mut self, s: Scalar, what: &str) -> Result<f64>;
+    /// An error located at record `rec` of element `el`.
+    fn error(&self, el: &Element, rec: usize, msg: String) -> GkError;
+}
+
+struct AsciiValues<'a, I: Iterator<Item = (usize, &'a str)>> {
+    path: &'a Path,
+    lines: I,
+    remaining_lines: usize,
+    line: usize,
+    tokens: std::str::SplitWhitespace<'a>,
+}
+
+impl<'a, I: Iterator<Item = (usize, &'a str)>> Values for AsciiValues<'a, I> {
+    fn check_count(&self, el: &Element) -> Result<()> {
+        if el.count > self.remaining_lines {
+            return Err(GkError::parse(
+                self.path,
+                0,
+                format!(
+                    "element '{}' claims {} records but the file has {} lines",
+                    el.name, el.count, self.remaining_lines
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn start_record(&mut self, el: &Element) -> Result<()> {
+        let (ln, line) = self.lines.next().ok_or_else(|| {
+            GkError::parse(
+                self.path,
+                0,
+                format!("file ends inside element '{}'", el.name),
+            )
+        })?;
+        self.line = ln;
+        self.tokens = line.split_whitespace();
+        Ok(())
+    }
+
+    fn value(&mut self, _: Scalar, what: &str) -> Result<f64> {
+        let t = self
+            .tokens
+            .next()
+            .ok_or_else(|| GkError::parse(self.path, self.line, format!("missing {what}")))?;
+        t.parse::<f64>()
+            .map_err(|_| GkError::parse(self.path, self.line, format!("invalid {what} '{t}'")))
+    }
+
+    fn error(&self, _: &Element, _: usize, msg: String) -> GkError {
+        GkError::parse(self.path, self.line, msg)
+    }
+}
+
 /// Byte cursor over a binary body.
-struct Cursor<'a> {
+struct BinaryValues<'a> {
     data: &'a [u8],
     pos: usize,
     big: bool,
     path: &'a Path,
 }
 
-impl Cursor<'_> {
+impl BinaryValues<'_> {
     fn take<const N: usize>(&mut self) -> Result<[u8; N]> {
         let b = self.data.get(self.pos..self.pos + N).ok_or_else(|| {
             GkError::parse(self.path, 0, format!("file truncated at byte {}", self.pos))
@@ -203,8 +266,30 @@ impl Cursor<'_> {
         }
         Ok(a)
     }
+}
 
-    fn read(&mut self, s: Scalar) -> Result<f64> {
+impl Values for BinaryValues<'_> {
+    fn check_count(&self, el: &Element) -> Result<()> {
+        let need = el.count.saturating_mul(min_size(el));
+        let left = self.data.len() - self.pos;
+        if need > left {
+            return Err(GkError::parse(
+                self.path,
+                0,
+                format!(
+                    "element '{}' claims {} records ({need} bytes at least) but {left} bytes remain",
+                    el.name, el.count
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn start_record(&mut self, _: &Element) -> Result<()> {
+        Ok(())
+    }
+
+    fn value(&mut self, s: Scalar, _: &str) -> Result<f64> {
         Ok(match s {
             Scalar::I8 => i8::from_le_bytes(self.take()?) as f64,
             Scalar::U8 => u8::from_le_bytes(self.take()?) as f64,
@@ -215,6 +300,10 @@ impl Cursor<'_> {
             Scalar::F32 => f32::from_le_bytes(self.take()?) as f64,
             Scalar::F64 => f64::from_le_bytes(self.take()?),
         })
+    }
+
+    fn error(&self, el: &Element, rec: usize, msg: String) -> GkError {
+        GkError::parse(self.path, 0, format!("{} {rec}: {msg}", el.name))
     }
 }
 
@@ -229,15 +318,91 @@ fn min_size(el: &Element) -> usize {
         .sum()
 }
 
-fn index_of(path: &Path, line: usize, v: f64, nv: usize) -> Result<u32> {
-    if v < 0.0 || v.fract() != 0.0 || v >= nv as f64 {
-        return Err(GkError::parse(
-            path,
-            line,
-            format!("face index {v} out of range (file has {nv} vertices)"),
-        ));
+/// Reads every element: `x y z` of `vertex` records, fan-triangulated `face` lists; all other
+/// elements and properties are read past.
+fn read_elements(
+    path: &Path,
+    elements: &[Element],
+    src: &mut impl Values,
+) -> Result<(Vec<Point3>, Vec<[u32; 3]>)> {
+    let nv = elements
+        .iter()
+        .find(|e| e.name == "vertex")
+        .map_or(0, |e| e.count);
+    let mut vertices: Vec<Point3> = Vec::new();
+    let mut faces: Vec<[u32; 3]> = Vec::new();
+    let mut poly: Vec<u32> = Vec::new();
+    for el in elements {
+        src.check_count(el)?;
+        let vl = (el.name == "vertex")
+            .then(|| vertex_layout(path, el))
+            .transpose()?;
+        let fl = if el.name == "face" {
+            face_list_index(el)
+        } else {
+            None
+        };
+        if vl.is_some() {
+            vertices.reserve(el.count);
+        }
+        for rec in 0..el.count {
+            src.start_record(el)?;
+            let mut xyz = [0.0f64; 3];
+            for (pi, p) in el.props.iter().enumerate() {
+                match p {
+                    Property::Scalar(s, name) => {
+                        let x = src.value(*s, name)?;
+                        if let Some(k) = vl
+                            .as_ref()
+                            .and_then(|v| v.xyz.iter().position(|&i| i == pi))
+                        {
+                            xyz[k] = x;
+                        }
+                    }
+                    Property::List(c, i, name) => {
+                        let n = src.value(*c, &format!("{name} count"))?;
+                        if n < 0.0 || n.fract() != 0.0 {
+                            return Err(src.error(el, rec, format!("invalid list length {n}")));
+                        }
+                        let is_face = fl == Some(pi);
+                        poly.clear();
+                        for _ in 0..n as usize {
+                            let x = src.value(*i, name)?;
+                            if is_face {
+                                if x < 0.0 || x.fract() != 0.0 || x >= nv as f64 {
+                                    return Err(src.error(
+                                        el,
+                                        rec,
+                                        format!(
+                                            "face index {x} out of range (file has {nv} vertices)"
+                                        ),
+                                    ));
+                                }
+                                poly.push(x as u32);
+                            }
+                        }
+                        if is_face {
+                            if poly.len() < 3 {
+                                return Err(src.error(
+                                    el,
+                                    rec,
+                                    format!("face with {} vertices", poly.len()),
+                                ));
+                            }
+                            fan(&poly, &mut faces);
+                        }
+                    }
+                }
+            }
+            if vl.is_some() {
+                if xyz.iter().any(|c| !c.is_finite()) {
+                    return Err(src.error(el, rec, "non-finite coordinate".into()));
+                }
+                vertices.push(xyz);
+            }
+        }
     }
-    Ok(v as u32)
+    Ok((vertices, faces))
 }
 
 /// Reads a PLY file: the triangle mesh (fan-triangulated faces; no faces gives an empty face
@@ -245,196 +410,35 @@ fn index_of(path: &Path, line: usize, v: f64, nv: usize) -> Result<u32> {
 pub fn read(path: &Path) -> Result<(TriMesh, PointCloud)> {
     let data = read_bytes(path)?;
     let header = parse_header(path, &data)?;
-    let nv = header
-        .elements
-        .iter()
-        .find(|e| e.name == "vertex")
-        .map_or(0, |e| e.count);
-    let mut vertices: Vec<Point3> = Vec::new();
-    let mut faces: Vec<[u32; 3]> = Vec::new();
-    let mut poly: Vec<u32> = Vec::new();
     let body = &data[header.body..];
-    match header.encoding {
+    let (vertices, faces) = match header.encoding {
         Encoding::Ascii => {
             let text = std::str::from_utf8(body)
                 .map_err(|_| GkError::parse(path, 0, "ASCII PLY body is not text"))?;
-            let mut lines = text
+            let lines = text
                 .lines()
                 .enumerate()
                 .map(|(i, l)| (i + 1 + header.lines, l))
                 .filter(|(_, l)| !l.trim().is_empty());
-            let remaining = text.lines().count();
-            for el in &header.elements {
-                if el.count > remaining {
-                    return Err(GkError::parse(
-                        path,
-                        0,
-                        format!(
-                            "element '{}' claims {} records but the file has {remaining} lines",
-                            el.name, el.count
-                        ),
-                    ));
-                }
-                let vl = (el.name == "vertex")
-                    .then(|| vertex_layout(path, el))
-                    .transpose()?;
-                let fl = if el.name == "face" {
-                    face_list_index(el)
-                } else {
-                    None
-                };
-                if vl.is_some() {
-                    vertices.reserve(el.count);
-                }
-                for _ in 0..el.count {
-                    let (ln, line) = lines.next().ok_or_else(|| {
-                        GkError::parse(path, 0, format!("file ends inside element '{}'", el.name))
-                    })?;
-                    let mut toks = line.split_whitespace();
-                    let mut vals = [0.0f64; 3];
-                    for (pi, p) in el.props.iter().enumerate() {
-                        let mut num = |what: &str| -> Result<f64> {
-                            let t = toks.next().ok_or_else(|| {
-                                GkError::parse(path, ln, format!("missing {what}"))
-                            })?;
-                            t.parse::<f64>().map_err(|_| {
-                                GkError::parse(path, ln, format!("invalid {what} '{t}'"))
-                            })
-                        };
-                        match p {
-                            Property::Scalar(_, name) => {
-                                let x = num(name)?;
-                                if let Some(vl) = &vl {
-                                    if let Some(k) = vl.xyz.iter().position(|&i| i == pi) {
-                                        vals[k] = x;
-                                    }
-                                }
-                            }
-                            Property::List(_, _, name) => {
-                                let n = num(&format!("{name} count"))?;
-                                if !(0.0..=1e6).contains(&n) || n.fract() != 0.0 {
-                                    return Err(GkError::parse(
-                                        path,
-                                        ln,
-                                        format!("invalid list length {n}"),
-                                    ));
-                                }
-                                poly.clear();
-                                for _ in 0..n as usize {
-                                    let x = num(name)?;
-                                    if fl == Some(pi) {
-                                        poly.push(index_of(path, ln, x, nv)?);
-                                    }
-                                }
-                                if fl == Some(pi) {
-                                    if poly.len() < 3 {
-                                        return Err(GkError::parse(
-                                            path,
-                                            ln,
-                                            format!("face with {} vertices", poly.len()),
-                                        ));
-                                    }
-                                    fan(&poly, &mut faces);
-                                }
-                            }
-                        }
-                    }
-                    if vl.is_some() {
-                        if vals.iter().any(|c| !c.is_finite()) {
-                            return Err(GkError::parse(path, ln, "non-finite coordinate"));
-                        }
-                        vertices.push(vals);
-                    }
-                }
-            }
+            let mut src = AsciiValues {
+                path,
+                lines,
+                remaining_lines: text.lines().count(),
+                line: header.lines,
+                tokens: "".split_whitespace(),
+            };
+            read_elements(path, &header.elements, &mut src)?
         }
         Encoding::BinaryLe | Encoding::BinaryBe => {
-            let mut cur = Cursor {
+            let mut src = BinaryValues {
                 data: body,
                 pos: 0,
                 big: header.encoding == Encoding::BinaryBe,
                 path,
             };
-            for el in &header.elements {
-                let need = el.count.saturating_mul(min_size(el));
-                if need > body.len() - cur.pos {
-                    return Err(GkError::parse(
-                        path,
-                        0,
-                        format!(
-                            "element '{}' claims {} records ({need} bytes at least) but {} bytes remain",
-                            el.name,
-                            el.count,
-                            body.len() - cur.pos
-                        ),
-                    ));
-                }
-                let vl = (el.name == "vertex")
-                    .then(|| vertex_layout(path, el))
-                    .transpose()?;
-                let fl = if el.name == "face" {
-                    face_list_index(el)
-                } else {
-                    None
-                };
-                if vl.is_some() {
-                    vertices.reserve(el.count);
-                }
-                for rec in 0..el.count {
-                    let mut vals = [0.0f64; 3];
-                    for (pi, p) in el.props.iter().enumerate() {
-                        match p {
-                            Property::Scalar(s, _) => {
-                                let x = cur.read(*s)?;
-                                if let Some(vl) = &vl {
-                                    if let Some(k) = vl.xyz.iter().position(|&i| i == pi) {
-                                        vals[k] = x;
-                                    }
-                                }
-                            }
-                            Property::List(c, i, _) => {
-                                let n = cur.read(*c)?;
-                                if n < 0.0 {
-                                    return Err(GkError::parse(
-                                        path,
-                                        0,
-                                        format!("{} {rec}: negative list length", el.name),
-                                    ));
-                                }
-                                poly.clear();
-                                for _ in 0..n as usize {
-                                    let x = cur.read(*i)?;
-                                    if fl == Some(pi) {
-                                        poly.push(index_of(path, 0, x, nv)?);
-                                    }
-                                }
-                                if fl == Some(pi) {
-                                    if poly.len() < 3 {
-                                        return Err(GkError::parse(
-                                            path,
-                                            0,
-                                            format!("face {rec} has {} vertices", poly.len()),
-                                        ));
-                                    }
-                                    fan(&poly, &mut faces);
-                                }
-                            }
-                        }
-                    }
-                    if vl.is_some() {
-                        if vals.iter().any(|c| !c.is_finite()) {
-                            return Err(GkError::parse(
-                                path,
-                                0,
-                                format!("vertex {rec} has a non-finite coordinate"),
-                            ));
-                        }
-                        vertices.push(vals);
-                    }
-                }
-            }
+            read_elements(path, &header.elements, &mut src)?
         }
-    }
+    };
     let cloud = PointCloud::new(vertices.clone())?;
     let mesh = in_file(path, TriMesh::new(vertices, faces))?;
     Ok((mesh, cloud))
