@@ -11,10 +11,15 @@
 //!   ([`geometry::hull`]).
 //! - [`ffi`]: the C ABI, thin wrappers that hold no algorithms.
 
+// Numerical kernels index several arrays with one loop variable; iterator chains would hide
+// the indices the algorithms are written in.
+#![allow(clippy::needless_range_loop)]
+
 pub mod error;
 pub mod ffi;
 pub mod geometry;
 pub mod mesh;
+pub mod sh;
 
 pub use error::{GkError, Result};
 pub use geometry::hull::{convex_hull, ConvexHull};

@@ -212,7 +212,6 @@ pub fn sym_eigen_ascending(m: &[[f64; 3]; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
 }
 
 #[cfg(test)]
-#[allow(clippy::needless_range_loop)] // 3×3 index loops read best as such
 mod tests {
     use super::*;
     use crate::mesh::primitives::*;

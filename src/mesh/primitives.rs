@@ -116,6 +116,78 @@ pub fn icosphere(levels: u32, radius: f64) -> TriMesh {
     TriMesh::new(v, f).expect("valid icosphere")
 }
 
+/// A geodesic sphere of frequency `k` ≥ 1: every icosahedron face divided into k² triangles
+/// by a barycentric grid, vertices projected on the unit sphere: 10k² + 2 vertices, 20k²
+/// faces (k = 2^L is the icosphere of L levels, with other vertex positions). Points on a
+/// shared edge are computed from the edge's endpoints in a canonical order, so neighbouring
+/// faces share them exactly.
+pub fn geodesic_sphere(k: usize) -> TriMesh {
+    assert!(k >= 1, "frequency must be at least 1");
+    let (ico_v, ico_f) = icosahedron().into_parts();
+    let mut v: Vec<Point3> = ico_v.clone();
+    let mut edge_points: HashMap<(u32, u32), Vec<u32>> = HashMap::new();
+    let mut faces = Vec::with_capacity(20 * k * k);
+    let lerp = |a: Point3, b: Point3, t: f64| [0, 1, 2].map(|i| a[i] + (b[i] - a[i]) * t);
+    for &[a, b, c] in &ico_f {
+        // Edge points in canonical (low → high) order, k − 1 per edge.
+        let mut edge = |p: u32, q: u32, v: &mut Vec<Point3>| -> Vec<u32> {
+            let (lo, hi) = (p.min(q), p.max(q));
+            let pts = edge_points.entry((lo, hi)).or_insert_with(|| {
+                (1..k)
+                    .map(|s| {
+                        v.push(normalize(lerp(
+                            ico_v[lo as usize],
+                            ico_v[hi as usize],
+                            s as f64 / k as f64,
+                        )));
+                        (v.len() - 1) as u32
+                    })
+                    .collect()
+            });
+            let mut out: Vec<u32> = pts.clone();
+            if p > q {
+                out.reverse();
+            }
+            out
+        };
+        let ab = edge(a, b, &mut v);
+        let ac = edge(a, c, &mut v);
+        let bc = edge(b, c, &mut v);
+        // grid[i][j]: point a + i/k (b − a) + j/k (c − a), i + j ≤ k.
+        let mut grid = vec![vec![u32::MAX; k + 1]; k + 1];
+        for i in 0..=k {
+            for j in 0..=k - i {
+                grid[i][j] = match (i, j) {
+                    (0, 0) => a,
+                    (i, 0) if i == k => b,
+                    (0, j) if j == k => c,
+                    (i, 0) => ab[i - 1],
+                    (0, j) => ac[j - 1],
+                    (i, j) if i + j == k => bc[j - 1],
+                    (i, j) => {
+                        let (pa, pb, pc) =
+                            (ico_v[a as usize], ico_v[b as usize], ico_v[c as usize]);
+                        let (ti, tj) = (i as f64 / k as f64, j as f64 / k as f64);
+                        let p =
+                            [0, 1, 2].map(|d| pa[d] + ti * (pb[d] - pa[d]) + tj * (pc[d] - pa[d]));
+                        v.push(normalize(p));
+                        (v.len() - 1) as u32
+                    }
+                };
+            }
+        }
+        for i in 0..k {
+            for j in 0..k - i {
+                faces.push([grid[i][j], grid[i + 1][j], grid[i][j + 1]]);
+                if i + j + 1 < k {
+                    faces.push([grid[i + 1][j], grid[i + 1][j + 1], grid[i][j + 1]]);
+                }
+            }
+        }
+    }
+    TriMesh::new(v, faces).expect("valid geodesic sphere")
+}
+
 /// An icosphere scaled to the ellipsoid with semi-axes `a, b, c` along x, y, z.
 pub fn ellipsoid(levels: u32, a: f64, b: f64, c: f64) -> TriMesh {
     let (v, f) = icosphere(levels, 1.0).into_parts();
@@ -216,6 +288,20 @@ mod tests {
         let thomsen = 4.0 * PI * m.powf(1.0 / p);
         assert!((exact / thomsen - 1.0).abs() < 0.011);
         assert!((exact - 48.88214630).abs() < 1e-6, "{exact}");
+    }
+
+    #[test]
+    fn geodesic_sphere_is_closed_and_outward() {
+        for k in [1, 2, 3, 7, 20] {
+            let g = geodesic_sphere(k);
+            assert_eq!(g.face_count(), 20 * k * k);
+            assert_eq!(g.vertex_count(), 10 * k * k + 2);
+            let r = crate::mesh::validate::report(&g);
+            assert!(
+                r.is_closed_oriented_manifold() && r.genus == Some(0),
+                "k = {k}"
+            );
+        }
     }
 
     #[test]
