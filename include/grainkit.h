@@ -28,9 +28,24 @@
 #define GK_WRITE_ASCII 1
 
 /**
+ * `gk_sh_mesh_parametric` method 2 of seed 001: uniform θ–φ grid.
+ */
+#define GK_SH_GRID 0
+
+/**
+ * `gk_sh_mesh_parametric` method 3 of seed 001: θ chosen per meridian for equal chords.
+ */
+#define GK_SH_EQUAL_ARC 1
+
+/**
  * ABI version of this header; bumped on any incompatible change of the C interface.
  */
 #define GK_ABI_VERSION 1
+
+/**
+ * Minimum θ step of Algorithm 1.
+ */
+#define MIN_THETA_STEP 1e-3
 
 /**
  * Result of every grainkit C function. `GK_OK` is 0; every failure is non-zero and leaves a
@@ -100,6 +115,12 @@ typedef struct gk_cloud gk_cloud;
  * Opaque triangle mesh: f64 vertices, uint32 counter-clockwise (outward) triangles.
  */
 typedef struct gk_mesh gk_mesh;
+
+/**
+ * Opaque spherical-harmonic surface r(θ, φ) = Σ a_nm Y_n^m (complex, orthonormal,
+ * Condon–Shortley phase; θ polar from +z, φ azimuth).
+ */
+typedef struct gk_sh gk_sh;
 
 /**
  * What `gk_mesh_report` finds (see the Rust `MeshReport` for definitions).
@@ -303,6 +324,72 @@ gk_status gk_mesh_mass_properties(const gk_mesh *mesh, gk_mass_properties *out);
  * Convex hull of the mesh's vertices as a new mesh in `*out` (free with `gk_mesh_free`).
  */
 gk_status gk_mesh_convex_hull(const gk_mesh *mesh, gk_mesh **out);
+
+/**
+ * Reads a NIST `anm` file (lines `n m Re Im`), checking completeness and the conjugate
+ * symmetry a(n,−m) = (−1)^m conj(a(n,m)). Free the handle with `gk_sh_free`.
+ */
+gk_status gk_sh_read(const char *file, gk_sh **out);
+
+/**
+ * Writes the coefficients as an `anm` file (every |m| ≤ n, m from n down to −n).
+ */
+gk_status gk_sh_write(const gk_sh *sh, const char *file);
+
+/**
+ * Creates a surface from `count` doubles holding Re, Im of a_nm for 0 ≤ m ≤ n ≤ degree in
+ * the order (0,0), (1,0), (1,1), (2,0), … (count = (degree+1)(degree+2)); negative orders
+ * follow by symmetry. The a_n0 must be real.
+ */
+gk_status gk_sh_from_coefficients(size_t degree, const double *re_im, size_t count, gk_sh **out);
+
+/**
+ * Releases a surface. NULL is ignored.
+ */
+void gk_sh_free(gk_sh *sh);
+
+/**
+ * Stores the maximum degree N in `*degree`.
+ */
+gk_status gk_sh_degree(const gk_sh *sh, size_t *degree);
+
+/**
+ * Two-call copy of the coefficients as Re, Im pairs in the layout of
+ * `gk_sh_from_coefficients` (`*count` = (N+1)(N+2) doubles).
+ */
+gk_status gk_sh_get_coefficients(const gk_sh *sh, double *re_im, size_t capacity, size_t *count);
+
+/**
+ * Evaluates r at `n` directions given as (θ, φ) pairs in `theta_phi` (2n doubles) into
+ * `radii` (n doubles, caller-allocated). Parallel.
+ */
+gk_status gk_sh_radii(const gk_sh *sh, const double *theta_phi, size_t n, double *radii);
+
+/**
+ * Least-squares fit up to `degree` of `n` radii at (θ, φ) pairs, weighted by `weights`
+ * (n doubles, e.g. quadrature weights; NULL for equal weights). Needs n ≥ (degree+1)².
+ * `relative_error` (may be NULL) receives Σ w (r − r̂)² / Σ w r².
+ */
+gk_status gk_sh_fit(const double *theta_phi,
+                    const double *radii,
+                    const double *weights,
+                    size_t n,
+                    size_t degree,
+                    gk_sh **out,
+                    double *relative_error);
+
+/**
+ * Dense closed, outward, star-shaped mesh with 20·frequency² triangles: a geodesic sphere
+ * whose vertices are moved to r(u)·u. `GK_ERR_DEGENERATE` when r ≤ 0 somewhere.
+ */
+gk_status gk_sh_mesh_dense(const gk_sh *sh, size_t frequency, gk_mesh **out);
+
+/**
+ * Seed 001's parametric mesh with `divisions` N in θ and φ: `GK_SH_GRID` (method 2) or
+ * `GK_SH_EQUAL_ARC` (method 3). Pole vertices are single, so the closed mesh has 2N(N−1)
+ * faces; the paper's count 2N² adds the 2N zero-area pole triangles.
+ */
+gk_status gk_sh_mesh_parametric(const gk_sh *sh, uint32_t method, size_t divisions, gk_mesh **out);
 
 /**
  * The message of the most recent failing grainkit call on the calling thread ("" if none).

@@ -144,7 +144,103 @@ fn demo_runs_on_built_in_shapes() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for row in v.as_array().unwrap() {
-        assert!(row["relative_error"].as_f64().unwrap() < 1e-3, "{row}");
+        let q = row["quantity"].as_str().unwrap();
+        // Parametric meshes with 200 faces lose volume by construction; the rest is exact.
+        let tol = if q.contains("N=10") {
+            0.15
+        } else if q.contains("NIST") {
+            0.015
+        } else {
+            1e-3
+        };
+        assert!(row["relative_error"].as_f64().unwrap() < tol, "{row}");
     }
     assert!(dir.path().join("lattice_hull.off").exists());
+}
+
+#[test]
+fn sh_mesh_and_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |n: &str| dir.path().join(n).to_string_lossy().into_owned();
+    let anm = data("nist-anm/IN-coarse-anm-00049.dat");
+    let run = |args: &[&str]| -> serde_json::Value {
+        let out = grainkit(args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = run(&[
+        "sh",
+        "mesh",
+        &anm,
+        "--out",
+        &d("dense.ply"),
+        "--resolution",
+        "30",
+        "--json",
+    ]);
+    assert_eq!(v["faces"], 18000);
+    assert!((v["volume"].as_f64().unwrap() / 1377.0 - 1.0).abs() < 0.015);
+    for (method, n, faces, paper) in [
+        ("grid", "3", 12, 18),
+        ("equal-arc", "7", 84, 98),
+        ("equal-arc", "10", 180, 200),
+    ] {
+        let v = run(&[
+            "sh",
+            "mesh",
+            &anm,
+            "--out",
+            &d("p.off"),
+            "--method",
+            method,
+            "--divisions",
+            n,
+            "--json",
+        ]);
+        assert_eq!(v["faces"], faces);
+        assert_eq!(v["paper_face_count"], paper);
+    }
+    let v = run(&[
+        "sh",
+        "fit",
+        &d("dense.ply"),
+        "--degree",
+        "15",
+        "--out",
+        &d("fit.anm"),
+        "--json",
+    ]);
+    assert!(v["relative_squared_error"].as_f64().unwrap() < 1e-3);
+    let refit = grainkit::sh::anm::read(d("fit.anm")).unwrap();
+    assert_eq!(refit.degree(), 15);
+    // The fitted a_00 matches the original's closely (same centroid up to mesh error).
+    let orig = grainkit::sh::anm::read(&anm).unwrap();
+    assert!((refit.get(0, 0).re / orig.get(0, 0).re - 1.0).abs() < 1e-3);
+    // Usage errors: neither a resolution nor a method.
+    assert_eq!(
+        grainkit(&["sh", "mesh", &anm, "--out", &d("x.ply")])
+            .status
+            .code(),
+        Some(1)
+    );
+    assert_eq!(
+        grainkit(&[
+            "sh",
+            "mesh",
+            &anm,
+            "--out",
+            &d("x.ply"),
+            "--resolution",
+            "3",
+            "--method",
+            "grid"
+        ])
+        .status
+        .code(),
+        Some(2)
+    );
 }

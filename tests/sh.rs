@@ -329,3 +329,57 @@ fn malformed_anm_files() {
     expect_anm_error("", "no coefficients");
     expect_anm_error("0 0 nan 0\n", "non-finite");
 }
+
+/// The area of the SH surface by Gauss–Legendre quadrature of
+/// dS = r √(r² + r_θ² + (r_φ / sin θ)²) sin θ dθ dφ, independent of any mesh.
+fn quadrature_area(s: &ShSurface, nodes: usize) -> f64 {
+    let (x, w) = grainkit::sh::legendre::gauss_legendre(nodes);
+    let nphi = 2 * nodes;
+    let mut area = 0.0;
+    for (xi, wi) in x.iter().zip(&w) {
+        let theta = xi.acos();
+        let st = theta.sin();
+        for j in 0..nphi {
+            let phi = 2.0 * std::f64::consts::PI * j as f64 / nphi as f64;
+            let (r, rt, rp) = s.radius_and_derivatives(theta, phi);
+            // dx = d(cos θ) = sin θ dθ, so dS = r √(...) dx dφ.
+            area +=
+                wi * r * (r * r + rt * rt + (rp / st).powi(2)).sqrt() * 2.0 * std::f64::consts::PI
+                    / nphi as f64;
+        }
+    }
+    area
+}
+
+#[test]
+fn mesh_areas_converge_to_the_quadrature_area() {
+    // Rough particles (NIST's table gives 3-12 % less area for these) and a smooth one.
+    let mut lines = Vec::new();
+    for name in [
+        "IN-coarse-anm-00130.dat",
+        "IN-coarse-anm-00086.dat",
+        "IN-coarse-anm-00005.dat",
+    ] {
+        let s = ShSurface::new(anm::read(nist(name)).unwrap());
+        let q = quadrature_area(&s, 192);
+        let q2 = quadrature_area(&s, 128);
+        assert!(
+            (q / q2 - 1.0).abs() < 1e-4,
+            "quadrature converged: {q} vs {q2}"
+        );
+        let areas: Vec<f64> = [20, 40, 80]
+            .iter()
+            .map(|&k| mass_properties(&dense_mesh(&s, k).unwrap()).unwrap().area)
+            .collect();
+        let errs: Vec<f64> = areas.iter().map(|a| (a / q - 1.0).abs()).collect();
+        assert!(
+            errs[2] < 2e-3 && errs[2] < errs[1] && errs[1] < errs[0],
+            "{name}: {areas:?} vs {q}"
+        );
+        lines.push(format!(
+            "{name}: quadrature area {q:.2}, mesh k=20/40/80 {:.2}/{:.2}/{:.2}",
+            areas[0], areas[1], areas[2]
+        ));
+    }
+    println!("{}", lines.join("\n"));
+}

@@ -66,7 +66,11 @@ enum Command {
         #[arg(long)]
         ascii: bool,
     },
-    /// Run the foundation chain on built-in shapes and check it against analytic values.
+    /// Spherical-harmonic grains: meshes from anm files, fits of meshes.
+    #[command(subcommand)]
+    Sh(ShCommand),
+    /// Run the chain that exists so far on built-in shapes and a built-in NIST particle, and
+    /// check it against analytic and NIST values.
     Demo {
         /// Directory for the meshes written on the way.
         #[arg(long, short, default_value = "grainkit-demo")]
@@ -74,6 +78,43 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Subcommand)]
+enum ShCommand {
+    /// Mesh an anm file: dense (--resolution K: 20·K² triangles) or seed 001's parametric
+    /// grid (--method grid|equal-arc --divisions N: 2N(N−1) faces, 2N² as the paper counts).
+    Mesh {
+        anm: PathBuf,
+        #[arg(long, short)]
+        out: PathBuf,
+        #[arg(long, conflicts_with_all = ["method", "divisions"])]
+        resolution: Option<usize>,
+        #[arg(long, value_enum, requires = "divisions")]
+        method: Option<MethodArg>,
+        #[arg(long, requires = "method")]
+        divisions: Option<usize>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Fit SH coefficients up to a degree to a closed mesh, about its centroid.
+    Fit {
+        mesh: PathBuf,
+        #[arg(long)]
+        degree: usize,
+        #[arg(long, short)]
+        out: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum MethodArg {
+    /// Method 2: uniform θ–φ grid.
+    Grid,
+    /// Method 3: θ per meridian for equal chords (Algorithm 1).
+    EqualArc,
 }
 
 fn main() -> ExitCode {
@@ -159,6 +200,73 @@ fn run(cmd: Command) -> Result<(), GkError> {
             }
         }
         Command::Demo { out, json } => demo(&out, json)?,
+        Command::Sh(cmd) => sh(cmd)?,
+    }
+    Ok(())
+}
+
+fn sh(cmd: ShCommand) -> Result<(), GkError> {
+    use grainkit::sh::{anm, eval::ShSurface, fit, mesh::dense_mesh, parametric};
+    match cmd {
+        ShCommand::Mesh {
+            anm: file,
+            out,
+            resolution,
+            method,
+            divisions,
+            json,
+        } => {
+            let s = ShSurface::new(anm::read(&file)?);
+            let (m, paper) = match (resolution, method, divisions) {
+                (Some(k), None, None) => (dense_mesh(&s, k)?, None),
+                (None, Some(method), Some(n)) => {
+                    let method = match method {
+                        MethodArg::Grid => parametric::ParametricMethod::Grid,
+                        MethodArg::EqualArc => parametric::ParametricMethod::EqualArc,
+                    };
+                    let pm = parametric::parametric_mesh(&s, method, n)?;
+                    let paper = pm.paper_face_count();
+                    (pm.mesh, Some((paper, pm.objective)))
+                }
+                _ => {
+                    return Err(GkError::InvalidArgument(
+                        "give --resolution K, or --method and --divisions".into(),
+                    ))
+                }
+            };
+            write_mesh(&out, &m, &WriteOptions::default())?;
+            let mp = mass_properties(&m)?;
+            let mut v = json!({"faces": m.face_count(), "vertices": m.vertex_count(),
+                                "volume": mp.volume, "area": mp.area, "degree": s.degree()});
+            if let Some((paper, obj)) = paper {
+                v["paper_face_count"] = json!(paper);
+                v["chord_objective"] = json!(obj);
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                print_text(&out, &v);
+            }
+        }
+        ShCommand::Fit {
+            mesh,
+            degree,
+            out,
+            json,
+        } => {
+            let m = read_mesh(&mesh)?;
+            let c = mass_properties(&m)?.centroid;
+            let (tp, r, w) = fit::samples_from_mesh(&m, c);
+            let f = fit::fit(&tp, &r, Some(&w), degree)?;
+            anm::write(&out, &f.coefficients)?;
+            let v = json!({"degree": degree, "samples": r.len(), "centroid": c,
+                            "relative_squared_error": f.relative_squared_error, "rms_error": f.rms_error});
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                print_text(&out, &v);
+            }
+        }
     }
     Ok(())
 }
@@ -223,6 +331,9 @@ fn print_text(path: &Path, v: &Value) {
     }
 }
 
+/// NIST particle IN-coarse-anm-00005 (MIT licence, see tests/data/nist-anm/LICENSE).
+const NIST_00005: &str = include_str!("../../tests/data/nist-anm/IN-coarse-anm-00005.dat");
+
 /// Built-in shapes through read/write, repair, mass properties and hull, each compared with
 /// its analytic value.
 fn demo(out: &Path, json: bool) -> Result<(), GkError> {
@@ -233,7 +344,7 @@ fn demo(out: &Path, json: bool) -> Result<(), GkError> {
     })?;
     let mut rows = Vec::new();
     let mut check = |name: &str, got: f64, want: f64| {
-        rows.push(json!({"quantity": name, "grainkit": got, "analytic": want,
+        rows.push(json!({"quantity": name, "grainkit": got, "reference": want,
                           "relative_error": ((got - want) / want).abs()}));
     };
     // 1. An ellipsoid with the seed paper's mean dimensions (L, I, S = 29.6, 25.7, 21.6 mm),
@@ -288,6 +399,35 @@ fn demo(out: &Path, json: bool) -> Result<(), GkError> {
         mass_properties(&s2)?.volume,
         4.0 / 3.0 * PI * 1000.0,
     );
+    // 4. A real gravel particle (NIST IN-coarse 00005, built in): its spherical-harmonic
+    //    series meshed densely and by seed 001's two parametric methods.
+    use grainkit::sh::{anm, eval::ShSurface, mesh::dense_mesh, parametric};
+    let particle = anm::parse(NIST_00005, Path::new("IN-coarse-anm-00005.dat"))?;
+    let surface = ShSurface::new(particle);
+    let dense = dense_mesh(&surface, 60)?;
+    write_mesh(
+        out.join("nist_00005_dense.ply"),
+        &dense,
+        &WriteOptions::default(),
+    )?;
+    let v_dense = mass_properties(&dense)?.volume;
+    check("NIST 00005 volume (mm^3)", v_dense, 1173.0);
+    for (name, method) in [
+        ("grid", parametric::ParametricMethod::Grid),
+        ("equal-arc", parametric::ParametricMethod::EqualArc),
+    ] {
+        let pm = parametric::parametric_mesh(&surface, method, 10)?;
+        write_mesh(
+            out.join(format!("nist_00005_{name}_200.ply")),
+            &pm.mesh,
+            &WriteOptions::default(),
+        )?;
+        check(
+            &format!("00005 {name} N=10 volume / dense"),
+            mass_properties(&pm.mesh)?.volume / v_dense,
+            1.0,
+        );
+    }
     if json {
         println!(
             "{}",
@@ -295,15 +435,15 @@ fn demo(out: &Path, json: bool) -> Result<(), GkError> {
         );
     } else {
         println!(
-            "{:<28} {:>18} {:>18} {:>10}",
-            "quantity", "grainkit", "analytic", "rel.err"
+            "{:<36} {:>18} {:>18} {:>10}",
+            "quantity", "grainkit", "reference", "rel.err"
         );
         for r in &rows {
             println!(
-                "{:<28} {:>18.9} {:>18.9} {:>10.2e}",
+                "{:<36} {:>18.9} {:>18.9} {:>10.2e}",
                 r["quantity"].as_str().unwrap_or(""),
                 r["grainkit"].as_f64().unwrap_or(f64::NAN),
-                r["analytic"].as_f64().unwrap_or(f64::NAN),
+                r["reference"].as_f64().unwrap_or(f64::NAN),
                 r["relative_error"].as_f64().unwrap_or(f64::NAN)
             );
         }

@@ -349,6 +349,7 @@ mod tests {
 
     #[test]
     fn handles_are_send_and_sync() {
+        assert_send_sync::<super::super::sh::gk_sh>();
         assert_send_sync::<gk_mesh>();
         assert_send_sync::<super::super::cloud::gk_cloud>();
     }

@@ -20,5 +20,6 @@
 pub mod cloud;
 pub mod mesh;
 pub mod panic;
+pub mod sh;
 pub mod status;
 pub mod version;

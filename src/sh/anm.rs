@@ -13,7 +13,11 @@ use std::path::Path;
 /// Reads an `anm` file.
 pub fn read(path: impl AsRef<Path>) -> Result<ShCoefficients> {
     let path = path.as_ref();
-    let text = read_text(path)?;
+    parse(&read_text(path)?, path)
+}
+
+/// Parses `anm` text; `path` names the source in error messages.
+pub fn parse(text: &str, path: &Path) -> Result<ShCoefficients> {
     let mut entries: Vec<(usize, i64, Complex<f64>, usize)> = Vec::new(); // n, m, a, line
     for (i, line) in text.lines().enumerate() {
         let ln = i + 1;

@@ -141,6 +141,38 @@ pub fn fit(
     })
 }
 
+/// Fit samples from a mesh seen from `center`: per vertex its (θ, φ), its radius and, as
+/// quadrature weight, a third of the solid angle of each incident triangle (Van Oosterom &
+/// Strackee), so that a dense but uneven mesh does not bias the fit. Weights sum to 4π for a
+/// star-shaped closed mesh around `center`.
+pub fn samples_from_mesh(
+    mesh: &crate::mesh::TriMesh,
+    center: crate::mesh::Point3,
+) -> (Vec<[f64; 2]>, Vec<f64>, Vec<f64>) {
+    use crate::geometry::vector::{cross, dot, norm, sub};
+    let rel: Vec<_> = mesh.vertices().iter().map(|&p| sub(p, center)).collect();
+    let mut w = vec![0.0; rel.len()];
+    for t in mesh.faces() {
+        let [a, b, c] = t.map(|i| rel[i as usize]);
+        let (la, lb, lc) = (norm(a), norm(b), norm(c));
+        let num = dot(a, cross(b, c));
+        let den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+        let omega = 2.0 * num.atan2(den);
+        for &i in t {
+            w[i as usize] += omega / 3.0;
+        }
+    }
+    let tp = rel
+        .iter()
+        .map(|&u| {
+            let (t, p) = super::angles(u);
+            [t, p]
+        })
+        .collect();
+    let r = rel.iter().map(|&u| norm(u)).collect();
+    (tp, r, w.into_iter().map(|x: f64| x.max(0.0)).collect())
+}
+
 /// Seed 000's relative squared error Σ w (r − r̂)² / Σ w (r − r_ref)² (r_ref = 0 when None).
 pub fn relative_squared_error(
     r: &[f64],
