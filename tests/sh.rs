@@ -169,9 +169,18 @@ fn normals_are_outward_and_match_the_mesh() {
         }
     }
     let mut worst: f64 = 1.0;
-    for (i, p) in m.vertices().iter().enumerate().step_by(97) {
-        let (t, ph) = grainkit::sh::angles(*p);
-        let n = s.normal(t, ph);
+    let picked: Vec<usize> = (0..m.vertex_count()).step_by(97).collect();
+    let tp: Vec<[f64; 2]> = picked
+        .iter()
+        .map(|&i| {
+            let (t, p) = grainkit::sh::angles(m.vertices()[i]);
+            [t, p]
+        })
+        .collect();
+    let normals = s.normals(&tp);
+    for (k, &i) in picked.iter().enumerate() {
+        let p = &m.vertices()[i];
+        let n = normals[k];
         let nm = grainkit::geometry::vector::normalize(acc[i]);
         worst = worst.min(grainkit::geometry::vector::dot(n, nm));
         assert!(grainkit::geometry::vector::dot(n, *p) > 0.0, "outward");
@@ -228,7 +237,7 @@ fn fitting_recovers_known_coefficients() {
 
 #[test]
 fn parametric_meshes_of_seed_001() {
-    for (name, _) in particles().iter().take(6) {
+    for (name, _) in particles().iter() {
         let s = ShSurface::new(anm::read(nist(name)).unwrap());
         for (n, paper) in [(3, 18), (7, 98), (10, 200)] {
             let g = parametric_mesh(&s, ParametricMethod::Grid, n).unwrap();

@@ -138,6 +138,17 @@ impl ShSurface {
     }
 }
 
+impl ShSurface {
+    /// Outward unit normals for many (θ, φ) pairs, in parallel (see [`ShSurface::normal`]).
+    pub fn normals(&self, theta_phi: &[[f64; 2]]) -> Vec<Point3> {
+        theta_phi
+            .par_iter()
+            .with_min_len(64)
+            .map(|&[t, p]| self.normal(t, p))
+            .collect()
+    }
+}
+
 /// Complex Y_n^m(θ, φ) for |m| ≤ n (Condon–Shortley phase, orthonormal).
 pub fn ylm(n: usize, m: i64, theta: f64, phi: f64) -> Complex<f64> {
     let am = m.unsigned_abs() as usize;
