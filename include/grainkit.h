@@ -23,6 +23,16 @@
 #include <stdint.h>
 
 /**
+ * Hulls with at most this many edges get the exact edge–edge caliper search (O(E²·V)).
+ */
+#define EDGE_PAIR_LIMIT 300
+
+/**
+ * Above this sample size the asymptotic p-value is used (scipy's MAX_AUTO_N).
+ */
+#define MAX_EXACT_N 10000
+
+/**
  * `gk_mesh_write` flag: write PLY and STL as ASCII instead of binary.
  */
 #define GK_WRITE_ASCII 1
@@ -121,6 +131,65 @@ typedef struct gk_mesh gk_mesh;
  * Condon–Shortley phase; θ polar from +z, φ azimuth).
  */
 typedef struct gk_sh gk_sh;
+
+/**
+ * Options of the descriptors; fill with `gk_descriptor_options_default` first.
+ */
+typedef struct {
+  /**
+   * Neighbours per point for normals and surface variation, the point included (9).
+   */
+  size_t k;
+  /**
+   * DBSCAN link threshold on ‖n_i − n_j‖ (0.116).
+   */
+  double epsilon;
+  /**
+   * DBSCAN core-point size, the point included (5).
+   */
+  size_t min_points;
+  /**
+   * Clusters with more points are large faces (50).
+   */
+  size_t large_face_points;
+  /**
+   * Unclustered points with surface variation above this are edges (0.05).
+   */
+  double edge_sigma;
+  /**
+   * Skip local features and faces in `gk_mesh_descriptors` (large_faces = -1).
+   */
+  bool skip_faces;
+} gk_descriptor_options;
+
+/**
+ * Every descriptor of a closed mesh. Dimensions are [L, I, S] with L ≥ I ≥ S; flatness S/I,
+ * elongation I/L, aspect ratio S/L and seed 001's A/C, B/C use the OBB dimensions.
+ */
+typedef struct {
+  double volume;
+  double area;
+  double mean_radius;
+  double sphericity;
+  double convexity;
+  double equivalent_diameter;
+  double dims_pca[3];
+  double dims_obb[3];
+  double dims_caliper[3];
+  double flatness;
+  double elongation;
+  double aspect_ratio;
+  double obb_ac;
+  double obb_bc;
+  /**
+   * Number of large faces on the mesh vertices (-1 when skipped).
+   */
+  int64_t large_faces;
+  /**
+   * Fraction of the vertices in large faces (NaN when skipped).
+   */
+  double zeta_lf;
+} gk_descriptors;
 
 /**
  * What `gk_mesh_report` finds (see the Rust `MeshReport` for definitions).
@@ -241,6 +310,49 @@ gk_status gk_cloud_get_points(const gk_cloud *cloud, double *xyz, size_t capacit
  * extreme points. `GK_ERR_DEGENERATE` for fewer than 4 points or coplanar points.
  */
 gk_status gk_cloud_convex_hull(const gk_cloud *cloud, gk_mesh **out);
+
+/**
+ * Fills `*out` with the default options (seed 000's values).
+ */
+gk_status gk_descriptor_options_default(gk_descriptor_options *out);
+
+/**
+ * Computes every descriptor of a closed, outward-oriented mesh (`options` may be NULL for
+ * the defaults). `GK_ERR_INVALID_MESH` when the mesh is not closed and oriented.
+ */
+gk_status gk_mesh_descriptors(const gk_mesh *mesh,
+                              const gk_descriptor_options *options,
+                              gk_descriptors *out);
+
+/**
+ * Local features and faces of `n` points (xyz-interleaved): normals oriented away from
+ * `center` (3 doubles; NULL for the points' centroid) into `normals` (3n doubles), surface
+ * variation into `sigma` (n doubles), DBSCAN cluster labels (-1 = none) into `labels`
+ * (n int32) and classes (0 large face, 1 small face, 2 edge, 3 rest) into `classes`
+ * (n uint8). Any output may be NULL. `large_faces` and `zeta_lf` may be NULL.
+ */
+gk_status gk_points_local_features(const double *xyz,
+                                   size_t n,
+                                   const double *center,
+                                   const gk_descriptor_options *options,
+                                   double *normals,
+                                   double *sigma,
+                                   int32_t *labels,
+                                   uint8_t *classes,
+                                   size_t *large_faces,
+                                   double *zeta_lf);
+
+/**
+ * Two-sided two-sample Kolmogorov–Smirnov test (scipy `ks_2samp` semantics: exact p-value
+ * up to 10,000 samples, asymptotic beyond). `exact` (may be NULL) tells which was used.
+ */
+gk_status gk_ks_2samp(const double *a,
+                      size_t na,
+                      const double *b,
+                      size_t nb,
+                      double *statistic,
+                      double *pvalue,
+                      bool *exact);
 
 /**
  * Reads a mesh file (format from the extension: .obj .ply .off .stl). On success `*out`

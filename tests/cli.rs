@@ -244,3 +244,121 @@ fn sh_mesh_and_fit() {
         Some(2)
     );
 }
+
+#[test]
+fn describe_and_compare() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    std::fs::create_dir_all(&a).unwrap();
+    std::fs::create_dir_all(&b).unwrap();
+    for name in ["00005", "00013", "00025", "00032"] {
+        let anm = data(&format!("nist-anm/IN-coarse-anm-{name}.dat"));
+        let s = grainkit::sh::eval::ShSurface::new(grainkit::sh::anm::read(&anm).unwrap());
+        let dense = grainkit::sh::mesh::dense_mesh(&s, 12).unwrap();
+        grainkit::mesh::io::write_mesh(a.join(format!("{name}.ply")), &dense, &Default::default())
+            .unwrap();
+        let coarse = grainkit::sh::parametric::parametric_mesh(
+            &s,
+            grainkit::sh::parametric::ParametricMethod::Grid,
+            7,
+        )
+        .unwrap();
+        grainkit::mesh::io::write_mesh(
+            b.join(format!("{name}.off")),
+            &coarse.mesh,
+            &Default::default(),
+        )
+        .unwrap();
+    }
+    let files: Vec<String> = ["00005", "00013"]
+        .iter()
+        .map(|n| a.join(format!("{n}.ply")).to_string_lossy().into_owned())
+        .collect();
+    let out = grainkit(&["describe", &files[0], &files[1], "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 2);
+    for row in v.as_array().unwrap() {
+        for k in [
+            "file",
+            "volume",
+            "area",
+            "mean_radius",
+            "sphericity",
+            "convexity",
+            "dims",
+            "flatness",
+            "elongation",
+            "aspect_ratio",
+            "obb_ac",
+            "obb_bc",
+            "large_faces",
+            "zeta_lf",
+        ] {
+            assert!(row.get(k).is_some(), "missing {k}");
+        }
+        for m in ["pca", "obb", "caliper"] {
+            let d = row["dims"][m].as_array().unwrap();
+            assert!(d[0].as_f64() >= d[1].as_f64() && d[1].as_f64() >= d[2].as_f64());
+        }
+    }
+    // The same numbers as the library.
+    let d = grainkit::descriptors::describe(
+        &grainkit::mesh::io::read_mesh(&files[0]).unwrap(),
+        &Default::default(),
+    )
+    .unwrap();
+    assert_eq!(v[0]["volume"].as_f64().unwrap(), d.volume);
+    assert_eq!(v[0]["dims"]["obb"][2].as_f64().unwrap(), d.dims.obb[2]);
+    // CSV: a header and one row per mesh.
+    let out = grainkit(&["describe", &files[0], &files[1], "--csv"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 3);
+    assert!(text.starts_with("file,volume,area,"));
+    // An open mesh is reported and makes the exit code 1.
+    let open = dir.path().join("open.off");
+    std::fs::write(&open, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").unwrap();
+    let out = grainkit(&["describe", &files[0], open.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v[1]["error"].as_str().unwrap().contains("boundary edges"));
+    // KS between the two populations: identical volumes would give D = 0; coarse meshes lose volume.
+    let out = grainkit(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "volume",
+        "area",
+        "sphericity",
+        "convexity",
+        "flatness",
+        "elongation",
+        "aspect_ratio",
+    ] {
+        let d = v["ks"][k]["D"].as_f64().unwrap();
+        let p = v["ks"][k]["p"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&d) && (0.0..=1.0).contains(&p), "{k}");
+    }
+    let out = grainkit(&[
+        "compare",
+        a.to_str().unwrap(),
+        a.to_str().unwrap(),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["ks"]["volume"]["D"], 0.0);
+    assert_eq!(v["ks"]["volume"]["p"], 1.0);
+}

@@ -243,7 +243,7 @@ fn local_features_and_faces_of_a_cube() {
     let fa = detect_faces(&lf, &FaceOptions::default());
     assert_eq!(fa.large_faces, 6, "six faces");
     // Edge points lie next to the cube's 12 edges, and every edge has some.
-    let near_edge = |p: &[f64; 3]| p.iter().filter(|&&c| c < 0.1 || c > 0.9).count() >= 2;
+    let near_edge = |p: &[f64; 3]| p.iter().filter(|&&c| !(0.1..=0.9).contains(&c)).count() >= 2;
     let mut edges_hit = std::collections::HashSet::new();
     for (i, p) in pts.iter().enumerate() {
         if fa.classes[i] == PointClass::Edge {

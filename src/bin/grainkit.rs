@@ -3,6 +3,7 @@
 //! 2 a usage error (from clap).
 
 use clap::{Parser, Subcommand};
+use grainkit::descriptors::{describe, DescribeOptions};
 use grainkit::geometry::mass::mass_properties;
 use grainkit::mesh::io::{read_cloud, read_mesh, write_mesh, Format, WriteOptions};
 use grainkit::mesh::primitives;
@@ -65,6 +66,33 @@ enum Command {
         /// Write PLY/STL as ASCII.
         #[arg(long)]
         ascii: bool,
+    },
+    /// Shape descriptors of closed meshes (one JSON object or CSV row per mesh), in parallel.
+    Describe {
+        /// Mesh files.
+        #[arg(required = true)]
+        meshes: Vec<PathBuf>,
+        /// JSON output (the default).
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        #[arg(long)]
+        csv: bool,
+        /// Neighbours for normals and surface variation (the point included).
+        #[arg(long, default_value_t = 9)]
+        k: usize,
+        /// DBSCAN threshold on normal differences.
+        #[arg(long, default_value_t = 0.116)]
+        epsilon: f64,
+        /// Skip local features and faces.
+        #[arg(long)]
+        no_faces: bool,
+    },
+    /// Compare the descriptor distributions of two directories of meshes (two-sample KS).
+    Compare {
+        dir_a: PathBuf,
+        dir_b: PathBuf,
+        #[arg(long)]
+        json: bool,
     },
     /// Spherical-harmonic grains: meshes from anm files, fits of meshes.
     #[command(subcommand)]
@@ -201,6 +229,43 @@ fn run(cmd: Command) -> Result<(), GkError> {
         }
         Command::Demo { out, json } => demo(&out, json)?,
         Command::Sh(cmd) => sh(cmd)?,
+        Command::Describe {
+            meshes,
+            json: _, // JSON is the default output
+            csv,
+            k,
+            epsilon,
+            no_faces,
+        } => {
+            let mut opts = DescribeOptions {
+                k,
+                skip_faces: no_faces,
+                ..Default::default()
+            };
+            opts.faces.epsilon = epsilon;
+            if !(3..=1000).contains(&k) || epsilon.is_nan() || epsilon < 0.0 {
+                return Err(GkError::InvalidArgument(
+                    "--k must be in 3..=1000 and --epsilon ≥ 0".into(),
+                ));
+            }
+            let rows = describe_all(&meshes, &opts);
+            let failed = rows.iter().filter(|r| r.get("error").is_some()).count();
+            if csv {
+                print_csv(&rows);
+            } else {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&json!(rows)).expect("json")
+                );
+            }
+            if failed > 0 {
+                return Err(GkError::InvalidArgument(format!(
+                    "{failed} of {} meshes could not be described",
+                    rows.len()
+                )));
+            }
+        }
+        Command::Compare { dir_a, dir_b, json } => compare(&dir_a, &dir_b, json)?,
     }
     Ok(())
 }
@@ -266,6 +331,141 @@ fn sh(cmd: ShCommand) -> Result<(), GkError> {
             } else {
                 print_text(&out, &v);
             }
+        }
+    }
+    Ok(())
+}
+
+/// Descriptors of many meshes in parallel (order kept), with a progress bar on a terminal.
+fn describe_all(files: &[PathBuf], opts: &DescribeOptions) -> Vec<Value> {
+    use rayon::prelude::*;
+    let bar = indicatif::ProgressBar::new(files.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} meshes {elapsed_precise}")
+            .expect("template"),
+    );
+    let rows: Vec<Value> = files
+        .par_iter()
+        .map(|f| {
+            let r = read_mesh(f).and_then(|m| describe(&m, opts));
+            bar.inc(1);
+            let file = f.display().to_string();
+            match r {
+                Ok(d) => json!({
+                    "file": file,
+                    "volume": d.volume, "area": d.area, "mean_radius": d.mean_radius,
+                    "sphericity": d.sphericity, "convexity": d.convexity,
+                    "equivalent_diameter": d.equivalent_diameter,
+                    "dims": {"pca": d.dims.pca, "obb": d.dims.obb, "caliper": d.dims.caliper},
+                    "flatness": d.flatness, "elongation": d.elongation, "aspect_ratio": d.aspect_ratio,
+                    "obb_ac": d.obb_ac, "obb_bc": d.obb_bc,
+                    "large_faces": d.large_faces, "zeta_lf": d.zeta_lf,
+                }),
+                Err(e) => json!({"file": file, "error": e.to_string()}),
+            }
+        })
+        .collect();
+    bar.finish_and_clear();
+    rows
+}
+
+/// The scalar descriptors compared between populations.
+const SCALARS: [&str; 12] = [
+    "volume",
+    "area",
+    "mean_radius",
+    "sphericity",
+    "convexity",
+    "flatness",
+    "elongation",
+    "aspect_ratio",
+    "obb_ac",
+    "obb_bc",
+    "large_faces",
+    "zeta_lf",
+];
+
+fn print_csv(rows: &[Value]) {
+    let dims = ["pca", "obb", "caliper"];
+    let mut header = vec!["file".to_string()];
+    header.extend(SCALARS.iter().map(|s| s.to_string()));
+    for d in dims {
+        header.extend(["L", "I", "S"].map(|x| format!("{d}_{x}")));
+    }
+    header.push("error".into());
+    println!("{}", header.join(","));
+    for r in rows {
+        let mut cells = vec![format!("\"{}\"", r["file"].as_str().unwrap_or(""))];
+        cells.extend(SCALARS.iter().map(|k| {
+            r.get(*k)
+                .filter(|v| !v.is_null())
+                .map_or(String::new(), |v| v.to_string())
+        }));
+        for d in dims {
+            for i in 0..3 {
+                cells.push(
+                    r["dims"][d][i]
+                        .as_f64()
+                        .map_or(String::new(), |x| x.to_string()),
+                );
+            }
+        }
+        cells.push(r.get("error").map_or(String::new(), |e| e.to_string()));
+        println!("{}", cells.join(","));
+    }
+}
+
+/// Mesh files (by extension) directly in a directory, sorted.
+fn mesh_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
+    let rd = std::fs::read_dir(dir).map_err(|e| GkError::Io {
+        path: dir.to_path_buf(),
+        source: e,
+    })?;
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| matches!(Format::from_path(p), Ok(f) if f != Format::Xyz))
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        return Err(GkError::InvalidArgument(format!(
+            "{}: no mesh files",
+            dir.display()
+        )));
+    }
+    Ok(v)
+}
+
+fn compare(a: &Path, b: &Path, as_json: bool) -> Result<(), GkError> {
+    use grainkit::descriptors::stats::ks_2samp;
+    let opts = DescribeOptions::default();
+    let ra = describe_all(&mesh_files(a)?, &opts);
+    let rb = describe_all(&mesh_files(b)?, &opts);
+    let column = |rows: &[Value], k: &str| -> Vec<f64> {
+        rows.iter().filter_map(|r| r[k].as_f64()).collect()
+    };
+    let mut out = serde_json::Map::new();
+    for k in SCALARS {
+        let (x, y) = (column(&ra, k), column(&rb, k));
+        if x.is_empty() || y.is_empty() {
+            continue;
+        }
+        let r = ks_2samp(&x, &y)?;
+        out.insert(
+            k.into(),
+            json!({"D": r.statistic, "p": r.pvalue, "n_a": x.len(), "n_b": y.len()}),
+        );
+    }
+    let v = json!({"a": a.display().to_string(), "b": b.display().to_string(), "ks": out});
+    if as_json {
+        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+    } else {
+        println!("{:<14} {:>8} {:>10}", "descriptor", "KS D", "p-value");
+        for (k, r) in &out {
+            println!(
+                "{k:<14} {:>8.4} {:>10.4}",
+                r["D"].as_f64().unwrap_or(f64::NAN),
+                r["p"].as_f64().unwrap_or(f64::NAN)
+            );
         }
     }
     Ok(())

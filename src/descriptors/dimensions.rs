@@ -135,40 +135,46 @@ pub fn pca_dims(mesh: &TriMesh, mp: &MassProperties) -> [f64; 3] {
     }))
 }
 
-/// The minimum-volume oriented bounding box (face-flush candidates and the PCA box).
-pub fn min_volume_obb(hull: &TriMesh, pca_axes: Option<[Point3; 3]>) -> OrientedBox {
+/// The box of every candidate axis (in parallel; one pass serves both the OBB and the
+/// caliper dimensions, since each box also gives the hull's width along its axis).
+fn candidate_boxes(hull: &TriMesh, pca_axes: Option<[Point3; 3]>) -> Vec<OrientedBox> {
     let hv = hull.vertices();
     let mut cands = candidate_axes(hull);
     if let Some(ax) = pca_axes {
         cands.extend(ax);
     }
-    cands
-        .par_iter()
-        .map(|&n| box_along(hv, n))
+    cands.par_iter().map(|&n| box_along(hv, n)).collect()
+}
+
+fn min_volume(boxes: &[OrientedBox]) -> OrientedBox {
+    *boxes
+        .iter()
         .min_by(|a, b| a.volume().total_cmp(&b.volume()))
         .expect("a hull has faces")
+}
+
+/// [L, I, S] and the axis of S from the box of minimum width along its axis.
+fn min_width(boxes: &[OrientedBox]) -> ([f64; 3], Point3) {
+    let b = boxes
+        .iter()
+        .min_by(|a, b| a.extents[2].total_cmp(&b.extents[2]))
+        .expect("a hull has faces");
+    let (l, i) = (
+        b.extents[0].max(b.extents[1]),
+        b.extents[0].min(b.extents[1]),
+    );
+    ([l, i, b.extents[2]], b.axes[2])
+}
+
+/// The minimum-volume oriented bounding box over the candidate axes (plus `pca_axes`).
+pub fn min_volume_obb(hull: &TriMesh, pca_axes: Option<[Point3; 3]>) -> OrientedBox {
+    min_volume(&candidate_boxes(hull, pca_axes))
 }
 
 /// The caliper dimensions: S the minimum width, then L ≥ I of the minimum-area rectangle of
 /// the projection normal to it. Also returns the direction of S.
 pub fn caliper_dims(hull: &TriMesh) -> ([f64; 3], Point3) {
-    let hv = hull.vertices();
-    let cands = candidate_axes(hull);
-    let width = |n: Point3| {
-        let (lo, hi) = span(hv, n);
-        hi - lo
-    };
-    let (n, s) = cands
-        .par_iter()
-        .map(|&n| (n, width(n)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .expect("a hull has faces");
-    let b = box_along(hv, n);
-    let (l, i) = (
-        b.extents[0].max(b.extents[1]),
-        b.extents[0].min(b.extents[1]),
-    );
-    ([l, i, s], n)
+    min_width(&candidate_boxes(hull, None))
 }
 
 /// Unit directions of the hull's undirected edges.
@@ -201,8 +207,9 @@ pub struct Dimensions {
 /// Computes every dimension of a closed mesh (mass properties given, hull computed here).
 pub fn dimensions(mesh: &TriMesh, mp: &MassProperties) -> Result<(Dimensions, TriMesh)> {
     let hull = convex_hull(mesh.vertices())?.mesh;
-    let obb_box = min_volume_obb(&hull, Some(mp.principal_axes));
-    let (caliper, _) = caliper_dims(&hull);
+    let boxes = candidate_boxes(&hull, Some(mp.principal_axes));
+    let obb_box = min_volume(&boxes);
+    let (caliper, _) = min_width(&boxes);
     Ok((
         Dimensions {
             pca: pca_dims(mesh, mp),
