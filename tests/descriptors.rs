@@ -272,6 +272,22 @@ fn local_features_and_faces_of_a_cube() {
     );
     assert!(fa.zeta_lf > 0.5 && fa.zeta_lf < 1.0);
     assert!(fa.sigma_edges.iter().all(|&s| s > 0.05));
+    // ε selection: the six faces are the most stable cluster set over a range of ε.
+    let eps: Vec<f64> = (1..=40).map(|i| i as f64 * 0.02).collect();
+    let (e, count) =
+        grainkit::descriptors::faces::select_epsilon(&lf, &eps, &FaceOptions::default()).unwrap();
+    assert_eq!(count, 6, "ε = {e}");
+    assert_eq!(
+        detect_faces(
+            &lf,
+            &FaceOptions {
+                epsilon: e,
+                ..Default::default()
+            }
+        )
+        .large_faces,
+        6
+    );
 }
 
 #[test]

@@ -141,3 +141,43 @@ pub fn detect_faces(features: &LocalFeatures, opts: &FaceOptions) -> FaceAnalysi
         clusters: clusters as usize,
     }
 }
+
+/// ε selection in the spirit of seed 000's HDBSCAN step: run the detection for every ε of
+/// `candidates` (ascending) and return the ε at the middle of the longest run of consecutive
+/// candidates giving the same number of large faces (the most stable cluster set), with that
+/// count. Ties go to the run with more large faces, then to the smaller ε.
+pub fn select_epsilon(
+    features: &LocalFeatures,
+    candidates: &[f64],
+    opts: &FaceOptions,
+) -> Option<(f64, usize)> {
+    let counts: Vec<usize> = candidates
+        .iter()
+        .map(|&e| {
+            detect_faces(
+                features,
+                &FaceOptions {
+                    epsilon: e,
+                    ..*opts
+                },
+            )
+            .large_faces
+        })
+        .collect();
+    let mut best: Option<(usize, usize, usize)> = None; // (run length, count, start)
+    let mut start = 0;
+    for i in 1..=counts.len() {
+        if i == counts.len() || counts[i] != counts[start] {
+            let cand = (i - start, counts[start], start);
+            let better = match best {
+                None => true,
+                Some((len, c, _)) => cand.0 > len || (cand.0 == len && cand.1 > c),
+            };
+            if better {
+                best = Some(cand);
+            }
+            start = i;
+        }
+    }
+    best.map(|(len, c, s)| (candidates[s + (len - 1) / 2], c))
+}

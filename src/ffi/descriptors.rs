@@ -56,7 +56,12 @@ pub struct gk_descriptors {
 
 impl gk_descriptor_options {
     fn to_rust(self) -> Result<DescribeOptions, FfiError> {
-        if self.k < 3 || self.k > 1000 || self.epsilon.is_nan() || self.epsilon < 0.0 || !self.edge_sigma.is_finite() {
+        if self.k < 3
+            || self.k > 1000
+            || self.epsilon.is_nan()
+            || self.epsilon < 0.0
+            || !self.edge_sigma.is_finite()
+        {
             return Err(invalid(
                 "descriptor options out of range (k in 3..=1000, epsilon ≥ 0)",
             ));
