@@ -21,6 +21,7 @@ pub mod ffi;
 pub mod geometry;
 pub mod mesh;
 pub mod sh;
+pub mod sphere;
 
 pub use error::{GkError, Result};
 pub use geometry::hull::{convex_hull, ConvexHull};

@@ -1,0 +1,90 @@
+//! Quadrature on a direction set: the spherical Delaunay triangulation (the convex hull of the
+//! unit vectors, outward) and the spherical Voronoi area of each direction as its weight. The
+//! Voronoi cell of a direction is bounded by the circumcentres of its Delaunay triangles
+//! (taken on the sphere); its area is the sum of the solid angles of the spherical triangles
+//! (direction, c_k, c_{k+1}) around it (Van Oosterom & Strackee), so the weights tile the
+//! sphere: they sum to 4π up to rounding.
+
+use crate::error::{GkError, Result};
+use crate::geometry::hull::convex_hull;
+use crate::geometry::vector::{cross, dot, normalize, sub};
+use crate::mesh::halfedge::VertexStar;
+use crate::mesh::{Point3, TriMesh};
+
+/// Directions with their triangulation and Voronoi weights.
+#[derive(Clone, Debug)]
+pub struct Quadrature {
+    pub directions: Vec<Point3>,
+    pub weights: Vec<f64>,
+    /// Outward triangles over `directions` (indices into it).
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Solid angle of the spherical triangle (a, b, c) of unit vectors, signed by orientation.
+fn solid_angle(a: Point3, b: Point3, c: Point3) -> f64 {
+    let num = dot(a, cross(b, c));
+    let den = 1.0 + dot(a, b) + dot(b, c) + dot(c, a);
+    2.0 * num.atan2(den)
+}
+
+/// The triangulation and Voronoi weights of unit `directions` (every direction must be a
+/// vertex of their hull, as for any set of distinct unit vectors not all in a hemisphere).
+pub fn voronoi_quadrature(directions: &[Point3]) -> Result<Quadrature> {
+    let dirs: Vec<Point3> = directions.iter().map(|&u| normalize(u)).collect();
+    let hull = convex_hull(&dirs)?;
+    if hull.input_indices.len() != dirs.len() {
+        return Err(GkError::Degenerate(format!(
+            "{} of {} directions are not extreme (duplicates?)",
+            dirs.len() - hull.input_indices.len(),
+            dirs.len()
+        )));
+    }
+    // Hull vertices are the input points in ascending order, so indices coincide.
+    let tri = hull.mesh.faces().to_vec();
+    let mesh = TriMesh::new(dirs.clone(), tri.clone())?;
+    let centres: Vec<Point3> = tri
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| dirs[i as usize]);
+            // The circumcentre on the sphere is along the triangle's outward normal.
+            normalize(cross(sub(b, a), sub(c, a)))
+        })
+        .collect();
+    let star = VertexStar::new(&mesh);
+    let mut weights = vec![0.0; dirs.len()];
+    for (v, w) in weights.iter_mut().enumerate() {
+        // Walk the faces around v in order (v → b in face f, then the face of v → c, ...).
+        let out = star.of(v as u32);
+        let Some(&(_, f0)) = out.first() else {
+            continue;
+        };
+        let mut ring = vec![f0];
+        let mut f = f0;
+        for _ in 0..out.len() {
+            let t = tri[f as usize];
+            let k = t.iter().position(|&x| x == v as u32).expect("corner");
+            f = star.unique(v as u32, t[(k + 2) % 3]).expect("closed hull");
+            if f == f0 {
+                break;
+            }
+            ring.push(f);
+        }
+        let u = dirs[v];
+        *w = (0..ring.len())
+            .map(|i| {
+                solid_angle(
+                    u,
+                    centres[ring[i] as usize],
+                    centres[ring[(i + 1) % ring.len()] as usize],
+                )
+            })
+            .sum::<f64>()
+            .abs();
+    }
+    debug_assert!(weights.iter().all(|w| w.is_finite()));
+    Ok(Quadrature {
+        directions: dirs,
+        weights,
+        triangles: tri,
+    })
+}
