@@ -52,6 +52,8 @@
  */
 #define GK_ABI_VERSION 1
 
+#define VERSION 1
+
 /**
  * Minimum θ step of Algorithm 1.
  */
@@ -125,6 +127,11 @@ typedef struct gk_cloud gk_cloud;
  * Opaque triangle mesh: f64 vertices, uint32 counter-clockwise (outward) triangles.
  */
 typedef struct gk_mesh gk_mesh;
+
+/**
+ * Opaque POD shape model (seed 000 §2).
+ */
+typedef struct gk_pod_model gk_pod_model;
 
 /**
  * Opaque spherical-harmonic surface r(θ, φ) = Σ a_nm Y_n^m (complex, orthonormal,
@@ -436,6 +443,65 @@ gk_status gk_mesh_mass_properties(const gk_mesh *mesh, gk_mass_properties *out);
  * Convex hull of the mesh's vertices as a new mesh in `*out` (free with `gk_mesh_free`).
  */
 gk_status gk_mesh_convex_hull(const gk_mesh *mesh, gk_mesh **out);
+
+/**
+ * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit
+ * `directions` (3 doubles each) with quadrature `weights` (NULL: 4π/d each).
+ */
+gk_status gk_pod_fit(const double *radii,
+                     size_t n_grains,
+                     const double *directions,
+                     const double *weights,
+                     size_t n_directions,
+                     gk_pod_model **out);
+
+/**
+ * Loads a model file written by `gk_pod_save` or `grainkit pod fit`.
+ */
+gk_status gk_pod_load(const char *file, gk_pod_model **out);
+
+/**
+ * Saves a model (versioned little-endian binary with checksum; temporary file + rename).
+ */
+gk_status gk_pod_save(const gk_pod_model *model, const char *file);
+
+/**
+ * Releases a model. NULL is ignored.
+ */
+void gk_pod_free(gk_pod_model *model);
+
+/**
+ * Sizes: grains n, directions d, modes r = min(n, d); δ1 = ‖A‖/(√n‖r̄‖). Any pointer may be NULL.
+ */
+gk_status gk_pod_info(const gk_pod_model *model,
+                      size_t *grains,
+                      size_t *directions,
+                      size_t *modes,
+                      double *delta1);
+
+/**
+ * Two-call copy of the singular values σ_1 ≥ σ_2 ≥ ….
+ */
+gk_status gk_pod_singular_values(const gk_pod_model *model,
+                                 double *values,
+                                 size_t capacity,
+                                 size_t *count);
+
+/**
+ * ε(k) = Σ_{l>k} σ_l² / Σ σ_l² into `*epsilon`.
+ */
+gk_status gk_pod_epsilon(const gk_pod_model *model, size_t k, double *epsilon);
+
+/**
+ * Training grain `grain` reconstructed with `k` modes into `radii` (d doubles).
+ */
+gk_status gk_pod_reconstruct(const gk_pod_model *model, size_t grain, size_t k, double *radii);
+
+/**
+ * Coefficients c = Vᵀ(r − r̄) of a grain given by its d radii, into `coefficients`
+ * (r = min(n, d) doubles).
+ */
+gk_status gk_pod_project(const gk_pod_model *model, const double *radii, double *coefficients);
 
 /**
  * Reads a NIST `anm` file (lines `n m Re Im`), checking completeness and the conjugate

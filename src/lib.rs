@@ -20,6 +20,7 @@ pub mod error;
 pub mod ffi;
 pub mod geometry;
 pub mod mesh;
+pub mod pod;
 pub mod sh;
 pub mod sphere;
 

@@ -362,3 +362,68 @@ fn describe_and_compare() {
     assert_eq!(v["ks"]["volume"]["D"], 0.0);
     assert_eq!(v["ks"]["volume"]["p"], 1.0);
 }
+
+#[test]
+fn pod_fit_info_reconstruct() {
+    let dir = tempfile::tempdir().unwrap();
+    let meshes = dir.path().join("meshes");
+    std::fs::create_dir_all(&meshes).unwrap();
+    for name in ["00005", "00013", "00025", "00032", "00049", "00066"] {
+        let anm = data(&format!("nist-anm/IN-coarse-anm-{name}.dat"));
+        let s = grainkit::sh::eval::ShSurface::new(grainkit::sh::anm::read(&anm).unwrap());
+        let m = grainkit::sh::mesh::dense_mesh(&s, 16).unwrap();
+        grainkit::mesh::io::write_mesh(meshes.join(format!("{name}.ply")), &m, &Default::default())
+            .unwrap();
+    }
+    let model = dir.path().join("nist.gkpod");
+    let out = grainkit(&[
+        "pod",
+        "fit",
+        meshes.to_str().unwrap(),
+        "--directions",
+        "200",
+        "--out",
+        model.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = grainkit(&["pod", "info", model.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["grains"], 6);
+    assert_eq!(v["directions"], 200);
+    assert_eq!(v["singular_values"].as_array().unwrap().len(), 6);
+    let eps: Vec<f64> = v["epsilon"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(eps[0], 1.0);
+    assert!(eps.windows(2).all(|w| w[1] <= w[0]) && eps[6] < 1e-20);
+    assert!(v["delta1"].as_f64().unwrap() > 0.0);
+    let rec = dir.path().join("rec");
+    assert!(grainkit(&[
+        "pod",
+        "reconstruct",
+        model.to_str().unwrap(),
+        "--modes",
+        "6",
+        "--out",
+        rec.to_str().unwrap()
+    ])
+    .status
+    .success());
+    let m = grainkit::mesh::io::read_mesh(rec.join("grain_00000.ply")).unwrap();
+    assert!(grainkit::report(&m).is_closed_oriented_manifold());
+    // A corrupted model is a one-line error.
+    let mut bytes = std::fs::read(&model).unwrap();
+    bytes.truncate(bytes.len() - 10);
+    std::fs::write(&model, bytes).unwrap();
+    let out = grainkit(&["pod", "info", model.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("truncated"));
+}

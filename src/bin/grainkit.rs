@@ -94,6 +94,9 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// POD shape models (seed 000 §2): fit from grain meshes, inspect, reconstruct.
+    #[command(subcommand)]
+    Pod(PodCommand),
     /// Spherical-harmonic grains: meshes from anm files, fits of meshes.
     #[command(subcommand)]
     Sh(ShCommand),
@@ -134,6 +137,40 @@ enum ShCommand {
         out: PathBuf,
         #[arg(long)]
         json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum PodCommand {
+    /// Fit a model to closed grain meshes (files or directories of them): each is centred on
+    /// its centre of mass, turned to its principal axes and sampled by rays on d directions.
+    Fit {
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Number of isotropic directions (Riesz repulsion).
+        #[arg(long, default_value_t = 800)]
+        directions: usize,
+        #[arg(long, short)]
+        out: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a model's sizes, singular values, ε(k) and δ1.
+    Info {
+        model: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write every training grain reconstructed with K modes as a star-shaped mesh.
+    Reconstruct {
+        model: PathBuf,
+        #[arg(long)]
+        modes: usize,
+        #[arg(long, short)]
+        out: PathBuf,
+        /// Mesh format of the outputs.
+        #[arg(long, default_value = "ply")]
+        format: String,
     },
 }
 
@@ -229,6 +266,7 @@ fn run(cmd: Command) -> Result<(), GkError> {
         }
         Command::Demo { out, json } => demo(&out, json)?,
         Command::Sh(cmd) => sh(cmd)?,
+        Command::Pod(cmd) => pod(cmd)?,
         Command::Describe {
             meshes,
             json: _, // JSON is the default output
@@ -465,6 +503,118 @@ fn compare(a: &Path, b: &Path, as_json: bool) -> Result<(), GkError> {
                 "{k:<14} {:>8.4} {:>10.4}",
                 r["D"].as_f64().unwrap_or(f64::NAN),
                 r["p"].as_f64().unwrap_or(f64::NAN)
+            );
+        }
+    }
+    Ok(())
+}
+
+fn pod(cmd: PodCommand) -> Result<(), GkError> {
+    use grainkit::pod::{file, radii::principal_radii, PodModel};
+    use grainkit::sphere::{directions::repulsion, quadrature::voronoi_quadrature};
+    use rayon::prelude::*;
+    match cmd {
+        PodCommand::Fit {
+            inputs,
+            directions,
+            out,
+            json,
+        } => {
+            if !(4..=100_000).contains(&directions) {
+                return Err(GkError::InvalidArgument(
+                    "--directions must be in 4..=100000".into(),
+                ));
+            }
+            let mut files = Vec::new();
+            for p in &inputs {
+                if p.is_dir() {
+                    files.extend(mesh_files(p)?);
+                } else {
+                    files.push(p.clone());
+                }
+            }
+            let q = voronoi_quadrature(&repulsion(directions, 100))?;
+            let bar = indicatif::ProgressBar::new(files.len() as u64);
+            let samples: Vec<Result<(Vec<f64>, usize), GkError>> = files
+                .par_iter()
+                .map(|f| {
+                    let r = read_mesh(f)
+                        .and_then(|m| principal_radii(&m, &q.directions))
+                        .map(|s| (s.radii, s.multi_hit_rays))
+                        .map_err(|e| GkError::InvalidArgument(format!("{}: {e}", f.display())));
+                    bar.inc(1);
+                    r
+                })
+                .collect();
+            bar.finish_and_clear();
+            let mut radii = Vec::with_capacity(files.len());
+            let mut multi = 0;
+            for s in samples {
+                let (r, m) = s?;
+                radii.push(r);
+                multi += m;
+            }
+            let model = PodModel::fit(&radii, q.directions, q.weights)?;
+            file::save(&out, &model)?;
+            let v = json!({"grains": model.grains(), "directions": model.dimension(),
+                            "multi_hit_rays": multi, "delta1": model.delta1(),
+                            "modes_for_10_percent": model.modes_for_error(0.1)});
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                print_text(&out, &v);
+            }
+        }
+        PodCommand::Info { model, json } => {
+            let m = file::load(&model)?;
+            let eps: Vec<f64> = (0..=m.singular_values.len())
+                .map(|k| m.epsilon(k))
+                .collect();
+            let v = json!({"grains": m.grains(), "directions": m.dimension(),
+                            "singular_values": m.singular_values, "epsilon": eps, "delta1": m.delta1(),
+                            "modes_for_error": {"0.2": m.modes_for_error(0.2), "0.1": m.modes_for_error(0.1),
+                                                 "0.05": m.modes_for_error(0.05), "0.01": m.modes_for_error(0.01)}});
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                println!(
+                    "{}: {} grains, {} directions, δ1 = {:.4}",
+                    model.display(),
+                    m.grains(),
+                    m.dimension(),
+                    m.delta1()
+                );
+                for k in [1, 2, 5, 10, 20, 50, 100] {
+                    if k <= m.singular_values.len() {
+                        println!("  ε({k:>3}) = {:.4}", m.epsilon(k));
+                    }
+                }
+            }
+        }
+        PodCommand::Reconstruct {
+            model,
+            modes,
+            out,
+            format,
+        } => {
+            let m = file::load(&model)?;
+            let q = voronoi_quadrature(&m.directions)?;
+            std::fs::create_dir_all(&out).map_err(|e| GkError::Io {
+                path: out.clone(),
+                source: e,
+            })?;
+            for i in 0..m.grains() {
+                let mesh = m.mesh(&m.reconstruct_grain(i, modes), &q.triangles)?;
+                write_mesh(
+                    out.join(format!("grain_{i:05}.{format}")),
+                    &mesh,
+                    &WriteOptions::default(),
+                )?;
+            }
+            eprintln!(
+                "{} grains with {modes} modes -> {}",
+                m.grains(),
+                out.display()
             );
         }
     }

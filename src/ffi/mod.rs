@@ -21,6 +21,7 @@ pub mod cloud;
 pub mod descriptors;
 pub mod mesh;
 pub mod panic;
+pub mod pod;
 pub mod sh;
 pub mod status;
 pub mod version;

@@ -1,5 +1,6 @@
 //! The geometry kernel: exact predicates, vector helpers, mass properties and convex hulls.
 
+pub mod bvh;
 pub mod hull;
 pub mod kdtree;
 pub mod mass;

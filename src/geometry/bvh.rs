@@ -1,0 +1,186 @@
+//! A bounding-volume hierarchy over the triangles of a mesh (axis-aligned boxes, median split
+//! on the longest axis, 4 triangles per leaf) and ray queries that report every hit
+//! (Möller–Trumbore), which radial sampling needs: the outermost hit along a ray from the
+//! centroid, and whether there was more than one (the grain is not star-shaped there).
+
+use super::vector::{cross, dot, sub};
+use crate::mesh::{Point3, TriMesh};
+
+const LEAF: usize = 4;
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    lo: Point3,
+    hi: Point3,
+    /// Leaf: first triangle and count; inner: left child index (right = left + 1) and 0.
+    start: u32,
+    count: u32,
+}
+
+pub struct Bvh {
+    nodes: Vec<Node>,
+    tris: Vec<[Point3; 3]>,
+}
+
+impl Bvh {
+    pub fn new(mesh: &TriMesh) -> Self {
+        let mut tris: Vec<[Point3; 3]> = (0..mesh.face_count()).map(|f| mesh.triangle(f)).collect();
+        let mut nodes = vec![Node {
+            lo: [0.0; 3],
+            hi: [0.0; 3],
+            start: 0,
+            count: 0,
+        }];
+        let n = tris.len();
+        build(&mut nodes, 0, &mut tris, 0, n);
+        Bvh { nodes, tris }
+    }
+
+    /// Distances t > 0 of every intersection of the ray o + t·u with the triangles, sorted.
+    /// Hits closer than `merge` to each other (a ray through a shared edge or vertex) count once.
+    pub fn ray_hits(&self, o: Point3, u: Point3, merge: f64) -> Vec<f64> {
+        let inv = [1.0 / u[0], 1.0 / u[1], 1.0 / u[2]];
+        let mut hits = Vec::new();
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let nd = self.nodes[i];
+            if !slab(nd.lo, nd.hi, o, inv) {
+                continue;
+            }
+            if nd.count > 0 {
+                for t in &self.tris[nd.start as usize..(nd.start + nd.count) as usize] {
+                    if let Some(d) = intersect(o, u, t) {
+                        hits.push(d);
+                    }
+                }
+            } else {
+                stack.push(nd.start as usize);
+                stack.push(nd.start as usize + 1);
+            }
+        }
+        hits.sort_by(f64::total_cmp);
+        hits.dedup_by(|a, b| (*a - *b).abs() <= merge);
+        hits
+    }
+}
+
+fn bounds(tris: &[[Point3; 3]]) -> (Point3, Point3) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for t in tris {
+        for p in t {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+    }
+    (lo, hi)
+}
+
+fn build(nodes: &mut Vec<Node>, at: usize, tris: &mut [[Point3; 3]], start: usize, end: usize) {
+    let (lo, hi) = bounds(&tris[start..end]);
+    nodes[at].lo = lo;
+    nodes[at].hi = hi;
+    if end - start <= LEAF {
+        nodes[at].start = start as u32;
+        nodes[at].count = (end - start) as u32;
+        return;
+    }
+    let ax = (0..3)
+        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+        .unwrap();
+    let mid = (start + end) / 2;
+    let key = |t: &[Point3; 3]| t[0][ax] + t[1][ax] + t[2][ax];
+    tris[start..end].select_nth_unstable_by(mid - start, |a, b| key(a).total_cmp(&key(b)));
+    let left = nodes.len();
+    nodes.push(Node {
+        lo: [0.0; 3],
+        hi: [0.0; 3],
+        start: 0,
+        count: 0,
+    });
+    nodes.push(Node {
+        lo: [0.0; 3],
+        hi: [0.0; 3],
+        start: 0,
+        count: 0,
+    });
+    nodes[at].start = left as u32;
+    nodes[at].count = 0;
+    build(nodes, left, tris, start, mid);
+    build(nodes, left + 1, tris, mid, end);
+}
+
+#[inline]
+fn slab(lo: Point3, hi: Point3, o: Point3, inv: Point3) -> bool {
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for k in 0..3 {
+        let (a, b) = ((lo[k] - o[k]) * inv[k], (hi[k] - o[k]) * inv[k]);
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        // NaN (0 · ∞ on a box face) must not reject the box.
+        if a > t0 {
+            t0 = a;
+        }
+        if b < t1 {
+            t1 = b;
+        }
+    }
+    t0 <= t1 * (1.0 + 1e-12) + 1e-300
+}
+
+/// Möller–Trumbore, with edges included (a ray through an edge hits both neighbours; the
+/// caller merges equal distances).
+#[inline]
+fn intersect(o: Point3, u: Point3, t: &[Point3; 3]) -> Option<f64> {
+    let e1 = sub(t[1], t[0]);
+    let e2 = sub(t[2], t[0]);
+    let p = cross(u, e2);
+    let det = dot(e1, p);
+    if det.abs() < 1e-300 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = sub(o, t[0]);
+    let a = dot(s, p) * inv;
+    let eps = 1e-12;
+    if !(-eps..=1.0 + eps).contains(&a) {
+        return None;
+    }
+    let q = cross(s, e1);
+    let b = dot(u, q) * inv;
+    if b < -eps || a + b > 1.0 + eps {
+        return None;
+    }
+    let d = dot(e2, q) * inv;
+    (d > 0.0).then_some(d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::primitives::{icosphere, unit_cube};
+
+    #[test]
+    fn rays_from_the_centre_hit_once() {
+        let s = icosphere(3, 2.0);
+        let b = Bvh::new(&s);
+        for u in crate::sphere::directions::fibonacci(500) {
+            let h = b.ray_hits([0.0; 3], u, 1e-9);
+            assert_eq!(h.len(), 1, "{u:?}: {h:?}");
+            assert!(h[0] <= 2.0 + 1e-12 && h[0] > 1.9);
+        }
+        // Through the cube's edges and corners: one hit after merging.
+        let c = Bvh::new(&unit_cube());
+        for u in [
+            [1.0, 1.0, 0.0],
+            [1.0, 1.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.3, 0.2],
+        ] {
+            let n = crate::geometry::vector::normalize(u);
+            let h = c.ray_hits([0.5; 3], n, 1e-9);
+            assert_eq!(h.len(), 1, "{u:?}: {h:?}");
+        }
+    }
+}
