@@ -3,7 +3,6 @@
 use crate::error::{GkError, Result};
 use crate::geometry::vector::scale;
 use crate::mesh::{Point3, TriMesh};
-use nalgebra::DMatrix;
 
 /// A fitted POD model. Modes are sorted by decreasing singular value; each mode's largest
 /// component is positive (a deterministic sign, the coefficients follow it).
@@ -52,31 +51,30 @@ impl PodModel {
         let mean: Vec<f64> = (0..d)
             .map(|j| radii.iter().map(|r| r[j]).sum::<f64>() / n as f64)
             .collect();
-        let a = DMatrix::from_fn(n, d, |i, j| radii[i][j] - mean[j]);
-        let svd = a.svd(true, true);
-        let (u, vt) = (svd.u.expect("U"), svd.v_t.expect("Vᵀ"));
-        let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-        order.sort_by(|&x, &y| {
-            svd.singular_values[y]
-                .total_cmp(&svd.singular_values[x])
-                .then(x.cmp(&y))
-        });
-        let mut singular_values = Vec::with_capacity(order.len());
-        let mut modes = Vec::with_capacity(order.len());
-        let mut cols: Vec<Vec<f64>> = Vec::with_capacity(order.len()); // columns of UΣ
-        for &l in &order {
-            let s = svd.singular_values[l];
-            let mut v: Vec<f64> = (0..d).map(|j| vt[(l, j)]).collect();
-            let mut c: Vec<f64> = (0..n).map(|i| u[(i, l)] * s).collect();
+        // Thin SVD by faer (sequential, so results do not depend on the thread count); its
+        // singular values come sorted in non-increasing order.
+        let a = faer::Mat::<f64>::from_fn(n, d, |i, j| radii[i][j] - mean[j]);
+        let svd = a
+            .thin_svd()
+            .map_err(|e| GkError::Numerical(format!("POD: the SVD did not converge ({e:?})")))?;
+        let (u, v, s) = (svd.U(), svd.V(), svd.S().column_vector());
+        let r = n.min(d);
+        let mut singular_values = Vec::with_capacity(r);
+        let mut modes = Vec::with_capacity(r);
+        let mut cols: Vec<Vec<f64>> = Vec::with_capacity(r); // columns of UΣ
+        for l in 0..r {
+            let sl = s[l];
+            let mut vl: Vec<f64> = (0..d).map(|j| v[(j, l)]).collect();
+            let mut c: Vec<f64> = (0..n).map(|i| u[(i, l)] * sl).collect();
             let big = (0..d)
-                .max_by(|&x, &y| v[x].abs().total_cmp(&v[y].abs()))
+                .max_by(|&x, &y| vl[x].abs().total_cmp(&vl[y].abs()))
                 .unwrap_or(0);
-            if v[big] < 0.0 {
-                v.iter_mut().for_each(|x| *x = -*x);
+            if vl[big] < 0.0 {
+                vl.iter_mut().for_each(|x| *x = -*x);
                 c.iter_mut().for_each(|x| *x = -*x);
             }
-            singular_values.push(s);
-            modes.push(v);
+            singular_values.push(sl);
+            modes.push(vl);
             cols.push(c);
         }
         let coefficients = (0..n)
