@@ -23,6 +23,7 @@ pub mod mesh;
 pub mod pod;
 pub mod sh;
 pub mod sphere;
+pub mod synth;
 
 pub use error::{GkError, Result};
 pub use geometry::hull::{convex_hull, ConvexHull};

@@ -427,3 +427,61 @@ fn pod_fit_info_reconstruct() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("truncated"));
 }
+
+#[test]
+fn synth_then_pod_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let pop = dir.path().join("pop");
+    let out = grainkit(&[
+        "synth",
+        "--grains",
+        "8",
+        "--seed",
+        "3",
+        "--points",
+        "500",
+        "--resolution",
+        "10",
+        "--out",
+        pop.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let scan = grainkit::mesh::io::read_cloud(pop.join("grain_00007.xyz")).unwrap();
+    assert_eq!(scan.len(), 501);
+    let mesh = grainkit::mesh::io::read_mesh(pop.join("grain_00007.ply")).unwrap();
+    assert_eq!(mesh.face_count(), 2000);
+    // Deterministic: the files equal the library's grain.
+    let g = grainkit::synth::grain(
+        3,
+        7,
+        &grainkit::synth::SynthOptions {
+            points: 500,
+            resolution: 10,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(mesh, g.mesh);
+    let model = dir.path().join("m.gkpod");
+    let out = grainkit(&[
+        "pod",
+        "fit",
+        pop.to_str().unwrap(),
+        "--directions",
+        "100",
+        "--out",
+        model.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["grains"], 8);
+}

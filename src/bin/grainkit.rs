@@ -94,6 +94,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write a synthetic population of ballast-like grains: scans (.xyz) and meshes (.ply).
+    Synth {
+        #[arg(long, default_value_t = 100)]
+        grains: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Scan points per grain.
+        #[arg(long, default_value_t = 20000)]
+        points: usize,
+        /// Geodesic frequency of the meshes (20·k² triangles).
+        #[arg(long, default_value_t = 24)]
+        resolution: usize,
+        #[arg(long, short)]
+        out: PathBuf,
+    },
     /// POD shape models (seed 000 §2): fit from grain meshes, inspect, reconstruct.
     #[command(subcommand)]
     Pod(PodCommand),
@@ -267,6 +282,47 @@ fn run(cmd: Command) -> Result<(), GkError> {
         Command::Demo { out, json } => demo(&out, json)?,
         Command::Sh(cmd) => sh(cmd)?,
         Command::Pod(cmd) => pod(cmd)?,
+        Command::Synth {
+            grains,
+            seed,
+            points,
+            resolution,
+            out,
+        } => {
+            use rayon::prelude::*;
+            let o = grainkit::synth::SynthOptions {
+                points,
+                resolution,
+                ..Default::default()
+            };
+            std::fs::create_dir_all(&out).map_err(|e| GkError::Io {
+                path: out.clone(),
+                source: e,
+            })?;
+            let bar = indicatif::ProgressBar::new(grains as u64);
+            (0..grains as u64)
+                .into_par_iter()
+                .try_for_each(|i| -> Result<(), GkError> {
+                    let g = grainkit::synth::grain(seed, i, &o)?;
+                    grainkit::mesh::io::write_cloud(
+                        out.join(format!("grain_{i:05}.xyz")),
+                        &g.scan,
+                        &WriteOptions::default(),
+                    )?;
+                    write_mesh(
+                        out.join(format!("grain_{i:05}.ply")),
+                        &g.mesh,
+                        &WriteOptions::default(),
+                    )?;
+                    bar.inc(1);
+                    Ok(())
+                })?;
+            bar.finish_and_clear();
+            eprintln!(
+                "{grains} synthetic grains (seed {seed}) -> {}",
+                out.display()
+            );
+        }
         Command::Describe {
             meshes,
             json: _, // JSON is the default output

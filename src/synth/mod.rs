@@ -1,0 +1,235 @@
+//! Synthetic ballast-like grains and their scans, deterministic from a seed — the built-in data
+//! of the main job and of tests. A grain is an ellipsoid (seed 000's mean L, I, S = 29.6, 25.7,
+//! 21.6 mm with a relative spread) cut by 10–30 random planes (flat faces, sharp edges), with a
+//! few shallow concavities and a smooth roughness field; its radius along each direction of a
+//! geodesic sphere gives a closed, outward, star-shaped mesh. A scan samples the surface
+//! uniformly by area, adds anisotropic noise (larger along the scanner's z) and a few outliers,
+//! and puts the grain in a random pose. Every grain has its own ChaCha8 stream derived from
+//! (seed, index), so populations do not depend on the thread count.
+
+use crate::error::{GkError, Result};
+use crate::geometry::vector::{dot, norm, normalize, scale};
+use crate::mesh::primitives::geodesic_sphere;
+use crate::mesh::{Point3, PointCloud, TriMesh};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use rayon::prelude::*;
+
+/// What the generator makes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SynthOptions {
+    /// Target mean L, I, S of the population (mm).
+    pub mean_dims: [f64; 3],
+    /// Relative standard deviation of each semi-axis.
+    pub spread: f64,
+    /// Cutting planes per grain, inclusive range.
+    pub planes: (usize, usize),
+    /// Concavities per grain, inclusive range, and their relative depth.
+    pub concavities: (usize, usize),
+    pub concavity_depth: f64,
+    /// Relative amplitude of the smooth roughness field.
+    pub roughness: f64,
+    /// Geodesic frequency of the grain mesh (20·k² triangles).
+    pub resolution: usize,
+    /// Scan points per grain (before outliers), noise sd along x, y, z (mm) and outlier share.
+    pub points: usize,
+    pub noise: [f64; 3],
+    pub outliers: f64,
+}
+
+impl Default for SynthOptions {
+    fn default() -> Self {
+        SynthOptions {
+            mean_dims: [29.6, 25.7, 21.6],
+            spread: 0.1,
+            planes: (10, 30),
+            concavities: (0, 3),
+            concavity_depth: 0.04,
+            roughness: 0.004,
+            resolution: 24,
+            points: 20_000,
+            noise: [0.02, 0.02, 0.05],
+            outliers: 0.002,
+        }
+    }
+}
+
+/// One synthetic grain: its mesh and scan in the same random pose.
+#[derive(Clone, Debug)]
+pub struct SynthGrain {
+    pub mesh: TriMesh,
+    pub scan: PointCloud,
+    /// The ellipsoid's full axes before cutting (mm).
+    pub ellipsoid_dims: [f64; 3],
+    pub planes: usize,
+}
+
+fn unit(rng: &mut ChaCha8Rng) -> Point3 {
+    loop {
+        let v: Point3 = [
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+        ];
+        if norm(v) > 1e-9 {
+            return normalize(v);
+        }
+    }
+}
+
+/// The per-grain random stream for (seed, index).
+pub fn stream(seed: u64, index: u64) -> ChaCha8Rng {
+    let mut r = ChaCha8Rng::seed_from_u64(seed);
+    r.set_stream(index);
+    r
+}
+
+/// Grain `index` of the population `seed`.
+pub fn grain(seed: u64, index: u64, o: &SynthOptions) -> Result<SynthGrain> {
+    if o.resolution == 0
+        || o.resolution > 500
+        || o.points > 50_000_000
+        || o.planes.0 > o.planes.1
+        || o.concavities.0 > o.concavities.1
+    {
+        return Err(GkError::InvalidArgument(
+            "synthetic grain options out of range".into(),
+        ));
+    }
+    let mut rng = stream(seed, index);
+    // Plane cuts remove about 10 % of each extent: scale the ellipsoid up to keep the mean dims.
+    let axes: [f64; 3] = o.mean_dims.map(|d| {
+        let z: f64 = rng.sample(StandardNormal);
+        0.5 * 1.1 * d * (1.0 + o.spread * z).max(0.5)
+    });
+    let mut axes = axes;
+    axes.sort_by(|a, b| b.total_cmp(a));
+    let [a, b, c] = axes;
+    let support = |n: Point3| ((a * n[0]).powi(2) + (b * n[1]).powi(2) + (c * n[2]).powi(2)).sqrt();
+    let m = rng.gen_range(o.planes.0..=o.planes.1);
+    let planes: Vec<(Point3, f64)> = (0..m)
+        .map(|_| {
+            let n = unit(&mut rng);
+            (n, support(n) * rng.gen_range(0.72..0.96))
+        })
+        .collect();
+    let k = rng.gen_range(o.concavities.0..=o.concavities.1);
+    let dents: Vec<(Point3, f64, f64)> = (0..k)
+        .map(|_| {
+            (
+                unit(&mut rng),
+                o.concavity_depth * rng.gen_range(0.5..1.0),
+                rng.gen_range(0.2..0.4),
+            )
+        })
+        .collect();
+    let waves: Vec<(Point3, f64, f64)> = (0..16)
+        .map(|_| {
+            (
+                scale(unit(&mut rng), rng.gen_range(4.0..9.0)),
+                rng.gen_range(0.0..std::f64::consts::TAU),
+                rng.gen_range(0.5..1.0),
+            )
+        })
+        .collect();
+    let radius = |u: Point3| {
+        let mut r = 1.0 / ((u[0] / a).powi(2) + (u[1] / b).powi(2) + (u[2] / c).powi(2)).sqrt();
+        for &(n, d) in &planes {
+            let un = dot(u, n);
+            if un > 0.0 {
+                r = r.min(d / un);
+            }
+        }
+        for &(n, depth, w) in &dents {
+            let ang = dot(u, n).clamp(-1.0, 1.0).acos();
+            r *= 1.0 - depth * (-(ang * ang) / (2.0 * w * w)).exp();
+        }
+        let rough: f64 = waves
+            .iter()
+            .map(|&(kv, ph, amp)| amp * (dot(kv, u) + ph).cos())
+            .sum::<f64>()
+            / 16f64.sqrt();
+        r * (1.0 + o.roughness * rough)
+    };
+    let (dirs, faces) = geodesic_sphere(o.resolution).into_parts();
+    let local: Vec<Point3> = dirs.iter().map(|&u| scale(u, radius(u))).collect();
+    // Random pose: a uniform rotation (unit quaternion) and a translation of up to 100 mm.
+    let q = {
+        let v = [
+            rng.sample::<f64, _>(StandardNormal),
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+        ];
+        let n = (v.iter().map(|x| x * x).sum::<f64>()).sqrt();
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            v[0] / n,
+            v[1] / n,
+            v[2] / n,
+            v[3] / n,
+        ))
+    };
+    let shift: Point3 = [0, 1, 2].map(|_| rng.gen_range(-100.0..100.0));
+    let pose = |p: Point3| {
+        let r = q * nalgebra::Vector3::new(p[0], p[1], p[2]);
+        [r[0] + shift[0], r[1] + shift[1], r[2] + shift[2]]
+    };
+    let mesh = TriMesh::new(local.iter().map(|&p| pose(p)).collect(), faces)?;
+    let scan = sample_scan(&mesh, o, &mut rng)?;
+    Ok(SynthGrain {
+        mesh,
+        scan,
+        ellipsoid_dims: [2.0 * a, 2.0 * b, 2.0 * c],
+        planes: m,
+    })
+}
+
+/// Area-uniform surface points with anisotropic noise, plus outliers in the enlarged bounding box.
+fn sample_scan(mesh: &TriMesh, o: &SynthOptions, rng: &mut ChaCha8Rng) -> Result<PointCloud> {
+    let areas: Vec<f64> = (0..mesh.face_count())
+        .map(|f| {
+            let [a, b, c] = mesh.triangle(f);
+            0.5 * norm(crate::geometry::vector::triangle_normal(a, b, c))
+        })
+        .collect();
+    let mut cdf = Vec::with_capacity(areas.len());
+    let mut acc = 0.0;
+    for a in &areas {
+        acc += a;
+        cdf.push(acc);
+    }
+    let mut pts = Vec::with_capacity(o.points + (o.points as f64 * o.outliers) as usize + 1);
+    for _ in 0..o.points {
+        let x = rng.gen_range(0.0..acc);
+        let f = cdf.partition_point(|&c| c < x).min(areas.len() - 1);
+        let [a, b, c] = mesh.triangle(f);
+        let (mut s, mut t): (f64, f64) = (rng.gen(), rng.gen());
+        if s + t > 1.0 {
+            (s, t) = (1.0 - s, 1.0 - t);
+        }
+        let p = [0, 1, 2].map(|k| {
+            a[k] + s * (b[k] - a[k])
+                + t * (c[k] - a[k])
+                + o.noise[k] * rng.sample::<f64, _>(StandardNormal)
+        });
+        pts.push(p);
+    }
+    let (lo, hi) = mesh.bounding_box().expect("non-empty mesh");
+    let n_out = (o.points as f64 * o.outliers).round() as usize;
+    for _ in 0..n_out {
+        pts.push([0, 1, 2].map(|k| {
+            let pad = 0.2 * (hi[k] - lo[k]);
+            rng.gen_range(lo[k] - pad..hi[k] + pad)
+        }));
+    }
+    PointCloud::new(pts)
+}
+
+/// Grains 0..n of the population `seed`, in parallel (each from its own stream).
+pub fn population(n: usize, seed: u64, o: &SynthOptions) -> Result<Vec<SynthGrain>> {
+    (0..n as u64)
+        .into_par_iter()
+        .map(|i| grain(seed, i, o))
+        .collect()
+}
