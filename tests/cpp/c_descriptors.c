@@ -1,19 +1,9 @@
 /* C11 test of the descriptor API: a box, a sampled cube, and the KS test. */
-#include <grainkit.h>
+#include "check.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-
-static int failures = 0;
-#define CHECK(cond)                                                                       \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
-      fprintf(stderr, "%s:%d: CHECK failed: %s (last error: %s)\n", __FILE__, __LINE__, #cond, \
-              gk_last_error());                                                           \
-      failures++;                                                                         \
-    }                                                                                     \
-  } while (0)
 
 int main(void) {
   /* A 3 x 2 x 1 box, rotated 30 degrees about z. */
@@ -81,10 +71,5 @@ int main(void) {
   free(labels);
   free(classes);
   gk_mesh_free(box);
-  if (failures) {
-    fprintf(stderr, "c_descriptors: %d failure(s)\n", failures);
-    return 1;
-  }
-  printf("c_descriptors: descriptor API checks passed\n");
-  return 0;
+  return finish("c_descriptors");
 }

@@ -1,20 +1,10 @@
 /* C11 test of the POD API: fit, info, epsilon, reconstruct, project, save/load, misuse. */
-#include <grainkit.h>
+#include "check.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int failures = 0;
-#define CHECK(cond)                                                                       \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
-      fprintf(stderr, "%s:%d: CHECK failed: %s (last error: %s)\n", __FILE__, __LINE__, #cond, \
-              gk_last_error());                                                           \
-      failures++;                                                                         \
-    }                                                                                     \
-  } while (0)
 
 enum { N = 30, D = 100 };
 
@@ -64,10 +54,5 @@ int main(void) {
   gk_pod_free(m);
   gk_pod_free(back);
   gk_pod_free(NULL);
-  if (failures) {
-    fprintf(stderr, "c_pod: %d failure(s)\n", failures);
-    return 1;
-  }
-  printf("c_pod: POD API checks passed\n");
-  return 0;
+  return finish("c_pod");
 }

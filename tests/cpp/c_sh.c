@@ -1,20 +1,10 @@
 /* C11 test of the spherical-harmonic API on a real NIST particle. Usage: c_sh DATA_DIR */
-#include <grainkit.h>
+#include "check.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int failures = 0;
-#define CHECK(cond)                                                                       \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
-      fprintf(stderr, "%s:%d: CHECK failed: %s (last error: %s)\n", __FILE__, __LINE__, #cond, \
-              gk_last_error());                                                           \
-      failures++;                                                                         \
-    }                                                                                     \
-  } while (0)
 
 int main(int argc, char **argv) {
   if (argc < 2) return 2;
@@ -87,10 +77,5 @@ int main(int argc, char **argv) {
   gk_sh_free(fitted);
   gk_sh_free(NULL);
   gk_mesh_free(arc);
-  if (failures) {
-    fprintf(stderr, "c_sh: %d failure(s)\n", failures);
-    return 1;
-  }
-  printf("c_sh: spherical-harmonic API checks passed\n");
-  return 0;
+  return finish("c_sh");
 }

@@ -1,21 +1,11 @@
 /* Plain C11 smoke test of the grainkit C API: read, report, mass properties, two-call
  * arrays, write, hull. Usage: c_smoke DATA_DIR */
-#include <grainkit.h>
+#include "check.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int failures = 0;
-#define CHECK(cond)                                                                   \
-  do {                                                                                \
-    if (!(cond)) {                                                                    \
-      fprintf(stderr, "%s:%d: CHECK failed: %s (last error: %s)\n", __FILE__, __LINE__, \
-              #cond, gk_last_error());                                                \
-      failures++;                                                                     \
-    }                                                                                 \
-  } while (0)
 
 int main(int argc, char **argv) {
   if (argc < 2) {
@@ -92,10 +82,5 @@ int main(int argc, char **argv) {
   gk_mesh_free(back);
   gk_mesh_free(hull);
   gk_cloud_free(cloud);
-  if (failures) {
-    fprintf(stderr, "c_smoke: %d failure(s)\n", failures);
-    return 1;
-  }
-  printf("c_smoke: all checks passed (grainkit %s)\n", gk_version());
-  return 0;
+  return finish("c_smoke");
 }
