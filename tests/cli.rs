@@ -18,6 +18,12 @@ fn data(name: &str) -> String {
         .into_owned()
 }
 
+/// The SH surface of NIST particle IN-coarse-anm-`name`.
+fn nist_surface(name: &str) -> grainkit::sh::eval::ShSurface {
+    let anm = data(&format!("nist-anm/IN-coarse-anm-{name}.dat"));
+    grainkit::sh::eval::ShSurface::new(grainkit::sh::anm::read(anm).unwrap())
+}
+
 #[test]
 fn info_json_has_every_key() {
     let out = grainkit(&["info", &data("trimesh_box.stl"), "--json"]);
@@ -252,8 +258,7 @@ fn describe_and_compare() {
     std::fs::create_dir_all(&a).unwrap();
     std::fs::create_dir_all(&b).unwrap();
     for name in ["00005", "00013", "00025", "00032"] {
-        let anm = data(&format!("nist-anm/IN-coarse-anm-{name}.dat"));
-        let s = grainkit::sh::eval::ShSurface::new(grainkit::sh::anm::read(&anm).unwrap());
+        let s = nist_surface(name);
         let dense = grainkit::sh::mesh::dense_mesh(&s, 12).unwrap();
         grainkit::mesh::io::write_mesh(a.join(format!("{name}.ply")), &dense, &Default::default())
             .unwrap();
@@ -369,9 +374,7 @@ fn pod_fit_info_reconstruct() {
     let meshes = dir.path().join("meshes");
     std::fs::create_dir_all(&meshes).unwrap();
     for name in ["00005", "00013", "00025", "00032", "00049", "00066"] {
-        let anm = data(&format!("nist-anm/IN-coarse-anm-{name}.dat"));
-        let s = grainkit::sh::eval::ShSurface::new(grainkit::sh::anm::read(&anm).unwrap());
-        let m = grainkit::sh::mesh::dense_mesh(&s, 16).unwrap();
+        let m = grainkit::sh::mesh::dense_mesh(&nist_surface(name), 16).unwrap();
         grainkit::mesh::io::write_mesh(meshes.join(format!("{name}.ply")), &m, &Default::default())
             .unwrap();
     }

@@ -70,7 +70,8 @@ fn global_descriptors_of_analytic_solids() {
         .unwrap()
         .volume;
     assert!((dd.convexity - dd.volume / hull_v).abs() < 1e-15 && dd.convexity < 1.0);
-    assert!(sphericity(1.0, 4.835975862049408) - 1.0 < 1e-12);
+    // The sphere of unit volume has area π^{1/3} 6^{2/3}: sphericity exactly 1.
+    assert!((sphericity(1.0, PI.cbrt() * 6f64.powf(2.0 / 3.0)) - 1.0).abs() < 1e-14);
 }
 
 #[test]

@@ -53,3 +53,13 @@ pub fn normalize(a: Point3) -> Point3 {
 pub fn triangle_normal(a: Point3, b: Point3, c: Point3) -> Point3 {
     cross(sub(b, a), sub(c, a))
 }
+
+/// Solid angle subtended at the origin by the triangle (a, b, c), signed by orientation
+/// (positive when abc is counter-clockwise seen from the origin's outside), by Van Oosterom &
+/// Strackee's formula; the vectors need not be unit.
+pub fn solid_angle(a: Point3, b: Point3, c: Point3) -> f64 {
+    let (la, lb, lc) = (norm(a), norm(b), norm(c));
+    let num = dot(a, cross(b, c));
+    let den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+    2.0 * num.atan2(den)
+}

@@ -149,15 +149,12 @@ pub fn samples_from_mesh(
     mesh: &crate::mesh::TriMesh,
     center: crate::mesh::Point3,
 ) -> (Vec<[f64; 2]>, Vec<f64>, Vec<f64>) {
-    use crate::geometry::vector::{cross, dot, norm, sub};
+    use crate::geometry::vector::{norm, solid_angle, sub};
     let rel: Vec<_> = mesh.vertices().iter().map(|&p| sub(p, center)).collect();
     let mut w = vec![0.0; rel.len()];
     for t in mesh.faces() {
         let [a, b, c] = t.map(|i| rel[i as usize]);
-        let (la, lb, lc) = (norm(a), norm(b), norm(c));
-        let num = dot(a, cross(b, c));
-        let den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
-        let omega = 2.0 * num.atan2(den);
+        let omega = solid_angle(a, b, c);
         for &i in t {
             w[i as usize] += omega / 3.0;
         }

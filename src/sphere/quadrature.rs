@@ -7,7 +7,7 @@
 
 use crate::error::{GkError, Result};
 use crate::geometry::hull::convex_hull;
-use crate::geometry::vector::{cross, dot, normalize, sub};
+use crate::geometry::vector::{cross, normalize, solid_angle, sub};
 use crate::mesh::halfedge::VertexStar;
 use crate::mesh::{Point3, TriMesh};
 
@@ -18,13 +18,6 @@ pub struct Quadrature {
     pub weights: Vec<f64>,
     /// Outward triangles over `directions` (indices into it).
     pub triangles: Vec<[u32; 3]>,
-}
-
-/// Solid angle of the spherical triangle (a, b, c) of unit vectors, signed by orientation.
-fn solid_angle(a: Point3, b: Point3, c: Point3) -> f64 {
-    let num = dot(a, cross(b, c));
-    let den = 1.0 + dot(a, b) + dot(b, c) + dot(c, a);
-    2.0 * num.atan2(den)
 }
 
 /// The triangulation and Voronoi weights of unit `directions` (every direction must be a
