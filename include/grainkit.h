@@ -277,6 +277,59 @@ typedef struct {
   double principal_axes[9];
 } gk_mass_properties;
 
+/**
+ * Scan preprocessing options (`gk_scan_options_default` fills the defaults).
+ */
+typedef struct {
+  /**
+   * Statistical outlier removal: neighbours k (0 skips the removal) and the ratio α of the
+   * rule "mean k-NN distance > μ + α·σ".
+   */
+  size_t outlier_neighbours;
+  double outlier_std_ratio;
+  /**
+   * Radial binning: target points per bin, geodesic frequency bounds, centre updates at
+   * most, and the 1-ring median filter.
+   */
+  double points_per_bin;
+  size_t min_frequency;
+  size_t max_frequency;
+  size_t max_iterations;
+  bool median_filter;
+  /**
+   * Coverage check on a coarser sphere of `coverage_points_per_bin` points per bin: the
+   * largest hole (connected unseen bins) allowed, as a fraction of its bins; a larger one
+   * is a partial scan (`GK_ERR_DEGENERATE`).
+   */
+  double coverage_points_per_bin;
+  double max_hole_fraction;
+} gk_scan_options;
+
+/**
+ * What `gk_cloud_reconstruct` did.
+ */
+typedef struct {
+  size_t points_in;
+  size_t outliers_removed;
+  /**
+   * Bins (= vertices of the reconstructed mesh) and those no point fell into.
+   */
+  size_t bins;
+  size_t empty_bins;
+  /**
+   * Bins of the coverage sphere and the largest connected set of unseen ones.
+   */
+  size_t coverage_bins;
+  size_t largest_hole;
+  size_t iterations;
+  /**
+   * Centre of mass of the reconstructed surface, and its principal axes (rows).
+   */
+  double centre_of_mass[3];
+  double principal_axes[9];
+  double volume;
+} gk_scan_report;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -502,6 +555,42 @@ gk_status gk_pod_reconstruct(const gk_pod_model *model, size_t grain, size_t k, 
  * (r = min(n, d) doubles).
  */
 gk_status gk_pod_project(const gk_pod_model *model, const double *radii, double *coefficients);
+
+/**
+ * Fills `*out` with the default options (k = 16, α = 2, 4 points per bin, frequency 4..64,
+ * 4 centre updates, median filter on, holes up to 2 % of
+ * the bins of a 16-points-per-bin coverage sphere).
+ */
+gk_status gk_scan_options_default(gk_scan_options *out);
+
+/**
+ * Preprocesses a scan: statistical outlier removal, then radial-binning reconstruction of
+ * the closed surface of a star-shaped grain, in the scan's pose. `options` may be NULL
+ * (defaults), `report` may be NULL. `*out` receives a new mesh (free with `gk_mesh_free`).
+ */
+gk_status gk_cloud_reconstruct(const gk_cloud *cloud,
+                               const gk_scan_options *options,
+                               gk_mesh **out,
+                               gk_scan_report *report);
+
+/**
+ * `n` isotropic unit directions by Riesz-energy repulsion (deterministic; seed 000 uses
+ * n ≈ 800) into `directions` (3n doubles), and their spherical Voronoi areas (sum 4π) into
+ * `weights` (n doubles; may be NULL).
+ */
+gk_status gk_sphere_directions(size_t n, double *directions, double *weights);
+
+/**
+ * Radii of a closed mesh along `n` unit `directions` of its principal frame, about its
+ * centre of mass (seed 000 §2): one row of the POD radii matrix, into `radii` (n doubles).
+ * `multi_hit_rays` (may be NULL) receives the rays that crossed the surface more than once
+ * (not star-shaped there; the outermost hit is kept).
+ */
+gk_status gk_mesh_principal_radii(const gk_mesh *mesh,
+                                  const double *directions,
+                                  size_t n,
+                                  double *radii,
+                                  size_t *multi_hit_rays);
 
 /**
  * Reads a NIST `anm` file (lines `n m Re Im`), checking completeness and the conjugate

@@ -21,6 +21,7 @@ pub mod ffi;
 pub mod geometry;
 pub mod mesh;
 pub mod pod;
+pub mod scan;
 pub mod sh;
 pub mod sphere;
 pub mod synth;

@@ -488,3 +488,126 @@ fn synth_then_pod_fit() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["grains"], 8);
 }
+
+#[test]
+fn scan_clean_and_pod_fit_from_scans() {
+    let dir = tempfile::tempdir().unwrap();
+    let pop = dir.path().join("pop");
+    let p = pop.to_str().unwrap();
+    let out = grainkit(&[
+        "synth",
+        "--grains",
+        "6",
+        "--seed",
+        "4",
+        "--points",
+        "8000",
+        "--resolution",
+        "16",
+        "--out",
+        p,
+    ]);
+    assert!(out.status.success());
+    let clean = dir.path().join("clean");
+    let out = grainkit(&[
+        "scan",
+        "clean",
+        p,
+        "--out",
+        clean.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(rows.as_array().unwrap().len(), 6);
+    for (i, r) in rows.as_array().unwrap().iter().enumerate() {
+        assert_eq!(r["points"], 8016);
+        assert!(r["outliers_removed"].as_u64().unwrap() >= 5, "{r}");
+        // The written mesh is closed, centred on its centre of mass, in its principal frame,
+        // and has the volume of the grain the scan was taken of (within 1 %).
+        let m = grainkit::mesh::io::read_mesh(clean.join(format!("grain_{i:05}.ply"))).unwrap();
+        let mp = grainkit::mass_properties(&m).unwrap();
+        assert!(
+            mp.centroid.iter().all(|x| x.abs() < 1e-9),
+            "{:?}",
+            mp.centroid
+        );
+        assert!(mp.inertia[0][1].abs() < 1e-6 * mp.inertia[0][0]);
+        let truth = grainkit::mesh::io::read_mesh(pop.join(format!("grain_{i:05}.ply"))).unwrap();
+        let tv = grainkit::mass_properties(&truth).unwrap().volume;
+        assert!((mp.volume / tv - 1.0).abs() < 0.01, "{} vs {tv}", mp.volume);
+    }
+    let fit = |extra: &[&str], name: &str| -> serde_json::Value {
+        let model = dir.path().join(name);
+        let mut args = vec!["pod", "fit", p, "--directions", "200", "--out"];
+        args.push(model.to_str().unwrap());
+        args.push("--json");
+        args.extend_from_slice(extra);
+        let out = grainkit(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let from_meshes = fit(&[], "meshes.gkpod");
+    let from_scans = fit(&["--scans"], "scans.gkpod");
+    assert_eq!(from_scans["grains"], 6);
+    let (a, b) = (
+        from_meshes["delta1"].as_f64().unwrap(),
+        from_scans["delta1"].as_f64().unwrap(),
+    );
+    assert!(
+        (a / b - 1.0).abs() < 0.1,
+        "δ1 from meshes {a}, from scans {b}"
+    );
+    // A scan given as a file, and a scan that is not one grain's closed view.
+    let one = pop.join("grain_00000.xyz");
+    let out = grainkit(&[
+        "pod",
+        "fit",
+        one.to_str().unwrap(),
+        one.to_str().unwrap(),
+        "--out",
+        dir.path().join("two.gkpod").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let half = dir.path().join("half.xyz");
+    let c = grainkit::mesh::io::read_cloud(&one).unwrap();
+    let xmid = {
+        let (lo, hi) = c.bounding_box().unwrap();
+        0.5 * (lo[0] + hi[0])
+    };
+    let half_pts: Vec<_> = c
+        .points()
+        .iter()
+        .filter(|q| q[0] > xmid + 3.0)
+        .copied()
+        .collect();
+    grainkit::mesh::io::write_cloud(
+        &half,
+        &grainkit::PointCloud::new(half_pts).unwrap(),
+        &Default::default(),
+    )
+    .unwrap();
+    let out = grainkit(&[
+        "scan",
+        "clean",
+        half.to_str().unwrap(),
+        "--out",
+        clean.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("half.xyz") && err.contains("partial"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1);
+}

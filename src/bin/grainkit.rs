@@ -106,10 +106,16 @@ enum Command {
         /// Geodesic frequency of the meshes (20·k² triangles).
         #[arg(long, default_value_t = 24)]
         resolution: usize,
+        /// Relative standard deviation of the ellipsoid's semi-axes.
+        #[arg(long, default_value_t = grainkit::synth::SynthOptions::default().spread)]
+        spread: f64,
         #[arg(long, short)]
         out: PathBuf,
     },
-    /// POD shape models (seed 000 §2): fit from grain meshes, inspect, reconstruct.
+    /// Scan preprocessing: outlier removal, surface reconstruction, principal frame.
+    #[command(subcommand)]
+    Scan(ScanCommand),
+    /// POD shape models (seed 000 §2): fit from grain meshes or scans, inspect, reconstruct.
     #[command(subcommand)]
     Pod(PodCommand),
     /// Spherical-harmonic grains: meshes from anm files, fits of meshes.
@@ -155,16 +161,83 @@ enum ShCommand {
     },
 }
 
+/// How point-cloud scans become closed surfaces.
+#[derive(clap::Args, Clone)]
+struct ScanArgs {
+    /// Neighbours of the statistical outlier rule (k-NN mean distance).
+    #[arg(long, default_value_t = 16)]
+    outlier_neighbours: usize,
+    /// Points whose mean neighbour distance exceeds μ + RATIO·σ are outliers.
+    #[arg(long, default_value_t = 2.0)]
+    outlier_std_ratio: f64,
+    /// Skip outlier removal.
+    #[arg(long)]
+    no_outlier_removal: bool,
+    /// Target points per radial bin (sets the reconstruction's resolution).
+    #[arg(long, default_value_t = 4.0)]
+    points_per_bin: f64,
+    /// Largest unseen region (connected empty bins) to fill, as a fraction of the bins; a
+    /// larger one rejects the scan as partial.
+    #[arg(long, default_value_t = 0.02)]
+    max_hole_fraction: f64,
+}
+
+impl ScanArgs {
+    fn options(&self) -> grainkit::scan::ScanOptions {
+        use grainkit::scan::{OutlierOptions, RadialOptions, ScanOptions};
+        ScanOptions {
+            outliers: (!self.no_outlier_removal).then_some(OutlierOptions {
+                neighbours: self.outlier_neighbours,
+                std_ratio: self.outlier_std_ratio,
+            }),
+            radial: RadialOptions {
+                points_per_bin: self.points_per_bin,
+                max_hole_fraction: self.max_hole_fraction,
+                ..Default::default()
+            },
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum ScanCommand {
+    /// Clean point-cloud scans and reconstruct each grain's closed surface, centred on its
+    /// centre of mass and turned to its principal axes (one mesh per scan in OUT).
+    Clean {
+        #[arg(required = true)]
+        scans: Vec<PathBuf>,
+        #[arg(long, short)]
+        out: PathBuf,
+        /// Mesh format of the outputs.
+        #[arg(long, default_value = "ply")]
+        format: String,
+        /// Keep the scan's pose instead of moving to the principal frame.
+        #[arg(long)]
+        keep_pose: bool,
+        #[command(flatten)]
+        scan: ScanArgs,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
 #[derive(Subcommand)]
 enum PodCommand {
-    /// Fit a model to closed grain meshes (files or directories of them): each is centred on
-    /// its centre of mass, turned to its principal axes and sampled by rays on d directions.
+    /// Fit a model to grains: closed meshes or point-cloud scans (.xyz, or PLY without faces;
+    /// cleaned and reconstructed as `scan clean` does), files or directories. Each grain is
+    /// centred on its centre of mass, turned to its principal axes and sampled by rays on d
+    /// directions.
     Fit {
         #[arg(required = true)]
         inputs: Vec<PathBuf>,
         /// Number of isotropic directions (Riesz repulsion).
         #[arg(long, default_value_t = 800)]
         directions: usize,
+        /// Take the scans (.xyz) of directories instead of their meshes.
+        #[arg(long)]
+        scans: bool,
+        #[command(flatten)]
+        scan: ScanArgs,
         #[arg(long, short)]
         out: PathBuf,
         #[arg(long)]
@@ -282,17 +355,20 @@ fn run(cmd: Command) -> Result<(), GkError> {
         Command::Demo { out, json } => demo(&out, json)?,
         Command::Sh(cmd) => sh(cmd)?,
         Command::Pod(cmd) => pod(cmd)?,
+        Command::Scan(cmd) => scan(cmd)?,
         Command::Synth {
             grains,
             seed,
             points,
             resolution,
+            spread,
             out,
         } => {
             use rayon::prelude::*;
             let o = grainkit::synth::SynthOptions {
                 points,
                 resolution,
+                spread,
                 ..Default::default()
             };
             std::fs::create_dir_all(&out).map_err(|e| GkError::Io {
@@ -510,23 +586,137 @@ fn print_csv(rows: &[Value]) {
 }
 
 /// Mesh files (by extension) directly in a directory, sorted.
-fn mesh_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
+/// A progress bar (hidden when stderr is not a terminal, as indicatif does by default).
+fn progress(n: usize) -> indicatif::ProgressBar {
+    indicatif::ProgressBar::new(n as u64)
+}
+
+/// Is this file a point cloud (XYZ, or a PLY without faces)?
+fn is_cloud_file(path: &Path) -> Result<bool, GkError> {
+    Ok(match Format::from_path(path)? {
+        Format::Xyz => true,
+        Format::Ply => grainkit::mesh::io::ply::face_count(path)? == 0,
+        _ => false,
+    })
+}
+
+/// The closed surface of a grain file: a mesh as read, or a scan preprocessed.
+fn grain_surface(path: &Path, o: &grainkit::scan::ScanOptions) -> Result<TriMesh, GkError> {
+    if is_cloud_file(path)? {
+        Ok(grainkit::scan::preprocess(&read_cloud(path)?, o)?.mesh)
+    } else {
+        read_mesh(path)
+    }
+}
+
+/// The .xyz scans of a directory, sorted.
+fn scan_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
+    dir_files(dir, |f| f == Format::Xyz, ".xyz scans")
+}
+
+/// The files of a directory whose format `want` accepts, sorted; none is an error.
+fn dir_files(
+    dir: &Path,
+    want: impl Fn(Format) -> bool,
+    what: &str,
+) -> Result<Vec<PathBuf>, GkError> {
     let rd = std::fs::read_dir(dir).map_err(|e| GkError::Io {
         path: dir.to_path_buf(),
         source: e,
     })?;
     let mut v: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| matches!(Format::from_path(p), Ok(f) if f != Format::Xyz))
+        .filter(|p| matches!(Format::from_path(p), Ok(f) if want(f)))
         .collect();
     v.sort();
     if v.is_empty() {
         return Err(GkError::InvalidArgument(format!(
-            "{}: no mesh files",
+            "{}: no {what}",
             dir.display()
         )));
     }
     Ok(v)
+}
+
+fn scan(cmd: ScanCommand) -> Result<(), GkError> {
+    use rayon::prelude::*;
+    match cmd {
+        ScanCommand::Clean {
+            scans,
+            out,
+            format,
+            keep_pose,
+            scan,
+            json,
+        } => {
+            let mut files = Vec::new();
+            for p in &scans {
+                if p.is_dir() {
+                    files.extend(scan_files(p)?);
+                } else {
+                    files.push(p.clone());
+                }
+            }
+            std::fs::create_dir_all(&out).map_err(|e| GkError::Io {
+                path: out.clone(),
+                source: e,
+            })?;
+            let so = scan.options();
+            let bar = progress(files.len());
+            let rows: Vec<Result<Value, GkError>> = files
+                .par_iter()
+                .map(|f| {
+                    let r = (|| {
+                        let p = grainkit::scan::preprocess(&read_cloud(f)?, &so)?;
+                        let mesh = if keep_pose {
+                            p.mesh.clone()
+                        } else {
+                            grainkit::scan::align::to_frame(
+                                &p.mesh,
+                                p.mass.centroid,
+                                &p.mass.principal_axes,
+                            )?
+                        };
+                        let stem = f.file_stem().map_or("scan".into(), |s| s.to_string_lossy());
+                        let dest = out.join(format!("{stem}.{format}"));
+                        write_mesh(&dest, &mesh, &WriteOptions::default())?;
+                        let rec = &p.reconstruction;
+                        Ok(json!({"scan": f.display().to_string(), "mesh": dest.display().to_string(),
+                            "points": p.points_in, "outliers_removed": p.outliers_removed,
+                            "bins": rec.bins, "empty_bins": rec.empty_bins, "coverage_bins": rec.coverage_bins,
+                            "largest_hole": rec.largest_hole,
+                            "iterations": rec.iterations,
+                            "volume": p.mass.volume, "area": p.mass.area,
+                            "centre_of_mass": p.mass.centroid, "principal_axes": p.mass.principal_axes}))
+                    })()
+                    .map_err(|e: GkError| GkError::InvalidArgument(format!("{}: {e}", f.display())));
+                    bar.inc(1);
+                    r
+                })
+                .collect();
+            bar.finish_and_clear();
+            let rows: Vec<Value> = rows.into_iter().collect::<Result<_, _>>()?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&rows).expect("json"));
+            } else {
+                for r in &rows {
+                    println!(
+                        "{} -> {}: {} points, {} outliers removed, volume {:.4}",
+                        r["scan"].as_str().unwrap_or(""),
+                        r["mesh"].as_str().unwrap_or(""),
+                        r["points"],
+                        r["outliers_removed"],
+                        r["volume"].as_f64().unwrap_or(f64::NAN)
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn mesh_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
+    dir_files(dir, |f| f != Format::Xyz, "mesh files")
 }
 
 fn compare(a: &Path, b: &Path, as_json: bool) -> Result<(), GkError> {
@@ -573,6 +763,8 @@ fn pod(cmd: PodCommand) -> Result<(), GkError> {
         PodCommand::Fit {
             inputs,
             directions,
+            scans,
+            scan,
             out,
             json,
         } => {
@@ -584,17 +776,22 @@ fn pod(cmd: PodCommand) -> Result<(), GkError> {
             let mut files = Vec::new();
             for p in &inputs {
                 if p.is_dir() {
-                    files.extend(mesh_files(p)?);
+                    files.extend(if scans {
+                        scan_files(p)?
+                    } else {
+                        mesh_files(p)?
+                    });
                 } else {
                     files.push(p.clone());
                 }
             }
+            let so = scan.options();
             let q = voronoi_quadrature(&repulsion(directions, 100))?;
-            let bar = indicatif::ProgressBar::new(files.len() as u64);
+            let bar = progress(files.len());
             let samples: Vec<Result<(Vec<f64>, usize), GkError>> = files
                 .par_iter()
                 .map(|f| {
-                    let r = read_mesh(f)
+                    let r = grain_surface(f, &so)
                         .and_then(|m| principal_radii(&m, &q.directions))
                         .map(|s| (s.radii, s.multi_hit_rays))
                         .map_err(|e| GkError::InvalidArgument(format!("{}: {e}", f.display())));

@@ -22,6 +22,7 @@ pub mod descriptors;
 pub mod mesh;
 pub mod panic;
 pub mod pod;
+pub mod scan;
 pub mod sh;
 pub mod status;
 pub mod version;

@@ -87,6 +87,25 @@ pub(crate) fn slice<'a, T>(
     Ok(unsafe { std::slice::from_raw_parts(p, len) })
 }
 
+/// A mutable slice over `len` caller-allocated elements at `p`; NULL only when `len` is 0.
+pub(crate) fn slice_mut<'a, T>(
+    p: *mut T,
+    len: usize,
+    name: &'static str,
+) -> Result<&'a mut [T], FfiError> {
+    if len == 0 {
+        return Ok(&mut []);
+    }
+    if p.is_null() {
+        return Err(FfiError::Null(name));
+    }
+    if len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(invalid(format!("{name}: length {len} is absurd")));
+    }
+    // SAFETY: non-null, and the caller promises `len` writable elements used by no one else.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, len) })
+}
+
 /// A file path from a NUL-terminated C string (bytes taken as-is on Unix).
 pub(crate) fn path(p: *const c_char, name: &'static str) -> Result<PathBuf, FfiError> {
     if p.is_null() {

@@ -1,12 +1,15 @@
 //! A static 3D k-d tree for k-nearest-neighbour queries: points reordered into a balanced
 //! tree by median splits on the axis of largest spread (implicit layout, no pointers), and a
 //! depth-first search that keeps the k best in a small sorted buffer. Ties in distance are
-//! broken by point index, so results are deterministic.
+//! broken by point index, so results are deterministic. The points are stored in tree order so
+//! that a search touches contiguous memory; [`KdTree::tree_order`] lets callers issue queries
+//! in that order too, which keeps consecutive searches in cache.
 
 use super::vector::sub;
 use crate::mesh::Point3;
 
 pub struct KdTree {
+    /// The points in tree order: `points[i]` is input point `order[i]`.
     points: Vec<Point3>,
     /// Tree order: `order[i]` is the input index of the i-th node of the implicit tree.
     order: Vec<u32>,
@@ -22,10 +25,15 @@ impl KdTree {
         let mut axis = vec![0u8; points.len()];
         build(points, &mut order, &mut axis, 0);
         KdTree {
-            points: points.to_vec(),
+            points: order.iter().map(|&i| points[i as usize]).collect(),
             order,
             axis,
         }
+    }
+
+    /// Input indices in tree order (spatially coherent: neighbours in it are near in space).
+    pub fn tree_order(&self) -> &[u32] {
+        &self.order
     }
 
     pub fn len(&self) -> usize {
@@ -39,35 +47,56 @@ impl KdTree {
     /// The `k` nearest points to `q` (itself included when `q` is a point of the set), as
     /// input indices sorted by distance, then by index.
     pub fn nearest(&self, q: Point3, k: usize) -> Vec<u32> {
-        let k = k.min(self.points.len());
-        let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
-        if k > 0 {
-            self.search(q, k, 0, self.points.len(), &mut best);
-        }
+        let mut best = Vec::with_capacity(k + 1);
+        self.nearest_into(q, k, &mut best);
         best.into_iter().map(|(_, i)| i).collect()
     }
 
-    fn search(&self, q: Point3, k: usize, lo: usize, hi: usize, best: &mut Vec<(f64, u32)>) {
+    /// The `k` nearest as (squared distance, input index) into `best` (cleared first), in the
+    /// order of [`KdTree::nearest`]; reusing `best` spares an allocation per query.
+    pub fn nearest_into(&self, q: Point3, k: usize, best: &mut Vec<(f64, u32)>) {
+        best.clear();
+        let k = k.min(self.points.len());
+        if k > 0 {
+            self.search(q, k, (0, self.points.len()), 0.0, &mut [0.0; 3], best);
+        }
+    }
+
+    /// Depth-first search of the subtree [lo, hi); `rd` is the squared distance from `q` to
+    /// the subtree's cell and `off` its per-axis offsets (Arya & Mount's incremental distance),
+    /// so a far child is entered only when its cell, not just its splitting plane, is near.
+    fn search(
+        &self,
+        q: Point3,
+        k: usize,
+        (lo, hi): (usize, usize),
+        rd: f64,
+        off: &mut [f64; 3],
+        best: &mut Vec<(f64, u32)>,
+    ) {
         if hi - lo <= LEAF {
-            for &i in &self.order[lo..hi] {
-                consider(best, k, dist2(q, self.points[i as usize]), i);
+            for j in lo..hi {
+                consider(best, k, dist2(q, self.points[j]), self.order[j]);
             }
             return;
         }
         let mid = (lo + hi) / 2;
         let ax = self.axis[mid] as usize;
-        let node = self.order[mid];
-        let p = self.points[node as usize];
-        consider(best, k, dist2(q, p), node);
+        let p = self.points[mid];
+        consider(best, k, dist2(q, p), self.order[mid]);
         let d = q[ax] - p[ax];
-        let (first, second) = if d < 0.0 {
+        let (near, far) = if d < 0.0 {
             ((lo, mid), (mid + 1, hi))
         } else {
             ((mid + 1, hi), (lo, mid))
         };
-        self.search(q, k, first.0, first.1, best);
-        if best.len() < k || d * d <= best[best.len() - 1].0 {
-            self.search(q, k, second.0, second.1, best);
+        self.search(q, k, near, rd, off, best);
+        let old = off[ax];
+        let rd_far = rd - old * old + d * d;
+        if best.len() < k || rd_far <= best[best.len() - 1].0 {
+            off[ax] = d;
+            self.search(q, k, far, rd_far, off, best);
+            off[ax] = old;
         }
     }
 }

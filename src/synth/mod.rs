@@ -3,7 +3,7 @@
 //! 21.6 mm with a relative spread) cut by 10–30 random planes (flat faces, sharp edges), with a
 //! few shallow concavities and a smooth roughness field; its radius along each direction of a
 //! geodesic sphere gives a closed, outward, star-shaped mesh. A scan samples the surface
-//! uniformly by area, adds anisotropic noise (larger along the scanner's z) and a few outliers,
+//! by area, denser on the faces that look up at the scanner, adds anisotropic noise (larger along the scanner's z) and a few outliers,
 //! and puts the grain in a random pose. Every grain has its own ChaCha8 stream derived from
 //! (seed, index), so populations do not depend on the thread count.
 
@@ -36,13 +36,16 @@ pub struct SynthOptions {
     pub points: usize,
     pub noise: [f64; 3],
     pub outliers: f64,
+    /// Scanner-like density: a face with unit normal n is sampled in proportion to its area ×
+    /// (1 + c·n_z), so faces seen from +z are denser (c = 0: area-uniform; c < 1).
+    pub density_contrast: f64,
 }
 
 impl Default for SynthOptions {
     fn default() -> Self {
         SynthOptions {
             mean_dims: [29.6, 25.7, 21.6],
-            spread: 0.1,
+            spread: 0.13,
             planes: (10, 30),
             concavities: (0, 3),
             concavity_depth: 0.04,
@@ -51,6 +54,7 @@ impl Default for SynthOptions {
             points: 20_000,
             noise: [0.02, 0.02, 0.05],
             outliers: 0.002,
+            density_contrast: 0.6,
         }
     }
 }
@@ -92,6 +96,7 @@ pub fn grain(seed: u64, index: u64, o: &SynthOptions) -> Result<SynthGrain> {
         || o.points > 50_000_000
         || o.planes.0 > o.planes.1
         || o.concavities.0 > o.concavities.1
+        || !(0.0..1.0).contains(&o.density_contrast)
     {
         return Err(GkError::InvalidArgument(
             "synthetic grain options out of range".into(),
@@ -185,12 +190,19 @@ pub fn grain(seed: u64, index: u64, o: &SynthOptions) -> Result<SynthGrain> {
     })
 }
 
-/// Area-uniform surface points with anisotropic noise, plus outliers in the enlarged bounding box.
+/// Surface points (density by area and [`SynthOptions::density_contrast`]) with anisotropic
+/// noise, plus outliers in the enlarged bounding box.
 fn sample_scan(mesh: &TriMesh, o: &SynthOptions, rng: &mut ChaCha8Rng) -> Result<PointCloud> {
     let areas: Vec<f64> = (0..mesh.face_count())
         .map(|f| {
             let [a, b, c] = mesh.triangle(f);
-            0.5 * norm(crate::geometry::vector::triangle_normal(a, b, c))
+            let n = crate::geometry::vector::triangle_normal(a, b, c);
+            let area2 = norm(n);
+            if area2 > 0.0 {
+                0.5 * area2 * (1.0 + o.density_contrast * n[2] / area2)
+            } else {
+                0.0
+            }
         })
         .collect();
     let mut cdf = Vec::with_capacity(areas.len());

@@ -444,6 +444,23 @@ pub fn read(path: &Path) -> Result<(TriMesh, PointCloud)> {
     Ok((mesh, cloud))
 }
 
+/// The number of faces a PLY file declares (0 for a point cloud), from its header only.
+pub fn face_count(path: &Path) -> Result<usize> {
+    use std::io::Read;
+    let f = std::fs::File::open(path).map_err(|e| GkError::io(path, e))?;
+    let mut head = Vec::new();
+    // A header longer than 1 MiB is reported as one without 'end_header'.
+    f.take(1 << 20)
+        .read_to_end(&mut head)
+        .map_err(|e| GkError::io(path, e))?;
+    let h = parse_header(path, &head)?;
+    Ok(h.elements
+        .iter()
+        .filter(|e| e.name == "face")
+        .map(|e| e.count)
+        .sum())
+}
+
 /// Writes vertices (double) and triangles; binary little-endian unless `ascii`.
 pub fn write(w: &mut dyn Write, v: &[Point3], f: &[[u32; 3]], ascii: bool) -> std::io::Result<()> {
     let fmt = if ascii {

@@ -1,0 +1,84 @@
+//! Benchmark (b) of the POD issue: scans of 300,000 points, end to end from the .xyz file to
+//! the row of the radii matrix (read, statistical outlier removal, radial-binning surface,
+//! centre of mass and principal axes, 800 ray-cast radii), grains in parallel so both cores
+//! are busy. Goal: under 1 s per grain. `cargo bench --bench scan`; GK_BENCH_SCANS (100) and
+//! GK_BENCH_POINTS (300000) change the sizes. The scans are written first (not timed).
+
+use grainkit::mesh::io::{read_cloud, write_cloud, WriteOptions};
+use grainkit::pod::radii::principal_radii;
+use grainkit::scan::{outliers, preprocess, radial, ScanOptions};
+use grainkit::sphere::directions::repulsion;
+use grainkit::synth::{grain, SynthOptions};
+use rayon::prelude::*;
+use std::time::Instant;
+
+fn env(name: &str, default: usize) -> usize {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+fn main() {
+    let n = env("GK_BENCH_SCANS", 100);
+    let points = env("GK_BENCH_POINTS", 300_000);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let o = SynthOptions {
+        points,
+        ..Default::default()
+    };
+    let t = Instant::now();
+    let files: Vec<_> = (0..n as u64)
+        .into_par_iter()
+        .map(|i| {
+            let g = grain(2026, i, &o).expect("synth");
+            let f = dir.path().join(format!("scan_{i:04}.xyz"));
+            write_cloud(&f, &g.scan, &WriteOptions::default()).expect("write");
+            f
+        })
+        .collect();
+    eprintln!(
+        "wrote {n} scans of {points} points in {:.1} s",
+        t.elapsed().as_secs_f64()
+    );
+    let dirs = repulsion(800, 100);
+    let so = ScanOptions::standard();
+
+    // One grain, stage by stage (all threads on it).
+    let f = &files[0];
+    let t = Instant::now();
+    let cloud = read_cloud(f).expect("read");
+    let t_read = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let split = outliers::statistical_outliers(cloud.points(), &so.outliers.unwrap()).unwrap();
+    let t_sor = t.elapsed().as_secs_f64();
+    let kept = split.kept_points(cloud.points());
+    let t = Instant::now();
+    let rec = radial::reconstruct(&kept, &so.radial).unwrap();
+    let t_rec = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    principal_radii(&rec.mesh, &dirs).unwrap();
+    let t_radii = t.elapsed().as_secs_f64();
+    println!(
+        "one grain: read {t_read:.3} s, outliers {t_sor:.3} s, surface {t_rec:.3} s ({} bins, {} passes), radii {t_radii:.3} s",
+        rec.bins, rec.iterations
+    );
+
+    // All grains, in parallel.
+    let t = Instant::now();
+    let rows: Vec<Vec<f64>> = files
+        .par_iter()
+        .map(|f| {
+            let p = preprocess(&read_cloud(f).expect("read"), &so).expect("preprocess");
+            principal_radii(&p.mesh, &dirs).expect("radii").radii
+        })
+        .collect();
+    let wall = t.elapsed().as_secs_f64();
+    assert_eq!(rows.len(), n);
+    println!(
+        "{n} scans x {points} points -> {n} x 800 radii: {wall:.1} s wall on {} threads, \
+         {:.3} s per grain (goal < 1 s)",
+        rayon::current_num_threads(),
+        wall / n as f64
+    );
+}

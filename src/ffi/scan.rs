@@ -1,0 +1,197 @@
+//! Scan preprocessing, directions and radii across the C boundary: the path from a point
+//! cloud or a mesh to one row of the radii matrix that `gk_pod_fit` takes.
+
+use super::cloud::gk_cloud;
+use super::mesh::{gk_mesh, out_mesh};
+use super::panic::{boundary, deref, optional, put, slice, slice_mut};
+use super::status::{gk_status, invalid};
+use crate::pod::radii::principal_radii;
+use crate::scan::{preprocess, OutlierOptions, RadialOptions, ScanOptions};
+use crate::sphere::{directions::repulsion, quadrature::voronoi_quadrature};
+
+/// Scan preprocessing options (`gk_scan_options_default` fills the defaults).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gk_scan_options {
+    /// Statistical outlier removal: neighbours k (0 skips the removal) and the ratio α of the
+    /// rule "mean k-NN distance > μ + α·σ".
+    pub outlier_neighbours: usize,
+    pub outlier_std_ratio: f64,
+    /// Radial binning: target points per bin, geodesic frequency bounds, centre updates at
+    /// most, and the 1-ring median filter.
+    pub points_per_bin: f64,
+    pub min_frequency: usize,
+    pub max_frequency: usize,
+    pub max_iterations: usize,
+    pub median_filter: bool,
+    /// Coverage check on a coarser sphere of `coverage_points_per_bin` points per bin: the
+    /// largest hole (connected unseen bins) allowed, as a fraction of its bins; a larger one
+    /// is a partial scan (`GK_ERR_DEGENERATE`).
+    pub coverage_points_per_bin: f64,
+    pub max_hole_fraction: f64,
+}
+
+/// What `gk_cloud_reconstruct` did.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_scan_report {
+    pub points_in: usize,
+    pub outliers_removed: usize,
+    /// Bins (= vertices of the reconstructed mesh) and those no point fell into.
+    pub bins: usize,
+    pub empty_bins: usize,
+    /// Bins of the coverage sphere and the largest connected set of unseen ones.
+    pub coverage_bins: usize,
+    pub largest_hole: usize,
+    pub iterations: usize,
+    /// Centre of mass of the reconstructed surface, and its principal axes (rows).
+    pub centre_of_mass: [f64; 3],
+    pub principal_axes: [f64; 9],
+    pub volume: f64,
+}
+
+impl From<&ScanOptions> for gk_scan_options {
+    fn from(o: &ScanOptions) -> Self {
+        let out = o.outliers.unwrap_or_default();
+        gk_scan_options {
+            outlier_neighbours: o.outliers.map_or(0, |x| x.neighbours),
+            outlier_std_ratio: out.std_ratio,
+            points_per_bin: o.radial.points_per_bin,
+            min_frequency: o.radial.min_frequency,
+            max_frequency: o.radial.max_frequency,
+            max_iterations: o.radial.max_iterations,
+            median_filter: o.radial.median_filter,
+            coverage_points_per_bin: o.radial.coverage_points_per_bin,
+            max_hole_fraction: o.radial.max_hole_fraction,
+        }
+    }
+}
+
+impl From<&gk_scan_options> for ScanOptions {
+    fn from(o: &gk_scan_options) -> Self {
+        ScanOptions {
+            outliers: (o.outlier_neighbours > 0).then_some(OutlierOptions {
+                neighbours: o.outlier_neighbours,
+                std_ratio: o.outlier_std_ratio,
+            }),
+            radial: RadialOptions {
+                points_per_bin: o.points_per_bin,
+                min_frequency: o.min_frequency,
+                max_frequency: o.max_frequency,
+                max_iterations: o.max_iterations,
+                median_filter: o.median_filter,
+                coverage_points_per_bin: o.coverage_points_per_bin,
+                max_hole_fraction: o.max_hole_fraction,
+            },
+        }
+    }
+}
+
+/// Fills `*out` with the default options (k = 16, α = 2, 4 points per bin, frequency 4..64,
+/// 4 centre updates, median filter on, holes up to 2 % of
+/// the bins of a 16-points-per-bin coverage sphere).
+#[no_mangle]
+pub extern "C" fn gk_scan_options_default(out: *mut gk_scan_options) -> gk_status {
+    boundary(|| put(out, (&ScanOptions::standard()).into(), "out"))
+}
+
+/// Preprocesses a scan: statistical outlier removal, then radial-binning reconstruction of
+/// the closed surface of a star-shaped grain, in the scan's pose. `options` may be NULL
+/// (defaults), `report` may be NULL. `*out` receives a new mesh (free with `gk_mesh_free`).
+#[no_mangle]
+pub extern "C" fn gk_cloud_reconstruct(
+    cloud: *const gk_cloud,
+    options: *const gk_scan_options,
+    out: *mut *mut gk_mesh,
+    report: *mut gk_scan_report,
+) -> gk_status {
+    out_mesh(out, || {
+        let c = &deref(cloud, "cloud")?.inner;
+        let o = optional(options).map_or_else(ScanOptions::standard, ScanOptions::from);
+        let p = preprocess(c, &o)?;
+        if !report.is_null() {
+            put(
+                report,
+                gk_scan_report {
+                    points_in: p.points_in,
+                    outliers_removed: p.outliers_removed,
+                    bins: p.reconstruction.bins,
+                    empty_bins: p.reconstruction.empty_bins,
+                    coverage_bins: p.reconstruction.coverage_bins,
+                    largest_hole: p.reconstruction.largest_hole,
+                    iterations: p.reconstruction.iterations,
+                    centre_of_mass: p.mass.centroid,
+                    principal_axes: *p
+                        .mass
+                        .principal_axes
+                        .as_flattened()
+                        .first_chunk()
+                        .expect("9"),
+                    volume: p.mass.volume,
+                },
+                "report",
+            )?;
+        }
+        Ok(p.mesh)
+    })
+}
+
+/// `n` isotropic unit directions by Riesz-energy repulsion (deterministic; seed 000 uses
+/// n ≈ 800) into `directions` (3n doubles), and their spherical Voronoi areas (sum 4π) into
+/// `weights` (n doubles; may be NULL).
+#[no_mangle]
+pub extern "C" fn gk_sphere_directions(
+    n: usize,
+    directions: *mut f64,
+    weights: *mut f64,
+) -> gk_status {
+    boundary(|| {
+        if !(4..=100_000).contains(&n) {
+            return Err(invalid("direction count must be in 4..=100000"));
+        }
+        let d = slice_mut(directions, 3 * n, "directions")?;
+        let q = voronoi_quadrature(&repulsion(n, 100))?;
+        d.copy_from_slice(q.directions.as_flattened());
+        if !weights.is_null() {
+            slice_mut(weights, n, "weights")?.copy_from_slice(&q.weights);
+        }
+        Ok(())
+    })
+}
+
+/// Radii of a closed mesh along `n` unit `directions` of its principal frame, about its
+/// centre of mass (seed 000 §2): one row of the POD radii matrix, into `radii` (n doubles).
+/// `multi_hit_rays` (may be NULL) receives the rays that crossed the surface more than once
+/// (not star-shaped there; the outermost hit is kept).
+#[no_mangle]
+pub extern "C" fn gk_mesh_principal_radii(
+    mesh: *const gk_mesh,
+    directions: *const f64,
+    n: usize,
+    radii: *mut f64,
+    multi_hit_rays: *mut usize,
+) -> gk_status {
+    boundary(|| {
+        let m = &deref(mesh, "mesh")?.inner;
+        let total = n
+            .checked_mul(3)
+            .ok_or_else(|| invalid("direction count overflows"))?;
+        let d = slice(directions, total, "directions")?;
+        let dirs: Vec<[f64; 3]> = d.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        if dirs.iter().any(|u| {
+            let l = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+            (l - 1.0).abs().is_nan() || (l - 1.0).abs() >= 1e-6
+        }) {
+            return Err(invalid("directions must be finite unit vectors"));
+        }
+        let out = slice_mut(radii, n, "radii")?;
+        let s = principal_radii(m, &dirs)?;
+        out.copy_from_slice(&s.radii);
+        if !multi_hit_rays.is_null() {
+            put(multi_hit_rays, s.multi_hit_rays, "multi_hit_rays")?;
+        }
+        Ok(())
+    })
+}
