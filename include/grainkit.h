@@ -33,6 +33,16 @@
 #define MAX_EXACT_N 10000
 
 /**
+ * `gk_sampler_options.kernel`: Soize's covariance-preserving kernel density estimate.
+ */
+#define GK_KERNEL_SOIZE 0
+
+/**
+ * `gk_sampler_options.kernel`: the multivariate Gaussian baseline.
+ */
+#define GK_KERNEL_GAUSSIAN 1
+
+/**
  * `gk_mesh_write` flag: write PLY and STL as ASCII instead of binary.
  */
 #define GK_WRITE_ASCII 1
@@ -134,6 +144,12 @@ typedef struct gk_mesh gk_mesh;
 typedef struct gk_pod_model gk_pod_model;
 
 /**
+ * Opaque sampler: holds what it needs from the model (the model may be freed after
+ * `gk_sampler_new`) and the seed of its population.
+ */
+typedef struct gk_sampler gk_sampler;
+
+/**
  * Opaque spherical-harmonic surface r(θ, φ) = Σ a_nm Y_n^m (complex, orthonormal,
  * Condon–Shortley phase; θ polar from +z, φ azimuth).
  */
@@ -197,6 +213,33 @@ typedef struct {
    */
   double zeta_lf;
 } gk_descriptors;
+
+/**
+ * Sampler options (`gk_sampler_options_default` fills the defaults).
+ */
+typedef struct {
+  /**
+   * k, the retained modes (1..=the model's modes).
+   */
+  size_t modes;
+  /**
+   * `GK_KERNEL_SOIZE` or `GK_KERNEL_GAUSSIAN`.
+   */
+  uint32_t kernel;
+  /**
+   * Multiplier of Silverman's width (> 0), or 0 to choose it by leave-one-out likelihood.
+   */
+  double bandwidth;
+  /**
+   * Draws with a radius at or below this fraction of the mean grain's mean radius are
+   * rejected and drawn again (0: radii must be positive).
+   */
+  double min_radius_fraction;
+  /**
+   * Draws per grain before `GK_ERR_NUMERICAL`.
+   */
+  size_t max_attempts;
+} gk_sampler_options;
 
 /**
  * What `gk_mesh_report` finds (see the Rust `MeshReport` for definitions).
@@ -413,6 +456,54 @@ gk_status gk_ks_2samp(const double *a,
                       double *statistic,
                       double *pvalue,
                       bool *exact);
+
+/**
+ * Fills `*out` with the defaults: 100 modes, Soize kernel, multiplier 1, positive radii,
+ * 1000 draws per grain.
+ */
+gk_status gk_sampler_options_default(gk_sampler_options *out);
+
+/**
+ * A sampler of population `seed` for `model`. `options` may be NULL (defaults, with the
+ * modes capped at the model's).
+ */
+gk_status gk_sampler_new(const gk_pod_model *model,
+                         const gk_sampler_options *options,
+                         uint64_t seed,
+                         gk_sampler **out);
+
+/**
+ * Releases a sampler. NULL is ignored.
+ */
+void gk_sampler_free(gk_sampler *sampler);
+
+/**
+ * Grains `first` .. `first + count` of the sampler's population into `radii` (count × d
+ * doubles, row-major, d = the model's directions). Grain i is the same whichever range
+ * contains it and however many threads run. `attempts` (may be NULL) receives the total
+ * number of draws, so the rejection rate is 1 − count / attempts.
+ */
+gk_status gk_sampler_draw(const gk_sampler *sampler,
+                          uint64_t first,
+                          size_t count,
+                          double *radii,
+                          size_t *attempts);
+
+/**
+ * The sampler's whitened dimension ν, bandwidth multiplier and Soize widths s and ŝ. Any
+ * pointer may be NULL.
+ */
+gk_status gk_sampler_info(const gk_sampler *sampler,
+                          size_t *modes,
+                          double *multiplier,
+                          double *s,
+                          double *s_hat);
+
+/**
+ * The star-shaped mesh of d radii along the model's directions, over their spherical
+ * Delaunay triangulation (closed, outward; radii must be positive). Free with `gk_mesh_free`.
+ */
+gk_status gk_pod_mesh(const gk_pod_model *model, const double *radii, gk_mesh **out);
 
 /**
  * Reads a mesh file (format from the extension: .obj .ply .off .stl). On success `*out`

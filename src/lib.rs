@@ -18,9 +18,11 @@
 pub mod descriptors;
 pub mod error;
 pub mod ffi;
+pub mod generate;
 pub mod geometry;
 pub mod mesh;
 pub mod pod;
+pub mod random;
 pub mod scan;
 pub mod sh;
 pub mod sphere;

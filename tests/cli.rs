@@ -611,3 +611,124 @@ fn scan_clean_and_pod_fit_from_scans() {
     assert!(err.contains("half.xyz") && err.contains("partial"), "{err}");
     assert_eq!(err.trim().lines().count(), 1);
 }
+
+#[test]
+fn synth_pod_fit_generate_compare_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |n: &str| dir.path().join(n).to_string_lossy().into_owned();
+    let run = |args: &[&str]| {
+        let out = grainkit(args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out
+    };
+    run(&[
+        "synth",
+        "--grains",
+        "40",
+        "--points",
+        "0",
+        "--resolution",
+        "12",
+        "--out",
+        &d("pop"),
+    ]);
+    run(&[
+        "pod",
+        "fit",
+        &d("pop"),
+        "--directions",
+        "300",
+        "--out",
+        &d("m.gkpod"),
+    ]);
+    let out = run(&[
+        "generate",
+        &d("m.gkpod"),
+        "--count",
+        "60",
+        "--modes",
+        "10",
+        "--seed",
+        "5",
+        "--out",
+        &d("gen"),
+        "--radii",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["grains"], 60);
+    assert_eq!(v["modes"], 10);
+    assert_eq!(v["rejection_rate"], 0.0);
+    let csv = std::fs::read_to_string(dir.path().join("gen/radii.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 60);
+    assert_eq!(csv.lines().next().unwrap().split(',').count(), 300);
+    let g = grainkit::mesh::io::read_mesh(dir.path().join("gen/grain_00059.ply")).unwrap();
+    assert_eq!(g.vertex_count(), 300);
+    assert!(grainkit::mass_properties(&g).unwrap().volume > 1000.0);
+    // Same seed, same grains; point clouds on request.
+    run(&[
+        "generate",
+        &d("m.gkpod"),
+        "--count",
+        "3",
+        "--modes",
+        "10",
+        "--seed",
+        "5",
+        "--out",
+        &d("again"),
+        "--format",
+        "xyz",
+    ]);
+    let c = grainkit::mesh::io::read_cloud(dir.path().join("again/grain_00002.xyz")).unwrap();
+    let m = grainkit::mesh::io::read_mesh(dir.path().join("gen/grain_00002.ply")).unwrap();
+    assert_eq!(c.points(), m.vertices());
+    // Scanned (the training grains as star meshes) against generated.
+    run(&[
+        "pod",
+        "reconstruct",
+        &d("m.gkpod"),
+        "--modes",
+        "40",
+        "--out",
+        &d("rec"),
+    ]);
+    let out = run(&["compare", &d("rec"), &d("gen"), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "volume",
+        "area",
+        "mean_radius",
+        "flatness",
+        "elongation",
+        "aspect_ratio",
+    ] {
+        let p = v["ks"][k]["p"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&p), "{k}: {p}");
+    }
+    assert!(v["ks"]["volume"]["p"].as_f64().unwrap() > 0.01, "{v}");
+    // Bad options: one-line errors, exit 1.
+    for args in [
+        vec!["generate", &d("m.gkpod"), "--modes", "0", "--out", &d("x")],
+        vec![
+            "generate",
+            &d("m.gkpod"),
+            "--bandwidth",
+            "wide",
+            "--out",
+            &d("x"),
+        ],
+        vec!["generate", &d("nope.gkpod"), "--out", &d("x")],
+    ] {
+        let out = grainkit(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr).trim().lines().count(),
+            1
+        );
+    }
+}

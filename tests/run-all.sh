@@ -34,7 +34,10 @@ fi
 echo "cmake $(cmake --version | head -1 | awk '{print $3}'), g++ $(g++ -dumpversion), CGAL $(grep -m1 'define CGAL_VERSION ' /usr/include/CGAL/version.h | awk '{print $3}')"
 
 section "cargo test"
+rm -f target/tmp/generate_validation.txt
 cargo test --locked 2>&1
+echo "generation validation (two-sample KS, scanned vs generated; tests/generate.rs):"
+cat target/tmp/generate_validation.txt
 
 section "cargo build --release (libgrainkit.so, grainkit CLI)"
 cargo build --release --locked 2>&1

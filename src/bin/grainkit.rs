@@ -112,6 +112,36 @@ enum Command {
         #[arg(long, short)]
         out: PathBuf,
     },
+    /// New grains from a POD model (seed 000 §3): Soize's kernel density estimate of the
+    /// coefficients (or the Gaussian baseline), written as star-shaped meshes or point clouds.
+    Generate {
+        model: PathBuf,
+        #[arg(long, default_value_t = 1000)]
+        count: usize,
+        /// Retained modes k.
+        #[arg(long, default_value_t = 100)]
+        modes: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, short)]
+        out: PathBuf,
+        /// Output format: a mesh (ply, obj, stl, off) or a point cloud (xyz).
+        #[arg(long, default_value = "ply")]
+        format: String,
+        #[arg(long, value_enum, default_value = "soize")]
+        kernel: KernelArg,
+        /// Multiplier of Silverman's width, or `loo` for the leave-one-out likelihood choice.
+        #[arg(long, default_value = "1")]
+        bandwidth: String,
+        /// Reject grains with a radius at or below this fraction of the mean radius.
+        #[arg(long, default_value_t = 0.0)]
+        min_radius_fraction: f64,
+        /// Also write radii.csv (one grain per row, d columns).
+        #[arg(long)]
+        radii: bool,
+        #[arg(long)]
+        json: bool,
+    },
     /// Scan preprocessing: outlier removal, surface reconstruction, principal frame.
     #[command(subcommand)]
     Scan(ScanCommand),
@@ -263,6 +293,14 @@ enum PodCommand {
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
+enum KernelArg {
+    /// Soize's covariance-preserving kernel density estimate.
+    Soize,
+    /// The multivariate Gaussian with the data's mean and covariance.
+    Gaussian,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
 enum MethodArg {
     /// Method 2: uniform θ–φ grid.
     Grid,
@@ -356,6 +394,44 @@ fn run(cmd: Command) -> Result<(), GkError> {
         Command::Sh(cmd) => sh(cmd)?,
         Command::Pod(cmd) => pod(cmd)?,
         Command::Scan(cmd) => scan(cmd)?,
+        Command::Generate {
+            model,
+            count,
+            modes,
+            seed,
+            out,
+            format,
+            kernel,
+            bandwidth,
+            min_radius_fraction,
+            radii,
+            json,
+        } => generate(
+            &model,
+            count,
+            seed,
+            &out,
+            &format,
+            radii,
+            json,
+            &grainkit::generate::GenerateOptions {
+                modes,
+                kernel: match kernel {
+                    KernelArg::Soize => grainkit::generate::kde::Kernel::Soize,
+                    KernelArg::Gaussian => grainkit::generate::kde::Kernel::Gaussian,
+                },
+                bandwidth: match bandwidth.as_str() {
+                    "loo" => grainkit::generate::Bandwidth::LeaveOneOut,
+                    b => grainkit::generate::Bandwidth::Fixed(b.parse().map_err(|_| {
+                        GkError::InvalidArgument(format!(
+                            "--bandwidth must be a number or `loo` (got {b})"
+                        ))
+                    })?),
+                },
+                min_radius_fraction,
+                ..Default::default()
+            },
+        )?,
         Command::Synth {
             grains,
             seed,
@@ -636,6 +712,75 @@ fn dir_files(
         )));
     }
     Ok(v)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn generate(
+    model: &Path,
+    count: usize,
+    seed: u64,
+    out: &Path,
+    format: &str,
+    write_radii: bool,
+    as_json: bool,
+    o: &grainkit::generate::GenerateOptions,
+) -> Result<(), GkError> {
+    use grainkit::generate::{rejection_rate, Generator};
+    use rayon::prelude::*;
+    let fmt = Format::from_path(Path::new(&format!("x.{format}")))?;
+    if count > 10_000_000 {
+        return Err(GkError::InvalidArgument(
+            "--count is at most 10,000,000".into(),
+        ));
+    }
+    let t = std::time::Instant::now();
+    let m = grainkit::pod::file::load(model)?;
+    let g = Generator::new(&m, o)?;
+    let tri = grainkit::sphere::quadrature::voronoi_quadrature(&m.directions)?.triangles;
+    std::fs::create_dir_all(out).map_err(|e| GkError::Io {
+        path: out.to_path_buf(),
+        source: e,
+    })?;
+    let bar = progress(count);
+    let grains: Vec<grainkit::generate::GeneratedGrain> = (0..count as u64)
+        .into_par_iter()
+        .map(|i| {
+            let gr = g.draw(seed, i)?;
+            let mesh = m.mesh(&gr.radii, &tri)?;
+            let path = out.join(format!("grain_{i:05}.{format}"));
+            if fmt == Format::Xyz {
+                grainkit::mesh::io::write_cloud(
+                    &path,
+                    &grainkit::PointCloud::new(mesh.vertices().to_vec())?,
+                    &WriteOptions::default(),
+                )?;
+            } else {
+                write_mesh(&path, &mesh, &WriteOptions::default())?;
+            }
+            bar.inc(1);
+            Ok(gr)
+        })
+        .collect::<Result<_, GkError>>()?;
+    bar.finish_and_clear();
+    if write_radii {
+        grainkit::mesh::io::write_atomic(&out.join("radii.csv"), |w| {
+            for gr in &grains {
+                let row: Vec<String> = gr.radii.iter().map(|r| format!("{r}")).collect();
+                writeln!(w, "{}", row.join(","))?;
+            }
+            Ok(())
+        })?;
+    }
+    let w = g.widths();
+    let v = json!({"grains": count, "modes": g.modes(), "seed": seed, "multiplier": g.multiplier(),
+                    "s": w.s, "s_hat": w.s_hat, "rejection_rate": rejection_rate(&grains),
+                    "out": out.display().to_string(), "seconds": t.elapsed().as_secs_f64()});
+    if as_json {
+        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+    } else {
+        print_text(out, &v);
+    }
+    Ok(())
 }
 
 fn scan(cmd: ScanCommand) -> Result<(), GkError> {

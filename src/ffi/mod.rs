@@ -19,6 +19,7 @@
 
 pub mod cloud;
 pub mod descriptors;
+pub mod generate;
 pub mod mesh;
 pub mod panic;
 pub mod pod;

@@ -9,13 +9,31 @@ use std::ffi::c_char;
 #[allow(non_camel_case_types)]
 pub struct gk_pod_model {
     pub(crate) inner: PodModel,
+    /// The directions' spherical Delaunay triangulation, computed on first use.
+    pub(crate) triangles: std::sync::OnceLock<Vec<[u32; 3]>>,
+}
+
+impl gk_pod_model {
+    /// The star meshes' connectivity (the convex hull of the directions).
+    pub(crate) fn triangles(&self) -> crate::error::Result<&[[u32; 3]]> {
+        if let Some(t) = self.triangles.get() {
+            return Ok(t);
+        }
+        let q = crate::sphere::quadrature::voronoi_quadrature(&self.inner.directions)?;
+        Ok(self.triangles.get_or_init(|| q.triangles))
+    }
 }
 
 fn out_model(
     out: *mut *mut gk_pod_model,
     f: impl FnOnce() -> Result<PodModel, FfiError>,
 ) -> gk_status {
-    new_handle(out, || Ok(gk_pod_model { inner: f()? }))
+    new_handle(out, || {
+        Ok(gk_pod_model {
+            inner: f()?,
+            triangles: std::sync::OnceLock::new(),
+        })
+    })
 }
 
 /// Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

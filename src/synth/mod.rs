@@ -11,7 +11,7 @@ use crate::error::{GkError, Result};
 use crate::geometry::vector::{dot, norm, normalize, scale};
 use crate::mesh::primitives::geodesic_sphere;
 use crate::mesh::{Point3, PointCloud, TriMesh};
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -82,12 +82,7 @@ fn unit(rng: &mut ChaCha8Rng) -> Point3 {
     }
 }
 
-/// The per-grain random stream for (seed, index).
-pub fn stream(seed: u64, index: u64) -> ChaCha8Rng {
-    let mut r = ChaCha8Rng::seed_from_u64(seed);
-    r.set_stream(index);
-    r
-}
+pub use crate::random::stream;
 
 /// Grain `index` of the population `seed`.
 pub fn grain(seed: u64, index: u64, o: &SynthOptions) -> Result<SynthGrain> {

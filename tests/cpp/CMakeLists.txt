@@ -54,6 +54,10 @@ add_executable(c_scan c_scan.c)
 target_compile_options(c_scan PRIVATE -Wall -Wextra -Werror)
 target_link_libraries(c_scan PRIVATE grainkit m)
 
+add_executable(c_generate c_generate.c)
+target_compile_options(c_generate PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(c_generate PRIVATE grainkit m)
+
 add_executable(c_leak_canary c_leak_canary.c)
 target_link_libraries(c_leak_canary PRIVATE grainkit)
 
@@ -79,12 +83,13 @@ add_test(NAME c_sh COMMAND c_sh "${DATA_DIR}")
 add_test(NAME c_descriptors COMMAND c_descriptors)
 add_test(NAME c_pod COMMAND c_pod)
 add_test(NAME c_scan COMMAND c_scan)
+add_test(NAME c_generate COMMAND c_generate)
 add_test(NAME cgal_mass_properties COMMAND cgal_mass "${DATA_DIR}")
 add_test(NAME cgal_convex_hull COMMAND cgal_hull)
 
 find_program(VALGRIND valgrind)
 if(VALGRIND)
-  foreach(t c_smoke c_misuse cpp_wrapper c_sh c_descriptors c_pod c_scan c_leak_canary)
+  foreach(t c_smoke c_misuse cpp_wrapper c_sh c_descriptors c_pod c_scan c_generate c_leak_canary)
     add_test(NAME valgrind_${t}
       COMMAND ${VALGRIND} --error-exitcode=99 --leak-check=full --show-leak-kinds=all
               --errors-for-leak-kinds=definite,indirect,possible

@@ -140,7 +140,8 @@ pub fn write_atomic(
         let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
         body(&mut w)?;
         let file = w.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
+        // Data (and the size needed to read it) on disk before the rename makes it visible.
+        file.sync_data()?;
         std::fs::rename(&tmp, path)
     })();
     result.map_err(|e| {

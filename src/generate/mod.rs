@@ -1,0 +1,216 @@
+//! New grains from a POD model (seed 000 §3): the k retained coefficients of the training
+//! grains are whitened ([`whiten`]), new whitened coefficients are drawn from Soize's
+//! covariance-preserving kernel density estimate or from the Gaussian baseline ([`kde`]), and
+//! mapped back to radii r = r̄ + Σ_l c_l S_l.
+//!
+//! Physical constraint: a draw is kept only if every radius exceeds `min_radius_fraction` of
+//! the mean grain's mean radius (and is positive); otherwise the grain's stream draws again.
+//! Positive radii over the directions' spherical Delaunay triangulation always give a
+//! star-shaped, non-self-intersecting mesh: each triangle r_a u_a, r_b u_b, r_c u_c lies inside
+//! the cone of its spherical triangle, cones meet only on shared edges, and
+//! det[r_a u_a, r_b u_b, r_c u_c] = r_a r_b r_c det[u_a, u_b, u_c] > 0 keeps it outward.
+//!
+//! Grain i of seed s always comes from the stream (s, i) ([`crate::random::stream`]): a
+//! population does not depend on the thread count or on which range is drawn.
+
+pub mod kde;
+pub mod whiten;
+
+use crate::error::{GkError, Result};
+use crate::pod::PodModel;
+use crate::random::stream;
+use kde::{Kernel, KernelWidths};
+use rayon::prelude::*;
+use whiten::Whitening;
+
+/// How the kernel's bandwidth multiplier is set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Bandwidth {
+    /// A fixed multiplier of Silverman's width (1 is the paper's choice).
+    Fixed(f64),
+    /// The multiplier of [`kde::MULTIPLIER_GRID`] with the best leave-one-out likelihood.
+    LeaveOneOut,
+}
+
+/// What [`Generator::new`] builds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GenerateOptions {
+    /// k, the retained modes (at most the model's).
+    pub modes: usize,
+    pub kernel: Kernel,
+    pub bandwidth: Bandwidth,
+    /// Reject a draw with a radius at or below this fraction of the mean grain's mean radius.
+    pub min_radius_fraction: f64,
+    /// Draws per grain before giving up.
+    pub max_attempts: usize,
+}
+
+impl Default for GenerateOptions {
+    fn default() -> Self {
+        GenerateOptions {
+            modes: 100,
+            kernel: Kernel::Soize,
+            bandwidth: Bandwidth::Fixed(1.0),
+            min_radius_fraction: 0.0,
+            max_attempts: 1000,
+        }
+    }
+}
+
+/// One generated grain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeneratedGrain {
+    /// d radii along the model's directions.
+    pub radii: Vec<f64>,
+    /// The k POD coefficients of the grain.
+    pub coefficients: Vec<f64>,
+    /// Draws it took (1 when the first was accepted).
+    pub attempts: usize,
+}
+
+/// A sampler of new grains for one model.
+#[derive(Clone, Debug)]
+pub struct Generator {
+    modes: usize,
+    kernel: Kernel,
+    widths: KernelWidths,
+    multiplier: f64,
+    whitening: Whitening,
+    eta: Vec<Vec<f64>>,
+    /// r̄ + Σ_l m_l S_l, and for each whitened direction q the radii it moves: Σ_l (Φ Λ^½)_lq S_l.
+    base: Vec<f64>,
+    map: Vec<Vec<f64>>,
+    /// Radii must exceed this (mm).
+    min_radius: f64,
+    max_attempts: usize,
+}
+
+impl Generator {
+    /// Whitens the model's training coefficients and sets the kernel up.
+    pub fn new(model: &PodModel, o: &GenerateOptions) -> Result<Generator> {
+        let available = model.singular_values.len();
+        if o.modes == 0 || o.modes > available {
+            return Err(GkError::InvalidArgument(format!(
+                "modes must be in 1..={available} for this model (got {})",
+                o.modes
+            )));
+        }
+        if !(o.min_radius_fraction.is_finite() && (0.0..1.0).contains(&o.min_radius_fraction)) {
+            return Err(GkError::InvalidArgument(format!(
+                "min radius fraction must be in [0, 1) (got {})",
+                o.min_radius_fraction
+            )));
+        }
+        if o.max_attempts == 0 {
+            return Err(GkError::InvalidArgument(
+                "max attempts must be at least 1".into(),
+            ));
+        }
+        let k = o.modes;
+        let coefs: Vec<Vec<f64>> = model.coefficients.iter().map(|c| c[..k].to_vec()).collect();
+        let whitening = Whitening::fit(&coefs)?;
+        let eta: Vec<Vec<f64>> = coefs.iter().map(|c| whitening.apply(c)).collect();
+        let (n, nu) = (eta.len(), whitening.dim());
+        let multiplier = match o.bandwidth {
+            Bandwidth::Fixed(m) if m.is_finite() && m > 0.0 => m,
+            Bandwidth::Fixed(m) => {
+                return Err(GkError::InvalidArgument(format!(
+                    "bandwidth multiplier must be positive (got {m})"
+                )))
+            }
+            Bandwidth::LeaveOneOut => kde::choose_multiplier(&eta, &kde::MULTIPLIER_GRID)?.0,
+        };
+        let d = model.dimension();
+        let mut base = model.mean.clone();
+        for (l, m) in whitening.mean.iter().enumerate() {
+            for (x, s) in base.iter_mut().zip(&model.modes[l]) {
+                *x += m * s;
+            }
+        }
+        let map: Vec<Vec<f64>> = whitening
+            .vectors
+            .iter()
+            .zip(&whitening.eigenvalues)
+            .map(|(v, lam)| {
+                let mut w = vec![0.0; d];
+                for (l, a) in v.iter().enumerate() {
+                    let f = a * lam.sqrt();
+                    for (x, s) in w.iter_mut().zip(&model.modes[l]) {
+                        *x += f * s;
+                    }
+                }
+                w
+            })
+            .collect();
+        let mean_radius = model.mean.iter().sum::<f64>() / d as f64;
+        Ok(Generator {
+            modes: k,
+            kernel: o.kernel,
+            widths: kde::widths(n, nu, multiplier),
+            multiplier,
+            whitening,
+            eta,
+            base,
+            map,
+            min_radius: o.min_radius_fraction * mean_radius,
+            max_attempts: o.max_attempts,
+        })
+    }
+
+    pub fn modes(&self) -> usize {
+        self.modes
+    }
+
+    /// The bandwidth multiplier in use (the chosen one under leave-one-out).
+    pub fn multiplier(&self) -> f64 {
+        self.multiplier
+    }
+
+    pub fn widths(&self) -> KernelWidths {
+        self.widths
+    }
+
+    /// Grain `index` of population `seed` (at most `max_attempts` draws).
+    pub fn draw(&self, seed: u64, index: u64) -> Result<GeneratedGrain> {
+        let mut rng = stream(seed, index);
+        for attempt in 1..=self.max_attempts {
+            let eta = kde::sample(&self.eta, self.kernel, &self.widths, &mut rng);
+            let mut r = self.base.clone();
+            for (e, w) in eta.iter().zip(&self.map) {
+                for (x, m) in r.iter_mut().zip(w) {
+                    *x += e * m;
+                }
+            }
+            if r.iter().all(|&x| x > self.min_radius && x > 0.0) {
+                return Ok(GeneratedGrain {
+                    radii: r,
+                    coefficients: self.whitening.restore(&eta),
+                    attempts: attempt,
+                });
+            }
+        }
+        Err(GkError::Numerical(format!(
+            "grain {index}: no draw in {} had all radii above {:.4}; lower the bandwidth or \
+             the number of modes",
+            self.max_attempts, self.min_radius
+        )))
+    }
+
+    /// Grains first..first+count of population `seed`, in parallel.
+    pub fn draw_many(&self, seed: u64, first: u64, count: usize) -> Result<Vec<GeneratedGrain>> {
+        (first..first + count as u64)
+            .into_par_iter()
+            .map(|i| self.draw(seed, i))
+            .collect()
+    }
+}
+
+/// Share of draws rejected over a set of grains: (attempts − grains) / attempts.
+pub fn rejection_rate(grains: &[GeneratedGrain]) -> f64 {
+    let attempts: usize = grains.iter().map(|g| g.attempts).sum();
+    if attempts == 0 {
+        0.0
+    } else {
+        (attempts - grains.len()) as f64 / attempts as f64
+    }
+}

@@ -1,0 +1,13 @@
+//! Seeded random streams. Every random object (a synthetic grain, a generated grain) draws from
+//! its own ChaCha8 stream numbered by its index within the run's seed, so a population is the
+//! same whatever the thread count and whichever subset is drawn.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// The random stream of object `index` under `seed`.
+pub fn stream(seed: u64, index: u64) -> ChaCha8Rng {
+    let mut r = ChaCha8Rng::seed_from_u64(seed);
+    r.set_stream(index);
+    r
+}

@@ -1,0 +1,86 @@
+/* C11 test of gk_sampler: a model of grains made of three known modes, then generated grains
+ * (determinism across ranges, coefficient statistics, star meshes) and misuse. */
+#include "check.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { N = 200, D = 162, M = 2000 };
+
+static double lcg(unsigned long long *s) {
+  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+  return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+int main(void) {
+  static double dirs[3 * D], w[D], radii[N * D], gen[M * D], again[10 * D];
+  CHECK(gk_sphere_directions(D, dirs, w) == GK_OK);
+  /* r = 10 + a·z + b·x + c·(xy), a, b, c uniform in [-1, 1]. */
+  unsigned long long s = 42;
+  for (int i = 0; i < N; ++i) {
+    double a = 2 * lcg(&s) - 1, b = 2 * lcg(&s) - 1, c = 2 * lcg(&s) - 1;
+    for (int j = 0; j < D; ++j) {
+      const double *u = dirs + 3 * j;
+      radii[i * D + j] = 10 + a * u[2] + b * u[0] + c * u[0] * u[1] * 4;
+    }
+  }
+  gk_pod_model *m = NULL;
+  CHECK(gk_pod_fit(radii, N, dirs, w, D, &m) == GK_OK);
+  gk_sampler_options o;
+  CHECK(gk_sampler_options_default(&o) == GK_OK && o.modes == 100 && o.kernel == GK_KERNEL_SOIZE);
+  o.modes = 3;
+  gk_sampler *smp = NULL;
+  CHECK(gk_sampler_new(m, &o, 7, &smp) == GK_OK);
+  size_t modes = 0, attempts = 0;
+  double mult = 0, sw = 0, sh = 0;
+  CHECK(gk_sampler_info(smp, &modes, &mult, &sw, &sh) == GK_OK && modes == 3 && mult == 1.0);
+  CHECK(sh < sw && sh > 0);
+  CHECK(gk_sampler_draw(smp, 0, M, gen, &attempts) == GK_OK && attempts == M);
+  /* Grains 5..14 drawn alone equal the same grains of the big draw. */
+  CHECK(gk_sampler_draw(smp, 5, 10, again, NULL) == GK_OK);
+  CHECK(memcmp(again, gen + 5 * D, sizeof again) == 0);
+  /* Mean radius along +z-ish directions keeps the data's spread: compare the variance of
+   * the projection on the first mode with the data's. */
+  double proj_d = 0, proj_g = 0, c[D];
+  for (int i = 0; i < N; ++i) {
+    CHECK(gk_pod_project(m, radii + i * D, c) == GK_OK);
+    proj_d += c[0] * c[0] / N;
+  }
+  for (int i = 0; i < M; ++i) {
+    CHECK(gk_pod_project(m, gen + i * D, c) == GK_OK);
+    proj_g += c[0] * c[0] / M;
+  }
+  CHECK(fabs(proj_g / proj_d - 1) < 0.15);
+  /* A generated grain as a closed star-shaped mesh. */
+  gk_mesh *mesh = NULL;
+  CHECK(gk_pod_mesh(m, gen, &mesh) == GK_OK);
+  gk_mass_properties mp;
+  CHECK(gk_mesh_mass_properties(mesh, &mp) == GK_OK && mp.volume > 3000 && mp.volume < 5500);
+  gk_mesh_free(mesh);
+  /* The sampler outlives its model. */
+  gk_pod_free(m);
+  CHECK(gk_sampler_draw(smp, 5, 10, again, NULL) == GK_OK);
+  CHECK(memcmp(again, gen + 5 * D, sizeof again) == 0);
+  gk_sampler_free(smp);
+  gk_sampler_free(NULL);
+
+  /* Misuse. */
+  CHECK(gk_pod_fit(radii, N, dirs, w, D, &m) == GK_OK);
+  gk_sampler *bad = (gk_sampler *)0x1;
+  o.modes = 0;
+  CHECK(gk_sampler_new(m, &o, 1, &bad) == GK_ERR_INVALID_ARGUMENT && bad == NULL);
+  o.modes = 3;
+  o.kernel = 9;
+  CHECK(gk_sampler_new(m, &o, 1, &bad) == GK_ERR_INVALID_ARGUMENT && strstr(gk_last_error(), "kernel"));
+  CHECK(gk_sampler_new(NULL, NULL, 1, &bad) == GK_ERR_NULL);
+  CHECK(gk_sampler_new(m, NULL, 1, &smp) == GK_OK); /* defaults, modes capped */
+  CHECK(gk_sampler_draw(smp, 0, 4, NULL, NULL) == GK_ERR_NULL);
+  CHECK(gk_sampler_draw(smp, 0, (size_t)-1, gen, NULL) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_sampler_draw(NULL, 0, 1, gen, NULL) == GK_ERR_NULL);
+  radii[3] = -1;
+  CHECK(gk_pod_mesh(m, radii, &mesh) == GK_ERR_DEGENERATE && mesh == NULL);
+  gk_sampler_free(smp);
+  gk_pod_free(m);
+  return finish("c_generate");
+}
