@@ -62,6 +62,11 @@
  */
 #define GK_ABI_VERSION 1
 
+/**
+ * The infinite vertex.
+ */
+#define INFINITE UINT32_MAX
+
 #define VERSION 1
 
 /**
@@ -132,6 +137,11 @@ typedef int32_t gk_status;
  * Opaque point cloud of f64 points.
  */
 typedef struct gk_cloud gk_cloud;
+
+/**
+ * Opaque Delaunay tetrahedralisation of a point cloud.
+ */
+typedef struct gk_delaunay gk_delaunay;
 
 /**
  * Opaque triangle mesh: f64 vertices, uint32 counter-clockwise (outward) triangles.
@@ -587,6 +597,37 @@ gk_status gk_mesh_mass_properties(const gk_mesh *mesh, gk_mass_properties *out);
  * Convex hull of the mesh's vertices as a new mesh in `*out` (free with `gk_mesh_free`).
  */
 gk_status gk_mesh_convex_hull(const gk_mesh *mesh, gk_mesh **out);
+
+/**
+ * Triangulates the cloud's points (exact predicates, symbolic perturbation for cospherical
+ * and coplanar subsets; exact duplicates merged). All points coplanar or collinear, or
+ * fewer than 4 distinct, is `GK_ERR_DEGENERATE`. Free with `gk_delaunay_free`.
+ */
+gk_status gk_delaunay_new(const gk_cloud *cloud, gk_delaunay **out);
+
+/**
+ * Releases a triangulation. NULL is ignored.
+ */
+void gk_delaunay_free(gk_delaunay *dt);
+
+/**
+ * Counts: distinct vertices, finite tetrahedra, and input points merged as duplicates. Any
+ * pointer may be NULL.
+ */
+gk_status gk_delaunay_counts(const gk_delaunay *dt,
+                             size_t *vertices,
+                             size_t *tetrahedra,
+                             size_t *duplicates);
+
+/**
+ * Two-call copy of the finite tetrahedra: 4 input point indices each (a duplicate's first
+ * occurrence), positively oriented (the fourth point on the side the normal of the first
+ * three, counter-clockwise, points to). `count` receives the number of indices (4 × tets).
+ */
+gk_status gk_delaunay_get_tetrahedra(const gk_delaunay *dt,
+                                     uint32_t *indices,
+                                     size_t capacity,
+                                     size_t *count);
 
 /**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

@@ -21,6 +21,7 @@ pub mod ffi;
 pub mod generate;
 pub mod geometry;
 pub mod mesh;
+pub mod meshing;
 pub mod pod;
 pub mod random;
 pub mod scan;

@@ -21,6 +21,7 @@ pub mod cloud;
 pub mod descriptors;
 pub mod generate;
 pub mod mesh;
+pub mod meshing;
 pub mod panic;
 pub mod pod;
 pub mod scan;

@@ -71,6 +71,9 @@ target_link_libraries(cgal_mass PRIVATE grainkit CGAL::CGAL)
 add_executable(cgal_hull cgal_hull.cpp)
 target_link_libraries(cgal_hull PRIVATE grainkit CGAL::CGAL)
 
+add_executable(cgal_delaunay cgal_delaunay.cpp)
+target_link_libraries(cgal_delaunay PRIVATE grainkit CGAL::CGAL)
+
 # Benchmark against CGAL (not a test): ./bench_cgal
 add_executable(bench_cgal bench_cgal.cpp)
 target_link_libraries(bench_cgal PRIVATE grainkit CGAL::CGAL)
@@ -86,6 +89,7 @@ add_test(NAME c_scan COMMAND c_scan)
 add_test(NAME c_generate COMMAND c_generate)
 add_test(NAME cgal_mass_properties COMMAND cgal_mass "${DATA_DIR}")
 add_test(NAME cgal_convex_hull COMMAND cgal_hull)
+add_test(NAME cgal_delaunay COMMAND cgal_delaunay)
 
 find_program(VALGRIND valgrind)
 if(VALGRIND)

@@ -1,10 +1,13 @@
 // Benchmark (not a test): grainkit against CGAL in one run, same inputs, best of 3.
 //   mass properties of a 1M-face mesh vs CGAL PMP::volume + PMP::area
 //   convex hull of 1e6 random points and of 1e6 points on a sphere vs CGAL::convex_hull_3
+//   3D Delaunay of 1e6 random points and of a 300,000-point scan-like cloud vs
+//   CGAL::Delaunay_triangulation_3 (EPICK), both single-threaded, one run each
 // Prints times and ratios (CGAL time / grainkit time: > 1 means grainkit is faster).
 #include "cgal_common.hpp"
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <chrono>
@@ -73,6 +76,36 @@ int main() {
     });
     std::printf("hull vertices: grainkit %zu, CGAL %zu\n", hv, cv);
     row(which == 0 ? "convex hull, 1e6 random points in a cube" : "convex hull, 1e6 points on a sphere", tg, tc);
+  }
+  {
+    std::mt19937_64 r(8);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::vector<double> scan;
+    for (int i = 0; i < 300000; ++i) {
+      double x = gauss(r), y = gauss(r), z = gauss(r), l = std::sqrt(x * x + y * y + z * z);
+      scan.insert(scan.end(), {15 * x / l + 0.05 * gauss(r), 12 * y / l + 0.05 * gauss(r), 10 * z / l + 0.05 * gauss(r)});
+    }
+    for (int which = 0; which < 2; ++which) {
+      auto xyz = which == 0 ? random_cube(1000000, 44) : scan;
+      std::vector<Point> pts;
+      for (std::size_t i = 0; i < xyz.size(); i += 3) pts.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+      std::size_t gt = 0, ct = 0;
+      gk_cloud* cloud = nullptr;
+      gk_cloud_from_arrays(xyz.data(), xyz.size() / 3, &cloud);
+      auto t0 = std::chrono::steady_clock::now();
+      gk_delaunay* g = nullptr;
+      gk_delaunay_new(cloud, &g);
+      gk_delaunay_counts(g, nullptr, &gt, nullptr);
+      double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      gk_delaunay_free(g);
+      gk_cloud_free(cloud);
+      t0 = std::chrono::steady_clock::now();
+      CGAL::Delaunay_triangulation_3<EPICK> dt(pts.begin(), pts.end());
+      ct = dt.number_of_finite_cells();
+      double tc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("Delaunay tetrahedra: grainkit %zu, CGAL %zu\n", gt, ct);
+      row(which == 0 ? "3D Delaunay, 1e6 random points" : "3D Delaunay, 300,000-point scan-like cloud", tg, tc);
+    }
   }
   return 0;
 }

@@ -1,0 +1,74 @@
+//! `gk_delaunay`: 3D Delaunay tetrahedralisations across the C boundary.
+
+use super::cloud::gk_cloud;
+use super::panic::{boundary, copy_out, deref, free_handle, new_handle, put};
+use super::status::gk_status;
+use crate::meshing::delaunay::Delaunay;
+
+/// Opaque Delaunay tetrahedralisation of a point cloud.
+#[allow(non_camel_case_types)]
+pub struct gk_delaunay {
+    inner: Delaunay,
+    /// Finite tetrahedra as input point indices, 4 per tetrahedron.
+    tets: Vec<u32>,
+}
+
+/// Triangulates the cloud's points (exact predicates, symbolic perturbation for cospherical
+/// and coplanar subsets; exact duplicates merged). All points coplanar or collinear, or
+/// fewer than 4 distinct, is `GK_ERR_DEGENERATE`. Free with `gk_delaunay_free`.
+#[no_mangle]
+pub extern "C" fn gk_delaunay_new(cloud: *const gk_cloud, out: *mut *mut gk_delaunay) -> gk_status {
+    new_handle(out, || {
+        let dt = Delaunay::new(deref(cloud, "cloud")?.inner.points())?;
+        let map = dt.input_of_vertex();
+        let tets = dt
+            .finite_tets()
+            .iter()
+            .flat_map(|t| t.map(|v| map[v as usize]))
+            .collect();
+        Ok(gk_delaunay { inner: dt, tets })
+    })
+}
+
+/// Releases a triangulation. NULL is ignored.
+#[no_mangle]
+pub extern "C" fn gk_delaunay_free(dt: *mut gk_delaunay) {
+    free_handle(dt)
+}
+
+/// Counts: distinct vertices, finite tetrahedra, and input points merged as duplicates. Any
+/// pointer may be NULL.
+#[no_mangle]
+pub extern "C" fn gk_delaunay_counts(
+    dt: *const gk_delaunay,
+    vertices: *mut usize,
+    tetrahedra: *mut usize,
+    duplicates: *mut usize,
+) -> gk_status {
+    boundary(|| {
+        let d = deref(dt, "dt")?;
+        for (p, v, n) in [
+            (vertices, d.inner.points().len(), "vertices"),
+            (tetrahedra, d.tets.len() / 4, "tetrahedra"),
+            (duplicates, d.inner.duplicates.len(), "duplicates"),
+        ] {
+            if !p.is_null() {
+                put(p, v, n)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Two-call copy of the finite tetrahedra: 4 input point indices each (a duplicate's first
+/// occurrence), positively oriented (the fourth point on the side the normal of the first
+/// three, counter-clockwise, points to). `count` receives the number of indices (4 × tets).
+#[no_mangle]
+pub extern "C" fn gk_delaunay_get_tetrahedra(
+    dt: *const gk_delaunay,
+    indices: *mut u32,
+    capacity: usize,
+    count: *mut usize,
+) -> gk_status {
+    boundary(|| copy_out(&deref(dt, "dt")?.tets, indices, capacity, count))
+}

@@ -1,0 +1,749 @@
+//! 3D Delaunay tetrahedralisation by incremental Bowyer–Watson insertion (Bowyer 1981, Watson
+//! 1981): points are inserted in a spatially coherent random order (BRIO: rounds of doubling
+//! size, each sorted along a Morton curve; Amenta, Choi & Rote 2003), located by a
+//! visibility walk from the last insertion, and each one's conflict zone (the tetrahedra whose
+//! circumsphere contains it) is replaced by a star of new tetrahedra around it.
+//!
+//! The triangulation is closed by an infinite vertex: every hull facet carries an infinite
+//! tetrahedron, whose "circumsphere" is the open half-space beyond the facet. Predicates are
+//! exact (`orient3d`, `insphere` of [`crate::geometry::predicates`]). Cospherical and coplanar
+//! configurations are resolved by symbolic perturbation: the points are ordered
+//! lexicographically (x, then y, then z) and the lifted point of larger rank is perturbed more
+//! (Devillers & Teillaud 2011, the scheme CGAL's `Delaunay_triangulation_3` uses), so every
+//! input, grids and spheres included, gets one well-defined triangulation. A point on the
+//! plane of a hull facet is in conflict with the facet's infinite tetrahedron exactly when it
+//! is in conflict with the finite tetrahedron behind that facet (the sphere of that
+//! tetrahedron meets the plane in the facet's circumcircle).
+//!
+//! Exact duplicates are merged (reported as `duplicates`); fewer than four points or all
+//! points coplanar is a [`GkError::Degenerate`].
+
+use crate::error::{GkError, Result};
+use crate::geometry::predicates::{insphere, orient3d};
+use crate::mesh::Point3;
+
+/// The infinite vertex.
+pub const INFINITE: u32 = u32::MAX;
+const NONE: u32 = u32::MAX;
+
+/// A tetrahedron: vertices positively oriented (`orient3d(v0, v1, v2, v3) > 0`, with the
+/// infinite vertex standing for a point far beyond the hull facet), and `n[i]` the neighbour
+/// across the facet opposite `v[i]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Tet {
+    pub v: [u32; 4],
+    pub n: [u32; 4],
+}
+
+impl Tet {
+    pub fn is_infinite(&self) -> bool {
+        self.v.contains(&INFINITE)
+    }
+}
+
+/// A Delaunay tetrahedralisation of a point set.
+#[derive(Clone, Debug)]
+pub struct Delaunay {
+    points: Vec<Point3>,
+    tets: Vec<Tet>,
+    alive: Vec<bool>,
+    /// For each input point, the vertex it became (duplicates share one).
+    vertex_of_input: Vec<u32>,
+    /// For each vertex, the input point it came from (its first occurrence).
+    input_of_vertex: Vec<u32>,
+    /// Input points that repeated an earlier one: (input index, vertex index).
+    pub duplicates: Vec<(usize, u32)>,
+}
+
+/// Lexicographic order of points (the perturbation order).
+fn lex_less(a: Point3, b: Point3) -> bool {
+    (a[0], a[1], a[2]) < (b[0], b[1], b[2])
+}
+
+/// Perturbed insphere: is `p` strictly inside the circumsphere of the positively oriented
+/// finite tetrahedron `q`? Never "on".
+fn in_sphere_perturbed(q: [Point3; 4], p: Point3) -> bool {
+    let s = insphere(q[0], q[1], q[2], q[3], p);
+    if s != 0.0 {
+        return s > 0.0;
+    }
+    // Five points, by decreasing perturbation order; slot 4 is p.
+    let all = [q[0], q[1], q[2], q[3], p];
+    let mut idx = [0usize, 1, 2, 3, 4];
+    idx.sort_by(|&a, &b| {
+        if lex_less(all[a], all[b]) {
+            std::cmp::Ordering::Less
+        } else if lex_less(all[b], all[a]) {
+            std::cmp::Ordering::Greater
+        } else {
+            std::cmp::Ordering::Equal
+        }
+    });
+    for &k in idx.iter().rev().take(3) {
+        if k == 4 {
+            return false;
+        }
+        let mut r = q;
+        r[k] = p;
+        let o = orient3d(r[0], r[1], r[2], r[3]);
+        if o != 0.0 {
+            return o > 0.0;
+        }
+    }
+    false
+}
+
+/// Morton code of a point quantised on a 2^21 grid over the bounding box.
+fn morton(p: Point3, lo: Point3, scale: f64) -> u64 {
+    let mut code = 0u64;
+    let q: [u64; 3] = [0, 1, 2].map(|k| (((p[k] - lo[k]) * scale) as u64).min((1 << 21) - 1));
+    for bit in (0..21).rev() {
+        for k in 0..3 {
+            code = (code << 1) | ((q[k] >> bit) & 1);
+        }
+    }
+    code
+}
+
+/// BRIO order: a deterministic shuffle split into rounds of doubling size, each sorted along
+/// the Morton curve.
+fn insertion_order(points: &[Point3], ids: &[u32]) -> Vec<u32> {
+    let (lo, hi) = crate::mesh::bounding_box(points).expect("non-empty");
+    let ext = (0..3)
+        .map(|k| hi[k] - lo[k])
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let scale = ((1u64 << 21) - 1) as f64 / ext;
+    let mut order = ids.to_vec();
+    // (Morton codes are computed once below, after the shuffle.)
+    // Fisher–Yates with a fixed xorshift stream: deterministic.
+    let mut s = 0x9E37_79B9_7F4A_7C15u64;
+    for i in (1..order.len()).rev() {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        order.swap(i, (s % (i as u64 + 1)) as usize);
+    }
+    let mut keyed: Vec<(u64, u32)> = order
+        .iter()
+        .map(|&i| (morton(points[i as usize], lo, scale), i))
+        .collect();
+    let mut start = 0;
+    let mut size = 32.min(keyed.len());
+    while start < keyed.len() {
+        let end = (start + size).min(keyed.len());
+        keyed[start..end].sort_unstable();
+        start = end;
+        size *= 2;
+    }
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
+impl Delaunay {
+    /// Triangulates `points` (finite coordinates).
+    pub fn new(points: &[Point3]) -> Result<Delaunay> {
+        if points.iter().flatten().any(|x| !x.is_finite()) {
+            return Err(GkError::InvalidArgument(
+                "Delaunay: coordinates must be finite".into(),
+            ));
+        }
+        if points.len() > (u32::MAX - 1) as usize {
+            return Err(GkError::InvalidArgument("Delaunay: too many points".into()));
+        }
+        // Merge exact duplicates.
+        let mut by_lex: Vec<u32> = (0..points.len() as u32).collect();
+        by_lex.sort_by(|&a, &b| {
+            let (p, q) = (points[a as usize], points[b as usize]);
+            (p[0], p[1], p[2])
+                .partial_cmp(&(q[0], q[1], q[2]))
+                .expect("finite")
+                .then(a.cmp(&b))
+        });
+        let mut unique: Vec<Point3> = Vec::new();
+        let mut vertex_of_input = vec![0u32; points.len()];
+        let mut duplicates = Vec::new();
+        let mut first_of_vertex: Vec<u32> = Vec::new();
+        for &i in &by_lex {
+            let p = points[i as usize];
+            if unique.last() == Some(&p) {
+                let v = (unique.len() - 1) as u32;
+                vertex_of_input[i as usize] = v;
+                duplicates.push((i as usize, v));
+            } else {
+                vertex_of_input[i as usize] = unique.len() as u32;
+                unique.push(p);
+                first_of_vertex.push(i);
+            }
+        }
+        // Vertices numbered in input order of their first occurrence.
+        let mut perm: Vec<u32> = (0..unique.len() as u32).collect();
+        perm.sort_by_key(|&v| first_of_vertex[v as usize]);
+        let mut new_id = vec![0u32; unique.len()];
+        for (k, &v) in perm.iter().enumerate() {
+            new_id[v as usize] = k as u32;
+        }
+        let pts: Vec<Point3> = perm.iter().map(|&v| unique[v as usize]).collect();
+        let input_of_vertex: Vec<u32> = perm.iter().map(|&v| first_of_vertex[v as usize]).collect();
+        for v in &mut vertex_of_input {
+            *v = new_id[*v as usize];
+        }
+        for d in &mut duplicates {
+            d.1 = new_id[d.1 as usize];
+        }
+        duplicates.sort_unstable();
+        if pts.len() < 4 {
+            return Err(GkError::Degenerate(format!(
+                "Delaunay: {} distinct points; at least 4 non-coplanar are needed",
+                pts.len()
+            )));
+        }
+        let mut dt = Delaunay {
+            points: pts,
+            tets: Vec::new(),
+            alive: Vec::new(),
+            vertex_of_input,
+            input_of_vertex,
+            duplicates,
+        };
+        dt.build()?;
+        Ok(dt)
+    }
+
+    /// The distinct points (vertex i is `points()[i]`).
+    pub fn points(&self) -> &[Point3] {
+        &self.points
+    }
+
+    /// The vertex each input point became.
+    pub fn vertex_of_input(&self) -> &[u32] {
+        &self.vertex_of_input
+    }
+
+    /// The input point each vertex came from (its first occurrence).
+    pub fn input_of_vertex(&self) -> &[u32] {
+        &self.input_of_vertex
+    }
+
+    /// All live tetrahedra, infinite ones included.
+    pub fn tets(&self) -> impl Iterator<Item = &Tet> {
+        self.tets
+            .iter()
+            .zip(&self.alive)
+            .filter(|(_, a)| **a)
+            .map(|(t, _)| t)
+    }
+
+    /// The finite tetrahedra (positively oriented vertex quadruples).
+    pub fn finite_tets(&self) -> Vec<[u32; 4]> {
+        self.tets()
+            .filter(|t| !t.is_infinite())
+            .map(|t| t.v)
+            .collect()
+    }
+
+    fn point(&self, v: u32) -> Point3 {
+        self.points[v as usize]
+    }
+
+    /// Does `p` conflict with tetrahedron `t`?
+    fn in_conflict(&self, t: u32, p: Point3) -> bool {
+        let tet = &self.tets[t as usize];
+        if let Some(k) = tet.v.iter().position(|&v| v == INFINITE) {
+            let mut q = [[0.0; 3]; 4];
+            for i in 0..4 {
+                q[i] = if i == k { p } else { self.point(tet.v[i]) };
+            }
+            let o = orient3d(q[0], q[1], q[2], q[3]);
+            if o != 0.0 {
+                return o > 0.0;
+            }
+            // On the hull facet's plane: as the finite tetrahedron behind the facet decides.
+            let behind = tet.n[k];
+            return self.in_conflict(behind, p);
+        }
+        let q = tet.v.map(|v| self.point(v));
+        in_sphere_perturbed(q, p)
+    }
+
+    fn add_tet(&mut self, v: [u32; 4], free: &mut Vec<u32>) -> u32 {
+        let t = Tet { v, n: [NONE; 4] };
+        if let Some(i) = free.pop() {
+            self.tets[i as usize] = t;
+            self.alive[i as usize] = true;
+            i
+        } else {
+            self.tets.push(t);
+            self.alive.push(true);
+            (self.tets.len() - 1) as u32
+        }
+    }
+
+    fn build(&mut self) -> Result<()> {
+        let n = self.points.len() as u32;
+        // A first non-degenerate tetrahedron: two distinct points, a third off their line,
+        // a fourth off their plane (exact tests).
+        let p0 = 0u32;
+        let p1 = 1u32;
+        let p2 = (2..n)
+            .find(|&i| {
+                !crate::geometry::predicates::collinear(
+                    self.point(p0),
+                    self.point(p1),
+                    self.point(i),
+                )
+            })
+            .ok_or_else(|| GkError::Degenerate("Delaunay: all points are collinear".into()))?;
+        let p3 = (2..n)
+            .find(|&i| {
+                i != p2
+                    && orient3d(
+                        self.point(p0),
+                        self.point(p1),
+                        self.point(p2),
+                        self.point(i),
+                    ) != 0.0
+            })
+            .ok_or_else(|| GkError::Degenerate("Delaunay: all points are coplanar".into()))?;
+        let mut v = [p0, p1, p2, p3];
+        if orient3d(
+            self.point(v[0]),
+            self.point(v[1]),
+            self.point(v[2]),
+            self.point(v[3]),
+        ) < 0.0
+        {
+            v.swap(0, 1);
+        }
+        let mut free = Vec::new();
+        let t0 = self.add_tet(v, &mut free);
+        // Infinite tetrahedra: the facet opposite v[i] with v[i] replaced by the infinite
+        // vertex, two finite vertices swapped: infinity lies beyond the facet, on the side
+        // opposite v[i].
+        for i in 0..4 {
+            let mut w = v;
+            w[i] = INFINITE;
+            let (a, b) = match i {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            w.swap(a, b);
+            let ti = self.add_tet(w, &mut free);
+            self.tets[t0 as usize].n[i] = ti;
+            self.tets[ti as usize].n[i] = t0;
+        }
+        // Link the infinite tetrahedra to one another: each pair shares the face made of
+        // INFINITE and the two finite vertices they share.
+        for a in 1..5u32 {
+            for b in 1..5u32 {
+                if a == b {
+                    continue;
+                }
+                let (ta, tb) = (self.tets[a as usize], self.tets[b as usize]);
+                for i in 0..4 {
+                    if ta.v[i] == INFINITE {
+                        continue;
+                    }
+                    if !tb.v.contains(&ta.v[i]) {
+                        // ta.v[i] is ta's vertex absent from tb: the facet opposite it is shared.
+                        self.tets[a as usize].n[i] = b;
+                    }
+                }
+            }
+        }
+        let rest: Vec<u32> = (0..n).filter(|i| !v.contains(i)).collect();
+        let order = insertion_order(&self.points, &rest);
+        let mut hint = t0;
+        let mut rng = 0x2545_F491_4F6C_DD1Du64;
+        let mut conflict = Vec::new();
+        let mut in_cavity = vec![false; 0];
+        let mut created: Vec<(u32, [u32; 4])> = Vec::new();
+        let mut boundary: Vec<(u32, usize, u32, usize)> = Vec::new();
+        let mut old_v: Vec<[u32; 4]> = Vec::new();
+        let mut edges: Vec<((u32, u32), u32, usize)> = Vec::new();
+        // (edge key, generation stamp, tet << 2 | facet) slots, cleared by bumping the stamp.
+        let mut table: Vec<(u64, u32, u64)> = Vec::new();
+        let mut stamp = 0u32;
+        for &pi in &order {
+            let p = self.point(pi);
+            let start = self.locate(p, hint, &mut rng);
+            if !self.in_conflict(start, p) {
+                return Err(GkError::Numerical(format!(
+                    "Delaunay: point {pi} located in a tetrahedron it does not conflict with"
+                )));
+            }
+            // Conflict zone by breadth-first search.
+            conflict.clear();
+            if in_cavity.len() < self.tets.len() {
+                in_cavity.resize(self.tets.len(), false);
+            }
+            conflict.push(start);
+            in_cavity[start as usize] = true;
+            let mut head = 0;
+            while head < conflict.len() {
+                let t = conflict[head];
+                head += 1;
+                for k in 0..4 {
+                    let u = self.tets[t as usize].n[k];
+                    if !in_cavity[u as usize] && self.in_conflict(u, p) {
+                        in_cavity[u as usize] = true;
+                        conflict.push(u);
+                    }
+                }
+            }
+            // New tetrahedra on the cavity's boundary facets.
+            created.clear();
+            // (cavity tet, facet, outside neighbour, the neighbour's slot for that facet),
+            // read before any slot is reused.
+            boundary.clear();
+            for &t in &conflict {
+                let tet = self.tets[t as usize];
+                for k in 0..4 {
+                    let u = tet.n[k];
+                    if !in_cavity[u as usize] {
+                        let back = self.tets[u as usize]
+                            .n
+                            .iter()
+                            .position(|&x| x == t)
+                            .expect("adjacency is symmetric");
+                        boundary.push((t, k, u, back));
+                    }
+                }
+            }
+            for &t in &conflict {
+                in_cavity[t as usize] = false;
+                self.alive[t as usize] = false;
+            }
+            free.extend(conflict.iter().copied());
+            old_v.clear();
+            old_v.extend(boundary.iter().map(|b| self.tets[b.0 as usize].v));
+            for (&(_, k, u, back), &v0) in boundary.iter().zip(&old_v) {
+                let mut w = v0;
+                w[k] = pi;
+                let nt = self.add_tet(w, &mut free);
+                if in_cavity.len() < self.tets.len() {
+                    in_cavity.resize(self.tets.len(), false);
+                }
+                self.tets[nt as usize].n[k] = u;
+                self.tets[u as usize].n[back] = nt;
+                created.push((nt, w));
+            }
+            // Link new tetrahedra around p: two share a facet when they share p and an edge
+            // of their boundary facets.
+            edges.clear();
+            for &(nt, w) in &created {
+                let kp = w.iter().position(|&x| x == pi).expect("contains p");
+                for j in 0..4 {
+                    if j == kp {
+                        continue;
+                    }
+                    // The facet opposite w[j] holds p and the two vertices other than w[j].
+                    let mut pair = [0u32; 2];
+                    let mut c = 0;
+                    for m in 0..4 {
+                        if m != kp && m != j {
+                            pair[c] = w[m];
+                            c += 1;
+                        }
+                    }
+                    edges.push(((pair[0].min(pair[1]), pair[0].max(pair[1])), nt, j));
+                }
+            }
+            // Each edge appears exactly twice: pair them through a small open-addressing table.
+            let cap = (edges.len() * 2).next_power_of_two().max(16);
+            if table.len() < cap {
+                table.resize(cap, (0, 0, 0));
+            }
+            let mask = cap - 1;
+            stamp = stamp.wrapping_add(1);
+            for &((a, b), nt, j) in &edges {
+                let key = ((a as u64) << 32) | b as u64;
+                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40) as usize & mask;
+                loop {
+                    let (k, st, packed) = table[h];
+                    if st != stamp {
+                        table[h] = (key, stamp, ((nt as u64) << 2) | j as u64);
+                        break;
+                    }
+                    if k == key {
+                        let (ot, oj) = ((packed >> 2) as u32, (packed & 3) as usize);
+                        self.tets[nt as usize].n[j] = ot;
+                        self.tets[ot as usize].n[oj] = nt;
+                        // Matched: a key no edge has, so later probes pass over the slot.
+                        table[h].0 = u64::MAX;
+                        break;
+                    }
+                    h = (h + 1) & mask;
+                }
+            }
+            if created
+                .iter()
+                .any(|(t, _)| self.tets[*t as usize].n.contains(&NONE))
+            {
+                return Err(GkError::Numerical(
+                    "Delaunay: the conflict zone is not a ball (predicate inconsistency)".into(),
+                ));
+            }
+            hint = created
+                .iter()
+                .find(|(_, w)| !w.contains(&INFINITE))
+                .map_or(created[0].0, |c| c.0);
+        }
+        Ok(())
+    }
+
+    /// A tetrahedron that conflicts with `p`, by a visibility walk from `hint`.
+    fn locate(&self, p: Point3, hint: u32, rng: &mut u64) -> u32 {
+        let mut t = hint;
+        if self.tets[t as usize].is_infinite() {
+            let k = self.tets[t as usize]
+                .v
+                .iter()
+                .position(|&v| v == INFINITE)
+                .expect("infinite");
+            t = self.tets[t as usize].n[k];
+        }
+        let mut prev = NONE;
+        let mut steps = 0usize;
+        'walk: loop {
+            steps += 1;
+            let tet = self.tets[t as usize];
+            if tet.is_infinite() || steps > 4 * self.tets.len() + 16 {
+                return t;
+            }
+            *rng ^= *rng << 13;
+            *rng ^= *rng >> 7;
+            *rng ^= *rng << 17;
+            let first = (*rng % 4) as usize;
+            let q = tet.v.map(|v| self.point(v));
+            for s in 0..4 {
+                let k = (first + s) % 4;
+                let u = tet.n[k];
+                if u == prev {
+                    continue;
+                }
+                let mut r = q;
+                r[k] = p;
+                if orient3d(r[0], r[1], r[2], r[3]) < 0.0 {
+                    prev = t;
+                    t = u;
+                    continue 'walk;
+                }
+            }
+            return t;
+        }
+    }
+
+    /// Checks the triangulation exactly: adjacency symmetric, finite tetrahedra positively
+    /// oriented, every point a vertex, and the empty-circumsphere property on every interior
+    /// facet (with the perturbation: the opposite vertex of each neighbour is outside) and
+    /// every hull facet (no point beyond it). Local Delaunay on all facets implies global.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |m: String| Err(GkError::Numerical(format!("Delaunay validation: {m}")));
+        let mut used = vec![false; self.points.len()];
+        for (ti, t) in self.tets.iter().enumerate() {
+            if !self.alive[ti] {
+                continue;
+            }
+            for k in 0..4 {
+                let u = t.n[k];
+                if u == NONE || !self.alive[u as usize] {
+                    return bad(format!("tet {ti} has a dead or missing neighbour"));
+                }
+                let un = &self.tets[u as usize];
+                let Some(back) = un.n.iter().position(|&x| x == ti as u32) else {
+                    return bad(format!("tet {ti} and {u} are not mutual neighbours"));
+                };
+                // The shared facet: the same three vertices.
+                let mut fa: Vec<u32> = (0..4).filter(|&m| m != k).map(|m| t.v[m]).collect();
+                let mut fb: Vec<u32> = (0..4).filter(|&m| m != back).map(|m| un.v[m]).collect();
+                fa.sort_unstable();
+                fb.sort_unstable();
+                if fa != fb {
+                    return bad(format!("tets {ti} and {u} do not share their facet"));
+                }
+                let opposite = un.v[back];
+                if opposite == INFINITE {
+                    continue;
+                }
+                if t.is_infinite() {
+                    // Local convexity: the neighbour's apex is not beyond this hull facet.
+                    let ki = t.v.iter().position(|&v| v == INFINITE).expect("infinite");
+                    if ki != k {
+                        let mut q = t.v.map(|v| {
+                            if v == INFINITE {
+                                [0.0; 3]
+                            } else {
+                                self.point(v)
+                            }
+                        });
+                        q[ki] = self.point(opposite);
+                        if orient3d(q[0], q[1], q[2], q[3]) > 0.0 {
+                            return bad(format!("vertex {opposite} lies beyond hull facet {ti}"));
+                        }
+                    }
+                    continue;
+                }
+                if self.in_conflict(ti as u32, self.point(opposite)) {
+                    return bad(format!(
+                        "vertex {opposite} lies in the circumsphere of tet {ti}"
+                    ));
+                }
+            }
+            if t.is_infinite() {
+                if t.v.iter().filter(|&&v| v == INFINITE).count() != 1 {
+                    return bad(format!("tet {ti} has two infinite vertices"));
+                }
+            } else {
+                let q = t.v.map(|v| self.point(v));
+                if orient3d(q[0], q[1], q[2], q[3]) <= 0.0 {
+                    return bad(format!("tet {ti} is not positively oriented"));
+                }
+            }
+            for &v in &t.v {
+                if v != INFINITE {
+                    used[v as usize] = true;
+                }
+            }
+        }
+        // Hull facets: no vertex strictly beyond (convexity of the triangulated domain).
+        for (ti, t) in self.tets.iter().enumerate() {
+            if !self.alive[ti] || !t.is_infinite() {
+                continue;
+            }
+            let k = t.v.iter().position(|&v| v == INFINITE).expect("infinite");
+            let behind = &self.tets[t.n[k] as usize];
+            let apex = behind
+                .v
+                .iter()
+                .copied()
+                .find(|v| !t.v.contains(v))
+                .expect("apex");
+            let mut q = t.v.map(|v| {
+                if v == INFINITE {
+                    [0.0; 3]
+                } else {
+                    self.point(v)
+                }
+            });
+            q[k] = self.point(apex);
+            if orient3d(q[0], q[1], q[2], q[3]) >= 0.0 {
+                return bad(format!("hull facet of tet {ti} is not convex"));
+            }
+        }
+        if let Some(v) = used.iter().position(|u| !u) {
+            return bad(format!("point {v} is not a vertex"));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::vector::{normalize, scale};
+
+    fn lcg(s: &mut u64) -> f64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*s >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Finite tetrahedra fill the convex hull: their volumes sum to the hull's.
+    fn check_volume(dt: &Delaunay) {
+        let vol: f64 = dt
+            .finite_tets()
+            .iter()
+            .map(|t| {
+                let q = t.map(|v| dt.points()[v as usize]);
+                orient3d(q[0], q[1], q[2], q[3]) / 6.0
+            })
+            .sum();
+        let hull = crate::geometry::hull::convex_hull(dt.points()).unwrap();
+        let hv = crate::geometry::mass::integrate(&hull.mesh).volume;
+        assert!((vol / hv - 1.0).abs() < 1e-9, "{vol} vs {hv}");
+    }
+
+    #[test]
+    fn random_points() {
+        let mut s = 7u64;
+        let p: Vec<Point3> = (0..3000)
+            .map(|_| [lcg(&mut s), lcg(&mut s), lcg(&mut s)])
+            .collect();
+        let dt = Delaunay::new(&p).unwrap();
+        dt.validate().unwrap();
+        check_volume(&dt);
+        assert!(dt.duplicates.is_empty());
+    }
+
+    #[test]
+    fn lattice_and_cube_corners() {
+        let mut p = Vec::new();
+        for i in 0..6 {
+            for j in 0..6 {
+                for k in 0..6 {
+                    p.push([i as f64, j as f64, k as f64]);
+                }
+            }
+        }
+        let dt = Delaunay::new(&p).unwrap();
+        dt.validate().unwrap();
+        check_volume(&dt);
+        let cube: Vec<Point3> = (0..8)
+            .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
+            .collect();
+        let dt = Delaunay::new(&cube).unwrap();
+        dt.validate().unwrap();
+        check_volume(&dt);
+        let n = dt.finite_tets().len();
+        assert!(n == 5 || n == 6, "{n}");
+    }
+
+    #[test]
+    fn cospherical_points_and_duplicates() {
+        // Points on a sphere: all cospherical; with their centre and duplicates.
+        let mut p: Vec<Point3> = crate::sphere::directions::fibonacci(500)
+            .into_iter()
+            .map(|u| scale(normalize(u), 3.0))
+            .collect();
+        p.extend_from_within(..10);
+        let dt = Delaunay::new(&p).unwrap();
+        dt.validate().unwrap();
+        check_volume(&dt);
+        assert_eq!(dt.duplicates.len(), 10);
+        assert_eq!(dt.points().len(), 500);
+        assert_eq!(dt.vertex_of_input()[503], dt.vertex_of_input()[3]);
+        // An octahedron and cube corners together (many cospherical quintuples).
+        let mut q: Vec<Point3> = vec![
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [0.0; 3],
+        ];
+        let r = 1.0 / 3f64.sqrt();
+        for i in 0..8 {
+            q.push([0, 1, 2].map(|k| if (i >> k) & 1 == 1 { r } else { -r }));
+        }
+        let dt = Delaunay::new(&q).unwrap();
+        dt.validate().unwrap();
+        check_volume(&dt);
+    }
+
+    #[test]
+    fn degenerate_inputs_rejected() {
+        let flat: Vec<Point3> = (0..20).map(|i| [i as f64, (i * i) as f64, 0.0]).collect();
+        let e = Delaunay::new(&flat).unwrap_err();
+        assert!(e.to_string().contains("coplanar"), "{e}");
+        let line: Vec<Point3> = (0..20).map(|i| [i as f64, 2.0 * i as f64, 0.0]).collect();
+        assert!(Delaunay::new(&line)
+            .unwrap_err()
+            .to_string()
+            .contains("collinear"));
+        assert!(Delaunay::new(&[[0.0; 3]; 9]).is_err());
+        assert!(Delaunay::new(&[[0.0, 0.0, f64::NAN]; 9]).is_err());
+    }
+}

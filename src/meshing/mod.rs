@@ -1,0 +1,5 @@
+//! Volume meshing of point sets:
+//! - [`delaunay`]: the 3D Delaunay tetrahedralisation (incremental Bowyer–Watson on exact
+//!   predicates with symbolic perturbation), and its exact validation.
+
+pub mod delaunay;
