@@ -175,7 +175,8 @@ impl Delaunay {
                 first_of_vertex.push(i);
             }
         }
-        // Vertices numbered in input order of their first occurrence.
+        // Vertices numbered in input order of their first occurrence (renumbered in insertion
+        // order by `build`).
         let mut perm: Vec<u32> = (0..unique.len() as u32).collect();
         perm.sort_by_key(|&v| first_of_vertex[v as usize]);
         let mut new_id = vec![0u32; unique.len()];
@@ -209,7 +210,8 @@ impl Delaunay {
         Ok(dt)
     }
 
-    /// The distinct points (vertex i is `points()[i]`).
+    /// The distinct points (vertex i is `points()[i]`; vertices are numbered in insertion
+    /// order, see [`Delaunay::input_of_vertex`]).
     pub fn points(&self) -> &[Point3] {
         &self.points
     }
@@ -304,7 +306,31 @@ impl Delaunay {
                     ) != 0.0
             })
             .ok_or_else(|| GkError::Degenerate("Delaunay: all points are coplanar".into()))?;
-        let mut v = [p0, p1, p2, p3];
+        // Renumber the vertices in insertion order (the first tetrahedron, then BRIO), so
+        // that consecutive insertions touch nearby memory.
+        let seed = [p0, p1, p2, p3];
+        let rest: Vec<u32> = (0..n).filter(|i| !seed.contains(i)).collect();
+        let mut sequence = seed.to_vec();
+        sequence.extend(insertion_order(&self.points, &rest));
+        let mut new_id = vec![0u32; n as usize];
+        for (k, &old) in sequence.iter().enumerate() {
+            new_id[old as usize] = k as u32;
+        }
+        self.points = sequence
+            .iter()
+            .map(|&old| self.points[old as usize])
+            .collect();
+        self.input_of_vertex = sequence
+            .iter()
+            .map(|&old| self.input_of_vertex[old as usize])
+            .collect();
+        for x in &mut self.vertex_of_input {
+            *x = new_id[*x as usize];
+        }
+        for d in &mut self.duplicates {
+            d.1 = new_id[d.1 as usize];
+        }
+        let mut v = [0u32, 1, 2, 3];
         if orient3d(
             self.point(v[0]),
             self.point(v[1]),
@@ -351,12 +377,11 @@ impl Delaunay {
                 }
             }
         }
-        let rest: Vec<u32> = (0..n).filter(|i| !v.contains(i)).collect();
-        let order = insertion_order(&self.points, &rest);
         let mut hint = t0;
         let mut rng = 0x2545_F491_4F6C_DD1Du64;
         let mut conflict = Vec::new();
-        let mut in_cavity = vec![false; 0];
+        let mut mark: Vec<u32> = Vec::new();
+        let mut gen = 0u32;
         let mut created: Vec<(u32, [u32; 4])> = Vec::new();
         let mut boundary: Vec<(u32, usize, u32, usize)> = Vec::new();
         let mut old_v: Vec<[u32; 4]> = Vec::new();
@@ -364,7 +389,7 @@ impl Delaunay {
         // (edge key, generation stamp, tet << 2 | facet) slots, cleared by bumping the stamp.
         let mut table: Vec<(u64, u32, u64)> = Vec::new();
         let mut stamp = 0u32;
-        for &pi in &order {
+        for pi in 4..n {
             let p = self.point(pi);
             let start = self.locate(p, hint, &mut rng);
             if !self.in_conflict(start, p) {
@@ -372,46 +397,51 @@ impl Delaunay {
                     "Delaunay: point {pi} located in a tetrahedron it does not conflict with"
                 )));
             }
-            // Conflict zone by breadth-first search.
-            conflict.clear();
-            if in_cavity.len() < self.tets.len() {
-                in_cavity.resize(self.tets.len(), false);
+            // Conflict zone by breadth-first search; `mark` says, for this insertion, which
+            // tetrahedra are in it (gen) and which were tested and are not (gen + 1), so no
+            // neighbour is tested twice. The cavity's boundary facets are collected on the
+            // way: (cavity tet, facet, outside neighbour, the neighbour's slot for that
+            // facet), read before any slot is reused.
+            gen = gen.wrapping_add(2);
+            if gen < 2 {
+                mark.iter_mut().for_each(|m| *m = 0);
+                gen = 2;
             }
+            if mark.len() < self.tets.len() {
+                mark.resize(self.tets.len(), 0);
+            }
+            conflict.clear();
+            boundary.clear();
+            created.clear();
             conflict.push(start);
-            in_cavity[start as usize] = true;
+            mark[start as usize] = gen;
             let mut head = 0;
             while head < conflict.len() {
                 let t = conflict[head];
                 head += 1;
                 for k in 0..4 {
                     let u = self.tets[t as usize].n[k];
-                    if !in_cavity[u as usize] && self.in_conflict(u, p) {
-                        in_cavity[u as usize] = true;
-                        conflict.push(u);
+                    let m = mark[u as usize];
+                    if m == gen {
+                        continue;
                     }
-                }
-            }
-            // New tetrahedra on the cavity's boundary facets.
-            created.clear();
-            // (cavity tet, facet, outside neighbour, the neighbour's slot for that facet),
-            // read before any slot is reused.
-            boundary.clear();
-            for &t in &conflict {
-                let tet = self.tets[t as usize];
-                for k in 0..4 {
-                    let u = tet.n[k];
-                    if !in_cavity[u as usize] {
-                        let back = self.tets[u as usize]
-                            .n
-                            .iter()
-                            .position(|&x| x == t)
-                            .expect("adjacency is symmetric");
-                        boundary.push((t, k, u, back));
+                    if m != gen + 1 {
+                        if self.in_conflict(u, p) {
+                            mark[u as usize] = gen;
+                            conflict.push(u);
+                            continue;
+                        }
+                        mark[u as usize] = gen + 1;
                     }
+                    let back = self.tets[u as usize]
+                        .n
+                        .iter()
+                        .position(|&x| x == t)
+                        .expect("adjacency is symmetric");
+                    boundary.push((t, k, u, back));
                 }
             }
             for &t in &conflict {
-                in_cavity[t as usize] = false;
                 self.alive[t as usize] = false;
             }
             free.extend(conflict.iter().copied());
@@ -421,9 +451,6 @@ impl Delaunay {
                 let mut w = v0;
                 w[k] = pi;
                 let nt = self.add_tet(w, &mut free);
-                if in_cavity.len() < self.tets.len() {
-                    in_cavity.resize(self.tets.len(), false);
-                }
                 self.tets[nt as usize].n[k] = u;
                 self.tets[u as usize].n[back] = nt;
                 created.push((nt, w));
