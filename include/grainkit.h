@@ -630,6 +630,17 @@ gk_status gk_delaunay_get_tetrahedra(const gk_delaunay *dt,
                                      size_t *count);
 
 /**
+ * The boundary of the regularized α-shape of the cloud (CGAL's `Alpha_shape_3` REGULARIZED
+ * semantics: cells with squared circumradius ≤ α are interior, the boundary is the facets
+ * between interior and other cells, oriented outward). `alpha` > 0 is the squared radius
+ * to use; `alpha` ≤ 0 asks for the optimal α for one solid component (CGAL's
+ * `find_optimal_alpha(1)`). The α used goes to `alpha_used` (may be NULL). The mesh holds
+ * the boundary's points only; it can be non-manifold where solid parts touch at an edge or
+ * a vertex (check with `gk_mesh_report`).
+ */
+gk_status gk_alpha_shape(const gk_cloud *cloud, double alpha, gk_mesh **out, double *alpha_used);
+
+/**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit
  * `directions` (3 doubles each) with quadrature `weights` (NULL: 4π/d each).
  */

@@ -10,6 +10,17 @@ fn grainkit(args: &[&str]) -> std::process::Output {
         .expect("run grainkit")
 }
 
+/// Runs grainkit, requires success, and parses its JSON output.
+fn grainkit_json(args: &[&str]) -> serde_json::Value {
+    let out = grainkit(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON output")
+}
+
 fn data(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data")
@@ -470,7 +481,7 @@ fn synth_then_pod_fit() {
     .unwrap();
     assert_eq!(mesh, g.mesh);
     let model = dir.path().join("m.gkpod");
-    let out = grainkit(&[
+    let v = grainkit_json(&[
         "pod",
         "fit",
         pop.to_str().unwrap(),
@@ -480,12 +491,6 @@ fn synth_then_pod_fit() {
         model.to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["grains"], 8);
 }
 
@@ -730,5 +735,74 @@ fn synth_pod_fit_generate_compare_round_trip() {
             String::from_utf8_lossy(&out.stderr).trim().lines().count(),
             1
         );
+    }
+}
+
+#[test]
+fn alpha_shape_of_a_ball() {
+    let dir = tempfile::tempdir().unwrap();
+    let pts = dir.path().join("ball.xyz");
+    let mut s = 5u64;
+    let mut r = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut p = Vec::new();
+    while p.len() < 3000 {
+        let q = [r(), r(), r()];
+        if q[0] * q[0] + q[1] * q[1] + q[2] * q[2] < 1.0 {
+            p.push(q);
+        }
+    }
+    grainkit::mesh::io::write_cloud(
+        &pts,
+        &grainkit::PointCloud::new(p).unwrap(),
+        &Default::default(),
+    )
+    .unwrap();
+    let out_mesh = dir.path().join("a.ply");
+    let v = grainkit_json(&[
+        "alpha",
+        pts.to_str().unwrap(),
+        "--optimal",
+        "--out",
+        out_mesh.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["components"], 1);
+    assert!(v["alpha"].as_f64().unwrap() >= v["alpha_solid"].as_f64().unwrap());
+    let m = grainkit::mesh::io::read_mesh(&out_mesh).unwrap();
+    assert_eq!(m.face_count() as u64, v["faces"].as_u64().unwrap());
+    // An α above every cell's gives the convex hull (flat hull slivers have huge radii).
+    grainkit_json(&[
+        "alpha",
+        pts.to_str().unwrap(),
+        "--alpha",
+        "1e300",
+        "--out",
+        out_mesh.to_str().unwrap(),
+        "--json",
+    ]);
+    let m = grainkit::mesh::io::read_mesh(&out_mesh).unwrap();
+    let hv = grainkit::mass_properties(&grainkit::convex_hull(m.vertices()).unwrap().mesh)
+        .unwrap()
+        .volume;
+    let mv = grainkit::mass_properties(&m).unwrap().volume;
+    assert!((mv / hv - 1.0).abs() < 1e-9, "{mv} vs {hv}");
+    for bad in [
+        vec!["alpha", pts.to_str().unwrap(), "--out", "x.ply"],
+        vec![
+            "alpha",
+            pts.to_str().unwrap(),
+            "--alpha",
+            "-1",
+            "--out",
+            "x.ply",
+        ],
+    ] {
+        let o = grainkit(&bad);
+        assert_ne!(o.status.code(), Some(0), "{bad:?}");
     }
 }

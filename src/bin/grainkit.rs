@@ -142,6 +142,22 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Regularized α-shape of a point cloud (CGAL's Alpha_shape_3 semantics; α is a squared
+    /// radius): its boundary as a mesh.
+    Alpha {
+        points: PathBuf,
+        /// The squared radius α.
+        #[arg(long, conflicts_with = "optimal", required_unless_present = "optimal")]
+        alpha: Option<f64>,
+        /// The smallest α with every point on the solid and one component
+        /// (find_optimal_alpha(1)).
+        #[arg(long)]
+        optimal: bool,
+        #[arg(long, short)]
+        out: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
     /// Scan preprocessing: outlier removal, surface reconstruction, principal frame.
     #[command(subcommand)]
     Scan(ScanCommand),
@@ -394,6 +410,40 @@ fn run(cmd: Command) -> Result<(), GkError> {
         Command::Sh(cmd) => sh(cmd)?,
         Command::Pod(cmd) => pod(cmd)?,
         Command::Scan(cmd) => scan(cmd)?,
+        Command::Alpha {
+            points,
+            alpha,
+            optimal: _,
+            out,
+            json,
+        } => {
+            use grainkit::meshing::{alpha_shape::AlphaShape, delaunay::Delaunay};
+            let cloud = read_cloud(&points)?;
+            let dt = Delaunay::new(cloud.points())?;
+            let shape = AlphaShape::new(&dt);
+            let a = match alpha {
+                Some(a) if a.is_finite() && a > 0.0 => a,
+                Some(a) => {
+                    return Err(GkError::InvalidArgument(format!(
+                        "--alpha must be a positive squared radius (got {a})"
+                    )))
+                }
+                None => shape.optimal_alpha(1)?,
+            };
+            let mesh = shape.boundary_mesh(a)?;
+            write_mesh(&out, &mesh, &WriteOptions::default())?;
+            let r = report(&mesh);
+            let v = json!({"alpha": a, "alpha_solid": shape.alpha_solid(),
+                "components": shape.solid_components(a), "points": cloud.len(),
+                "duplicates": dt.duplicates.len(), "vertices": mesh.vertex_count(),
+                "faces": mesh.face_count(), "closed": r.closed, "manifold": r.manifold,
+                "out": out.display().to_string()});
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                print_text(&out, &v);
+            }
+        }
         Command::Generate {
             model,
             count,

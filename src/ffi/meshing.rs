@@ -1,8 +1,10 @@
-//! `gk_delaunay`: 3D Delaunay tetrahedralisations across the C boundary.
+//! `gk_delaunay` (3D Delaunay tetrahedralisations) and `gk_alpha_shape` across the C boundary.
 
 use super::cloud::gk_cloud;
+use super::mesh::{gk_mesh, out_mesh};
 use super::panic::{boundary, copy_out, deref, free_handle, new_handle, put};
-use super::status::gk_status;
+use super::status::{gk_status, invalid};
+use crate::meshing::alpha_shape::AlphaShape;
 use crate::meshing::delaunay::Delaunay;
 
 /// Opaque Delaunay tetrahedralisation of a point cloud.
@@ -71,4 +73,36 @@ pub extern "C" fn gk_delaunay_get_tetrahedra(
     count: *mut usize,
 ) -> gk_status {
     boundary(|| copy_out(&deref(dt, "dt")?.tets, indices, capacity, count))
+}
+
+/// The boundary of the regularized α-shape of the cloud (CGAL's `Alpha_shape_3` REGULARIZED
+/// semantics: cells with squared circumradius ≤ α are interior, the boundary is the facets
+/// between interior and other cells, oriented outward). `alpha` > 0 is the squared radius
+/// to use; `alpha` ≤ 0 asks for the optimal α for one solid component (CGAL's
+/// `find_optimal_alpha(1)`). The α used goes to `alpha_used` (may be NULL). The mesh holds
+/// the boundary's points only; it can be non-manifold where solid parts touch at an edge or
+/// a vertex (check with `gk_mesh_report`).
+#[no_mangle]
+pub extern "C" fn gk_alpha_shape(
+    cloud: *const gk_cloud,
+    alpha: f64,
+    out: *mut *mut gk_mesh,
+    alpha_used: *mut f64,
+) -> gk_status {
+    out_mesh(out, || {
+        if alpha.is_nan() {
+            return Err(invalid("alpha is NaN"));
+        }
+        let dt = Delaunay::new(deref(cloud, "cloud")?.inner.points())?;
+        let shape = AlphaShape::new(&dt);
+        let a = if alpha > 0.0 {
+            alpha
+        } else {
+            shape.optimal_alpha(1)?
+        };
+        if !alpha_used.is_null() {
+            put(alpha_used, a, "alpha_used")?;
+        }
+        Ok(shape.boundary_mesh(a)?)
+    })
 }

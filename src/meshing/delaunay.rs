@@ -226,6 +226,11 @@ impl Delaunay {
         &self.input_of_vertex
     }
 
+    /// The tetrahedron slots and which are live: neighbour indices `Tet::n` index this slice.
+    pub fn slots(&self) -> (&[Tet], &[bool]) {
+        (&self.tets, &self.alive)
+    }
+
     /// All live tetrahedra, infinite ones included.
     pub fn tets(&self) -> impl Iterator<Item = &Tet> {
         self.tets

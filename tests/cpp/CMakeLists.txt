@@ -74,6 +74,9 @@ target_link_libraries(cgal_hull PRIVATE grainkit CGAL::CGAL)
 add_executable(cgal_delaunay cgal_delaunay.cpp)
 target_link_libraries(cgal_delaunay PRIVATE grainkit CGAL::CGAL)
 
+add_executable(cgal_alpha_shape cgal_alpha_shape.cpp)
+target_link_libraries(cgal_alpha_shape PRIVATE grainkit CGAL::CGAL)
+
 # Benchmark against CGAL (not a test): ./bench_cgal
 add_executable(bench_cgal bench_cgal.cpp)
 target_link_libraries(bench_cgal PRIVATE grainkit CGAL::CGAL)
@@ -90,6 +93,7 @@ add_test(NAME c_generate COMMAND c_generate)
 add_test(NAME cgal_mass_properties COMMAND cgal_mass "${DATA_DIR}")
 add_test(NAME cgal_convex_hull COMMAND cgal_hull)
 add_test(NAME cgal_delaunay COMMAND cgal_delaunay)
+add_test(NAME cgal_alpha_shape COMMAND cgal_alpha_shape)
 
 find_program(VALGRIND valgrind)
 if(VALGRIND)

@@ -1,0 +1,270 @@
+//! α-shapes of point sets with CGAL's `Alpha_shape_3` semantics in REGULARIZED mode
+//! (Edelsbrunner & Mücke 1994): on the Delaunay tetrahedralisation, a cell's α is its
+//! squared circumradius; at a given α the cells with α_cell ≤ α are interior and the shape is
+//! their union (its pure 3D part); the boundary is the set of facets between an interior and
+//! a non-interior cell. `alpha_solid` is the smallest α at which every point is a vertex of an
+//! interior cell; the optimal α for n components is the smallest cell α ≥ `alpha_solid` at
+//! which the interior cells form at most n facet-connected components (CGAL's
+//! `find_optimal_alpha(n)`, by a union-find sweep over the cells in α order).
+
+use super::delaunay::Delaunay;
+use crate::error::{GkError, Result};
+use crate::geometry::vector::{cross, dot, norm, sub};
+use crate::mesh::topology::UnionFind;
+use crate::mesh::Point3;
+
+/// The α values of a triangulation's finite cells.
+#[derive(Clone, Debug)]
+pub struct AlphaShape<'a> {
+    dt: &'a Delaunay,
+    /// Squared circumradius per tetrahedron slot (infinite or dead: +∞).
+    alpha: Vec<f64>,
+}
+
+/// Squared circumradius of tetrahedron abcd.
+pub fn squared_circumradius(a: Point3, b: Point3, c: Point3, d: Point3) -> f64 {
+    let (u, v, w) = (sub(b, a), sub(c, a), sub(d, a));
+    let det = 2.0 * dot(u, cross(v, w));
+    let (uu, vv, ww) = (dot(u, u), dot(v, v), dot(w, w));
+    let (vw, wu, uv) = (cross(v, w), cross(w, u), cross(u, v));
+    let o = [0, 1, 2].map(|k| (uu * vw[k] + vv * wu[k] + ww * uv[k]) / det);
+    let r = norm(o);
+    r * r
+}
+
+impl<'a> AlphaShape<'a> {
+    pub fn new(dt: &'a Delaunay) -> AlphaShape<'a> {
+        let (tets, alive) = dt.slots();
+        let p = dt.points();
+        let alpha = tets
+            .iter()
+            .zip(alive)
+            .map(|(t, &a)| {
+                if !a || t.is_infinite() {
+                    f64::INFINITY
+                } else {
+                    let q = t.v.map(|v| p[v as usize]);
+                    let r2 = squared_circumradius(q[0], q[1], q[2], q[3]);
+                    // A sliver so flat that its radius overflows is still a finite cell.
+                    if r2.is_finite() {
+                        r2
+                    } else {
+                        f64::MAX
+                    }
+                }
+            })
+            .collect();
+        AlphaShape { dt, alpha }
+    }
+
+    /// The distinct cell α values, ascending (the spectrum of the regularized shape).
+    pub fn spectrum(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = self
+            .alpha
+            .iter()
+            .copied()
+            .filter(|a| a.is_finite())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
+    /// The smallest α at which every point lies on an interior cell.
+    pub fn alpha_solid(&self) -> f64 {
+        let mut best = vec![f64::INFINITY; self.dt.points().len()];
+        let (tets, _) = self.dt.slots();
+        for (t, &a) in tets.iter().zip(&self.alpha) {
+            if a.is_finite() {
+                for &v in &t.v {
+                    best[v as usize] = best[v as usize].min(a);
+                }
+            }
+        }
+        best.into_iter().fold(0.0, f64::max)
+    }
+
+    /// Facet-connected components of the interior cells at `alpha`.
+    pub fn solid_components(&self, alpha: f64) -> usize {
+        let (tets, _) = self.dt.slots();
+        let mut uf = UnionFind::new(tets.len());
+        for (i, t) in tets.iter().enumerate() {
+            if self.alpha[i] <= alpha {
+                for &u in &t.n {
+                    if (u as usize) < i && self.alpha[u as usize] <= alpha {
+                        uf.union(i as u32, u);
+                    }
+                }
+            }
+        }
+        let mut roots: Vec<u32> = (0..tets.len())
+            .filter(|&i| self.alpha[i] <= alpha)
+            .map(|i| uf.find(i as u32))
+            .collect();
+        roots.sort_unstable();
+        roots.dedup();
+        roots.len()
+    }
+
+    /// The smallest cell α ≥ `alpha_solid` at which the interior has at most `components`
+    /// facet-connected components.
+    pub fn optimal_alpha(&self, components: usize) -> Result<f64> {
+        if components == 0 {
+            return Err(GkError::InvalidArgument(
+                "optimal α needs at least one component".into(),
+            ));
+        }
+        let solid = self.alpha_solid();
+        let (tets, _) = self.dt.slots();
+        let mut order: Vec<usize> = (0..tets.len())
+            .filter(|&i| self.alpha[i].is_finite())
+            .collect();
+        order.sort_by(|&a, &b| self.alpha[a].total_cmp(&self.alpha[b]).then(a.cmp(&b)));
+        let mut uf = UnionFind::new(tets.len());
+        let mut added = vec![false; tets.len()];
+        let mut count = 0usize;
+        let mut k = 0;
+        while k < order.len() {
+            // All cells with this α enter together.
+            let a = self.alpha[order[k]];
+            while k < order.len() && self.alpha[order[k]] == a {
+                let i = order[k];
+                added[i] = true;
+                count += 1;
+                for &u in &tets[i].n {
+                    if added[u as usize] && uf.find(i as u32) != uf.find(u) {
+                        uf.union(i as u32, u);
+                        count -= 1;
+                    }
+                }
+                k += 1;
+            }
+            if a >= solid && count <= components {
+                return Ok(a);
+            }
+        }
+        Err(GkError::Degenerate("no α gives that few components".into()))
+    }
+
+    /// The boundary at `alpha` as a mesh of the points it uses (vertex order: by Delaunay
+    /// vertex). Empty boundaries are an error.
+    pub fn boundary_mesh(&self, alpha: f64) -> Result<crate::mesh::TriMesh> {
+        let f = self.boundary_facets(alpha);
+        if f.is_empty() {
+            return Err(GkError::Degenerate(format!(
+                "the α-shape at α = {alpha} has no interior cell"
+            )));
+        }
+        let mut id = vec![u32::MAX; self.dt.points().len()];
+        let mut verts = Vec::new();
+        let faces: Vec<[u32; 3]> = f
+            .iter()
+            .map(|t| {
+                t.map(|v| {
+                    if id[v as usize] == u32::MAX {
+                        id[v as usize] = verts.len() as u32;
+                        verts.push(v);
+                    }
+                    id[v as usize]
+                })
+            })
+            .collect();
+        verts.sort_unstable();
+        // Renumber so vertices follow the Delaunay order (deterministic, independent of the
+        // facet order).
+        let mut rank = vec![0u32; self.dt.points().len()];
+        for (k, &v) in verts.iter().enumerate() {
+            rank[v as usize] = k as u32;
+        }
+        let mut back = vec![0u32; verts.len()];
+        for (v, &i) in id.iter().enumerate() {
+            if i != u32::MAX {
+                back[i as usize] = rank[v];
+            }
+        }
+        let faces: Vec<[u32; 3]> = faces
+            .into_iter()
+            .map(|t: [u32; 3]| t.map(|i| back[i as usize]))
+            .collect();
+        let p = self.dt.points();
+        crate::mesh::TriMesh::new(verts.iter().map(|&v| p[v as usize]).collect(), faces)
+    }
+
+    /// Boundary facets at `alpha`, as vertex triples oriented outward (away from the
+    /// interior cell).
+    pub fn boundary_facets(&self, alpha: f64) -> Vec<[u32; 3]> {
+        // Outward facet opposite vertex k of a positively oriented tetrahedron.
+        const FACE: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+        let (tets, _) = self.dt.slots();
+        let mut out = Vec::new();
+        for (i, t) in tets.iter().enumerate() {
+            if self.alpha[i] > alpha {
+                continue;
+            }
+            for k in 0..4 {
+                let u = t.n[k] as usize;
+                if self.alpha[u] > alpha {
+                    out.push(FACE[k].map(|j| t.v[j]));
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circumradius_of_a_regular_tetrahedron() {
+        // Edge √8: circumradius √3 (vertices of a cube of side 2 alternate corners).
+        let r2 = squared_circumradius(
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        );
+        assert!((r2 - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ball_samples_become_one_closed_solid() {
+        // Points filling a ball: at the optimal α one component, every point used, and the
+        // boundary is closed (every edge on exactly two boundary facets).
+        let mut s = 3u64;
+        let mut r = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut p = Vec::new();
+        while p.len() < 2000 {
+            let q = [r(), r(), r()];
+            if dot(q, q) < 1.0 {
+                p.push(q);
+            }
+        }
+        let dt = Delaunay::new(&p).unwrap();
+        let a = AlphaShape::new(&dt);
+        let opt = a.optimal_alpha(1).unwrap();
+        assert!(opt >= a.alpha_solid());
+        assert_eq!(a.solid_components(opt), 1);
+        let f = a.boundary_facets(opt);
+        let mut edges = std::collections::HashMap::new();
+        for t in &f {
+            for k in 0..3 {
+                let (x, y) = (t[k], t[(k + 1) % 3]);
+                *edges.entry((x.min(y), x.max(y))).or_insert(0) += 1;
+            }
+        }
+        assert!(edges.values().all(|&c| c % 2 == 0));
+        // With α = ∞ the shape is the convex hull.
+        let all = a.boundary_facets(f64::MAX);
+        let hull = crate::geometry::hull::convex_hull(dt.points()).unwrap();
+        assert_eq!(all.len(), hull.mesh.face_count());
+        assert_eq!(a.solid_components(f64::MAX), 1);
+        assert!(a.spectrum().windows(2).all(|w| w[0] < w[1]));
+    }
+}
