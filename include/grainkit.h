@@ -633,10 +633,12 @@ gk_status gk_delaunay_get_tetrahedra(const gk_delaunay *dt,
  * The boundary of the regularized α-shape of the cloud (CGAL's `Alpha_shape_3` REGULARIZED
  * semantics: cells with squared circumradius ≤ α are interior, the boundary is the facets
  * between interior and other cells, oriented outward). `alpha` > 0 is the squared radius
- * to use; `alpha` ≤ 0 asks for the optimal α for one solid component (CGAL's
- * `find_optimal_alpha(1)`). The α used goes to `alpha_used` (may be NULL). The mesh holds
- * the boundary's points only; it can be non-manifold where solid parts touch at an edge or
- * a vertex (check with `gk_mesh_report`).
+ * to use; `alpha` = 0 asks for the optimal α for one solid component (CGAL's
+ * `find_optimal_alpha(1)`; a thin shell on a surface scan); `alpha` < 0 asks for the
+ * grain-aware α: enclosed voids filled, the smallest α giving one closed, manifold, genus-0
+ * surface (remove outliers first). The α used goes to `alpha_used` (may be NULL). The mesh
+ * holds the boundary's points only; for `alpha` ≥ 0 it can be non-manifold where solid parts
+ * touch at an edge or a vertex (check with `gk_mesh_report`).
  */
 gk_status gk_alpha_shape(const gk_cloud *cloud, double alpha, gk_mesh **out, double *alpha_used);
 

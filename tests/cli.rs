@@ -806,3 +806,31 @@ fn alpha_shape_of_a_ball() {
         assert_ne!(o.status.code(), Some(0), "{bad:?}");
     }
 }
+
+#[test]
+fn alpha_grain_on_a_synthetic_scan() {
+    let dir = tempfile::tempdir().unwrap();
+    let pop = dir.path().join("pop");
+    let o = grainkit(&[
+        "synth",
+        "--grains",
+        "1",
+        "--points",
+        "20000",
+        "--out",
+        pop.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let out = dir.path().join("g.ply");
+    let v = grainkit_json(&[
+        "alpha",
+        pop.join("grain_00000.xyz").to_str().unwrap(),
+        "--grain",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["closed"], true);
+    assert_eq!(v["manifold"], true);
+    assert!(v["outliers_removed"].as_u64().unwrap() > 20);
+}

@@ -24,3 +24,33 @@ fn synthetic_scans_triangulate_and_validate() {
         }
     }
 }
+
+#[test]
+fn grain_alpha_turns_a_scan_into_the_grain() {
+    use grainkit::meshing::alpha_shape::AlphaShape;
+    let g = grain(
+        1,
+        0,
+        &SynthOptions {
+            points: 20_000,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let split =
+        grainkit::scan::outliers::statistical_outliers(g.scan.points(), &Default::default())
+            .unwrap();
+    let dt = Delaunay::new(&split.kept_points(g.scan.points())).unwrap();
+    let shape = AlphaShape::new(&dt);
+    // CGAL's optimal α gives a thin shell on a surface scan; the grain α gives the grain.
+    let opt = shape.optimal_alpha(1).unwrap();
+    let shell = grainkit::geometry::mass::integrate(&shape.boundary_mesh(opt).unwrap()).volume;
+    let truth = grainkit::mass_properties(&g.mesh).unwrap().volume;
+    assert!(shell < 0.5 * truth, "{shell} vs {truth}");
+    let (a, mesh) = shape.grain_alpha().unwrap();
+    assert!(a > opt);
+    let r = grainkit::report(&mesh);
+    assert!(r.closed && r.manifold && r.genus == Some(0));
+    let v = grainkit::mass_properties(&mesh).unwrap().volume;
+    assert!((v / truth - 1.0).abs() < 0.03, "{v} vs {truth}");
+}

@@ -147,12 +147,16 @@ enum Command {
     Alpha {
         points: PathBuf,
         /// The squared radius α.
-        #[arg(long, conflicts_with = "optimal", required_unless_present = "optimal")]
+        #[arg(long, conflicts_with_all = ["optimal", "grain"], required_unless_present_any = ["optimal", "grain"])]
         alpha: Option<f64>,
         /// The smallest α with every point on the solid and one component
-        /// (find_optimal_alpha(1)).
-        #[arg(long)]
+        /// (find_optimal_alpha(1)); on a scan this is a thin shell.
+        #[arg(long, conflicts_with = "grain")]
         optimal: bool,
+        /// For a grain's scan: statistical outlier removal, enclosed voids filled, and the
+        /// smallest α giving one closed, manifold, genus-0 surface.
+        #[arg(long)]
+        grain: bool,
         #[arg(long, short)]
         out: PathBuf,
         #[arg(long)]
@@ -414,26 +418,39 @@ fn run(cmd: Command) -> Result<(), GkError> {
             points,
             alpha,
             optimal: _,
+            grain,
             out,
             json,
         } => {
             use grainkit::meshing::{alpha_shape::AlphaShape, delaunay::Delaunay};
             let cloud = read_cloud(&points)?;
-            let dt = Delaunay::new(cloud.points())?;
+            let (pts, removed) = if grain {
+                let split = grainkit::scan::outliers::statistical_outliers(
+                    cloud.points(),
+                    &Default::default(),
+                )?;
+                (split.kept_points(cloud.points()), split.removed())
+            } else {
+                (cloud.points().to_vec(), 0)
+            };
+            let dt = Delaunay::new(&pts)?;
             let shape = AlphaShape::new(&dt);
-            let a = match alpha {
-                Some(a) if a.is_finite() && a > 0.0 => a,
+            let (a, mesh) = match alpha {
+                Some(a) if a.is_finite() && a > 0.0 => (a, shape.boundary_mesh(a)?),
                 Some(a) => {
                     return Err(GkError::InvalidArgument(format!(
                         "--alpha must be a positive squared radius (got {a})"
                     )))
                 }
-                None => shape.optimal_alpha(1)?,
+                None if grain => shape.grain_alpha()?,
+                None => {
+                    let a = shape.optimal_alpha(1)?;
+                    (a, shape.boundary_mesh(a)?)
+                }
             };
-            let mesh = shape.boundary_mesh(a)?;
             write_mesh(&out, &mesh, &WriteOptions::default())?;
             let r = report(&mesh);
-            let v = json!({"alpha": a, "alpha_solid": shape.alpha_solid(),
+            let v = json!({"alpha": a, "alpha_solid": shape.alpha_solid(), "outliers_removed": removed,
                 "components": shape.solid_components(a), "points": cloud.len(),
                 "duplicates": dt.duplicates.len(), "vertices": mesh.vertex_count(),
                 "faces": mesh.face_count(), "closed": r.closed, "manifold": r.manifold,

@@ -78,10 +78,12 @@ pub extern "C" fn gk_delaunay_get_tetrahedra(
 /// The boundary of the regularized α-shape of the cloud (CGAL's `Alpha_shape_3` REGULARIZED
 /// semantics: cells with squared circumradius ≤ α are interior, the boundary is the facets
 /// between interior and other cells, oriented outward). `alpha` > 0 is the squared radius
-/// to use; `alpha` ≤ 0 asks for the optimal α for one solid component (CGAL's
-/// `find_optimal_alpha(1)`). The α used goes to `alpha_used` (may be NULL). The mesh holds
-/// the boundary's points only; it can be non-manifold where solid parts touch at an edge or
-/// a vertex (check with `gk_mesh_report`).
+/// to use; `alpha` = 0 asks for the optimal α for one solid component (CGAL's
+/// `find_optimal_alpha(1)`; a thin shell on a surface scan); `alpha` < 0 asks for the
+/// grain-aware α: enclosed voids filled, the smallest α giving one closed, manifold, genus-0
+/// surface (remove outliers first). The α used goes to `alpha_used` (may be NULL). The mesh
+/// holds the boundary's points only; for `alpha` ≥ 0 it can be non-manifold where solid parts
+/// touch at an edge or a vertex (check with `gk_mesh_report`).
 #[no_mangle]
 pub extern "C" fn gk_alpha_shape(
     cloud: *const gk_cloud,
@@ -95,14 +97,17 @@ pub extern "C" fn gk_alpha_shape(
         }
         let dt = Delaunay::new(deref(cloud, "cloud")?.inner.points())?;
         let shape = AlphaShape::new(&dt);
-        let a = if alpha > 0.0 {
-            alpha
+        let (a, mesh) = if alpha > 0.0 {
+            (alpha, shape.boundary_mesh(alpha)?)
+        } else if alpha == 0.0 {
+            let a = shape.optimal_alpha(1)?;
+            (a, shape.boundary_mesh(a)?)
         } else {
-            shape.optimal_alpha(1)?
+            shape.grain_alpha()?
         };
         if !alpha_used.is_null() {
             put(alpha_used, a, "alpha_used")?;
         }
-        Ok(shape.boundary_mesh(a)?)
+        Ok(mesh)
     })
 }

@@ -6,6 +6,9 @@
 //! interior cell; the optimal α for n components is the smallest cell α ≥ `alpha_solid` at
 //! which the interior cells form at most n facet-connected components (CGAL's
 //! `find_optimal_alpha(n)`, by a union-find sweep over the cells in α order).
+//!
+//! For scans of grains (surface samples only) [`AlphaShape::grain_alpha`] fills enclosed
+//! voids and picks the smallest α whose solid is one closed, manifold, genus-0 surface.
 
 use super::delaunay::Delaunay;
 use crate::error::{GkError, Result};
@@ -149,7 +152,11 @@ impl<'a> AlphaShape<'a> {
     /// The boundary at `alpha` as a mesh of the points it uses (vertex order: by Delaunay
     /// vertex). Empty boundaries are an error.
     pub fn boundary_mesh(&self, alpha: f64) -> Result<crate::mesh::TriMesh> {
-        let f = self.boundary_facets(alpha);
+        self.mesh_of(&self.boundary_facets(alpha), alpha)
+    }
+
+    /// The mesh of boundary facets (vertex order: by Delaunay vertex).
+    fn mesh_of(&self, f: &[[u32; 3]], alpha: f64) -> Result<crate::mesh::TriMesh> {
         if f.is_empty() {
             return Err(GkError::Degenerate(format!(
                 "the α-shape at α = {alpha} has no interior cell"
@@ -193,22 +200,78 @@ impl<'a> AlphaShape<'a> {
     /// Boundary facets at `alpha`, as vertex triples oriented outward (away from the
     /// interior cell).
     pub fn boundary_facets(&self, alpha: f64) -> Vec<[u32; 3]> {
+        let inside: Vec<bool> = self.alpha.iter().map(|&a| a <= alpha).collect();
+        self.facets_between(&inside)
+    }
+
+    /// Facets between cells marked inside and the others, oriented outward.
+    fn facets_between(&self, inside: &[bool]) -> Vec<[u32; 3]> {
         // Outward facet opposite vertex k of a positively oriented tetrahedron.
         const FACE: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
         let (tets, _) = self.dt.slots();
         let mut out = Vec::new();
         for (i, t) in tets.iter().enumerate() {
-            if self.alpha[i] > alpha {
+            if !inside[i] {
                 continue;
             }
             for k in 0..4 {
-                let u = t.n[k] as usize;
-                if self.alpha[u] > alpha {
+                if !inside[t.n[k] as usize] {
                     out.push(FACE[k].map(|j| t.v[j]));
                 }
             }
         }
         out
+    }
+
+    /// The interior at `alpha` with its enclosed voids filled: a finite cell is inside unless
+    /// it can be reached from the infinite cells through non-interior cells. A scan samples
+    /// only a grain's surface, so the cells inside it are large and stay out of the α-shape
+    /// at any α that keeps the surface's detail; filling them gives the grain, not a shell.
+    pub fn filled_interior(&self, alpha: f64) -> Vec<bool> {
+        let (tets, alive) = self.dt.slots();
+        let mut outside = vec![false; tets.len()];
+        let mut stack: Vec<usize> = (0..tets.len())
+            .filter(|&i| alive[i] && tets[i].is_infinite())
+            .collect();
+        for &i in &stack {
+            outside[i] = true;
+        }
+        while let Some(i) = stack.pop() {
+            for &u in &tets[i].n {
+                let u = u as usize;
+                if !outside[u] && self.alpha[u] > alpha {
+                    outside[u] = true;
+                    stack.push(u);
+                }
+            }
+        }
+        (0..tets.len())
+            .map(|i| alive[i] && !tets[i].is_infinite() && !outside[i])
+            .collect()
+    }
+
+    /// The grain-aware α: the smallest α on a geometric ladder from `alpha_solid` (steps of
+    /// 2^¼) whose void-filled solid is one closed, manifold, genus-0 surface; the smallest
+    /// such α keeps the most detail, i.e. the least shape error against the points (seed
+    /// 000's criterion). Returns α and the surface.
+    pub fn grain_alpha(&self) -> Result<(f64, crate::mesh::TriMesh)> {
+        let top = self.spectrum().last().copied().unwrap_or(0.0);
+        let mut a = self.alpha_solid();
+        while a <= top * 1.2 {
+            let inside = self.filled_interior(a);
+            let f = self.facets_between(&inside);
+            if !f.is_empty() {
+                let mesh = self.mesh_of(&f, a)?;
+                let r = crate::mesh::validate::report(&mesh);
+                if r.closed && r.manifold && r.components == 1 && r.genus == Some(0) {
+                    return Ok((a, mesh));
+                }
+            }
+            a *= 2f64.powf(0.25);
+        }
+        Err(GkError::Degenerate(
+            "no α gives a single closed genus-0 surface".into(),
+        ))
     }
 }
 
@@ -260,6 +323,12 @@ mod tests {
             }
         }
         assert!(edges.values().all(|&c| c % 2 == 0));
+        // Filling changes nothing for a ball filled with points at a large α; the grain α
+        // gives one closed genus-0 surface.
+        let (ga, gm) = a.grain_alpha().unwrap();
+        assert!(ga >= a.alpha_solid());
+        let r = crate::mesh::validate::report(&gm);
+        assert!(r.closed && r.manifold && r.genus == Some(0));
         // With α = ∞ the shape is the convex hull.
         let all = a.boundary_facets(f64::MAX);
         let hull = crate::geometry::hull::convex_hull(dt.points()).unwrap();
