@@ -3,10 +3,14 @@
 //   convex hull of 1e6 random points and of 1e6 points on a sphere vs CGAL::convex_hull_3
 //   3D Delaunay of 1e6 random points and of a 300,000-point scan-like cloud vs
 //   CGAL::Delaunay_triangulation_3 (EPICK), both single-threaded, one run each
+//   optimal alpha-shape of the scan-like cloud vs Alpha_shape_3 + find_optimal_alpha(1)
 // Prints times and ratios (CGAL time / grainkit time: > 1 means grainkit is faster).
 #include "cgal_common.hpp"
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Alpha_shape_3.h>
+#include <CGAL/Alpha_shape_cell_base_3.h>
+#include <CGAL/Alpha_shape_vertex_base_3.h>
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/convex_hull_3.h>
 
@@ -106,6 +110,33 @@ int main() {
       std::printf("Delaunay tetrahedra: grainkit %zu, CGAL %zu\n", gt, ct);
       row(which == 0 ? "3D Delaunay, 1e6 random points" : "3D Delaunay, 300,000-point scan-like cloud", tg, tc);
     }
+    // Optimal alpha-shape boundary of the scan-like cloud (Delaunay included on both sides).
+    gk_cloud* cloud = nullptr;
+    gk_cloud_from_arrays(scan.data(), scan.size() / 3, &cloud);
+    double ag = 0;
+    std::size_t gf = 0;
+    auto t0 = std::chrono::steady_clock::now();
+    gk_mesh* m = nullptr;
+    gk_alpha_shape(cloud, 0.0, &m, &ag);
+    gk_mesh_face_count(m, &gf);
+    double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    gk_mesh_free(m);
+    gk_cloud_free(cloud);
+    using AVb = CGAL::Alpha_shape_vertex_base_3<EPICK>;
+    using AFb = CGAL::Alpha_shape_cell_base_3<EPICK>;
+    using ATds = CGAL::Triangulation_data_structure_3<AVb, AFb>;
+    using AS = CGAL::Alpha_shape_3<CGAL::Delaunay_triangulation_3<EPICK, ATds>>;
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i < scan.size(); i += 3) pts.emplace_back(scan[i], scan[i + 1], scan[i + 2]);
+    t0 = std::chrono::steady_clock::now();
+    AS as(pts.begin(), pts.end(), 0, AS::REGULARIZED);
+    double ac = *as.find_optimal_alpha(1);
+    as.set_alpha(ac);
+    std::vector<AS::Facet> facets;
+    as.get_alpha_shape_facets(std::back_inserter(facets), AS::REGULAR);
+    double tc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("optimal alpha: grainkit %.10g (%zu facets), CGAL %.10g (%zu facets)\n", ag, gf, ac, facets.size());
+    row("optimal alpha-shape, 300,000-point scan-like cloud", tg, tc);
   }
   return 0;
 }

@@ -1,7 +1,8 @@
 // α-shapes: grainkit's regularized boundary facets and optimal α against CGAL::Alpha_shape_3
 // (REGULARIZED, EPICK): same optimal α for one component (find_optimal_alpha(1)) and the same
 // REGULAR facets, as sets of point triples, at that α and at a larger one; on random points,
-// points in a ball, a noisy ellipsoid surface and a cube lattice.
+// points in a ball, a noisy ellipsoid surface, noisy samples of a box's faces (faceted, like
+// a scan of a grain) and a cube lattice.
 #include "cgal_common.hpp"
 
 #include <CGAL/Alpha_shape_3.h>
@@ -104,6 +105,20 @@ int main() {
     if (cube[i] * cube[i] + cube[i + 1] * cube[i + 1] + cube[i + 2] * cube[i + 2] < 1)
       ball.insert(ball.end(), {cube[i], cube[i + 1], cube[i + 2]});
   compare("ball", ball);
+  // A faceted scan-like set: noisy samples of a 3 x 2 x 1 box's faces (a synthetic grain's
+  // flat faces and sharp edges).
+  std::vector<double> box;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double size[3] = {3, 2, 1};
+  for (int i = 0; i < 6000; ++i) {
+    int face = i % 6, axis = face / 2;
+    double p[3];
+    for (int k = 0; k < 3; ++k) p[k] = size[k] * u(r);
+    p[axis] = (face % 2) * size[axis];
+    for (int k = 0; k < 3; ++k) p[k] += 0.005 * gauss(r);
+    box.insert(box.end(), {p[0], p[1], p[2]});
+  }
+  compare("noisy box faces", box);
   std::vector<double> lattice;
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j)
