@@ -37,13 +37,7 @@ fn nist_surface(name: &str) -> grainkit::sh::eval::ShSurface {
 
 #[test]
 fn info_json_has_every_key() {
-    let out = grainkit(&["info", &data("trimesh_box.stl"), "--json"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = grainkit_json(&["info", &data("trimesh_box.stl"), "--json"]);
     for k in [
         "vertices",
         "faces",
@@ -153,13 +147,7 @@ fn errors_are_one_line_with_exit_code_1() {
 #[test]
 fn demo_runs_on_built_in_shapes() {
     let dir = tempfile::tempdir().unwrap();
-    let out = grainkit(&["demo", "--out", dir.path().to_str().unwrap(), "--json"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = grainkit_json(&["demo", "--out", dir.path().to_str().unwrap(), "--json"]);
     for row in v.as_array().unwrap() {
         let q = row["quantity"].as_str().unwrap();
         // Parametric meshes with 200 faces lose volume by construction; the rest is exact.
@@ -343,18 +331,12 @@ fn describe_and_compare() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v[1]["error"].as_str().unwrap().contains("boundary edges"));
     // KS between the two populations: identical volumes would give D = 0; coarse meshes lose volume.
-    let out = grainkit(&[
+    let v = grainkit_json(&[
         "compare",
         a.to_str().unwrap(),
         b.to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for k in [
         "volume",
         "area",
@@ -514,7 +496,7 @@ fn scan_clean_and_pod_fit_from_scans() {
     ]);
     assert!(out.status.success());
     let clean = dir.path().join("clean");
-    let out = grainkit(&[
+    let rows = grainkit_json(&[
         "scan",
         "clean",
         p,
@@ -522,12 +504,6 @@ fn scan_clean_and_pod_fit_from_scans() {
         clean.to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(rows.as_array().unwrap().len(), 6);
     for (i, r) in rows.as_array().unwrap().iter().enumerate() {
         assert_eq!(r["points"], 8016);
