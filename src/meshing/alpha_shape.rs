@@ -162,39 +162,21 @@ impl<'a> AlphaShape<'a> {
                 "the α-shape at α = {alpha} has no interior cell"
             )));
         }
-        let mut id = vec![u32::MAX; self.dt.points().len()];
-        let mut verts = Vec::new();
-        let faces: Vec<[u32; 3]> = f
-            .iter()
-            .map(|t| {
-                t.map(|v| {
-                    if id[v as usize] == u32::MAX {
-                        id[v as usize] = verts.len() as u32;
-                        verts.push(v);
-                    }
-                    id[v as usize]
-                })
-            })
-            .collect();
-        verts.sort_unstable();
-        // Renumber so vertices follow the Delaunay order (deterministic, independent of the
+        // Used vertices, numbered in Delaunay order (deterministic, independent of the
         // facet order).
-        let mut rank = vec![0u32; self.dt.points().len()];
-        for (k, &v) in verts.iter().enumerate() {
-            rank[v as usize] = k as u32;
-        }
-        let mut back = vec![0u32; verts.len()];
-        for (v, &i) in id.iter().enumerate() {
-            if i != u32::MAX {
-                back[i as usize] = rank[v];
-            }
-        }
-        let faces: Vec<[u32; 3]> = faces
-            .into_iter()
-            .map(|t: [u32; 3]| t.map(|i| back[i as usize]))
-            .collect();
         let p = self.dt.points();
-        crate::mesh::TriMesh::new(verts.iter().map(|&v| p[v as usize]).collect(), faces)
+        let mut used = vec![false; p.len()];
+        for &v in f.iter().flatten() {
+            used[v as usize] = true;
+        }
+        let mut id = vec![u32::MAX; p.len()];
+        let mut verts = Vec::new();
+        for v in (0..p.len()).filter(|&v| used[v]) {
+            id[v] = verts.len() as u32;
+            verts.push(p[v]);
+        }
+        let faces = f.iter().map(|t| t.map(|v| id[v as usize])).collect();
+        crate::mesh::TriMesh::new(verts, faces)
     }
 
     /// Boundary facets at `alpha`, as vertex triples oriented outward (away from the

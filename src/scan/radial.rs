@@ -171,9 +171,8 @@ fn coverage_hole(fine: &[Point3], counts: &[usize], n: usize, o: &RadialOptions)
             seen[best[0].1 as usize] = true;
         }
     }
-    let radii: Vec<Option<f64>> = seen.iter().map(|&s| s.then_some(0.0)).collect();
     (
-        largest_empty_region(&radii, &rings(dirs.len(), &faces)),
+        largest_unseen_region(&seen, &rings(dirs.len(), &faces)),
         dirs.len(),
     )
 }
@@ -195,13 +194,13 @@ fn rings(n: usize, faces: &[[u32; 3]]) -> Vec<Vec<u32>> {
     r
 }
 
-/// Size of the largest connected set of empty bins (breadth-first on the 1-rings).
-fn largest_empty_region(radii: &[Option<f64>], ring: &[Vec<u32>]) -> usize {
-    let mut seen = vec![false; radii.len()];
+/// Size of the largest connected set of unseen bins (breadth-first on the 1-rings).
+fn largest_unseen_region(seen_bin: &[bool], ring: &[Vec<u32>]) -> usize {
+    let mut seen = vec![false; seen_bin.len()];
     let mut largest = 0;
     let mut queue = Vec::new();
-    for s in 0..radii.len() {
-        if radii[s].is_some() || seen[s] {
+    for s in 0..seen_bin.len() {
+        if seen_bin[s] || seen[s] {
             continue;
         }
         seen[s] = true;
@@ -212,7 +211,7 @@ fn largest_empty_region(radii: &[Option<f64>], ring: &[Vec<u32>]) -> usize {
             let i = queue[head] as usize;
             head += 1;
             for &j in &ring[i] {
-                if radii[j as usize].is_none() && !seen[j as usize] {
+                if !seen_bin[j as usize] && !seen[j as usize] {
                     seen[j as usize] = true;
                     queue.push(j);
                 }

@@ -38,25 +38,12 @@ add_executable(c_misuse c_misuse.c)
 target_compile_options(c_misuse PRIVATE ${WARN_C})
 target_link_libraries(c_misuse PRIVATE grainkit)
 
-add_executable(c_sh c_sh.c)
-target_compile_options(c_sh PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(c_sh PRIVATE grainkit m)
-
-add_executable(c_descriptors c_descriptors.c)
-target_compile_options(c_descriptors PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(c_descriptors PRIVATE grainkit m)
-
-add_executable(c_pod c_pod.c)
-target_compile_options(c_pod PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(c_pod PRIVATE grainkit m)
-
-add_executable(c_scan c_scan.c)
-target_compile_options(c_scan PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(c_scan PRIVATE grainkit m)
-
-add_executable(c_generate c_generate.c)
-target_compile_options(c_generate PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(c_generate PRIVATE grainkit m)
+# C tests that use libm.
+foreach(t c_sh c_descriptors c_pod c_scan c_generate)
+  add_executable(${t} ${t}.c)
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Werror)
+  target_link_libraries(${t} PRIVATE grainkit m)
+endforeach()
 
 add_executable(c_leak_canary c_leak_canary.c)
 target_link_libraries(c_leak_canary PRIVATE grainkit)
@@ -65,17 +52,11 @@ add_executable(cpp_wrapper cpp_wrapper.cpp)
 target_compile_options(cpp_wrapper PRIVATE -Wall -Wextra -Werror)
 target_link_libraries(cpp_wrapper PRIVATE grainkit Threads::Threads)
 
-add_executable(cgal_mass cgal_mass.cpp)
-target_link_libraries(cgal_mass PRIVATE grainkit CGAL::CGAL)
-
-add_executable(cgal_hull cgal_hull.cpp)
-target_link_libraries(cgal_hull PRIVATE grainkit CGAL::CGAL)
-
-add_executable(cgal_delaunay cgal_delaunay.cpp)
-target_link_libraries(cgal_delaunay PRIVATE grainkit CGAL::CGAL)
-
-add_executable(cgal_alpha_shape cgal_alpha_shape.cpp)
-target_link_libraries(cgal_alpha_shape PRIVATE grainkit CGAL::CGAL)
+# CGAL cross-checks.
+foreach(t cgal_mass cgal_hull cgal_delaunay cgal_alpha_shape)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE grainkit CGAL::CGAL)
+endforeach()
 
 # Benchmark against CGAL (not a test): ./bench_cgal
 add_executable(bench_cgal bench_cgal.cpp)
