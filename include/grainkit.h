@@ -637,10 +637,24 @@ gk_status gk_delaunay_get_tetrahedra(const gk_delaunay *dt,
  * `find_optimal_alpha(1)`; a thin shell on a surface scan); `alpha` < 0 asks for the
  * grain-aware α: enclosed voids filled, the smallest α giving one closed, manifold, genus-0
  * surface (remove outliers first). The α used goes to `alpha_used` (may be NULL). The mesh
- * holds the boundary's points only; for `alpha` ≥ 0 it can be non-manifold where solid parts
- * touch at an edge or a vertex (check with `gk_mesh_report`).
+ * holds the boundary's points only and is always closed, outward and manifold: where solid
+ * parts touch only along an edge or at a vertex, that vertex gets one copy per sheet (and an
+ * edge two solid parts wrap round is split at its midpoint), so for `alpha` ≥ 0 it can have
+ * several components and coincident vertices.
  */
 gk_status gk_alpha_shape(const gk_cloud *cloud, double alpha, gk_mesh **out, double *alpha_used);
+
+/**
+ * The raw boundary facets of the regularized α-shape, exactly CGAL's
+ * `get_alpha_shape_facets(REGULAR)`: `alpha` > 0 is the squared radius, `alpha` = 0 the
+ * optimal α for one component (goes to `alpha_used`, may be NULL). Unlike `gk_alpha_shape`
+ * the mesh is not resolved: it is non-manifold wherever solid parts touch along an edge or
+ * at a vertex. For comparison with CGAL and for users who resolve it themselves.
+ */
+gk_status gk_alpha_shape_regular_facets(const gk_cloud *cloud,
+                                        double alpha,
+                                        gk_mesh **out,
+                                        double *alpha_used);
 
 /**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

@@ -749,6 +749,11 @@ fn alpha_shape_of_a_ball() {
     ]);
     assert_eq!(v["components"], 1);
     assert!(v["alpha"].as_f64().unwrap() >= v["alpha_solid"].as_f64().unwrap());
+    // The optimal α's solid touches itself at vertices; the written surface is cut apart
+    // there and stays a closed manifold.
+    assert!(v["split_vertices"].as_u64().unwrap() > 0, "{v}");
+    assert_eq!(v["closed"], true);
+    assert_eq!(v["manifold"], true);
     let m = grainkit::mesh::io::read_mesh(&out_mesh).unwrap();
     assert_eq!(m.face_count() as u64, v["faces"].as_u64().unwrap());
     // An α above every cell's gives the convex hull (flat hull slivers have huge radii).

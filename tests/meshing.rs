@@ -54,3 +54,49 @@ fn grain_alpha_turns_a_scan_into_the_grain() {
     let v = grainkit::mass_properties(&mesh).unwrap().volume;
     assert!((v / truth - 1.0).abs() < 0.03, "{v} vs {truth}");
 }
+
+/// At a user's α below the grain's, a scan's α-shape is a tangle of sheets touching along
+/// edges and at vertices; the boundary mesh cuts them apart into a closed, oriented manifold
+/// that encloses exactly the interior cells.
+#[test]
+fn user_alpha_boundaries_are_closed_manifolds_of_the_interior_volume() {
+    use grainkit::geometry::vector::{cross, dot, sub};
+    use grainkit::meshing::alpha_shape::AlphaShape;
+    let g = grain(
+        2,
+        0,
+        &SynthOptions {
+            points: 5_000,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let dt = Delaunay::new(g.scan.points()).unwrap();
+    let shape = AlphaShape::new(&dt);
+    let (tets, _) = dt.slots();
+    let spectrum = shape.spectrum();
+    let opt = shape.optimal_alpha(1).unwrap();
+    for a in [spectrum[spectrum.len() / 2], opt] {
+        let inside = shape.interior(a);
+        let cells: f64 = tets
+            .iter()
+            .zip(&inside)
+            .filter(|(_, &i)| i)
+            .map(|(t, _)| {
+                let p = t.v.map(|v| dt.points()[v as usize]);
+                dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0]))) / 6.0
+            })
+            .sum();
+        let raw = grainkit::TriMesh::new(dt.points().to_vec(), shape.boundary_facets(a)).unwrap();
+        assert!(
+            !grainkit::report(&raw).manifold,
+            "α {a} was already manifold"
+        );
+        let b = shape.boundary(a).unwrap();
+        assert!(b.split_vertices > 0);
+        let r = grainkit::report(&b.mesh);
+        assert!(r.is_closed_oriented_manifold(), "α {a}: {r:?}");
+        let v = grainkit::geometry::mass::integrate(&b.mesh).volume;
+        assert!((v / cells - 1.0).abs() < 1e-9, "{v} vs {cells}");
+    }
+}

@@ -435,25 +435,36 @@ fn run(cmd: Command) -> Result<(), GkError> {
             };
             let dt = Delaunay::new(&pts)?;
             let shape = AlphaShape::new(&dt);
-            let (a, mesh) = match alpha {
-                Some(a) if a.is_finite() && a > 0.0 => (a, shape.boundary_mesh(a)?),
+            let (a, b) = match alpha {
+                Some(a) if a.is_finite() && a > 0.0 => (a, shape.boundary(a)?),
                 Some(a) => {
                     return Err(GkError::InvalidArgument(format!(
                         "--alpha must be a positive squared radius (got {a})"
                     )))
                 }
-                None if grain => shape.grain_alpha()?,
+                None if grain => {
+                    let (a, mesh) = shape.grain_alpha()?;
+                    let none = grainkit::meshing::cell_boundary::CellBoundary {
+                        mesh,
+                        split_vertices: 0,
+                        split_edges: 0,
+                    };
+                    (a, none)
+                }
                 None => {
                     let a = shape.optimal_alpha(1)?;
-                    (a, shape.boundary_mesh(a)?)
+                    (a, shape.boundary(a)?)
                 }
             };
+            let mesh = b.mesh;
             write_mesh(&out, &mesh, &WriteOptions::default())?;
             let r = report(&mesh);
             let v = json!({"alpha": a, "alpha_solid": shape.alpha_solid(), "outliers_removed": removed,
                 "components": shape.solid_components(a), "points": cloud.len(),
                 "duplicates": dt.duplicates.len(), "vertices": mesh.vertex_count(),
                 "faces": mesh.face_count(), "closed": r.closed, "manifold": r.manifold,
+                "surface_components": r.components, "genus": r.genus,
+                "split_vertices": b.split_vertices, "split_edges": b.split_edges,
                 "out": out.display().to_string()});
             if json {
                 println!("{}", serde_json::to_string_pretty(&v).expect("json"));

@@ -4,6 +4,8 @@ use super::cloud::gk_cloud;
 use super::mesh::{gk_mesh, out_mesh};
 use super::panic::{boundary, copy_out, deref, free_handle, new_handle, put};
 use super::status::{gk_status, invalid};
+use crate::error::GkError;
+use crate::mesh::TriMesh;
 use crate::meshing::alpha_shape::AlphaShape;
 use crate::meshing::delaunay::Delaunay;
 
@@ -82,8 +84,10 @@ pub extern "C" fn gk_delaunay_get_tetrahedra(
 /// `find_optimal_alpha(1)`; a thin shell on a surface scan); `alpha` < 0 asks for the
 /// grain-aware α: enclosed voids filled, the smallest α giving one closed, manifold, genus-0
 /// surface (remove outliers first). The α used goes to `alpha_used` (may be NULL). The mesh
-/// holds the boundary's points only; for `alpha` ≥ 0 it can be non-manifold where solid parts
-/// touch at an edge or a vertex (check with `gk_mesh_report`).
+/// holds the boundary's points only and is always closed, outward and manifold: where solid
+/// parts touch only along an edge or at a vertex, that vertex gets one copy per sheet (and an
+/// edge two solid parts wrap round is split at its midpoint), so for `alpha` ≥ 0 it can have
+/// several components and coincident vertices.
 #[no_mangle]
 pub extern "C" fn gk_alpha_shape(
     cloud: *const gk_cloud,
@@ -91,23 +95,68 @@ pub extern "C" fn gk_alpha_shape(
     out: *mut *mut gk_mesh,
     alpha_used: *mut f64,
 ) -> gk_status {
+    alpha_mesh(cloud, alpha, out, alpha_used, |shape, alpha| {
+        if alpha > 0.0 {
+            Ok((alpha, shape.boundary_mesh(alpha)?))
+        } else if alpha == 0.0 {
+            let a = shape.optimal_alpha(1)?;
+            Ok((a, shape.boundary_mesh(a)?))
+        } else {
+            shape.grain_alpha()
+        }
+    })
+}
+
+/// Triangulates the cloud, lets `make` choose α and build the mesh, reports α.
+fn alpha_mesh(
+    cloud: *const gk_cloud,
+    alpha: f64,
+    out: *mut *mut gk_mesh,
+    alpha_used: *mut f64,
+    make: impl FnOnce(&AlphaShape, f64) -> crate::error::Result<(f64, TriMesh)>,
+) -> gk_status {
     out_mesh(out, || {
         if alpha.is_nan() {
             return Err(invalid("alpha is NaN"));
         }
         let dt = Delaunay::new(deref(cloud, "cloud")?.inner.points())?;
-        let shape = AlphaShape::new(&dt);
-        let (a, mesh) = if alpha > 0.0 {
-            (alpha, shape.boundary_mesh(alpha)?)
-        } else if alpha == 0.0 {
-            let a = shape.optimal_alpha(1)?;
-            (a, shape.boundary_mesh(a)?)
-        } else {
-            shape.grain_alpha()?
-        };
+        let (a, mesh) = make(&AlphaShape::new(&dt), alpha)?;
         if !alpha_used.is_null() {
             put(alpha_used, a, "alpha_used")?;
         }
         Ok(mesh)
+    })
+}
+
+/// The raw boundary facets of the regularized α-shape, exactly CGAL's
+/// `get_alpha_shape_facets(REGULAR)`: `alpha` > 0 is the squared radius, `alpha` = 0 the
+/// optimal α for one component (goes to `alpha_used`, may be NULL). Unlike `gk_alpha_shape`
+/// the mesh is not resolved: it is non-manifold wherever solid parts touch along an edge or
+/// at a vertex. For comparison with CGAL and for users who resolve it themselves.
+#[no_mangle]
+pub extern "C" fn gk_alpha_shape_regular_facets(
+    cloud: *const gk_cloud,
+    alpha: f64,
+    out: *mut *mut gk_mesh,
+    alpha_used: *mut f64,
+) -> gk_status {
+    alpha_mesh(cloud, alpha, out, alpha_used, |shape, alpha| {
+        if alpha < 0.0 {
+            return Err(GkError::InvalidArgument(
+                "alpha must be ≥ 0 (0: optimal)".into(),
+            ));
+        }
+        let a = if alpha > 0.0 {
+            alpha
+        } else {
+            shape.optimal_alpha(1)?
+        };
+        let f = shape.boundary_facets(a);
+        if f.is_empty() {
+            return Err(GkError::Degenerate(format!(
+                "the α-shape at α = {a} has no interior cell"
+            )));
+        }
+        Ok((a, TriMesh::new(shape.points().to_vec(), f)?))
     })
 }

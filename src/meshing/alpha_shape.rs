@@ -5,11 +5,15 @@
 //! a non-interior cell. `alpha_solid` is the smallest α at which every point is a vertex of an
 //! interior cell; the optimal α for n components is the smallest cell α ≥ `alpha_solid` at
 //! which the interior cells form at most n facet-connected components (CGAL's
-//! `find_optimal_alpha(n)`, by a union-find sweep over the cells in α order).
+//! `find_optimal_alpha(n)`, by a union-find sweep over the cells in α order). The boundary
+//! mesh cuts apart the places where interior cells touch only along an edge or at a vertex
+//! ([`super::cell_boundary`]), so it is always a closed manifold; the raw REGULAR facets stay
+//! available for comparison with CGAL.
 //!
 //! For scans of grains (surface samples only) [`AlphaShape::grain_alpha`] fills enclosed
 //! voids and picks the smallest α whose solid is one closed, manifold, genus-0 surface.
 
+use super::cell_boundary::{boundary_facets, cell_boundary, CellBoundary};
 use super::delaunay::Delaunay;
 use crate::error::{GkError, Result};
 use crate::geometry::vector::{cross, dot, norm, sub};
@@ -58,6 +62,11 @@ impl<'a> AlphaShape<'a> {
             })
             .collect();
         AlphaShape { dt, alpha }
+    }
+
+    /// The triangulation's points (the vertices of [`AlphaShape::boundary_facets`]).
+    pub fn points(&self) -> &[Point3] {
+        self.dt.points()
     }
 
     /// The distinct cell α values, ascending (the spectrum of the regularized shape).
@@ -149,60 +158,35 @@ impl<'a> AlphaShape<'a> {
         Err(GkError::Degenerate("no α gives that few components".into()))
     }
 
-    /// The boundary at `alpha` as a mesh of the points it uses (vertex order: by Delaunay
-    /// vertex). Empty boundaries are an error.
+    /// The cells interior at `alpha` (finite cells with α_cell ≤ α).
+    pub fn interior(&self, alpha: f64) -> Vec<bool> {
+        self.alpha
+            .iter()
+            .map(|&a| a.is_finite() && a <= alpha)
+            .collect()
+    }
+
+    /// The boundary at `alpha` as a closed, outward, manifold mesh, with the non-manifold
+    /// edges and vertices of the raw boundary cut apart (see [`cell_boundary`]). No interior
+    /// cell is an error.
+    pub fn boundary(&self, alpha: f64) -> Result<CellBoundary> {
+        cell_boundary(self.dt, &self.interior(alpha)).map_err(|e| match e {
+            GkError::Degenerate(_) => {
+                GkError::Degenerate(format!("the α-shape at α = {alpha} has no interior cell"))
+            }
+            e => e,
+        })
+    }
+
+    /// [`AlphaShape::boundary`]'s mesh.
     pub fn boundary_mesh(&self, alpha: f64) -> Result<crate::mesh::TriMesh> {
-        self.mesh_of(&self.boundary_facets(alpha), alpha)
+        Ok(self.boundary(alpha)?.mesh)
     }
 
-    /// The mesh of boundary facets (vertex order: by Delaunay vertex).
-    fn mesh_of(&self, f: &[[u32; 3]], alpha: f64) -> Result<crate::mesh::TriMesh> {
-        if f.is_empty() {
-            return Err(GkError::Degenerate(format!(
-                "the α-shape at α = {alpha} has no interior cell"
-            )));
-        }
-        // Used vertices, numbered in Delaunay order (deterministic, independent of the
-        // facet order).
-        let p = self.dt.points();
-        let mut used = vec![false; p.len()];
-        for &v in f.iter().flatten() {
-            used[v as usize] = true;
-        }
-        let mut id = vec![u32::MAX; p.len()];
-        let mut verts = Vec::new();
-        for v in (0..p.len()).filter(|&v| used[v]) {
-            id[v] = verts.len() as u32;
-            verts.push(p[v]);
-        }
-        let faces = f.iter().map(|t| t.map(|v| id[v as usize])).collect();
-        crate::mesh::TriMesh::new(verts, faces)
-    }
-
-    /// Boundary facets at `alpha`, as vertex triples oriented outward (away from the
-    /// interior cell).
+    /// The raw boundary facets at `alpha` (CGAL's REGULAR facets), as Delaunay vertex
+    /// triples oriented outward (away from the interior cell).
     pub fn boundary_facets(&self, alpha: f64) -> Vec<[u32; 3]> {
-        let inside: Vec<bool> = self.alpha.iter().map(|&a| a <= alpha).collect();
-        self.facets_between(&inside)
-    }
-
-    /// Facets between cells marked inside and the others, oriented outward.
-    fn facets_between(&self, inside: &[bool]) -> Vec<[u32; 3]> {
-        // Outward facet opposite vertex k of a positively oriented tetrahedron.
-        const FACE: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
-        let (tets, _) = self.dt.slots();
-        let mut out = Vec::new();
-        for (i, t) in tets.iter().enumerate() {
-            if !inside[i] {
-                continue;
-            }
-            for k in 0..4 {
-                if !inside[t.n[k] as usize] {
-                    out.push(FACE[k].map(|j| t.v[j]));
-                }
-            }
-        }
-        out
+        boundary_facets(self.dt, &self.interior(alpha))
     }
 
     /// The interior at `alpha` with its enclosed voids filled: a finite cell is inside unless
@@ -241,12 +225,12 @@ impl<'a> AlphaShape<'a> {
         let mut a = self.alpha_solid();
         while a <= top * 1.2 {
             let inside = self.filled_interior(a);
-            let f = self.facets_between(&inside);
-            if !f.is_empty() {
-                let mesh = self.mesh_of(&f, a)?;
-                let r = crate::mesh::validate::report(&mesh);
-                if r.closed && r.manifold && r.components == 1 && r.genus == Some(0) {
-                    return Ok((a, mesh));
+            if inside.iter().any(|&i| i) {
+                let b = cell_boundary(self.dt, &inside)?;
+                let r = crate::mesh::validate::report(&b.mesh);
+                let pinched = b.split_vertices > 0 || b.split_edges > 0;
+                if !pinched && r.closed && r.manifold && r.components == 1 && r.genus == Some(0) {
+                    return Ok((a, b.mesh));
                 }
             }
             a *= 2f64.powf(0.25);

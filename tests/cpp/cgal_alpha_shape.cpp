@@ -25,17 +25,29 @@ using Tri = std::array<P3, 3>;
 
 static int failures = 0;
 
+// Our raw REGULAR facets (as point triples); also checks that the resolved boundary
+// (gk_alpha_shape) is a closed oriented manifold with at least as many faces.
 static std::set<Tri> ours(const std::vector<double>& xyz, double alpha, double* used) {
   gk_cloud* c = nullptr;
   gk_mesh* m = nullptr;
+  gk_mesh* resolved = nullptr;
   std::set<Tri> out;
-  if (gk_cloud_from_arrays(xyz.data(), xyz.size() / 3, &c) != GK_OK || gk_alpha_shape(c, alpha, &m, used) != GK_OK) {
+  if (gk_cloud_from_arrays(xyz.data(), xyz.size() / 3, &c) != GK_OK ||
+      gk_alpha_shape_regular_facets(c, alpha, &m, used) != GK_OK ||
+      gk_alpha_shape(c, alpha, &resolved, nullptr) != GK_OK) {
     std::printf("grainkit failed: %s\n", gk_last_error());
     ++failures;
     gk_cloud_free(c);
     return out;
   }
-  grainkit::Mesh mesh(m);
+  grainkit::Mesh mesh(m), surface(resolved);
+  gk_report rep;
+  std::size_t nf = surface.faces().size() / 3;
+  if (gk_mesh_report(resolved, &rep) != GK_OK || !rep.closed || !rep.manifold || !rep.oriented ||
+      nf < mesh.faces().size() / 3) {
+    std::printf("FAIL resolved boundary not a closed oriented manifold (%zu faces)\n", nf);
+    ++failures;
+  }
   auto v = mesh.vertices();
   auto f = mesh.faces();
   for (std::size_t i = 0; i < f.size(); i += 3) {
