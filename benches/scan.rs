@@ -1,12 +1,14 @@
 //! Benchmark (b) of the POD issue: scans of 300,000 points, end to end from the .xyz file to
-//! the row of the radii matrix (read, statistical outlier removal, radial-binning surface,
-//! centre of mass and principal axes, 800 ray-cast radii), grains in parallel so both cores
-//! are busy. Goal: under 1 s per grain. `cargo bench --bench scan`; GK_BENCH_SCANS (100) and
-//! GK_BENCH_POINTS (300000) change the sizes. The scans are written first (not timed).
+//! the row of the radii matrix (read, statistical outlier removal, surface, centre of mass
+//! and principal axes, 800 ray-cast radii), grains in parallel so both cores are busy, for
+//! both meshers: the α-shape (default) and radial binning. Goal: under 1 s per grain (met by
+//! radial binning; the α-shape mesher costs a few seconds, see the README).
+//! `cargo bench --bench scan`; GK_BENCH_SCANS (40) and GK_BENCH_POINTS (300000) change the
+//! sizes. The scans are written first (not timed).
 
 use grainkit::mesh::io::{read_cloud, write_cloud, WriteOptions};
 use grainkit::pod::radii::principal_radii;
-use grainkit::scan::{outliers, preprocess, radial, ScanOptions};
+use grainkit::scan::{alpha_mesh, outliers, preprocess, radial, Mesher, ScanOptions};
 use grainkit::sphere::directions::repulsion;
 use grainkit::synth::{grain, SynthOptions};
 use rayon::prelude::*;
@@ -20,7 +22,7 @@ fn env(name: &str, default: usize) -> usize {
 }
 
 fn main() {
-    let n = env("GK_BENCH_SCANS", 100);
+    let n = env("GK_BENCH_SCANS", 40);
     let points = env("GK_BENCH_POINTS", 300_000);
     let dir = tempfile::tempdir().expect("temp dir");
     let o = SynthOptions {
@@ -42,8 +44,16 @@ fn main() {
         t.elapsed().as_secs_f64()
     );
     let dirs = repulsion(800, 100);
-    let so = ScanOptions::standard();
+    for so in [
+        ScanOptions::standard(),
+        ScanOptions::radial(Default::default()),
+    ] {
+        run(&files, &dirs, &so, points);
+    }
+}
 
+fn run(files: &[std::path::PathBuf], dirs: &[[f64; 3]], so: &ScanOptions, points: usize) {
+    let n = files.len();
     // One grain, stage by stage (all threads on it).
     let f = &files[0];
     let t = Instant::now();
@@ -54,14 +64,25 @@ fn main() {
     let t_sor = t.elapsed().as_secs_f64();
     let kept = split.kept_points(cloud.points());
     let t = Instant::now();
-    let rec = radial::reconstruct(&kept, &so.radial).unwrap();
+    let (mesh, what) = match &so.mesher {
+        Mesher::Alpha(a) => {
+            let r = alpha_mesh::reconstruct(&kept, a).unwrap();
+            let what = format!("alpha-shape, α = {:.3}", r.alpha);
+            (r.mesh, what)
+        }
+        Mesher::Radial(o) => {
+            let r = radial::reconstruct(&kept, o).unwrap();
+            let what = format!("radial, {} bins, {} passes", r.bins, r.iterations);
+            (r.mesh, what)
+        }
+    };
     let t_rec = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    principal_radii(&rec.mesh, &dirs).unwrap();
+    principal_radii(&mesh, dirs).unwrap();
     let t_radii = t.elapsed().as_secs_f64();
     println!(
-        "one grain: read {t_read:.3} s, outliers {t_sor:.3} s, surface {t_rec:.3} s ({} bins, {} passes), radii {t_radii:.3} s",
-        rec.bins, rec.iterations
+        "one grain: read {t_read:.3} s, outliers {t_sor:.3} s, surface {t_rec:.3} s ({what}, {} faces), radii {t_radii:.3} s",
+        mesh.face_count()
     );
 
     // All grains, in parallel.
@@ -69,15 +90,15 @@ fn main() {
     let rows: Vec<Vec<f64>> = files
         .par_iter()
         .map(|f| {
-            let p = preprocess(&read_cloud(f).expect("read"), &so).expect("preprocess");
-            principal_radii(&p.mesh, &dirs).expect("radii").radii
+            let p = preprocess(&read_cloud(f).expect("read"), so).expect("preprocess");
+            principal_radii(&p.mesh, dirs).expect("radii").radii
         })
         .collect();
     let wall = t.elapsed().as_secs_f64();
     assert_eq!(rows.len(), n);
     println!(
         "{n} scans x {points} points -> {n} x 800 radii: {wall:.1} s wall on {} threads, \
-         {:.3} s per grain (goal < 1 s)",
+         {:.3} s per grain",
         rayon::current_num_threads(),
         wall / n as f64
     );

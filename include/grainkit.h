@@ -48,6 +48,16 @@
 #define GK_WRITE_ASCII 1
 
 /**
+ * `gk_scan_options.mesher`: the grain-aware α-shape of the denoised points (the default).
+ */
+#define GK_MESHER_ALPHA 0
+
+/**
+ * `gk_scan_options.mesher`: radial binning (star-shaped grains only; faster, coarser).
+ */
+#define GK_MESHER_RADIAL 1
+
+/**
  * `gk_sh_mesh_parametric` method 2 of seed 001: uniform θ–φ grid.
  */
 #define GK_SH_GRID 0
@@ -341,6 +351,15 @@ typedef struct {
   size_t outlier_neighbours;
   double outlier_std_ratio;
   /**
+   * `GK_MESHER_ALPHA` or `GK_MESHER_RADIAL`.
+   */
+  uint32_t mesher;
+  /**
+   * α-shape mesher: neighbours of the local-plane projection that denoises the points
+   * first (0: none).
+   */
+  size_t smoothing_neighbours;
+  /**
    * Radial binning: target points per bin, geodesic frequency bounds, centre updates at
    * most, and the 1-ring median filter.
    */
@@ -350,9 +369,9 @@ typedef struct {
   size_t max_iterations;
   bool median_filter;
   /**
-   * Coverage check on a coarser sphere of `coverage_points_per_bin` points per bin: the
-   * largest hole (connected unseen bins) allowed, as a fraction of its bins; a larger one
-   * is a partial scan (`GK_ERR_DEGENERATE`).
+   * Both meshers' coverage check, on a sphere of `coverage_points_per_bin` points per bin:
+   * the largest hole (connected unseen bins) allowed, as a fraction of its bins; a larger
+   * one is a partial scan (`GK_ERR_DEGENERATE`).
    */
   double coverage_points_per_bin;
   double max_hole_fraction;
@@ -365,16 +384,22 @@ typedef struct {
   size_t points_in;
   size_t outliers_removed;
   /**
-   * Bins (= vertices of the reconstructed mesh) and those no point fell into.
+   * The mesher used, and for the α-shape mesher the α (a squared radius; 0 for radial).
+   */
+  uint32_t mesher;
+  double alpha;
+  /**
+   * Radial binning only (0 for the α-shape mesher): bins (= vertices of the mesh) and
+   * those no point fell into, and the centre updates made.
    */
   size_t bins;
   size_t empty_bins;
+  size_t iterations;
   /**
    * Bins of the coverage sphere and the largest connected set of unseen ones.
    */
   size_t coverage_bins;
   size_t largest_hole;
-  size_t iterations;
   /**
    * Centre of mass of the reconstructed surface, and its principal axes (rows).
    */
@@ -716,15 +741,16 @@ gk_status gk_pod_reconstruct(const gk_pod_model *model, size_t grain, size_t k, 
 gk_status gk_pod_project(const gk_pod_model *model, const double *radii, double *coefficients);
 
 /**
- * Fills `*out` with the default options (k = 16, α = 2, 4 points per bin, frequency 4..64,
- * 4 centre updates, median filter on, holes up to 2 % of
- * the bins of a 16-points-per-bin coverage sphere).
+ * Fills `*out` with the default options (outliers: k = 16, α = 2; the α-shape mesher with
+ * 10-neighbour smoothing; radial binning's fields: 4 points per bin, frequency 4..64, 4
+ * centre updates, median filter on; holes up to 2 % of the bins of a 16-points-per-bin
+ * coverage sphere).
  */
 gk_status gk_scan_options_default(gk_scan_options *out);
 
 /**
- * Preprocesses a scan: statistical outlier removal, then radial-binning reconstruction of
- * the closed surface of a star-shaped grain, in the scan's pose. `options` may be NULL
+ * Preprocesses a scan: statistical outlier removal, then the closed surface in the scan's
+ * pose, by the grain-aware α-shape of the denoised points (default) or radial binning. `options` may be NULL
  * (defaults), `report` may be NULL. `*out` receives a new mesh (free with `gk_mesh_free`).
  */
 gk_status gk_cloud_reconstruct(const gk_cloud *cloud,

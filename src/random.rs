@@ -11,3 +11,13 @@ pub fn stream(seed: u64, index: u64) -> ChaCha8Rng {
     r.set_stream(index);
     r
 }
+
+/// A test-only LCG in [0, 1) (Knuth's MMIX constants): cheap reproducible inputs for unit
+/// tests that need no statistical quality.
+#[cfg(test)]
+pub(crate) fn lcg(s: &mut u64) -> f64 {
+    *s = s
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*s >> 11) as f64 / (1u64 << 53) as f64
+}

@@ -507,6 +507,11 @@ fn scan_clean_and_pod_fit_from_scans() {
     assert_eq!(rows.as_array().unwrap().len(), 6);
     for (i, r) in rows.as_array().unwrap().iter().enumerate() {
         assert_eq!(r["points"], 8016);
+        assert_eq!(r["mesher"], "alpha");
+        assert!(
+            r["alpha"].as_f64().unwrap() > 0.0 && r["radial"].is_null(),
+            "{r}"
+        );
         assert!(r["outliers_removed"].as_u64().unwrap() >= 5, "{r}");
         // The written mesh is closed, centred on its centre of mass, in its principal frame,
         // and has the volume of the grain the scan was taken of (within 1 %).
@@ -522,6 +527,20 @@ fn scan_clean_and_pod_fit_from_scans() {
         let tv = grainkit::mass_properties(&truth).unwrap().volume;
         assert!((mp.volume / tv - 1.0).abs() < 0.01, "{} vs {tv}", mp.volume);
     }
+    // Radial binning on request: a fixed geodesic resolution.
+    let radial = grainkit_json(&[
+        "scan",
+        "clean",
+        pop.join("grain_00000.xyz").to_str().unwrap(),
+        "--mesher",
+        "radial",
+        "--out",
+        dir.path().join("radial").to_str().unwrap(),
+        "--json",
+    ]);
+    let r = &radial[0];
+    assert_eq!(r["mesher"], "radial");
+    assert_eq!(r["radial"]["bins"], r["vertices"]);
     let fit = |extra: &[&str], name: &str| -> serde_json::Value {
         let model = dir.path().join(name);
         let mut args = vec!["pod", "fit", p, "--directions", "200", "--out"];

@@ -25,43 +25,71 @@ fn rel_rms(a: &[f64], b: &[f64]) -> f64 {
     (num / den).sqrt()
 }
 
+/// Both meshers: the α-shape (default) and radial binning.
+fn meshers() -> [(&'static str, ScanOptions); 2] {
+    [
+        ("alpha", ScanOptions::standard()),
+        ("radial", ScanOptions::radial(Default::default())),
+    ]
+}
+
 #[test]
 fn scans_give_the_meshes_radii_centre_and_axes() {
     let dirs = repulsion(800, 100);
     for i in 0..5 {
         let g = grain(11, i, &opts()).unwrap();
-        let p = preprocess(&g.scan, &ScanOptions::standard()).unwrap();
-        let truth = mass_properties(&g.mesh).unwrap();
-        // The scanner's density is uneven (c = 0.6): the point average is millimetres off,
-        // the reconstructed surface's centre of mass is not.
-        let n = g.scan.len() as f64;
-        let avg = g.scan.points().iter().fold([0.0; 3], |a, q| {
-            [a[0] + q[0] / n, a[1] + q[1] / n, a[2] + q[2] / n]
-        });
-        assert!(norm(sub(avg, truth.centroid)) > 1.0, "grain {i}");
-        let dc = norm(sub(p.mass.centroid, truth.centroid));
-        assert!(dc < 0.05, "grain {i}: centre off by {dc} mm");
-        assert!(
-            (p.mass.volume / truth.volume - 1.0).abs() < 0.01,
-            "grain {i}"
-        );
-        for k in 0..3 {
-            let c = dot(p.mass.principal_axes[k], truth.principal_axes[k]);
-            assert!(c > 0.99, "grain {i} axis {k}: cos {c}");
+        for (name, o) in meshers() {
+            check_scan(
+                &g,
+                &preprocess(&g.scan, &o).unwrap(),
+                &dirs,
+                &format!("{name} {i}"),
+            );
         }
-        // Uneven density leaves scattered empty bins, never a large hole.
-        let rec = &p.reconstruction;
-        assert!(
-            rec.largest_hole * 100 < rec.coverage_bins,
-            "grain {i}: hole {} of {}",
-            rec.largest_hole,
-            rec.coverage_bins
-        );
-        let rs = principal_radii(&p.mesh, &dirs).unwrap();
-        let rm = principal_radii(&g.mesh, &dirs).unwrap();
-        let e = rel_rms(&rs.radii, &rm.radii);
-        assert!(e < 0.01, "grain {i}: radii rel rms {e}");
     }
+}
+
+fn check_scan(
+    g: &grainkit::synth::SynthGrain,
+    p: &grainkit::scan::Preprocessed,
+    dirs: &[[f64; 3]],
+    i: &str,
+) {
+    let truth = mass_properties(&g.mesh).unwrap();
+    // The scanner's density is uneven (c = 0.6): the point average is millimetres off,
+    // the reconstructed surface's centre of mass is not.
+    let n = g.scan.len() as f64;
+    let avg = g.scan.points().iter().fold([0.0; 3], |a, q| {
+        [a[0] + q[0] / n, a[1] + q[1] / n, a[2] + q[2] / n]
+    });
+    assert!(norm(sub(avg, truth.centroid)) > 1.0, "grain {i}");
+    let dc = norm(sub(p.mass.centroid, truth.centroid));
+    assert!(dc < 0.05, "grain {i}: centre off by {dc} mm");
+    assert!(
+        (p.mass.volume / truth.volume - 1.0).abs() < 0.01,
+        "grain {i}"
+    );
+    for k in 0..3 {
+        let c = dot(p.mass.principal_axes[k], truth.principal_axes[k]);
+        assert!(c > 0.99, "grain {i} axis {k}: cos {c}");
+    }
+    // Uneven density leaves scattered empty bins, never a large hole.
+    let cov = p.reconstruction.coverage();
+    assert!(
+        cov.largest_hole * 100 < cov.bins,
+        "grain {i}: hole {} of {}",
+        cov.largest_hole,
+        cov.bins
+    );
+    let r = grainkit::report(&p.mesh);
+    assert!(
+        r.is_closed_oriented_manifold() && r.genus == Some(0),
+        "grain {i}"
+    );
+    let rs = principal_radii(&p.mesh, dirs).unwrap();
+    let rm = principal_radii(&g.mesh, dirs).unwrap();
+    let e = rel_rms(&rs.radii, &rm.radii);
+    assert!(e < 0.01, "grain {i}: radii rel rms {e}");
 }
 
 #[test]
@@ -99,20 +127,27 @@ fn outliers_off_the_surface_are_removed_and_the_surface_kept() {
 #[test]
 fn deterministic_and_thread_independent() {
     let g = grain(2, 9, &opts()).unwrap();
-    let two = preprocess(&g.scan, &ScanOptions::standard()).unwrap();
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap()
-        .install(|| preprocess(&g.scan, &ScanOptions::standard()).unwrap());
-    assert_eq!(one.mesh, two.mesh);
-    assert_eq!(one.outliers_removed, two.outliers_removed);
+    for (_, o) in meshers() {
+        let two = preprocess(&g.scan, &o).unwrap();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| preprocess(&g.scan, &o).unwrap());
+        assert_eq!(one.mesh, two.mesh);
+        assert_eq!(one.outliers_removed, two.outliers_removed);
+    }
 }
 
 #[test]
 fn bad_scans_get_clear_errors() {
-    let s = ScanOptions::standard();
-    let e = preprocess(&PointCloud::default(), &s).unwrap_err();
+    for (_, s) in meshers() {
+        bad_scans_rejected(&s);
+    }
+}
+
+fn bad_scans_rejected(s: &ScanOptions) {
+    let e = preprocess(&PointCloud::default(), s).unwrap_err();
     assert!(e.to_string().contains("points"), "{e}");
     // A one-sided scan (the half facing the scanner) is rejected, not meshed into garbage.
     let g = grain(1, 0, &opts()).unwrap();
@@ -124,7 +159,7 @@ fn bad_scans_get_clear_errors() {
         .filter(|p| p[2] > c[2] + 3.0)
         .copied()
         .collect();
-    let e = preprocess(&PointCloud::new(half).unwrap(), &s).unwrap_err();
+    let e = preprocess(&PointCloud::new(half).unwrap(), s).unwrap_err();
     assert!(e.to_string().contains("partial"), "{e}");
     assert!(PointCloud::new(vec![[0.0, f64::NAN, 1.0]]).is_err());
 }

@@ -223,7 +223,15 @@ struct ScanArgs {
     /// Skip outlier removal.
     #[arg(long)]
     no_outlier_removal: bool,
-    /// Target points per radial bin (sets the reconstruction's resolution).
+    /// Surface mesher: the grain-aware α-shape of the denoised points, or radial binning
+    /// (star-shaped grains only; faster, at a fixed resolution).
+    #[arg(long, value_enum, default_value_t = MesherArg::Alpha)]
+    mesher: MesherArg,
+    /// α-shape mesher: neighbours of the local-plane projection that denoises the points
+    /// (0: none).
+    #[arg(long, default_value_t = 10)]
+    smoothing_neighbours: usize,
+    /// Radial mesher: target points per bin (sets the reconstruction's resolution).
     #[arg(long, default_value_t = 4.0)]
     points_per_bin: f64,
     /// Largest unseen region (connected empty bins) to fill, as a fraction of the bins; a
@@ -232,18 +240,31 @@ struct ScanArgs {
     max_hole_fraction: f64,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum MesherArg {
+    Alpha,
+    Radial,
+}
+
 impl ScanArgs {
     fn options(&self) -> grainkit::scan::ScanOptions {
-        use grainkit::scan::{OutlierOptions, RadialOptions, ScanOptions};
+        use grainkit::scan::{AlphaOptions, Mesher, OutlierOptions, RadialOptions, ScanOptions};
         ScanOptions {
             outliers: (!self.no_outlier_removal).then_some(OutlierOptions {
                 neighbours: self.outlier_neighbours,
                 std_ratio: self.outlier_std_ratio,
             }),
-            radial: RadialOptions {
-                points_per_bin: self.points_per_bin,
-                max_hole_fraction: self.max_hole_fraction,
-                ..Default::default()
+            mesher: match self.mesher {
+                MesherArg::Alpha => Mesher::Alpha(AlphaOptions {
+                    smoothing_neighbours: self.smoothing_neighbours,
+                    max_hole_fraction: self.max_hole_fraction,
+                    ..Default::default()
+                }),
+                MesherArg::Radial => Mesher::Radial(RadialOptions {
+                    points_per_bin: self.points_per_bin,
+                    max_hole_fraction: self.max_hole_fraction,
+                    ..Default::default()
+                }),
             },
         }
     }
@@ -442,15 +463,7 @@ fn run(cmd: Command) -> Result<(), GkError> {
                         "--alpha must be a positive squared radius (got {a})"
                     )))
                 }
-                None if grain => {
-                    let (a, mesh) = shape.grain_alpha()?;
-                    let none = grainkit::meshing::cell_boundary::CellBoundary {
-                        mesh,
-                        split_vertices: 0,
-                        split_edges: 0,
-                    };
-                    (a, none)
-                }
+                None if grain => shape.grain_boundary()?,
                 None => {
                     let a = shape.optimal_alpha(1)?;
                     (a, shape.boundary(a)?)
@@ -904,11 +917,15 @@ fn scan(cmd: ScanCommand) -> Result<(), GkError> {
                         let dest = out.join(format!("{stem}.{format}"));
                         write_mesh(&dest, &mesh, &WriteOptions::default())?;
                         let rec = &p.reconstruction;
+                        let cov = rec.coverage();
+                        let radial = rec.radial().map(|r| json!({"bins": r.bins,
+                            "empty_bins": r.empty_bins, "iterations": r.iterations}));
                         Ok(json!({"scan": f.display().to_string(), "mesh": dest.display().to_string(),
                             "points": p.points_in, "outliers_removed": p.outliers_removed,
-                            "bins": rec.bins, "empty_bins": rec.empty_bins, "coverage_bins": rec.coverage_bins,
-                            "largest_hole": rec.largest_hole,
-                            "iterations": rec.iterations,
+                            "mesher": if radial.is_some() { "radial" } else { "alpha" },
+                            "alpha": rec.alpha(), "radial": radial,
+                            "vertices": p.mesh.vertex_count(), "faces": p.mesh.face_count(),
+                            "coverage_bins": cov.bins, "largest_hole": cov.largest_hole,
                             "volume": p.mass.volume, "area": p.mass.area,
                             "centre_of_mass": p.mass.centroid, "principal_axes": p.mass.principal_axes}))
                     })()

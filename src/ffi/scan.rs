@@ -4,10 +4,15 @@
 use super::cloud::gk_cloud;
 use super::mesh::{gk_mesh, out_mesh};
 use super::panic::{boundary, deref, optional, put, slice, slice_mut};
-use super::status::{gk_status, invalid};
+use super::status::{gk_status, invalid, FfiError};
 use crate::pod::radii::principal_radii;
-use crate::scan::{preprocess, OutlierOptions, RadialOptions, ScanOptions};
+use crate::scan::{preprocess, AlphaOptions, Mesher, OutlierOptions, RadialOptions, ScanOptions};
 use crate::sphere::{directions::repulsion, quadrature::voronoi_quadrature};
+
+/// `gk_scan_options.mesher`: the grain-aware α-shape of the denoised points (the default).
+pub const GK_MESHER_ALPHA: u32 = 0;
+/// `gk_scan_options.mesher`: radial binning (star-shaped grains only; faster, coarser).
+pub const GK_MESHER_RADIAL: u32 = 1;
 
 /// Scan preprocessing options (`gk_scan_options_default` fills the defaults).
 #[allow(non_camel_case_types)]
@@ -18,6 +23,11 @@ pub struct gk_scan_options {
     /// rule "mean k-NN distance > μ + α·σ".
     pub outlier_neighbours: usize,
     pub outlier_std_ratio: f64,
+    /// `GK_MESHER_ALPHA` or `GK_MESHER_RADIAL`.
+    pub mesher: u32,
+    /// α-shape mesher: neighbours of the local-plane projection that denoises the points
+    /// first (0: none).
+    pub smoothing_neighbours: usize,
     /// Radial binning: target points per bin, geodesic frequency bounds, centre updates at
     /// most, and the 1-ring median filter.
     pub points_per_bin: f64,
@@ -25,9 +35,9 @@ pub struct gk_scan_options {
     pub max_frequency: usize,
     pub max_iterations: usize,
     pub median_filter: bool,
-    /// Coverage check on a coarser sphere of `coverage_points_per_bin` points per bin: the
-    /// largest hole (connected unseen bins) allowed, as a fraction of its bins; a larger one
-    /// is a partial scan (`GK_ERR_DEGENERATE`).
+    /// Both meshers' coverage check, on a sphere of `coverage_points_per_bin` points per bin:
+    /// the largest hole (connected unseen bins) allowed, as a fraction of its bins; a larger
+    /// one is a partial scan (`GK_ERR_DEGENERATE`).
     pub coverage_points_per_bin: f64,
     pub max_hole_fraction: f64,
 }
@@ -39,13 +49,17 @@ pub struct gk_scan_options {
 pub struct gk_scan_report {
     pub points_in: usize,
     pub outliers_removed: usize,
-    /// Bins (= vertices of the reconstructed mesh) and those no point fell into.
+    /// The mesher used, and for the α-shape mesher the α (a squared radius; 0 for radial).
+    pub mesher: u32,
+    pub alpha: f64,
+    /// Radial binning only (0 for the α-shape mesher): bins (= vertices of the mesh) and
+    /// those no point fell into, and the centre updates made.
     pub bins: usize,
     pub empty_bins: usize,
+    pub iterations: usize,
     /// Bins of the coverage sphere and the largest connected set of unseen ones.
     pub coverage_bins: usize,
     pub largest_hole: usize,
-    pub iterations: usize,
     /// Centre of mass of the reconstructed surface, and its principal axes (rows).
     pub centre_of_mass: [f64; 3],
     pub principal_axes: [f64; 9],
@@ -55,28 +69,40 @@ pub struct gk_scan_report {
 impl From<&ScanOptions> for gk_scan_options {
     fn from(o: &ScanOptions) -> Self {
         let out = o.outliers.unwrap_or_default();
+        let (mesher, a, r) = match o.mesher {
+            Mesher::Alpha(a) => (GK_MESHER_ALPHA, a, RadialOptions::default()),
+            Mesher::Radial(r) => (GK_MESHER_RADIAL, AlphaOptions::default(), r),
+        };
+        let (coverage_points_per_bin, max_hole_fraction) = match o.mesher {
+            Mesher::Alpha(a) => (a.coverage_points_per_bin, a.max_hole_fraction),
+            Mesher::Radial(r) => (r.coverage_points_per_bin, r.max_hole_fraction),
+        };
         gk_scan_options {
             outlier_neighbours: o.outliers.map_or(0, |x| x.neighbours),
             outlier_std_ratio: out.std_ratio,
-            points_per_bin: o.radial.points_per_bin,
-            min_frequency: o.radial.min_frequency,
-            max_frequency: o.radial.max_frequency,
-            max_iterations: o.radial.max_iterations,
-            median_filter: o.radial.median_filter,
-            coverage_points_per_bin: o.radial.coverage_points_per_bin,
-            max_hole_fraction: o.radial.max_hole_fraction,
+            mesher,
+            smoothing_neighbours: a.smoothing_neighbours,
+            points_per_bin: r.points_per_bin,
+            min_frequency: r.min_frequency,
+            max_frequency: r.max_frequency,
+            max_iterations: r.max_iterations,
+            median_filter: r.median_filter,
+            coverage_points_per_bin,
+            max_hole_fraction,
         }
     }
 }
 
-impl From<&gk_scan_options> for ScanOptions {
-    fn from(o: &gk_scan_options) -> Self {
-        ScanOptions {
-            outliers: (o.outlier_neighbours > 0).then_some(OutlierOptions {
-                neighbours: o.outlier_neighbours,
-                std_ratio: o.outlier_std_ratio,
+impl TryFrom<&gk_scan_options> for ScanOptions {
+    type Error = FfiError;
+    fn try_from(o: &gk_scan_options) -> Result<Self, FfiError> {
+        let mesher = match o.mesher {
+            GK_MESHER_ALPHA => Mesher::Alpha(AlphaOptions {
+                smoothing_neighbours: o.smoothing_neighbours,
+                coverage_points_per_bin: o.coverage_points_per_bin,
+                max_hole_fraction: o.max_hole_fraction,
             }),
-            radial: RadialOptions {
+            GK_MESHER_RADIAL => Mesher::Radial(RadialOptions {
                 points_per_bin: o.points_per_bin,
                 min_frequency: o.min_frequency,
                 max_frequency: o.max_frequency,
@@ -84,21 +110,30 @@ impl From<&gk_scan_options> for ScanOptions {
                 median_filter: o.median_filter,
                 coverage_points_per_bin: o.coverage_points_per_bin,
                 max_hole_fraction: o.max_hole_fraction,
-            },
-        }
+            }),
+            m => return Err(invalid(format!("unknown mesher {m}"))),
+        };
+        Ok(ScanOptions {
+            outliers: (o.outlier_neighbours > 0).then_some(OutlierOptions {
+                neighbours: o.outlier_neighbours,
+                std_ratio: o.outlier_std_ratio,
+            }),
+            mesher,
+        })
     }
 }
 
-/// Fills `*out` with the default options (k = 16, α = 2, 4 points per bin, frequency 4..64,
-/// 4 centre updates, median filter on, holes up to 2 % of
-/// the bins of a 16-points-per-bin coverage sphere).
+/// Fills `*out` with the default options (outliers: k = 16, α = 2; the α-shape mesher with
+/// 10-neighbour smoothing; radial binning's fields: 4 points per bin, frequency 4..64, 4
+/// centre updates, median filter on; holes up to 2 % of the bins of a 16-points-per-bin
+/// coverage sphere).
 #[no_mangle]
 pub extern "C" fn gk_scan_options_default(out: *mut gk_scan_options) -> gk_status {
     boundary(|| put(out, (&ScanOptions::standard()).into(), "out"))
 }
 
-/// Preprocesses a scan: statistical outlier removal, then radial-binning reconstruction of
-/// the closed surface of a star-shaped grain, in the scan's pose. `options` may be NULL
+/// Preprocesses a scan: statistical outlier removal, then the closed surface in the scan's
+/// pose, by the grain-aware α-shape of the denoised points (default) or radial binning. `options` may be NULL
 /// (defaults), `report` may be NULL. `*out` receives a new mesh (free with `gk_mesh_free`).
 #[no_mangle]
 pub extern "C" fn gk_cloud_reconstruct(
@@ -109,19 +144,29 @@ pub extern "C" fn gk_cloud_reconstruct(
 ) -> gk_status {
     out_mesh(out, || {
         let c = &deref(cloud, "cloud")?.inner;
-        let o = optional(options).map_or_else(ScanOptions::standard, ScanOptions::from);
+        let o = match optional(options) {
+            Some(o) => ScanOptions::try_from(o)?,
+            None => ScanOptions::standard(),
+        };
         let p = preprocess(c, &o)?;
+        let cov = p.reconstruction.coverage();
+        let radial = p.reconstruction.radial();
         if !report.is_null() {
             put(
                 report,
                 gk_scan_report {
                     points_in: p.points_in,
                     outliers_removed: p.outliers_removed,
-                    bins: p.reconstruction.bins,
-                    empty_bins: p.reconstruction.empty_bins,
-                    coverage_bins: p.reconstruction.coverage_bins,
-                    largest_hole: p.reconstruction.largest_hole,
-                    iterations: p.reconstruction.iterations,
+                    mesher: match radial {
+                        Some(_) => GK_MESHER_RADIAL,
+                        None => GK_MESHER_ALPHA,
+                    },
+                    alpha: p.reconstruction.alpha().unwrap_or(0.0),
+                    bins: radial.map_or(0, |r| r.bins),
+                    empty_bins: radial.map_or(0, |r| r.empty_bins),
+                    iterations: radial.map_or(0, |r| r.iterations),
+                    coverage_bins: cov.bins,
+                    largest_hole: cov.largest_hole,
                     centre_of_mass: p.mass.centroid,
                     principal_axes: *p
                         .mass

@@ -38,7 +38,55 @@ pub fn collinear(a: Point3, b: Point3, c: Point3) -> bool {
 #[inline]
 pub fn insphere(a: Point3, b: Point3, c: Point3, d: Point3, e: Point3) -> f64 {
     // robust::insphere expects orient3d(a,b,c,d) > 0 in Shewchuk's sense, the opposite of ours.
-    robust::insphere(c3(a), c3(c), c3(b), c3(d), c3(e))
+    insphere_filtered(c3(a), c3(c), c3(b), c3(d), c3(e))
+}
+
+/// Shewchuk's insphere with a static floating-point filter in front (in the manner of CGAL's
+/// `Side_of_oriented_sphere_3` static filter): the determinant of the coordinates translated
+/// to `e`, in plain f64, is trusted when it exceeds a bound on its rounding error. The bound
+/// is Shewchuk's stage-A bound (16 + 224ε)ε · permanent with the permanent bounded from the
+/// largest translated coordinates, ≤ 72 m² m_x m_y m_z, so no permanent is evaluated.
+/// Otherwise (near-cospherical input, or magnitudes where the bound could under- or
+/// overflow) the adaptive exact predicate decides. The sign is exact either way.
+#[inline]
+fn insphere_filtered(
+    pa: Coord3D<f64>,
+    pb: Coord3D<f64>,
+    pc: Coord3D<f64>,
+    pd: Coord3D<f64>,
+    pe: Coord3D<f64>,
+) -> f64 {
+    let (aex, aey, aez) = (pa.x - pe.x, pa.y - pe.y, pa.z - pe.z);
+    let (bex, bey, bez) = (pb.x - pe.x, pb.y - pe.y, pb.z - pe.z);
+    let (cex, cey, cez) = (pc.x - pe.x, pc.y - pe.y, pc.z - pe.z);
+    let (dex, dey, dez) = (pd.x - pe.x, pd.y - pe.y, pd.z - pe.z);
+    let mx = aex.abs().max(bex.abs()).max(cex.abs()).max(dex.abs());
+    let my = aey.abs().max(bey.abs()).max(cey.abs()).max(dey.abs());
+    let mz = aez.abs().max(bez.abs()).max(cez.abs()).max(dez.abs());
+    let m = mx.max(my).max(mz);
+    // Outside this range the bound below may underflow or the terms overflow.
+    if m > 1e-58 && m < 1e61 {
+        let ab = aex * bey - bex * aey;
+        let bc = bex * cey - cex * bey;
+        let cd = cex * dey - dex * cey;
+        let da = dex * aey - aex * dey;
+        let ac = aex * cey - cex * aey;
+        let bd = bex * dey - dex * bey;
+        let abc = aez * bc - bez * ac + cez * ab;
+        let bcd = bez * cd - cez * bd + dez * bc;
+        let cda = cez * da + dez * ac + aez * cd;
+        let dab = dez * ab + aez * bd + bez * da;
+        let alift = aex * aex + aey * aey + aez * aez;
+        let blift = bex * bex + bey * bey + bez * bez;
+        let clift = cex * cex + cey * cey + cez * cez;
+        let dlift = dex * dex + dey * dey + dez * dez;
+        let det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+        let eps = 2.6e-13 * mx * my * mz * m * m;
+        if det > eps || det < -eps {
+            return det;
+        }
+    }
+    robust::insphere(pa, pb, pc, pd, pe)
 }
 
 #[cfg(test)]
@@ -94,5 +142,41 @@ mod tests {
         assert!(insphere(a, b, c, d, [0.25, 0.25, 0.25]) > 0.0);
         assert!(insphere(a, b, c, d, [2.0, 2.0, 2.0]) < 0.0);
         assert_eq!(insphere(a, b, c, d, [1.0, 1.0, 0.0]), 0.0);
+    }
+
+    /// The static filter never changes the exact sign: random points, points nudged by a few
+    /// ulps off a common sphere (where the filter must defer), and large and tiny scales.
+    #[test]
+    fn filtered_insphere_has_the_exact_sign() {
+        let mut st = 9u64;
+        let mut r = move || {
+            st = st
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let exact = |q: [Point3; 5]| {
+            robust::insphere(c3(q[0]), c3(q[2]), c3(q[1]), c3(q[3]), c3(q[4])).signum()
+        };
+        for i in 0..20_000 {
+            // (Scales whose fifth powers stay in range: beyond, Shewchuk's predicate itself
+            // overflows or underflows.)
+            let scale = [1.0, 1e-30, 1e30, 1e-50, 1e50][i % 5];
+            let mut q = [[0.0; 3]; 5];
+            for p in q.iter_mut() {
+                *p = [r() * scale, r() * scale, r() * scale];
+            }
+            if i % 2 == 1 {
+                // All five on the unit sphere about c, then a few ulps of noise.
+                let c = [r(), r(), r()];
+                for p in q.iter_mut() {
+                    let u = [r(), r(), r()];
+                    let n = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+                    *p = [0, 1, 2].map(|k| (c[k] + u[k] / n) * (1.0 + 4e-16 * r()));
+                }
+            }
+            let f = insphere(q[0], q[1], q[2], q[3], q[4]);
+            assert_eq!(f.signum(), exact(q), "case {i}: {q:?}");
+        }
     }
 }

@@ -219,25 +219,60 @@ impl<'a> AlphaShape<'a> {
     /// The grain-aware α: the smallest α on a geometric ladder from `alpha_solid` (steps of
     /// 2^¼) whose void-filled solid is one closed, manifold, genus-0 surface; the smallest
     /// such α keeps the most detail, i.e. the least shape error against the points (seed
-    /// 000's criterion). Returns α and the surface.
+    /// 000's criterion). The ladder is searched by doubling, then bisection, which finds the
+    /// smallest such α when the property, once reached, holds for larger α (the usual case;
+    /// the α returned always has it). Returns α and the surface.
     pub fn grain_alpha(&self) -> Result<(f64, crate::mesh::TriMesh)> {
-        let top = self.spectrum().last().copied().unwrap_or(0.0);
-        let mut a = self.alpha_solid();
-        while a <= top * 1.2 {
-            let inside = self.filled_interior(a);
-            if inside.iter().any(|&i| i) {
-                let b = cell_boundary(self.dt, &inside)?;
-                let r = crate::mesh::validate::report(&b.mesh);
-                let pinched = b.split_vertices > 0 || b.split_edges > 0;
-                if !pinched && r.closed && r.manifold && r.components == 1 && r.genus == Some(0) {
-                    return Ok((a, b.mesh));
-                }
-            }
-            a *= 2f64.powf(0.25);
+        self.grain_boundary().map(|(a, b)| (a, b.mesh))
+    }
+
+    /// [`AlphaShape::grain_alpha`] with the surface's [`CellBoundary`] facts.
+    pub fn grain_boundary(&self) -> Result<(f64, CellBoundary)> {
+        let spectrum = self.spectrum();
+        let top = spectrum.last().copied().unwrap_or(0.0);
+        let mut base = self.alpha_solid();
+        if base <= 0.0 {
+            base = spectrum.iter().copied().find(|&a| a > 0.0).unwrap_or(0.0);
         }
-        Err(GkError::Degenerate(
-            "no α gives a single closed genus-0 surface".into(),
-        ))
+        let fail = || GkError::Degenerate("no α gives a single closed genus-0 surface".into());
+        if base <= 0.0 || !base.is_finite() {
+            return Err(fail());
+        }
+        let step = 2f64.powf(0.25);
+        let last = ((1.2 * top / base).ln() / step.ln()).floor().max(0.0) as i32;
+        let at = |k: i32| base * step.powi(k);
+        let sphere = |k: i32| -> Result<Option<CellBoundary>> {
+            let inside = self.filled_interior(at(k));
+            if !inside.iter().any(|&i| i) {
+                return Ok(None);
+            }
+            let b = cell_boundary(self.dt, &inside)?;
+            let ok = b.split_vertices == 0
+                && b.split_edges == 0
+                && b.components == 1
+                && b.euler_characteristic == 2;
+            Ok(ok.then_some(b))
+        };
+        // Doubling: the largest failing rung `lo` and the first good one `hi`.
+        let (mut lo, mut k) = (-1, 0);
+        let (mut hi, mut mesh) = loop {
+            if let Some(m) = sphere(k)? {
+                break (k, m);
+            }
+            if k >= last {
+                return Err(fail());
+            }
+            lo = k;
+            k = (2 * k).max(1).min(last);
+        };
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            match sphere(mid)? {
+                Some(m) => (hi, mesh) = (mid, m),
+                None => lo = mid,
+            }
+        }
+        Ok((at(hi), mesh))
     }
 }
 

@@ -20,6 +20,7 @@ use crate::error::{GkError, Result};
 use crate::geometry::vector::{add, scale};
 use crate::mesh::topology::UnionFind;
 use crate::mesh::{Point3, TriMesh};
+use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 
 /// Outward facet opposite vertex k of a positively oriented tetrahedron.
@@ -35,6 +36,10 @@ pub struct CellBoundary {
     pub split_vertices: usize,
     /// Edges split at their midpoint (step 3).
     pub split_edges: usize,
+    /// Edge-connected components of the surface, and its Euler characteristic V − E + F
+    /// (2 per sphere; a single genus-0 surface has components 1 and χ 2).
+    pub components: usize,
+    pub euler_characteristic: i64,
 }
 
 /// Boundary facets between the cells marked `inside` and the others, as (cell, k): the facet
@@ -125,16 +130,19 @@ pub fn cell_boundary(dt: &Delaunay, inside: &[bool]) -> Result<CellBoundary> {
         .iter()
         .map(|&(c, k)| triple(&tets[c as usize], k))
         .collect();
-    let mut slot_id = HashMap::with_capacity(slots.len());
-    for (f, &s) in slots.iter().enumerate() {
-        slot_id.insert(s, f as u32);
+    // Facet index of each (cell, k) slot.
+    let mut slot_id = vec![u32::MAX; 4 * tets.len()];
+    for (f, &(c, k)) in slots.iter().enumerate() {
+        slot_id[4 * c as usize + k as usize] = f as u32;
     }
     // twin[3f + j]: the facet glued to facet f across its edge j (corners j → j+1).
     let twin: Vec<u32> = (0..3 * slots.len())
+        .into_par_iter()
+        .with_min_len(4096)
         .map(|h| {
             let (f, j) = (h / 3, h % 3);
             let t = faces[f];
-            let s = twin_slot(
+            let (c, k) = twin_slot(
                 tets,
                 inside,
                 slots[f].0,
@@ -142,7 +150,7 @@ pub fn cell_boundary(dt: &Delaunay, inside: &[bool]) -> Result<CellBoundary> {
                 t[(j + 1) % 3],
                 t[(j + 2) % 3],
             );
-            slot_id[&s]
+            slot_id[4 * c as usize + k as usize]
         })
         .collect();
     // Corners glued across an edge share a vertex copy.
@@ -177,11 +185,20 @@ pub fn cell_boundary(dt: &Delaunay, inside: &[bool]) -> Result<CellBoundary> {
             })
         })
         .collect();
+    let mut faces_uf = UnionFind::new(slots.len());
+    for (h, &g) in twin.iter().enumerate() {
+        faces_uf.union(h as u32 / 3, g);
+    }
+    let (_, components) = faces_uf.labels();
     let (mesh, split_edges) = split_multi_edges(verts, resolved, &twin)?;
+    // Closed: every edge has two faces, E = 3F/2.
+    let euler_characteristic = mesh.vertex_count() as i64 - mesh.face_count() as i64 / 2;
     Ok(CellBoundary {
         mesh,
         split_vertices: keys.len() - distinct,
         split_edges,
+        components,
+        euler_characteristic,
     })
 }
 
@@ -324,6 +341,7 @@ mod tests {
             assert!(r.is_closed_oriented_manifold(), "{r:?}");
             assert_eq!(r.components, 2);
             assert_eq!(r.genus, Some(0));
+            assert_eq!((b.components, b.euler_characteristic), (2, 4));
             assert!((integrate(&b.mesh).volume - 2.0).abs() < 1e-12);
         }
     }
@@ -359,6 +377,8 @@ mod tests {
             let rep = report(&b.mesh);
             assert!(rep.is_closed_oriented_manifold(), "{fraction}: {rep:?}");
             assert_eq!(rep.non_manifold_vertices, 0);
+            assert_eq!(b.components, rep.components);
+            assert_eq!(b.euler_characteristic, rep.euler_characteristic);
             let v = integrate(&b.mesh).volume;
             assert!((v - volume).abs() < 1e-9 * volume, "{v} vs {volume}");
             assert!(b.mesh.face_count() >= boundary_facets(&dt, &inside).len());

@@ -674,13 +674,7 @@ impl Delaunay {
 mod tests {
     use super::*;
     use crate::geometry::vector::{normalize, scale};
-
-    fn lcg(s: &mut u64) -> f64 {
-        *s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*s >> 11) as f64 / (1u64 << 53) as f64
-    }
+    use crate::random::lcg;
 
     /// Finite tetrahedra fill the convex hull: their volumes sum to the hull's.
     fn check_volume(dt: &Delaunay) {

@@ -12,6 +12,7 @@
 //! POD's radial description itself assumes, seed 000 §2); a deep concavity seen from the
 //! centre behind another surface is averaged, not resolved.
 
+use super::coverage::{coverage, rings, Coverage};
 use crate::error::{GkError, Result};
 use crate::geometry::kdtree::KdTree;
 use crate::geometry::mass::mass_properties;
@@ -129,24 +130,16 @@ pub fn reconstruct(points: &[Point3], o: &RadialOptions) -> Result<RadialReconst
             centre = com;
             continue;
         }
-        let (hole, coverage_bins) = coverage_hole(&dirs, &counts, points.len(), o);
-        if hole as f64 > o.max_hole_fraction * coverage_bins as f64 {
-            return Err(GkError::Degenerate(format!(
-                "the scan leaves a hole of {:.1} % of the directions from its centre ({hole} \
-                 of {coverage_bins} coverage bins; at most {:.1} % allowed): a partial scan, \
-                 or not a single grain",
-                100.0 * hole as f64 / coverage_bins as f64,
-                100.0 * o.max_hole_fraction
-            )));
-        }
+        let cov = coverage_of_bins(&dirs, &counts, points.len(), o);
+        cov.check(o.max_hole_fraction)?;
         return Ok(RadialReconstruction {
             mesh,
             centre,
             frequency,
             bins: dirs.len(),
             empty_bins: counts.iter().filter(|&&c| c == 0).count(),
-            coverage_bins,
-            largest_hole: hole,
+            coverage_bins: cov.bins,
+            largest_hole: cov.largest_hole,
             iterations,
             last_shift: shift,
         });
@@ -154,72 +147,19 @@ pub fn reconstruct(points: &[Point3], o: &RadialOptions) -> Result<RadialReconst
 }
 
 /// The largest unseen region, counted in the bins of a coarser geodesic sphere (about
-/// `coverage_points_per_bin` points each) so that sparse sampling leaves no gaps there: a
-/// coarse bin is seen when a fine bin that maps to it holds a point. Returns (size, bins).
-fn coverage_hole(fine: &[Point3], counts: &[usize], n: usize, o: &RadialOptions) -> (usize, usize) {
+/// `coverage_points_per_bin` points each): a coarse bin is seen when a fine bin that maps to
+/// it holds a point.
+fn coverage_of_bins(fine: &[Point3], counts: &[usize], n: usize, o: &RadialOptions) -> Coverage {
     let co = RadialOptions {
         points_per_bin: o.coverage_points_per_bin,
         ..*o
     };
-    let (dirs, faces) = geodesic_sphere(frequency_for(n, &co)).into_parts();
-    let tree = KdTree::new(&dirs);
-    let mut seen = vec![false; dirs.len()];
-    let mut best = Vec::new();
-    for (u, &c) in fine.iter().zip(counts) {
-        if c > 0 {
-            tree.nearest_into(*u, 1, &mut best);
-            seen[best[0].1 as usize] = true;
-        }
-    }
-    (
-        largest_unseen_region(&seen, &rings(dirs.len(), &faces)),
-        dirs.len(),
-    )
-}
-
-/// 1-ring neighbours of every vertex.
-fn rings(n: usize, faces: &[[u32; 3]]) -> Vec<Vec<u32>> {
-    let mut r: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for f in faces {
-        for k in 0..3 {
-            let (a, b) = (f[k], f[(k + 1) % 3]);
-            r[a as usize].push(b);
-            r[b as usize].push(a);
-        }
-    }
-    for v in &mut r {
-        v.sort_unstable();
-        v.dedup();
-    }
-    r
-}
-
-/// Size of the largest connected set of unseen bins (breadth-first on the 1-rings).
-fn largest_unseen_region(seen_bin: &[bool], ring: &[Vec<u32>]) -> usize {
-    let mut seen = vec![false; seen_bin.len()];
-    let mut largest = 0;
-    let mut queue = Vec::new();
-    for s in 0..seen_bin.len() {
-        if seen_bin[s] || seen[s] {
-            continue;
-        }
-        seen[s] = true;
-        queue.clear();
-        queue.push(s as u32);
-        let mut head = 0;
-        while head < queue.len() {
-            let i = queue[head] as usize;
-            head += 1;
-            for &j in &ring[i] {
-                if !seen_bin[j as usize] && !seen[j as usize] {
-                    seen[j as usize] = true;
-                    queue.push(j);
-                }
-            }
-        }
-        largest = largest.max(queue.len());
-    }
-    largest
+    let seen = fine
+        .iter()
+        .zip(counts)
+        .filter(|(_, &c)| c > 0)
+        .map(|(u, _)| *u);
+    coverage(seen, frequency_for(n, &co))
 }
 
 fn median(v: &mut [f64]) -> f64 {

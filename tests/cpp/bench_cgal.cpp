@@ -4,6 +4,7 @@
 //   3D Delaunay of 1e6 random points and of a 300,000-point scan-like cloud vs
 //   CGAL::Delaunay_triangulation_3 (EPICK), both single-threaded, one run each
 //   optimal alpha-shape of the scan-like cloud vs Alpha_shape_3 + find_optimal_alpha(1)
+//   with a scan file argument, 3D Delaunay of its points as well
 // Prints times and ratios (CGAL time / grainkit time: > 1 means grainkit is faster).
 #include "cgal_common.hpp"
 
@@ -34,7 +35,32 @@ static void row(const char* what, double gk, double cgal) {
   std::printf("%-52s grainkit %8.3f s   CGAL %8.3f s   CGAL/grainkit %6.2fx\n", what, gk, cgal, cgal / gk);
 }
 
-int main() {
+// Single-threaded Delaunay of the same points by both, one run each.
+static void delaunay_row(const char* what, const std::vector<double>& xyz) {
+  std::vector<Point> pts;
+  for (std::size_t i = 0; i < xyz.size(); i += 3) pts.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  std::size_t gt = 0, ct = 0;
+  gk_cloud* cloud = nullptr;
+  gk_cloud_from_arrays(xyz.data(), xyz.size() / 3, &cloud);
+  auto t0 = std::chrono::steady_clock::now();
+  gk_delaunay* g = nullptr;
+  gk_delaunay_new(cloud, &g);
+  gk_delaunay_counts(g, nullptr, &gt, nullptr);
+  double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  gk_delaunay_free(g);
+  gk_cloud_free(cloud);
+  t0 = std::chrono::steady_clock::now();
+  CGAL::Delaunay_triangulation_3<EPICK> dt(pts.begin(), pts.end());
+  ct = dt.number_of_finite_cells();
+  double tc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("Delaunay tetrahedra: grainkit %zu, CGAL %zu\n", gt, ct);
+  row(what, tg, tc);
+}
+
+// Optional argument: a scan file (e.g. a grain of `grainkit synth --points 300000`) to
+// triangulate as well.
+int main(int argc, char** argv) {
+  const char* scan_file = argc > 1 ? argv[1] : nullptr;
   // Torus with 1000 x 500 x 2 = 1,000,000 faces.
   const int n = 1000, k = 500;
   std::vector<double> v;
@@ -89,26 +115,20 @@ int main() {
       double x = gauss(r), y = gauss(r), z = gauss(r), l = std::sqrt(x * x + y * y + z * z);
       scan.insert(scan.end(), {15 * x / l + 0.05 * gauss(r), 12 * y / l + 0.05 * gauss(r), 10 * z / l + 0.05 * gauss(r)});
     }
-    for (int which = 0; which < 2; ++which) {
-      auto xyz = which == 0 ? random_cube(1000000, 44) : scan;
-      std::vector<Point> pts;
-      for (std::size_t i = 0; i < xyz.size(); i += 3) pts.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
-      std::size_t gt = 0, ct = 0;
-      gk_cloud* cloud = nullptr;
-      gk_cloud_from_arrays(xyz.data(), xyz.size() / 3, &cloud);
-      auto t0 = std::chrono::steady_clock::now();
-      gk_delaunay* g = nullptr;
-      gk_delaunay_new(cloud, &g);
-      gk_delaunay_counts(g, nullptr, &gt, nullptr);
-      double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      gk_delaunay_free(g);
-      gk_cloud_free(cloud);
-      t0 = std::chrono::steady_clock::now();
-      CGAL::Delaunay_triangulation_3<EPICK> dt(pts.begin(), pts.end());
-      ct = dt.number_of_finite_cells();
-      double tc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("Delaunay tetrahedra: grainkit %zu, CGAL %zu\n", gt, ct);
-      row(which == 0 ? "3D Delaunay, 1e6 random points" : "3D Delaunay, 300,000-point scan-like cloud", tg, tc);
+    delaunay_row("3D Delaunay, 1e6 random points", random_cube(1000000, 44));
+    delaunay_row("3D Delaunay, 300,000-point scan-like cloud", scan);
+    if (scan_file != nullptr) {
+      gk_cloud* c = nullptr;
+      std::size_t n = 0;
+      if (gk_cloud_read(scan_file, &c) != GK_OK || gk_cloud_point_count(c, &n) != GK_OK) {
+        std::printf("cannot read %s: %s\n", scan_file, gk_last_error());
+        return 1;
+      }
+      std::vector<double> xyz(3 * n);
+      gk_cloud_get_points(c, xyz.data(), xyz.size(), &n);
+      gk_cloud_free(c);
+      std::string what = "3D Delaunay, " + std::to_string(n / 3) + "-point synthetic scan";
+      delaunay_row(what.c_str(), xyz);
     }
     // Optimal alpha-shape boundary of the scan-like cloud (Delaunay included on both sides).
     gk_cloud* cloud = nullptr;
@@ -117,7 +137,7 @@ int main() {
     std::size_t gf = 0;
     auto t0 = std::chrono::steady_clock::now();
     gk_mesh* m = nullptr;
-    gk_alpha_shape(cloud, 0.0, &m, &ag);
+    gk_alpha_shape_regular_facets(cloud, 0.0, &m, &ag);
     gk_mesh_face_count(m, &gf);
     double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     gk_mesh_free(m);
