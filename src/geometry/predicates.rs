@@ -20,7 +20,44 @@ fn c3(p: Point3) -> Coord3D<f64> {
 #[inline]
 pub fn orient3d(a: Point3, b: Point3, c: Point3, d: Point3) -> f64 {
     // Shewchuk's orient3d is positive when d is *below*; negate for the right-hand convention.
-    -robust::orient3d(c3(a), c3(b), c3(c), c3(d))
+    -orient3d_filtered(a, b, c, d)
+}
+
+/// Largest of four numbers (a plain compare: NaN never reaches the filters' inputs as a
+/// maximum that matters, since a NaN determinant fails the filter test and falls through).
+#[inline(always)]
+fn max4(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let ab = if a > b { a } else { b };
+    let cd = if c > d { c } else { d };
+    if ab > cd {
+        ab
+    } else {
+        cd
+    }
+}
+
+/// Shewchuk's orient3d behind a static filter, like [`insphere_filtered`]: the determinant of
+/// the coordinates translated to `pd` is trusted when it exceeds Shewchuk's stage-A bound
+/// (7 + 56ε)ε · permanent, with the permanent bounded by 6 m_x m_y m_z.
+#[inline]
+fn orient3d_filtered(pa: Point3, pb: Point3, pc: Point3, pd: Point3) -> f64 {
+    let (adx, ady, adz) = (pa[0] - pd[0], pa[1] - pd[1], pa[2] - pd[2]);
+    let (bdx, bdy, bdz) = (pb[0] - pd[0], pb[1] - pd[1], pb[2] - pd[2]);
+    let (cdx, cdy, cdz) = (pc[0] - pd[0], pc[1] - pd[1], pc[2] - pd[2]);
+    let mx = max4(adx.abs(), bdx.abs(), cdx.abs(), 0.0);
+    let my = max4(ady.abs(), bdy.abs(), cdy.abs(), 0.0);
+    let mz = max4(adz.abs(), bdz.abs(), cdz.abs(), 0.0);
+    let m = max4(mx, my, mz, 0.0);
+    if m > 1e-97 && m < 1e100 {
+        let det = adz * (bdx * cdy - cdx * bdy)
+            + bdz * (cdx * ady - adx * cdy)
+            + cdz * (adx * bdy - bdx * ady);
+        let eps = 9.4e-15 * mx * my * mz;
+        if det > eps || det < -eps {
+            return det;
+        }
+    }
+    robust::orient3d(c3(pa), c3(pb), c3(pc), c3(pd))
 }
 
 /// Exact test: are `a`, `b`, `c` collinear (or coincident)?
@@ -38,7 +75,7 @@ pub fn collinear(a: Point3, b: Point3, c: Point3) -> bool {
 #[inline]
 pub fn insphere(a: Point3, b: Point3, c: Point3, d: Point3, e: Point3) -> f64 {
     // robust::insphere expects orient3d(a,b,c,d) > 0 in Shewchuk's sense, the opposite of ours.
-    insphere_filtered(c3(a), c3(c), c3(b), c3(d), c3(e))
+    insphere_filtered(a, c, b, d, e)
 }
 
 /// Shewchuk's insphere with a static floating-point filter in front (in the manner of CGAL's
@@ -49,21 +86,15 @@ pub fn insphere(a: Point3, b: Point3, c: Point3, d: Point3, e: Point3) -> f64 {
 /// Otherwise (near-cospherical input, or magnitudes where the bound could under- or
 /// overflow) the adaptive exact predicate decides. The sign is exact either way.
 #[inline]
-fn insphere_filtered(
-    pa: Coord3D<f64>,
-    pb: Coord3D<f64>,
-    pc: Coord3D<f64>,
-    pd: Coord3D<f64>,
-    pe: Coord3D<f64>,
-) -> f64 {
-    let (aex, aey, aez) = (pa.x - pe.x, pa.y - pe.y, pa.z - pe.z);
-    let (bex, bey, bez) = (pb.x - pe.x, pb.y - pe.y, pb.z - pe.z);
-    let (cex, cey, cez) = (pc.x - pe.x, pc.y - pe.y, pc.z - pe.z);
-    let (dex, dey, dez) = (pd.x - pe.x, pd.y - pe.y, pd.z - pe.z);
-    let mx = aex.abs().max(bex.abs()).max(cex.abs()).max(dex.abs());
-    let my = aey.abs().max(bey.abs()).max(cey.abs()).max(dey.abs());
-    let mz = aez.abs().max(bez.abs()).max(cez.abs()).max(dez.abs());
-    let m = mx.max(my).max(mz);
+fn insphere_filtered(pa: Point3, pb: Point3, pc: Point3, pd: Point3, pe: Point3) -> f64 {
+    let (aex, aey, aez) = (pa[0] - pe[0], pa[1] - pe[1], pa[2] - pe[2]);
+    let (bex, bey, bez) = (pb[0] - pe[0], pb[1] - pe[1], pb[2] - pe[2]);
+    let (cex, cey, cez) = (pc[0] - pe[0], pc[1] - pe[1], pc[2] - pe[2]);
+    let (dex, dey, dez) = (pd[0] - pe[0], pd[1] - pe[1], pd[2] - pe[2]);
+    let mx = max4(aex.abs(), bex.abs(), cex.abs(), dex.abs());
+    let my = max4(aey.abs(), bey.abs(), cey.abs(), dey.abs());
+    let mz = max4(aez.abs(), bez.abs(), cez.abs(), dez.abs());
+    let m = max4(mx, my, mz, 0.0);
     // Outside this range the bound below may underflow or the terms overflow.
     if m > 1e-58 && m < 1e61 {
         let ab = aex * bey - bex * aey;
@@ -86,7 +117,7 @@ fn insphere_filtered(
             return det;
         }
     }
-    robust::insphere(pa, pb, pc, pd, pe)
+    robust::insphere(c3(pa), c3(pb), c3(pc), c3(pd), c3(pe))
 }
 
 #[cfg(test)]
@@ -177,6 +208,28 @@ mod tests {
             }
             let f = insphere(q[0], q[1], q[2], q[3], q[4]);
             assert_eq!(f.signum(), exact(q), "case {i}: {q:?}");
+        }
+    }
+
+    #[test]
+    fn filtered_orient3d_has_the_exact_sign() {
+        let mut st = 5u64;
+        for i in 0..20_000 {
+            let scale = [1.0, 1e-60, 1e60][i % 3];
+            let mut q = [[0.0; 3]; 4];
+            for p in q.iter_mut() {
+                *p = [0, 1, 2].map(|_| crate::random::lcg(&mut st) * scale);
+            }
+            if i % 2 == 1 {
+                // d on the plane abc up to rounding: the filter must defer.
+                let (u, v) = (crate::random::lcg(&mut st), crate::random::lcg(&mut st));
+                q[3] =
+                    [0, 1, 2].map(|k| q[0][k] + u * (q[1][k] - q[0][k]) + v * (q[2][k] - q[0][k]));
+            }
+            let exact = -robust::orient3d(c3(q[0]), c3(q[1]), c3(q[2]), c3(q[3]));
+            let f = orient3d(q[0], q[1], q[2], q[3]);
+            assert_eq!(f.signum(), exact.signum(), "case {i}: {q:?}");
+            assert_eq!(f == 0.0, exact == 0.0, "case {i}");
         }
     }
 }

@@ -13,7 +13,7 @@
 //! For scans of grains (surface samples only) [`AlphaShape::grain_alpha`] fills enclosed
 //! voids and picks the smallest α whose solid is one closed, manifold, genus-0 surface.
 
-use super::cell_boundary::{boundary_facets, cell_boundary, CellBoundary};
+use super::cell_boundary::{boundary_facets, boundary_topology, cell_boundary, CellBoundary};
 use super::delaunay::Delaunay;
 use crate::error::{GkError, Result};
 use crate::geometry::vector::{cross, dot, norm, sub};
@@ -241,23 +241,18 @@ impl<'a> AlphaShape<'a> {
         let step = 2f64.powf(0.25);
         let last = ((1.2 * top / base).ln() / step.ln()).floor().max(0.0) as i32;
         let at = |k: i32| base * step.powi(k);
-        let sphere = |k: i32| -> Result<Option<CellBoundary>> {
+        let sphere = |k: i32| -> Result<bool> {
             let inside = self.filled_interior(at(k));
             if !inside.iter().any(|&i| i) {
-                return Ok(None);
+                return Ok(false);
             }
-            let b = cell_boundary(self.dt, &inside)?;
-            let ok = b.split_vertices == 0
-                && b.split_edges == 0
-                && b.components == 1
-                && b.euler_characteristic == 2;
-            Ok(ok.then_some(b))
+            Ok(boundary_topology(self.dt, &inside)?.is_embedded_sphere())
         };
         // Doubling: the largest failing rung `lo` and the first good one `hi`.
         let (mut lo, mut k) = (-1, 0);
-        let (mut hi, mut mesh) = loop {
-            if let Some(m) = sphere(k)? {
-                break (k, m);
+        let mut hi = loop {
+            if sphere(k)? {
+                break k;
             }
             if k >= last {
                 return Err(fail());
@@ -267,12 +262,16 @@ impl<'a> AlphaShape<'a> {
         };
         while hi - lo > 1 {
             let mid = (lo + hi) / 2;
-            match sphere(mid)? {
-                Some(m) => (hi, mesh) = (mid, m),
-                None => lo = mid,
+            if sphere(mid)? {
+                hi = mid;
+            } else {
+                lo = mid;
             }
         }
-        Ok((at(hi), mesh))
+        Ok((
+            at(hi),
+            cell_boundary(self.dt, &self.filled_interior(at(hi)))?,
+        ))
     }
 }
 

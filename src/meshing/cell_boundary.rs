@@ -102,9 +102,17 @@ fn twin_slot(tets: &[Tet], inside: &[bool], cell: u32, a: u32, b: u32, c: u32) -
     unreachable!("the ring of an edge closes")
 }
 
-/// The resolved boundary of the cells marked `inside` (length: [`Delaunay::slots`]; dead and
-/// infinite slots must be false). An empty set is an error.
-pub fn cell_boundary(dt: &Delaunay, inside: &[bool]) -> Result<CellBoundary> {
+/// A cell set's boundary facets glued through interior wedges (steps 1–2): the facets
+/// (Delaunay vertex triples), each half-edge's twin facet, and the corner classes (corners
+/// glued across an edge share a vertex copy; one class per copy).
+struct Glued {
+    faces: Vec<[u32; 3]>,
+    /// twin[3f + j]: the facet glued to facet f across its edge j (corners j → j+1).
+    twin: Vec<u32>,
+    corners: UnionFind,
+}
+
+fn glue(dt: &Delaunay, inside: &[bool]) -> Result<Glued> {
     let (tets, alive) = dt.slots();
     if inside.len() != tets.len() {
         return Err(GkError::InvalidArgument(format!(
@@ -135,7 +143,6 @@ pub fn cell_boundary(dt: &Delaunay, inside: &[bool]) -> Result<CellBoundary> {
     for (f, &(c, k)) in slots.iter().enumerate() {
         slot_id[4 * c as usize + k as usize] = f as u32;
     }
-    // twin[3f + j]: the facet glued to facet f across its edge j (corners j → j+1).
     let twin: Vec<u32> = (0..3 * slots.len())
         .into_par_iter()
         .with_min_len(4096)
@@ -153,49 +160,126 @@ pub fn cell_boundary(dt: &Delaunay, inside: &[bool]) -> Result<CellBoundary> {
             slot_id[4 * c as usize + k as usize]
         })
         .collect();
-    // Corners glued across an edge share a vertex copy.
     let corner =
         |f: u32, v: u32| 3 * f + faces[f as usize].iter().position(|&x| x == v).unwrap() as u32;
-    let mut uf = UnionFind::new(3 * slots.len());
+    let mut corners = UnionFind::new(3 * slots.len());
     for (h, &g) in twin.iter().enumerate() {
         let (f, j) = (h as u32 / 3, h % 3);
         let t = faces[f as usize];
         for v in [t[j], t[(j + 1) % 3]] {
-            uf.union(corner(f, v), corner(g, v));
+            corners.union(corner(f, v), corner(g, v));
         }
     }
+    Ok(Glued {
+        faces,
+        twin,
+        corners,
+    })
+}
+
+impl Glued {
+    /// Edge-connected components of the glued facets.
+    fn components(&self) -> usize {
+        let mut uf = UnionFind::new(self.faces.len());
+        for (h, &g) in self.twin.iter().enumerate() {
+            uf.union(h as u32 / 3, g);
+        }
+        uf.labels().1
+    }
+
+    /// Distinct Delaunay vertices used.
+    fn distinct_vertices(&self, n: usize) -> usize {
+        let mut used = vec![false; n];
+        for &v in self.faces.iter().flatten() {
+            used[v as usize] = true;
+        }
+        used.into_iter().filter(|&u| u).count()
+    }
+}
+
+/// The topology of a cell set's resolved boundary, without building it (the grain-α search
+/// asks this of many α).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BoundaryTopology {
+    pub faces: usize,
+    /// Vertices of the resolved surface before midpoint splits (one per umbrella).
+    pub vertex_copies: usize,
+    /// Copies beyond one per Delaunay vertex, and glued edges that would be split at their
+    /// midpoint (see [`CellBoundary`]).
+    pub split_vertices: usize,
+    pub split_edges: usize,
+    pub components: usize,
+    pub euler_characteristic: i64,
+}
+
+impl BoundaryTopology {
+    /// One closed surface of genus 0 that needs no cut: a sphere, embedded.
+    pub fn is_embedded_sphere(&self) -> bool {
+        self.split_vertices == 0
+            && self.split_edges == 0
+            && self.components == 1
+            && self.euler_characteristic == 2
+    }
+}
+
+/// [`BoundaryTopology`] of the cells marked `inside` (as for [`cell_boundary`]).
+pub fn boundary_topology(dt: &Delaunay, inside: &[bool]) -> Result<BoundaryTopology> {
+    let mut g = glue(dt, inside)?;
+    let n = 3 * g.faces.len() as u32;
+    let root: Vec<u32> = (0..n).map(|h| g.corners.find(h)).collect();
+    let mut roots = root.clone();
+    roots.sort_unstable();
+    roots.dedup();
+    let copies = roots.len();
+    // One key per glued pair: the half-edge whose tail copy is the smaller.
+    let mut edges: Vec<u64> = (0..n as usize)
+        .filter_map(|h| {
+            let (a, b) = (root[h], root[h - h % 3 + (h % 3 + 1) % 3]);
+            (a < b).then_some((a as u64) << 32 | b as u64)
+        })
+        .collect();
+    edges.sort_unstable();
+    let repeats = edges.windows(2).filter(|w| w[0] == w[1]).count();
+    let f = g.faces.len();
+    Ok(BoundaryTopology {
+        faces: f,
+        vertex_copies: copies,
+        split_vertices: copies - g.distinct_vertices(dt.points().len()),
+        split_edges: repeats,
+        components: g.components(),
+        euler_characteristic: copies as i64 - f as i64 / 2,
+    })
+}
+
+/// The resolved boundary of the cells marked `inside` (length: [`Delaunay::slots`]; dead and
+/// infinite slots must be false). An empty set is an error.
+pub fn cell_boundary(dt: &Delaunay, inside: &[bool]) -> Result<CellBoundary> {
+    let mut g = glue(dt, inside)?;
+    let components = g.components();
+    let n = 3 * g.faces.len() as u32;
     // Copies numbered by (Delaunay vertex, umbrella), so the order does not depend on facets.
-    let mut keys: Vec<(u32, u32)> = (0..3 * slots.len() as u32)
-        .map(|h| (faces[h as usize / 3][h as usize % 3], uf.find(h)))
+    let mut keys: Vec<(u32, u32)> = (0..n)
+        .map(|h| (g.faces[h as usize / 3][h as usize % 3], g.corners.find(h)))
         .collect();
     keys.sort_unstable();
     keys.dedup();
     let p = dt.points();
     let verts: Vec<Point3> = keys.iter().map(|&(v, _)| p[v as usize]).collect();
-    let distinct = {
-        let mut d: Vec<u32> = keys.iter().map(|k| k.0).collect();
-        d.dedup();
-        d.len()
-    };
-    let resolved: Vec<[u32; 3]> = (0..slots.len() as u32)
+    let split_vertices = keys.len() - g.distinct_vertices(p.len());
+    let resolved: Vec<[u32; 3]> = (0..g.faces.len() as u32)
         .map(|f| {
             [0, 1, 2].map(|j| {
-                let k = (faces[f as usize][j], uf.find(3 * f + j as u32));
+                let k = (g.faces[f as usize][j], g.corners.find(3 * f + j as u32));
                 keys.binary_search(&k).unwrap() as u32
             })
         })
         .collect();
-    let mut faces_uf = UnionFind::new(slots.len());
-    for (h, &g) in twin.iter().enumerate() {
-        faces_uf.union(h as u32 / 3, g);
-    }
-    let (_, components) = faces_uf.labels();
-    let (mesh, split_edges) = split_multi_edges(verts, resolved, &twin)?;
+    let (mesh, split_edges) = split_multi_edges(verts, resolved, &g.twin)?;
     // Closed: every edge has two faces, E = 3F/2.
     let euler_characteristic = mesh.vertex_count() as i64 - mesh.face_count() as i64 / 2;
     Ok(CellBoundary {
         mesh,
-        split_vertices: keys.len() - distinct,
+        split_vertices,
         split_edges,
         components,
         euler_characteristic,
@@ -379,6 +463,22 @@ mod tests {
             assert_eq!(rep.non_manifold_vertices, 0);
             assert_eq!(b.components, rep.components);
             assert_eq!(b.euler_characteristic, rep.euler_characteristic);
+            let t = boundary_topology(&dt, &inside).unwrap();
+            assert_eq!(
+                (
+                    t.split_vertices,
+                    t.split_edges,
+                    t.components,
+                    t.euler_characteristic
+                ),
+                (
+                    b.split_vertices,
+                    b.split_edges,
+                    b.components,
+                    b.euler_characteristic
+                )
+            );
+            assert!(!t.is_embedded_sphere());
             let v = integrate(&b.mesh).volume;
             assert!((v - volume).abs() < 1e-9 * volume, "{v} vs {volume}");
             assert!(b.mesh.face_count() >= boundary_facets(&dt, &inside).len());
