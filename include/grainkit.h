@@ -77,6 +77,11 @@
  */
 #define INFINITE UINT32_MAX
 
+/**
+ * Most faces a subdivision may produce (about 10 GB of mesh).
+ */
+#define MAX_FACES 200000000
+
 #define VERSION 1
 
 /**
@@ -680,6 +685,15 @@ gk_status gk_alpha_shape_regular_facets(const gk_cloud *cloud,
                                         double alpha,
                                         gk_mesh **out,
                                         double *alpha_used);
+
+/**
+ * Loop subdivision of a mesh, `iterations` rounds (MeshLab's masks: its
+ * `meshing_surface_subdivision_loop` with threshold 0 gives the same positions), as a new
+ * mesh in `*out` (free with `gk_mesh_free`): 4^iterations times the faces, the old vertices
+ * first with their indices, then one per edge. An edge on more than two faces, a face that
+ * repeats a vertex, or more than 200,000,000 resulting faces is an error.
+ */
+gk_status gk_mesh_subdivide_loop(const gk_mesh *mesh, size_t iterations, gk_mesh **out);
 
 /**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

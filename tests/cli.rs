@@ -834,3 +834,39 @@ fn alpha_grain_on_a_synthetic_scan() {
     assert_eq!(v["manifold"], true);
     assert!(v["outliers_removed"].as_u64().unwrap() > 20);
 }
+
+#[test]
+fn subdivide_writes_loops_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.ply");
+    let v = grainkit_json(&[
+        "subdivide",
+        "tests/data/loop_input.obj",
+        "--iterations",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(
+        (v["faces_in"].as_u64(), v["faces"].as_u64()),
+        (Some(80), Some(1280))
+    );
+    let m = grainkit::mesh::io::read_mesh(&out).unwrap();
+    let want = grainkit::meshing::subdivide::loop_subdivide(
+        &grainkit::mesh::io::read_mesh("tests/data/loop_input.obj").unwrap(),
+        2,
+    )
+    .unwrap();
+    assert_eq!(m.faces(), want.faces());
+    let o = grainkit(&[
+        "subdivide",
+        "tests/data/loop_input.obj",
+        "--iterations",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("exceed"));
+}

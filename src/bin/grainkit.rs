@@ -44,6 +44,16 @@ enum Command {
         #[arg(long)]
         ascii: bool,
     },
+    /// Loop subdivision (MeshLab's masks): each round splits every face into four.
+    Subdivide {
+        input: PathBuf,
+        #[arg(long, default_value_t = 1)]
+        iterations: usize,
+        #[arg(long, short)]
+        out: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
     /// Convert between mesh formats (by extension).
     Convert {
         input: PathBuf,
@@ -385,6 +395,24 @@ fn run(cmd: Command) -> Result<(), GkError> {
                 h.mesh.face_count(),
                 out.display()
             );
+        }
+        Command::Subdivide {
+            input,
+            iterations,
+            out,
+            json,
+        } => {
+            let m = read_mesh(&input)?;
+            let s = grainkit::meshing::subdivide::loop_subdivide(&m, iterations)?;
+            write_mesh(&out, &s, &WriteOptions::default())?;
+            let v = json!({"input": input.display().to_string(), "iterations": iterations,
+                "faces_in": m.face_count(), "faces": s.face_count(), "vertices": s.vertex_count(),
+                "out": out.display().to_string()});
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                print_text(&out, &v);
+            }
         }
         Command::Convert {
             input,

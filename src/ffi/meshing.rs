@@ -1,4 +1,5 @@
-//! `gk_delaunay` (3D Delaunay tetrahedralisations) and `gk_alpha_shape` across the C boundary.
+//! `gk_delaunay` (3D Delaunay tetrahedralisations), `gk_alpha_shape` and Loop subdivision
+//! across the C boundary.
 
 use super::cloud::gk_cloud;
 use super::mesh::{gk_mesh, out_mesh};
@@ -158,5 +159,24 @@ pub extern "C" fn gk_alpha_shape_regular_facets(
             )));
         }
         Ok((a, TriMesh::new(shape.points().to_vec(), f)?))
+    })
+}
+
+/// Loop subdivision of a mesh, `iterations` rounds (MeshLab's masks: its
+/// `meshing_surface_subdivision_loop` with threshold 0 gives the same positions), as a new
+/// mesh in `*out` (free with `gk_mesh_free`): 4^iterations times the faces, the old vertices
+/// first with their indices, then one per edge. An edge on more than two faces, a face that
+/// repeats a vertex, or more than 200,000,000 resulting faces is an error.
+#[no_mangle]
+pub extern "C" fn gk_mesh_subdivide_loop(
+    mesh: *const gk_mesh,
+    iterations: usize,
+    out: *mut *mut gk_mesh,
+) -> gk_status {
+    out_mesh(out, || {
+        Ok(crate::meshing::subdivide::loop_subdivide(
+            &deref(mesh, "mesh")?.inner,
+            iterations,
+        )?)
     })
 }

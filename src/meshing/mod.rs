@@ -2,8 +2,10 @@
 //! - [`delaunay`]: the 3D Delaunay tetrahedralisation (incremental Bowyer–Watson on exact
 //!   predicates with symbolic perturbation), and its exact validation;
 //! - [`alpha_shape`]: regularized α-shapes on it (CGAL's semantics) and the grain-aware α;
-//! - [`cell_boundary`]: the boundary of a set of its cells as a closed manifold mesh.
+//! - [`cell_boundary`]: the boundary of a set of its cells as a closed manifold mesh;
+//! - [`subdivide`]: Loop subdivision of triangle meshes.
 
 pub mod alpha_shape;
 pub mod cell_boundary;
 pub mod delaunay;
+pub mod subdivide;

@@ -50,6 +50,7 @@ int main(int argc, char **argv) {
   expect("report(NULL)", gk_mesh_report(NULL, &rep), GK_ERR_NULL, "'mesh'");
   expect("repair(NULL)", gk_mesh_repair(NULL, NULL, NULL), GK_ERR_NULL, "'mesh'");
   expect("convex_hull(NULL)", gk_mesh_convex_hull(NULL, &m), GK_ERR_NULL, "'mesh'");
+  expect("subdivide(NULL)", gk_mesh_subdivide_loop(NULL, 1, &m), GK_ERR_NULL, "'mesh'");
   expect("cloud_hull(NULL)", gk_cloud_convex_hull(NULL, &m), GK_ERR_NULL, "'cloud'");
   expect("write(NULL mesh)", gk_mesh_write(NULL, "x.ply", 0), GK_ERR_NULL, "'mesh'");
   expect("from_arrays(NULL xyz, n=3)", gk_mesh_from_arrays(NULL, 3, NULL, 0, &m), GK_ERR_NULL, "'xyz'");
@@ -105,6 +106,7 @@ int main(int argc, char **argv) {
   expect("volume of an open mesh", gk_mesh_mass_properties(open, &mp), GK_ERR_INVALID_MESH,
          "not closed (3 boundary edges)");
   expect("hull of coplanar points", gk_mesh_convex_hull(open, &m), GK_ERR_DEGENERATE, "at least 4");
+  expect("absurd subdivision", gk_mesh_subdivide_loop(open, 30, &m), GK_ERR_INVALID_ARGUMENT, "exceed");
   double small[2];
   expect("buffer too small", gk_mesh_get_vertices(open, small, 2, &n), GK_ERR_BUFFER_TOO_SMALL, "9 are needed");
   if (n != 9) { fprintf(stderr, "FAIL needed count not reported\n"); failures++; }

@@ -25,6 +25,14 @@ int main(int argc, char **argv) {
   size_t nv = 0, nf = 0;
   CHECK(gk_mesh_vertex_count(box, &nv) == GK_OK && nv == 8);
   CHECK(gk_mesh_face_count(box, &nf) == GK_OK && nf == 12);
+  /* Loop subdivision: 16 times the faces after two rounds, still closed and oriented. */
+  gk_mesh *sub = NULL;
+  size_t sf = 0;
+  gk_report srep;
+  CHECK(gk_mesh_subdivide_loop(box, 2, &sub) == GK_OK && sub != NULL);
+  CHECK(gk_mesh_face_count(sub, &sf) == GK_OK && sf == 16 * nf);
+  CHECK(gk_mesh_report(sub, &srep) == GK_OK && srep.closed && srep.oriented);
+  gk_mesh_free(sub);
 
   gk_report r;
   CHECK(gk_mesh_report(box, &r) == GK_OK);
