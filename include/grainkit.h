@@ -346,6 +346,33 @@ typedef struct {
 } gk_mass_properties;
 
 /**
+ * Distances from one mesh's samples to the other's surface (see `gk_hausdorff`).
+ */
+typedef struct {
+  size_t samples;
+  double min;
+  double max;
+  double mean;
+  double rms;
+} gk_distance_stats;
+
+/**
+ * What `gk_hausdorff` measures.
+ */
+typedef struct {
+  gk_distance_stats a_to_b;
+  gk_distance_stats b_to_a;
+  /**
+   * The symmetric Hausdorff distance, max(a_to_b.max, b_to_a.max).
+   */
+  double symmetric;
+  /**
+   * Bounding-box diagonal of `b`.
+   */
+  double diagonal;
+} gk_hausdorff_result;
+
+/**
  * Scan preprocessing options (`gk_scan_options_default` fills the defaults).
  */
 typedef struct {
@@ -694,6 +721,18 @@ gk_status gk_alpha_shape_regular_facets(const gk_cloud *cloud,
  * repeats a vertex, or more than 200,000,000 resulting faces is an error.
  */
 gk_status gk_mesh_subdivide_loop(const gk_mesh *mesh, size_t iterations, gk_mesh **out);
+
+/**
+ * Hausdorff distance between two meshes by sampling, as MeshLab's
+ * `get_hausdorff_distance`: every vertex, plus `face_samples` area-uniform random points
+ * (from `seed`) on the faces, of each mesh measured to the other's surface. With
+ * `face_samples` = 0 the distances are exact and equal MeshLab's vertex sampling.
+ */
+gk_status gk_hausdorff(const gk_mesh *a,
+                       const gk_mesh *b,
+                       size_t face_samples,
+                       uint64_t seed,
+                       gk_hausdorff_result *out);
 
 /**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

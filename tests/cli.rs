@@ -870,3 +870,20 @@ fn subdivide_writes_loops_mesh() {
     assert_ne!(o.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&o.stderr).contains("exceed"));
 }
+
+#[test]
+fn hausdorff_reports_both_sides() {
+    let v = grainkit_json(&[
+        "hausdorff",
+        "tests/data/loop_input.obj",
+        "tests/data/loop_meshlab.obj",
+        "--json",
+    ]);
+    // MeshLab's values (tests/data/hausdorff_meshlab.json) to its single precision.
+    assert!((v["a_to_b"]["max"].as_f64().unwrap() - 0.23809559643268585).abs() < 1e-6);
+    assert!((v["b_to_a"]["max"].as_f64().unwrap() - 0.140173077583313).abs() < 1e-6);
+    assert_eq!(v["symmetric"], v["a_to_b"]["max"]);
+    assert_eq!(v["b_to_a"]["samples"], 642);
+    let o = grainkit(&["hausdorff", "tests/data/loop_input.obj", "missing.obj"]);
+    assert_ne!(o.status.code(), Some(0));
+}

@@ -54,6 +54,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Hausdorff distance between two meshes (MeshLab's sampling: every vertex, plus
+    /// optional area-uniform face samples), both ways and symmetric.
+    Hausdorff {
+        a: PathBuf,
+        b: PathBuf,
+        /// Random points on the faces of each mesh, besides its vertices.
+        #[arg(long, default_value_t = 0)]
+        face_samples: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Convert between mesh formats (by extension).
     Convert {
         input: PathBuf,
@@ -412,6 +425,45 @@ fn run(cmd: Command) -> Result<(), GkError> {
                 println!("{}", serde_json::to_string_pretty(&v).expect("json"));
             } else {
                 print_text(&out, &v);
+            }
+        }
+        Command::Hausdorff {
+            a,
+            b,
+            face_samples,
+            seed,
+            json,
+        } => {
+            use grainkit::meshing::hausdorff::{hausdorff, OneSided, Sampling};
+            let (ma, mb) = (read_mesh(&a)?, read_mesh(&b)?);
+            let s = Sampling {
+                vertices: true,
+                face_samples,
+                seed,
+            };
+            let h = hausdorff(&ma, &mb, &s)?;
+            let side = |o: &OneSided| {
+                json!({"samples": o.samples, "min": o.min, "max": o.max,
+                "mean": o.mean, "rms": o.rms})
+            };
+            let v = json!({"a": a.display().to_string(), "b": b.display().to_string(),
+                "a_to_b": side(&h.a_to_b), "b_to_a": side(&h.b_to_a), "symmetric": h.symmetric,
+                "diagonal": h.diagonal, "symmetric_relative": h.symmetric / h.diagonal});
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                println!(
+                    "Hausdorff {:.6} ({:.4} % of the diagonal); A→B max {:.6} mean {:.6} rms {:.6}; \
+                     B→A max {:.6} mean {:.6} rms {:.6}",
+                    h.symmetric,
+                    100.0 * h.symmetric / h.diagonal,
+                    h.a_to_b.max,
+                    h.a_to_b.mean,
+                    h.a_to_b.rms,
+                    h.b_to_a.max,
+                    h.b_to_a.mean,
+                    h.b_to_a.rms
+                );
             }
         }
         Command::Convert {

@@ -180,3 +180,73 @@ pub extern "C" fn gk_mesh_subdivide_loop(
         )?)
     })
 }
+
+/// Distances from one mesh's samples to the other's surface (see `gk_hausdorff`).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_distance_stats {
+    pub samples: usize,
+    pub min: f64,
+    pub max: f64,
+    pub mean: f64,
+    pub rms: f64,
+}
+
+/// What `gk_hausdorff` measures.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_hausdorff_result {
+    pub a_to_b: gk_distance_stats,
+    pub b_to_a: gk_distance_stats,
+    /// The symmetric Hausdorff distance, max(a_to_b.max, b_to_a.max).
+    pub symmetric: f64,
+    /// Bounding-box diagonal of `b`.
+    pub diagonal: f64,
+}
+
+impl From<crate::meshing::hausdorff::OneSided> for gk_distance_stats {
+    fn from(o: crate::meshing::hausdorff::OneSided) -> Self {
+        gk_distance_stats {
+            samples: o.samples,
+            min: o.min,
+            max: o.max,
+            mean: o.mean,
+            rms: o.rms,
+        }
+    }
+}
+
+/// Hausdorff distance between two meshes by sampling, as MeshLab's
+/// `get_hausdorff_distance`: every vertex, plus `face_samples` area-uniform random points
+/// (from `seed`) on the faces, of each mesh measured to the other's surface. With
+/// `face_samples` = 0 the distances are exact and equal MeshLab's vertex sampling.
+#[no_mangle]
+pub extern "C" fn gk_hausdorff(
+    a: *const gk_mesh,
+    b: *const gk_mesh,
+    face_samples: usize,
+    seed: u64,
+    out: *mut gk_hausdorff_result,
+) -> gk_status {
+    boundary(|| {
+        use crate::meshing::hausdorff::{hausdorff, Sampling};
+        let s = Sampling {
+            vertices: true,
+            face_samples,
+            seed,
+        };
+        let h = hausdorff(&deref(a, "a")?.inner, &deref(b, "b")?.inner, &s)?;
+        put(
+            out,
+            gk_hausdorff_result {
+                a_to_b: h.a_to_b.into(),
+                b_to_a: h.b_to_a.into(),
+                symmetric: h.symmetric,
+                diagonal: h.diagonal,
+            },
+            "out",
+        )
+    })
+}

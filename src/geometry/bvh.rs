@@ -1,9 +1,11 @@
 //! A bounding-volume hierarchy over the triangles of a mesh (axis-aligned boxes, median split
 //! on the longest axis, 4 triangles per leaf) and ray queries that report every hit
 //! (Möller–Trumbore), which radial sampling needs: the outermost hit along a ray from the
-//! centroid, and whether there was more than one (the grain is not star-shaped there).
+//! centroid, and whether there was more than one (the grain is not star-shaped there); and
+//! closest-point queries (branch and bound on box distance; Ericson's closest point on a
+//! triangle, *Real-Time Collision Detection* §5.1.5), which the Hausdorff distance needs.
 
-use super::vector::{cross, dot, sub};
+use super::vector::{add, cross, dot, scale, sub};
 use crate::mesh::{Point3, TriMesh};
 
 const LEAF: usize = 4;
@@ -62,6 +64,115 @@ impl Bvh {
         hits.dedup_by(|a, b| (*a - *b).abs() <= merge);
         hits
     }
+}
+
+impl Bvh {
+    /// The closest point of the surface to `q` and its squared distance (None: no triangles).
+    pub fn closest_point(&self, q: Point3) -> Option<(f64, Point3)> {
+        if self.tris.is_empty() {
+            return None;
+        }
+        let mut best = (f64::INFINITY, [0.0; 3]);
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let nd = self.nodes[i];
+            if box_distance2(nd.lo, nd.hi, q) >= best.0 {
+                continue;
+            }
+            if nd.count > 0 {
+                for t in &self.tris[nd.start as usize..(nd.start + nd.count) as usize] {
+                    let c = closest_on_triangle(q, t);
+                    let d = sub(c, q);
+                    let d2 = dot(d, d);
+                    if d2 < best.0 {
+                        best = (d2, c);
+                    }
+                }
+            } else {
+                // Visit the nearer child first (pushed last).
+                let (l, r) = (nd.start as usize, nd.start as usize + 1);
+                let (dl, dr) = (
+                    box_distance2(self.nodes[l].lo, self.nodes[l].hi, q),
+                    box_distance2(self.nodes[r].lo, self.nodes[r].hi, q),
+                );
+                if dl < dr {
+                    stack.push(r);
+                    stack.push(l);
+                } else {
+                    stack.push(l);
+                    stack.push(r);
+                }
+            }
+        }
+        Some(best)
+    }
+}
+
+/// Squared distance from `q` to the box [lo, hi] (0 inside).
+#[inline]
+fn box_distance2(lo: Point3, hi: Point3, q: Point3) -> f64 {
+    (0..3)
+        .map(|k| {
+            let d = (lo[k] - q[k]).max(0.0).max(q[k] - hi[k]);
+            d * d
+        })
+        .sum()
+}
+
+/// The point of triangle t closest to p (Ericson's Voronoi-region walk).
+pub fn closest_on_triangle(p: Point3, t: &[Point3; 3]) -> Point3 {
+    let [a, b, c] = *t;
+    let (ab, ac, ap) = (sub(b, a), sub(c, a), sub(p, a));
+    let (d1, d2) = (dot(ab, ap), dot(ac, ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = sub(p, b);
+    let (d3, d4) = (dot(ab, bp), dot(ac, bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return add(a, scale(ab, v));
+    }
+    let cp = sub(p, c);
+    let (d5, d6) = (dot(ab, cp), dot(ac, cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return add(a, scale(ac, w));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return add(b, scale(sub(c, b), w));
+    }
+    let denom = va + vb + vc;
+    if denom == 0.0 || !denom.is_finite() {
+        // A degenerate (zero-area) triangle: the closest point of its three edges.
+        let on_segment = |u: Point3, v: Point3| {
+            let e = sub(v, u);
+            let l = dot(e, e);
+            let s = if l > 0.0 {
+                (dot(sub(p, u), e) / l).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            add(u, scale(e, s))
+        };
+        let d2 = |x: Point3| dot(sub(x, p), sub(x, p));
+        return [on_segment(a, b), on_segment(b, c), on_segment(c, a)]
+            .into_iter()
+            .min_by(|x, y| d2(*x).total_cmp(&d2(*y)))
+            .expect("three edges");
+    }
+    let (v, w) = (vb / denom, vc / denom);
+    add(a, add(scale(ab, v), scale(ac, w)))
 }
 
 fn bounds(tris: &[[Point3; 3]]) -> (Point3, Point3) {

@@ -51,6 +51,7 @@ int main(int argc, char **argv) {
   expect("repair(NULL)", gk_mesh_repair(NULL, NULL, NULL), GK_ERR_NULL, "'mesh'");
   expect("convex_hull(NULL)", gk_mesh_convex_hull(NULL, &m), GK_ERR_NULL, "'mesh'");
   expect("subdivide(NULL)", gk_mesh_subdivide_loop(NULL, 1, &m), GK_ERR_NULL, "'mesh'");
+  expect("hausdorff(NULL)", gk_hausdorff(NULL, NULL, 0, 0, NULL), GK_ERR_NULL, "'a'");
   expect("cloud_hull(NULL)", gk_cloud_convex_hull(NULL, &m), GK_ERR_NULL, "'cloud'");
   expect("write(NULL mesh)", gk_mesh_write(NULL, "x.ply", 0), GK_ERR_NULL, "'mesh'");
   expect("from_arrays(NULL xyz, n=3)", gk_mesh_from_arrays(NULL, 3, NULL, 0, &m), GK_ERR_NULL, "'xyz'");

@@ -32,6 +32,12 @@ int main(int argc, char **argv) {
   CHECK(gk_mesh_subdivide_loop(box, 2, &sub) == GK_OK && sub != NULL);
   CHECK(gk_mesh_face_count(sub, &sf) == GK_OK && sf == 16 * nf);
   CHECK(gk_mesh_report(sub, &srep) == GK_OK && srep.closed && srep.oriented);
+  /* Hausdorff: the box to itself is 0; the subdivided (shrunk, rounded) box is inside it. */
+  gk_hausdorff_result h;
+  CHECK(gk_hausdorff(box, box, 0, 0, &h) == GK_OK && h.symmetric == 0 && h.a_to_b.samples == 8);
+  CHECK(gk_hausdorff(box, sub, 100, 7, &h) == GK_OK && h.symmetric > 0 && h.a_to_b.samples == 108);
+  CHECK(h.symmetric == (h.a_to_b.max > h.b_to_a.max ? h.a_to_b.max : h.b_to_a.max));
+  CHECK(h.a_to_b.mean <= h.a_to_b.rms);
   gk_mesh_free(sub);
 
   gk_report r;
