@@ -180,12 +180,7 @@ mod tests {
     #[test]
     fn filtered_insphere_has_the_exact_sign() {
         let mut st = 9u64;
-        let mut r = move || {
-            st = st
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut r = move || crate::random::lcg(&mut st) * 2.0 - 1.0;
         let exact = |q: [Point3; 5]| {
             robust::insphere(c3(q[0]), c3(q[2]), c3(q[1]), c3(q[3]), c3(q[4])).signum()
         };

@@ -296,12 +296,7 @@ mod tests {
         // Points filling a ball: at the optimal α one component, every point used, and the
         // boundary is closed (every edge on exactly two boundary facets).
         let mut s = 3u64;
-        let mut r = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut r = || crate::random::lcg(&mut s) * 2.0 - 1.0;
         let mut p = Vec::new();
         while p.len() < 2000 {
             let q = [r(), r(), r()];

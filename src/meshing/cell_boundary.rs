@@ -435,12 +435,7 @@ mod tests {
     #[test]
     fn random_cell_sets_resolve_to_closed_manifolds_of_their_volume() {
         let mut s = 11u64;
-        let mut r = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut r = move || crate::random::lcg(&mut s);
         let p: Vec<Point3> = (0..400).map(|_| [r(), r(), r()]).collect();
         let dt = Delaunay::new(&p).unwrap();
         let (tets, alive) = dt.slots();
