@@ -25,18 +25,19 @@ fn synthetic_scans_triangulate_and_validate() {
     }
 }
 
+/// Grain 0 of the synthetic population `seed`, scanned with `points` points.
+fn synthetic_grain(seed: u64, points: usize) -> grainkit::synth::SynthGrain {
+    let o = SynthOptions {
+        points,
+        ..Default::default()
+    };
+    grain(seed, 0, &o).unwrap()
+}
+
 #[test]
 fn grain_alpha_turns_a_scan_into_the_grain() {
     use grainkit::meshing::alpha_shape::AlphaShape;
-    let g = grain(
-        1,
-        0,
-        &SynthOptions {
-            points: 20_000,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let g = synthetic_grain(1, 20_000);
     let split =
         grainkit::scan::outliers::statistical_outliers(g.scan.points(), &Default::default())
             .unwrap();
@@ -62,15 +63,7 @@ fn grain_alpha_turns_a_scan_into_the_grain() {
 fn user_alpha_boundaries_are_closed_manifolds_of_the_interior_volume() {
     use grainkit::geometry::vector::{cross, dot, sub};
     use grainkit::meshing::alpha_shape::AlphaShape;
-    let g = grain(
-        2,
-        0,
-        &SynthOptions {
-            points: 5_000,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let g = synthetic_grain(2, 5_000);
     let dt = Delaunay::new(g.scan.points()).unwrap();
     let shape = AlphaShape::new(&dt);
     let (tets, _) = dt.slots();
