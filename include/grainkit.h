@@ -373,6 +373,89 @@ typedef struct {
 } gk_hausdorff_result;
 
 /**
+ * Options of `gk_mesh_decimate`: MeshLab's `meshing_decimation_quadric_edge_collapse`
+ * parameters plus grainkit's fit. Fill with `gk_decimate_options_default` (MeshLab's
+ * defaults, no target) and set `target_faces` or `target_fraction`.
+ */
+typedef struct {
+  /**
+   * Faces to reach (`targetfacenum`; a closed mesh reaches an even target exactly).
+   */
+  size_t target_faces;
+  /**
+   * Fraction of the faces to keep, in (0, 1] (`targetperc`); overrides `target_faces`
+   * when positive.
+   */
+  double target_fraction;
+  /**
+   * `qualitythr` (0.3): collapses whose worst triangle quality is below it are
+   * penalised; 0 turns the penalty off.
+   */
+  double quality_threshold;
+  /**
+   * `preserveboundary` (false): boundary vertices never move.
+   */
+  bool preserve_boundary;
+  /**
+   * `boundaryweight` (1).
+   */
+  double boundary_weight;
+  /**
+   * `preservenormal` (false): penalise normal turns beyond 45°.
+   */
+  bool preserve_normal;
+  /**
+   * `preservetopology` (false): the link condition on every input (always enforced on
+   * closed 2-manifolds).
+   */
+  bool preserve_topology;
+  /**
+   * `optimalplacement` (true).
+   */
+  bool optimal_placement;
+  /**
+   * `planarquadric` (false).
+   */
+  bool planar_quadric;
+  /**
+   * `planarweight` (0.001).
+   */
+  double planar_weight;
+  /**
+   * `qualityweight` (false): needs `vertex_quality` in `gk_mesh_decimate`.
+   */
+  bool quality_weight;
+  /**
+   * Rounds fitting the result to the input surface (24; 0: MeshLab's algorithm alone).
+   */
+  size_t fit_iterations;
+} gk_decimate_options;
+
+/**
+ * What `gk_mesh_decimate` did.
+ */
+typedef struct {
+  size_t target_faces;
+  size_t faces;
+  /**
+   * `faces == target_faces`. A closed mesh loses faces in pairs, so an odd target ends one
+   * below; a target below what the topology and the no-flip rule allow ends above.
+   */
+  bool reached;
+  size_t collapses;
+  /**
+   * Whether the link condition was enforced.
+   */
+  bool topology_checked;
+  /**
+   * Sampled symmetric Hausdorff distance to the input before and after the fit (NaN
+   * without a fit).
+   */
+  double hausdorff_before_fit;
+  double hausdorff;
+} gk_decimate_result;
+
+/**
  * Scan preprocessing options (`gk_scan_options_default` fills the defaults).
  */
 typedef struct {
@@ -733,6 +816,26 @@ gk_status gk_hausdorff(const gk_mesh *a,
                        size_t face_samples,
                        uint64_t seed,
                        gk_hausdorff_result *out);
+
+/**
+ * Fills `*out` with MeshLab's defaults (no target yet) and grainkit's fit.
+ */
+gk_status gk_decimate_options_default(gk_decimate_options *out);
+
+/**
+ * Quadric edge-collapse decimation (Garland–Heckbert with MeshLab's options) into a new
+ * mesh in `*out` (free with `gk_mesh_free`). A closed 2-manifold stays a closed 2-manifold
+ * of the same genus; no collapse flips or degenerates a face. `vertex_quality` (NULL unless
+ * `quality_weight`) holds `quality_len` = vertex-count values. `result` may be NULL.
+ * Errors: no target, a target fraction outside (0, 1], negative or non-finite weights, a
+ * face repeating a vertex.
+ */
+gk_status gk_mesh_decimate(const gk_mesh *mesh,
+                           const gk_decimate_options *options,
+                           const double *vertex_quality,
+                           size_t quality_len,
+                           gk_mesh **out,
+                           gk_decimate_result *result);
 
 /**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

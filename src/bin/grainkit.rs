@@ -54,6 +54,46 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Quadric edge-collapse decimation with MeshLab's options and defaults; a closed
+    /// manifold stays a closed manifold of the same genus and no face ever flips.
+    Decimate {
+        input: PathBuf,
+        /// Faces to reach (closed meshes: an even number is reached exactly).
+        #[arg(long, required_unless_present = "fraction")]
+        faces: Option<usize>,
+        /// Fraction of the faces to keep, in (0, 1] (instead of --faces).
+        #[arg(long, conflicts_with = "faces")]
+        fraction: Option<f64>,
+        /// Enforce the link condition on open meshes too (always on for closed manifolds).
+        #[arg(long)]
+        preserve_topology: bool,
+        /// Never move boundary vertices.
+        #[arg(long)]
+        preserve_boundary: bool,
+        #[arg(long, default_value_t = 1.0)]
+        boundary_weight: f64,
+        /// Penalise collapses that turn a face normal by more than 45°.
+        #[arg(long)]
+        preserve_normal: bool,
+        /// Keep the cheaper endpoint instead of the quadric's minimum.
+        #[arg(long)]
+        no_optimal_placement: bool,
+        /// Penalise collapses whose worst triangle quality is below Q (0 disables).
+        #[arg(long, default_value_t = 0.3)]
+        quality_threshold: f64,
+        /// Add edge-orthogonal planes on every edge (keeps flat regions well shaped).
+        #[arg(long)]
+        planar_quadric: bool,
+        #[arg(long, default_value_t = 0.001)]
+        planar_weight: f64,
+        /// Rounds of fitting the result to the input surface (0: MeshLab's algorithm alone).
+        #[arg(long, default_value_t = grainkit::meshing::decimate::DecimateOptions::default().fit_iterations)]
+        fit_iterations: usize,
+        #[arg(long, short)]
+        out: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
     /// Hausdorff distance between two meshes (MeshLab's sampling: every vertex, plus
     /// optional area-uniform face samples), both ways and symmetric.
     Hausdorff {
@@ -421,6 +461,67 @@ fn run(cmd: Command) -> Result<(), GkError> {
             let v = json!({"input": input.display().to_string(), "iterations": iterations,
                 "faces_in": m.face_count(), "faces": s.face_count(), "vertices": s.vertex_count(),
                 "out": out.display().to_string()});
+            if json {
+                println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+            } else {
+                print_text(&out, &v);
+            }
+        }
+        Command::Decimate {
+            input,
+            faces,
+            fraction,
+            preserve_topology,
+            preserve_boundary,
+            boundary_weight,
+            preserve_normal,
+            no_optimal_placement,
+            quality_threshold,
+            planar_quadric,
+            planar_weight,
+            fit_iterations,
+            out,
+            json,
+        } => {
+            use grainkit::meshing::decimate::{decimate, DecimateOptions};
+            let m = read_mesh(&input)?;
+            let o = DecimateOptions {
+                target_faces: faces.unwrap_or(0),
+                target_fraction: fraction.unwrap_or(0.0),
+                quality_threshold,
+                preserve_boundary,
+                boundary_weight,
+                preserve_normal,
+                preserve_topology,
+                optimal_placement: !no_optimal_placement,
+                planar_quadric,
+                planar_weight,
+                quality_weight: false,
+                fit_iterations,
+            };
+            let t = std::time::Instant::now();
+            let d = decimate(&m, &o)?;
+            let seconds = t.elapsed().as_secs_f64();
+            write_mesh(&out, &d.mesh, &WriteOptions::default())?;
+            if !d.reached {
+                eprintln!(
+                    "grainkit: warning: stopped at {} faces, target {} ({})",
+                    d.mesh.face_count(),
+                    d.target_faces,
+                    if d.mesh.face_count() < d.target_faces {
+                        "a closed mesh loses faces in pairs"
+                    } else {
+                        "no further collapse keeps the surface valid"
+                    }
+                );
+            }
+            let v = json!({"input": input.display().to_string(), "faces_in": m.face_count(),
+                "target": d.target_faces, "faces": d.mesh.face_count(),
+                "vertices": d.mesh.vertex_count(), "reached": d.reached,
+                "collapses": d.collapses, "topology_checked": d.topology_checked,
+                "refused_geometry": d.refused_geometry, "refused_topology": d.refused_topology,
+                "hausdorff_before_fit": d.hausdorff_before_fit, "hausdorff": d.hausdorff,
+                "seconds": seconds, "out": out.display().to_string()});
             if json {
                 println!("{}", serde_json::to_string_pretty(&v).expect("json"));
             } else {

@@ -1,5 +1,5 @@
-//! `gk_delaunay` (3D Delaunay tetrahedralisations), `gk_alpha_shape` and Loop subdivision
-//! across the C boundary.
+//! `gk_delaunay` (3D Delaunay tetrahedralisations), `gk_alpha_shape`, Loop subdivision, quadric
+//! decimation and Hausdorff distances across the C boundary.
 
 use super::cloud::gk_cloud;
 use super::mesh::{gk_mesh, out_mesh};
@@ -248,5 +248,151 @@ pub extern "C" fn gk_hausdorff(
             },
             "out",
         )
+    })
+}
+
+/// Options of `gk_mesh_decimate`: MeshLab's `meshing_decimation_quadric_edge_collapse`
+/// parameters plus grainkit's fit. Fill with `gk_decimate_options_default` (MeshLab's
+/// defaults, no target) and set `target_faces` or `target_fraction`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gk_decimate_options {
+    /// Faces to reach (`targetfacenum`; a closed mesh reaches an even target exactly).
+    pub target_faces: usize,
+    /// Fraction of the faces to keep, in (0, 1] (`targetperc`); overrides `target_faces`
+    /// when positive.
+    pub target_fraction: f64,
+    /// `qualitythr` (0.3): collapses whose worst triangle quality is below it are
+    /// penalised; 0 turns the penalty off.
+    pub quality_threshold: f64,
+    /// `preserveboundary` (false): boundary vertices never move.
+    pub preserve_boundary: bool,
+    /// `boundaryweight` (1).
+    pub boundary_weight: f64,
+    /// `preservenormal` (false): penalise normal turns beyond 45°.
+    pub preserve_normal: bool,
+    /// `preservetopology` (false): the link condition on every input (always enforced on
+    /// closed 2-manifolds).
+    pub preserve_topology: bool,
+    /// `optimalplacement` (true).
+    pub optimal_placement: bool,
+    /// `planarquadric` (false).
+    pub planar_quadric: bool,
+    /// `planarweight` (0.001).
+    pub planar_weight: f64,
+    /// `qualityweight` (false): needs `vertex_quality` in `gk_mesh_decimate`.
+    pub quality_weight: bool,
+    /// Rounds fitting the result to the input surface (24; 0: MeshLab's algorithm alone).
+    pub fit_iterations: usize,
+}
+
+/// What `gk_mesh_decimate` did.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_decimate_result {
+    pub target_faces: usize,
+    pub faces: usize,
+    /// `faces == target_faces`. A closed mesh loses faces in pairs, so an odd target ends one
+    /// below; a target below what the topology and the no-flip rule allow ends above.
+    pub reached: bool,
+    pub collapses: usize,
+    /// Whether the link condition was enforced.
+    pub topology_checked: bool,
+    /// Sampled symmetric Hausdorff distance to the input before and after the fit (NaN
+    /// without a fit).
+    pub hausdorff_before_fit: f64,
+    pub hausdorff: f64,
+}
+
+impl gk_decimate_options {
+    fn to_rust(self) -> crate::meshing::decimate::DecimateOptions {
+        crate::meshing::decimate::DecimateOptions {
+            target_faces: self.target_faces,
+            target_fraction: self.target_fraction,
+            quality_threshold: self.quality_threshold,
+            preserve_boundary: self.preserve_boundary,
+            boundary_weight: self.boundary_weight,
+            preserve_normal: self.preserve_normal,
+            preserve_topology: self.preserve_topology,
+            optimal_placement: self.optimal_placement,
+            planar_quadric: self.planar_quadric,
+            planar_weight: self.planar_weight,
+            quality_weight: self.quality_weight,
+            fit_iterations: self.fit_iterations,
+        }
+    }
+}
+
+/// Fills `*out` with MeshLab's defaults (no target yet) and grainkit's fit.
+#[no_mangle]
+pub extern "C" fn gk_decimate_options_default(out: *mut gk_decimate_options) -> gk_status {
+    boundary(|| {
+        let d = crate::meshing::decimate::DecimateOptions::default();
+        put(
+            out,
+            gk_decimate_options {
+                target_faces: d.target_faces,
+                target_fraction: d.target_fraction,
+                quality_threshold: d.quality_threshold,
+                preserve_boundary: d.preserve_boundary,
+                boundary_weight: d.boundary_weight,
+                preserve_normal: d.preserve_normal,
+                preserve_topology: d.preserve_topology,
+                optimal_placement: d.optimal_placement,
+                planar_quadric: d.planar_quadric,
+                planar_weight: d.planar_weight,
+                quality_weight: d.quality_weight,
+                fit_iterations: d.fit_iterations,
+            },
+            "out",
+        )
+    })
+}
+
+/// Quadric edge-collapse decimation (Garland–Heckbert with MeshLab's options) into a new
+/// mesh in `*out` (free with `gk_mesh_free`). A closed 2-manifold stays a closed 2-manifold
+/// of the same genus; no collapse flips or degenerates a face. `vertex_quality` (NULL unless
+/// `quality_weight`) holds `quality_len` = vertex-count values. `result` may be NULL.
+/// Errors: no target, a target fraction outside (0, 1], negative or non-finite weights, a
+/// face repeating a vertex.
+#[no_mangle]
+pub extern "C" fn gk_mesh_decimate(
+    mesh: *const gk_mesh,
+    options: *const gk_decimate_options,
+    vertex_quality: *const f64,
+    quality_len: usize,
+    out: *mut *mut gk_mesh,
+    result: *mut gk_decimate_result,
+) -> gk_status {
+    out_mesh(out, || {
+        let m = &deref(mesh, "mesh")?.inner;
+        let o = deref(options, "options")?.to_rust();
+        let q = if vertex_quality.is_null() {
+            if quality_len != 0 {
+                return Err(invalid("vertex_quality is NULL but quality_len is not 0"));
+            }
+            None
+        } else {
+            Some(super::panic::slice(vertex_quality, quality_len, "vertex_quality")?)
+        };
+        let d = crate::meshing::decimate::decimate_weighted(m, &o, q)?;
+        if !result.is_null() {
+            put(
+                result,
+                gk_decimate_result {
+                    target_faces: d.target_faces,
+                    faces: d.mesh.face_count(),
+                    reached: d.reached,
+                    collapses: d.collapses,
+                    topology_checked: d.topology_checked,
+                    hausdorff_before_fit: d.hausdorff_before_fit.unwrap_or(f64::NAN),
+                    hausdorff: d.hausdorff.unwrap_or(f64::NAN),
+                },
+                "result",
+            )?;
+        }
+        Ok(d.mesh)
     })
 }

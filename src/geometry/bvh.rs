@@ -22,20 +22,25 @@ struct Node {
 pub struct Bvh {
     nodes: Vec<Node>,
     tris: Vec<[Point3; 3]>,
+    /// The mesh face of each triangle.
+    faces: Vec<u32>,
 }
 
 impl Bvh {
     pub fn new(mesh: &TriMesh) -> Self {
-        let mut tris: Vec<[Point3; 3]> = (0..mesh.face_count()).map(|f| mesh.triangle(f)).collect();
+        let mut items: Vec<([Point3; 3], u32)> = (0..mesh.face_count())
+            .map(|f| (mesh.triangle(f), f as u32))
+            .collect();
         let mut nodes = vec![Node {
             lo: [0.0; 3],
             hi: [0.0; 3],
             start: 0,
             count: 0,
         }];
-        let n = tris.len();
-        build(&mut nodes, 0, &mut tris, 0, n);
-        Bvh { nodes, tris }
+        let n = items.len();
+        build(&mut nodes, 0, &mut items, 0, n);
+        let (tris, faces) = items.into_iter().unzip();
+        Bvh { nodes, tris, faces }
     }
 
     /// Distances t > 0 of every intersection of the ray o + t·u with the triangles, sorted.
@@ -69,10 +74,15 @@ impl Bvh {
 impl Bvh {
     /// The closest point of the surface to `q` and its squared distance (None: no triangles).
     pub fn closest_point(&self, q: Point3) -> Option<(f64, Point3)> {
+        self.closest_face(q).map(|(d2, c, _)| (d2, c))
+    }
+
+    /// [`Bvh::closest_point`] with the mesh face it lies on.
+    pub fn closest_face(&self, q: Point3) -> Option<(f64, Point3, usize)> {
         if self.tris.is_empty() {
             return None;
         }
-        let mut best = (f64::INFINITY, [0.0; 3]);
+        let mut best = (f64::INFINITY, [0.0; 3], 0usize);
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let nd = self.nodes[i];
@@ -80,12 +90,13 @@ impl Bvh {
                 continue;
             }
             if nd.count > 0 {
-                for t in &self.tris[nd.start as usize..(nd.start + nd.count) as usize] {
+                let range = nd.start as usize..(nd.start + nd.count) as usize;
+                for (t, &f) in self.tris[range.clone()].iter().zip(&self.faces[range]) {
                     let c = closest_on_triangle(q, t);
                     let d = sub(c, q);
                     let d2 = dot(d, d);
                     if d2 < best.0 {
-                        best = (d2, c);
+                        best = (d2, c, f as usize);
                     }
                 }
             } else {
@@ -175,10 +186,10 @@ pub fn closest_on_triangle(p: Point3, t: &[Point3; 3]) -> Point3 {
     add(a, add(scale(ab, v), scale(ac, w)))
 }
 
-fn bounds(tris: &[[Point3; 3]]) -> (Point3, Point3) {
+fn bounds(tris: &[([Point3; 3], u32)]) -> (Point3, Point3) {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    for t in tris {
+    for (t, _) in tris {
         for p in t {
             for k in 0..3 {
                 lo[k] = lo[k].min(p[k]);
@@ -189,7 +200,13 @@ fn bounds(tris: &[[Point3; 3]]) -> (Point3, Point3) {
     (lo, hi)
 }
 
-fn build(nodes: &mut Vec<Node>, at: usize, tris: &mut [[Point3; 3]], start: usize, end: usize) {
+fn build(
+    nodes: &mut Vec<Node>,
+    at: usize,
+    tris: &mut [([Point3; 3], u32)],
+    start: usize,
+    end: usize,
+) {
     let (lo, hi) = bounds(&tris[start..end]);
     nodes[at].lo = lo;
     nodes[at].hi = hi;
@@ -202,7 +219,7 @@ fn build(nodes: &mut Vec<Node>, at: usize, tris: &mut [[Point3; 3]], start: usiz
         .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
         .unwrap();
     let mid = (start + end) / 2;
-    let key = |t: &[Point3; 3]| t[0][ax] + t[1][ax] + t[2][ax];
+    let key = |(t, _): &([Point3; 3], u32)| t[0][ax] + t[1][ax] + t[2][ax];
     tris[start..end].select_nth_unstable_by(mid - start, |a, b| key(a).total_cmp(&key(b)));
     let left = nodes.len();
     nodes.push(Node {

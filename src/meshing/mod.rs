@@ -3,11 +3,17 @@
 //!   predicates with symbolic perturbation), and its exact validation;
 //! - [`alpha_shape`]: regularized α-shapes on it (CGAL's semantics) and the grain-aware α;
 //! - [`cell_boundary`]: the boundary of a set of its cells as a closed manifold mesh;
+//! - [`quadric`]: Garland–Heckbert error quadrics;
+//! - [`decimate`]: quadric edge-collapse decimation with MeshLab's options;
+//! - [`refit`]: fitting a coarse mesh's vertices to the dense surface it approximates;
 //! - [`subdivide`]: Loop subdivision of triangle meshes;
 //! - [`hausdorff`]: sampled Hausdorff distance between surfaces (MeshLab's semantics).
 
 pub mod alpha_shape;
 pub mod cell_boundary;
+pub mod decimate;
 pub mod delaunay;
 pub mod hausdorff;
+pub mod quadric;
+pub mod refit;
 pub mod subdivide;

@@ -52,6 +52,8 @@ int main(int argc, char **argv) {
   expect("convex_hull(NULL)", gk_mesh_convex_hull(NULL, &m), GK_ERR_NULL, "'mesh'");
   expect("subdivide(NULL)", gk_mesh_subdivide_loop(NULL, 1, &m), GK_ERR_NULL, "'mesh'");
   expect("hausdorff(NULL)", gk_hausdorff(NULL, NULL, 0, 0, NULL), GK_ERR_NULL, "'a'");
+  expect("decimate(NULL)", gk_mesh_decimate(NULL, NULL, NULL, 0, &m, NULL), GK_ERR_NULL, "'mesh'");
+  expect("decimate_options_default(NULL)", gk_decimate_options_default(NULL), GK_ERR_NULL, "'out'");
   expect("cloud_hull(NULL)", gk_cloud_convex_hull(NULL, &m), GK_ERR_NULL, "'cloud'");
   expect("write(NULL mesh)", gk_mesh_write(NULL, "x.ply", 0), GK_ERR_NULL, "'mesh'");
   expect("from_arrays(NULL xyz, n=3)", gk_mesh_from_arrays(NULL, 3, NULL, 0, &m), GK_ERR_NULL, "'xyz'");
@@ -108,6 +110,18 @@ int main(int argc, char **argv) {
          "not closed (3 boundary edges)");
   expect("hull of coplanar points", gk_mesh_convex_hull(open, &m), GK_ERR_DEGENERATE, "at least 4");
   expect("absurd subdivision", gk_mesh_subdivide_loop(open, 30, &m), GK_ERR_INVALID_ARGUMENT, "exceed");
+  gk_decimate_options dopt;
+  gk_decimate_options_default(&dopt);
+  const double small_q[2] = {1.0, 2.0};
+  expect("decimate(NULL options)", gk_mesh_decimate(open, NULL, NULL, 0, &m, NULL), GK_ERR_NULL, "'options'");
+  expect("decimate without a target", gk_mesh_decimate(open, &dopt, NULL, 0, &m, NULL), GK_ERR_INVALID_ARGUMENT, "target");
+  dopt.target_fraction = 2.0;
+  expect("decimate fraction 2", gk_mesh_decimate(open, &dopt, NULL, 0, &m, NULL), GK_ERR_INVALID_ARGUMENT, "(0, 1]");
+  dopt.target_fraction = 0.5;
+  dopt.quality_weight = true;
+  expect("quality weight without qualities", gk_mesh_decimate(open, &dopt, NULL, 0, &m, NULL), GK_ERR_INVALID_ARGUMENT, "per-vertex quality");
+  expect("quality length mismatch", gk_mesh_decimate(open, &dopt, small_q, 2, &m, NULL), GK_ERR_INVALID_ARGUMENT, "vertex qualities");
+  expect("NULL qualities with a length", gk_mesh_decimate(open, &dopt, NULL, 3, &m, NULL), GK_ERR_INVALID_ARGUMENT, "quality_len");
   double small[2];
   expect("buffer too small", gk_mesh_get_vertices(open, small, 2, &n), GK_ERR_BUFFER_TOO_SMALL, "9 are needed");
   if (n != 9) { fprintf(stderr, "FAIL needed count not reported\n"); failures++; }

@@ -38,6 +38,20 @@ int main(int argc, char **argv) {
   CHECK(gk_hausdorff(box, sub, 100, 7, &h) == GK_OK && h.symmetric > 0 && h.a_to_b.samples == 108);
   CHECK(h.symmetric == (h.a_to_b.max > h.b_to_a.max ? h.a_to_b.max : h.b_to_a.max));
   CHECK(h.a_to_b.mean <= h.a_to_b.rms);
+  /* Decimation: the subdivided box (8 x 12 x 16 faces) back to 12 faces, still closed. */
+  gk_decimate_options dopt;
+  CHECK(gk_decimate_options_default(&dopt) == GK_OK);
+  CHECK(dopt.quality_threshold == 0.3 && dopt.optimal_placement && !dopt.preserve_topology);
+  dopt.target_faces = 12;
+  gk_mesh *dec = NULL;
+  gk_decimate_result dres;
+  CHECK(gk_mesh_decimate(sub, &dopt, NULL, 0, &dec, &dres) == GK_OK && dec != NULL);
+  size_t df = 0;
+  CHECK(gk_mesh_face_count(dec, &df) == GK_OK && df == 12 && dres.faces == 12 && dres.reached);
+  CHECK(dres.topology_checked && dres.hausdorff <= dres.hausdorff_before_fit);
+  gk_report drep;
+  CHECK(gk_mesh_report(dec, &drep) == GK_OK && drep.closed && drep.oriented && drep.genus == 0);
+  gk_mesh_free(dec);
   gk_mesh_free(sub);
 
   gk_report r;

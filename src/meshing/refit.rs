@@ -1,0 +1,356 @@
+//! Fitting a coarse mesh to the dense surface it approximates, with its connectivity fixed
+//! (the distance term of Hoppe et al., "Mesh optimization", SIGGRAPH 1993): every vertex of
+//! the dense mesh is projected on the coarse one (BVH closest point, barycentric weights) and
+//! the coarse vertices solve the least-squares problem Σ w_s |Σ_k b_sk V_k − x_s|² + λ|V −
+//! V_prev|² (sparse normal equations on the coarse mesh's edge graph, Jacobi-preconditioned
+//! conjugate gradients). The weights w_s = d_s^{p−2} make the iteration an iteratively
+//! reweighted least-squares fit of the L^p distance, so a large p pulls on the worst samples
+//! the way the Hausdorff distance does. A step that would flip or degenerate a face is halved
+//! until it does not; the iterate with the lowest symmetric vertex Hausdorff distance wins, so
+//! the result is never worse than the input by that measure.
+
+use crate::error::Result;
+use crate::geometry::bvh::Bvh;
+use crate::geometry::vector::{cross, dot, norm, sub};
+use crate::mesh::{bbox_diagonal, Point3, TriMesh};
+use rayon::prelude::*;
+
+/// How the fit runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RefitOptions {
+    /// Reweighting rounds (0: no fit).
+    pub iterations: usize,
+    /// The exponent p of the fitted L^p distance (2: least squares).
+    pub power: f64,
+    /// Damping λ towards the previous positions, relative to the mean sample weight per
+    /// vertex (keeps vertices with few samples in place).
+    pub damping: f64,
+}
+
+impl Default for RefitOptions {
+    fn default() -> Self {
+        RefitOptions {
+            iterations: 24,
+            power: 4.0,
+            damping: 0.5,
+        }
+    }
+}
+
+/// The outcome: the best mesh and its symmetric vertex Hausdorff distance before and after.
+#[derive(Clone, Debug)]
+pub struct Refit {
+    pub mesh: TriMesh,
+    pub hausdorff_before: f64,
+    pub hausdorff_after: f64,
+}
+
+/// Fits `coarse`'s vertex positions to `dense` (connectivity kept; vertices with
+/// `fixed[v]` do not move).
+pub fn refit(
+    coarse: &TriMesh,
+    dense: &TriMesh,
+    fixed: Option<&[bool]>,
+    o: &RefitOptions,
+) -> Result<Refit> {
+    let dense_bvh = Bvh::new(dense);
+    let samples = dense.vertices();
+    let diag = bbox_diagonal(coarse.vertices());
+    let graph = Graph::new(coarse);
+    let mut current = coarse.clone();
+    let mut best: Option<(TriMesh, f64)> = None;
+    let mut before = 0.0;
+    for it in 0..=o.iterations {
+        let proj = project(&current, samples, &dense_bvh);
+        let h = proj.iter().map(|p| p.3).fold(0.0, f64::max);
+        if it == 0 {
+            before = h;
+        }
+        if best.as_ref().is_none_or(|b| h < b.1) {
+            best = Some((current.clone(), h));
+        }
+        if it == o.iterations {
+            break;
+        }
+        let Some(next) = step(&current, &proj, &graph, fixed, o, diag) else {
+            break;
+        };
+        current = next;
+    }
+    let (mesh, after) = best.expect("iteration 0");
+    Ok(Refit {
+        mesh,
+        hausdorff_before: before,
+        hausdorff_after: after,
+    })
+}
+
+/// A coarse face, barycentric weights on it, the point it should reach, and the distance.
+type Pair = (usize, [f64; 3], Point3, f64);
+
+/// The pairs of the two one-sided distances: dense vertices with their closest coarse
+/// points, and points of the coarse faces with their closest dense points. Their largest
+/// distance is the symmetric Hausdorff distance so sampled.
+fn project(m: &TriMesh, samples: &[Point3], dense_bvh: &Bvh) -> Vec<Pair> {
+    let bvh = Bvh::new(m);
+    let mut proj: Vec<Pair> = samples
+        .par_iter()
+        .with_min_len(512)
+        .map(|&x| {
+            let (d2, c, f) = bvh.closest_face(x).expect("faces");
+            (f, barycentric(c, m.triangle(f)), x, d2.sqrt())
+        })
+        .collect();
+    // Coarse faces get barycentric grids of order r ≥ 2 with about as many points in all as
+    // there are dense samples, spread by area.
+    let areas: Vec<f64> = (0..m.face_count())
+        .map(|f| {
+            let t = m.triangle(f);
+            norm(cross(sub(t[1], t[0]), sub(t[2], t[0])))
+        })
+        .collect();
+    let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let budget = samples.len().max(7 * m.face_count()) as f64;
+    let back: Vec<Pair> = (0..m.face_count())
+        .into_par_iter()
+        .flat_map_iter(|f| {
+            let tri = m.triangle(f);
+            let r = ((2.0 * budget * areas[f] / total).sqrt().ceil() as usize).clamp(2, 64);
+            let grid = (0..=r).flat_map(move |i| (0..=r - i).map(move |j| (i, j)));
+            grid.map(move |(i, j)| {
+                let b = [
+                    i as f64 / r as f64,
+                    j as f64 / r as f64,
+                    (r - i - j) as f64 / r as f64,
+                ];
+                let p = [0, 1, 2].map(|k| b[0] * tri[0][k] + b[1] * tri[1][k] + b[2] * tri[2][k]);
+                let (d2, y) = dense_bvh.closest_point(p).expect("faces");
+                (f, b, y, d2.sqrt())
+            })
+        })
+        .collect();
+    proj.extend(back);
+    proj
+}
+
+/// The symmetric sparsity pattern of the coarse mesh: each vertex, then its neighbours,
+/// sorted.
+struct Graph {
+    offsets: Vec<usize>,
+    cols: Vec<u32>,
+}
+
+impl Graph {
+    fn new(m: &TriMesh) -> Self {
+        let n = m.vertex_count();
+        let mut adj: Vec<Vec<u32>> = (0..n as u32).map(|v| vec![v]).collect();
+        for t in m.faces() {
+            for k in 0..3 {
+                adj[t[k] as usize].push(t[(k + 1) % 3]);
+                adj[t[(k + 1) % 3] as usize].push(t[k]);
+            }
+        }
+        let mut offsets = vec![0];
+        let mut cols = Vec::new();
+        for mut a in adj {
+            a.sort_unstable();
+            a.dedup();
+            cols.extend(a);
+            offsets.push(cols.len());
+        }
+        Graph { offsets, cols }
+    }
+
+    fn index(&self, i: usize, j: u32) -> usize {
+        let row = &self.cols[self.offsets[i]..self.offsets[i + 1]];
+        self.offsets[i] + row.binary_search(&j).expect("edge in the pattern")
+    }
+}
+
+/// One reweighted least-squares solve; `None` when no admissible step exists.
+fn step(
+    m: &TriMesh,
+    proj: &[Pair],
+    g: &Graph,
+    fixed: Option<&[bool]>,
+    o: &RefitOptions,
+    diag: f64,
+) -> Option<TriMesh> {
+    let v = m.vertices();
+    let n = v.len();
+    let rms = (proj.iter().map(|p| p.3 * p.3).sum::<f64>() / proj.len() as f64).sqrt();
+    if rms <= 1e-15 * diag {
+        return None;
+    }
+    let floor = 1e-3 * rms;
+    let weight = |d: f64| (d.max(floor) / rms).powf(o.power - 2.0);
+    let mut a = vec![0.0; g.cols.len()];
+    let mut rhs = vec![[0.0; 3]; n];
+    let mut total = 0.0;
+    for &(f, b, x, d) in proj {
+        let w = weight(d);
+        total += w;
+        let t = m.faces()[f];
+        for i in 0..3 {
+            let vi = t[i] as usize;
+            for j in 0..3 {
+                a[g.index(vi, t[j])] += w * b[i] * b[j];
+            }
+            for k in 0..3 {
+                rhs[vi][k] += w * b[i] * x[k];
+            }
+        }
+    }
+    let lambda = o.damping * total / n as f64;
+    for i in 0..n {
+        let is_fixed = fixed.is_some_and(|f| f[i]);
+        let l = if is_fixed {
+            1e6 * lambda.max(1.0)
+        } else {
+            lambda
+        };
+        a[g.index(i, i as u32)] += l;
+        for k in 0..3 {
+            rhs[i][k] += l * v[i][k];
+        }
+    }
+    let mut target = conjugate_gradient(g, &a, &rhs, v);
+    if let Some(f) = fixed {
+        for (i, _) in f.iter().enumerate().filter(|(_, &x)| x) {
+            target[i] = v[i];
+        }
+    }
+    // Halve the step until no face flips or degenerates.
+    let mut t = 1.0;
+    for _ in 0..8 {
+        let moved: Vec<Point3> = v
+            .iter()
+            .zip(&target)
+            .map(|(p, q)| [0, 1, 2].map(|k| p[k] + t * (q[k] - p[k])))
+            .collect();
+        if admissible(m, &moved, diag) {
+            return TriMesh::new(moved, m.faces().to_vec()).ok();
+        }
+        t *= 0.5;
+    }
+    None
+}
+
+fn admissible(m: &TriMesh, moved: &[Point3], diag: f64) -> bool {
+    let eps = 1e-13 * diag * diag;
+    m.faces().iter().all(|t| {
+        let p = t.map(|i| m.vertices()[i as usize]);
+        let q = t.map(|i| moved[i as usize]);
+        let n0 = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+        let n1 = cross(sub(q[1], q[0]), sub(q[2], q[0]));
+        norm(n1) > eps && dot(n0, n1) > 0.0
+    })
+}
+
+/// Barycentric coordinates of `c` (a point of the triangle) in `t`.
+fn barycentric(c: Point3, t: [Point3; 3]) -> [f64; 3] {
+    let (e0, e1, ep) = (sub(t[1], t[0]), sub(t[2], t[0]), sub(c, t[0]));
+    let (d00, d01, d11) = (dot(e0, e0), dot(e0, e1), dot(e1, e1));
+    let (d20, d21) = (dot(ep, e0), dot(ep, e1));
+    let den = d00 * d11 - d01 * d01;
+    if den <= 0.0 {
+        return [1.0 / 3.0; 3];
+    }
+    let bv = (d11 * d20 - d01 * d21) / den;
+    let bw = (d00 * d21 - d01 * d20) / den;
+    [1.0 - bv - bw, bv, bw]
+}
+
+/// Solves A X = B (A symmetric positive definite in `g`'s pattern) for three right-hand
+/// sides from the start `x0`.
+fn conjugate_gradient(g: &Graph, a: &[f64], b: &[[f64; 3]], x0: &[Point3]) -> Vec<Point3> {
+    let n = b.len();
+    let mul = |x: &[[f64; 3]], out: &mut [[f64; 3]]| {
+        for i in 0..n {
+            let mut s = [0.0; 3];
+            for e in g.offsets[i]..g.offsets[i + 1] {
+                let j = g.cols[e] as usize;
+                for k in 0..3 {
+                    s[k] += a[e] * x[j][k];
+                }
+            }
+            out[i] = s;
+        }
+    };
+    let diag: Vec<f64> = (0..n).map(|i| a[g.index(i, i as u32)]).collect();
+    let mut x = x0.to_vec();
+    let mut ax = vec![[0.0; 3]; n];
+    mul(&x, &mut ax);
+    let mut r: Vec<[f64; 3]> = (0..n)
+        .map(|i| [0, 1, 2].map(|k| b[i][k] - ax[i][k]))
+        .collect();
+    let mut z: Vec<[f64; 3]> = (0..n).map(|i| r[i].map(|v| v / diag[i])).collect();
+    let mut p = z.clone();
+    let dotk = |u: &[[f64; 3]], w: &[[f64; 3]]| {
+        let mut s = [0.0; 3];
+        for i in 0..n {
+            for k in 0..3 {
+                s[k] += u[i][k] * w[i][k];
+            }
+        }
+        s
+    };
+    let mut rz = dotk(&r, &z);
+    let bnorm = dotk(b, b);
+    let mut ap = vec![[0.0; 3]; n];
+    for _ in 0..(4 * n).clamp(50, 2000) {
+        let rr = dotk(&r, &r);
+        if (0..3).all(|k| rr[k] <= 1e-24 * bnorm[k].max(1e-300)) {
+            break;
+        }
+        mul(&p, &mut ap);
+        let pap = dotk(&p, &ap);
+        let alpha = [0, 1, 2].map(|k| if pap[k] > 0.0 { rz[k] / pap[k] } else { 0.0 });
+        for i in 0..n {
+            for k in 0..3 {
+                x[i][k] += alpha[k] * p[i][k];
+                r[i][k] -= alpha[k] * ap[i][k];
+            }
+            z[i] = [0, 1, 2].map(|k| r[i][k] / diag[i]);
+        }
+        let rz_new = dotk(&r, &z);
+        let beta = [0, 1, 2].map(|k| if rz[k] > 0.0 { rz_new[k] / rz[k] } else { 0.0 });
+        for i in 0..n {
+            for k in 0..3 {
+                p[i][k] = z[i][k] + beta[k] * p[i][k];
+            }
+        }
+        rz = rz_new;
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::primitives::{geodesic_sphere, icosahedron};
+
+    #[test]
+    fn an_inscribed_icosahedron_grows_towards_the_sphere() {
+        // The unit icosahedron's vertices lie on the sphere and its faces inside: the best
+        // L^p fit moves the vertices out, lowering the Hausdorff distance.
+        let ico = icosahedron();
+        let sphere = geodesic_sphere(24);
+        let r = refit(&ico, &sphere, None, &RefitOptions::default()).unwrap();
+        assert!(r.hausdorff_after < 0.8 * r.hausdorff_before, "{r:?}");
+        let radius = norm(r.mesh.vertices()[0]);
+        assert!(radius > 1.0, "{radius}");
+        assert_eq!(r.mesh.faces(), ico.faces());
+    }
+
+    #[test]
+    fn fixed_vertices_stay() {
+        let ico = icosahedron();
+        let sphere = geodesic_sphere(12);
+        let mut fixed = vec![false; 12];
+        fixed[3] = true;
+        let r = refit(&ico, &sphere, Some(&fixed), &RefitOptions::default()).unwrap();
+        let d = norm(sub(r.mesh.vertices()[3], ico.vertices()[3]));
+        assert!(d < 1e-9, "{d}");
+    }
+}
