@@ -27,6 +27,7 @@ pub mod random;
 pub mod scan;
 pub mod sh;
 pub mod sphere;
+pub mod study;
 pub mod synth;
 
 pub use error::{GkError, Result};

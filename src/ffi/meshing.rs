@@ -375,7 +375,11 @@ pub extern "C" fn gk_mesh_decimate(
             }
             None
         } else {
-            Some(super::panic::slice(vertex_quality, quality_len, "vertex_quality")?)
+            Some(super::panic::slice(
+                vertex_quality,
+                quality_len,
+                "vertex_quality",
+            )?)
         };
         let d = crate::meshing::decimate::decimate_weighted(m, &o, q)?;
         if !result.is_null() {

@@ -14,6 +14,8 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod study;
+
 #[derive(Parser)]
 #[command(
     name = "grainkit",
@@ -23,6 +25,29 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+#[derive(Subcommand)]
+enum StudyCommand {
+    /// Seed 001: dense SH meshes of the NIST particles simplified by quadric edge collapse
+    /// (grainkit's, and MeshLab's with --meshlab) and by SH methods 2 and 3, compared on
+    /// volume, area, sphericity, convexity, A/C, B/C and Hausdorff distance.
+    Simplification {
+        /// Directory of anm files (default: the 16 built-in NIST particles).
+        #[arg(long)]
+        anm_dir: Option<PathBuf>,
+        /// Dense mesh resolution K (20·K² faces).
+        #[arg(long, default_value_t = 32)]
+        resolution: usize,
+        /// Face counts as the paper counts them.
+        #[arg(long, value_delimiter = ',', default_values_t = vec![18, 98, 200])]
+        faces: Vec<usize>,
+        /// Also run MeshLab's quadric edge collapse through python3 + pymeshlab.
+        #[arg(long)]
+        meshlab: bool,
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Subcommand)]
@@ -236,6 +261,9 @@ enum Command {
     Sh(ShCommand),
     /// Run the chain that exists so far on built-in shapes and a built-in NIST particle, and
     /// check it against analytic and NIST values.
+    /// Reproductions of the seed papers' studies.
+    #[command(subcommand)]
+    Study(StudyCommand),
     Demo {
         /// Directory for the meshes written on the way.
         #[arg(long, short, default_value = "grainkit-demo")]
@@ -613,6 +641,19 @@ fn run(cmd: Command) -> Result<(), GkError> {
             }
         }
         Command::Demo { out, json } => demo(&out, json)?,
+        Command::Study(StudyCommand::Simplification {
+            anm_dir,
+            resolution,
+            faces,
+            meshlab,
+            json,
+        }) => study::simplification(study::Args {
+            anm_dir,
+            resolution,
+            faces,
+            meshlab,
+            json,
+        })?,
         Command::Sh(cmd) => sh(cmd)?,
         Command::Pod(cmd) => pod(cmd)?,
         Command::Scan(cmd) => scan(cmd)?,
@@ -1356,7 +1397,7 @@ fn print_text(path: &Path, v: &Value) {
 }
 
 /// NIST particle IN-coarse-anm-00005 (MIT licence, see tests/data/nist-anm/LICENSE).
-const NIST_00005: &str = include_str!("../../tests/data/nist-anm/IN-coarse-anm-00005.dat");
+const NIST_00005: &str = include_str!("../../../tests/data/nist-anm/IN-coarse-anm-00005.dat");
 
 /// Built-in shapes through read/write, repair, mass properties and hull, each compared with
 /// its analytic value.

@@ -1,0 +1,86 @@
+"""grainkit's quadric edge collapse against MeshLab's (pymeshlab, live) on all 16 NIST
+particles (dense SH meshes, 20,480 faces) and synthetic grains at 18, 98, 200 and 1000
+faces, both measured by `grainkit hausdorff` with the same sampling; and seed 001's
+simplification study with MeshLab in it.
+
+Run by tests/run-all.sh after `cargo build --release`; GRAINKIT_BIN overrides the binary.
+"""
+import json
+import os
+import pathlib
+import statistics
+import subprocess
+
+import pymeshlab
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BIN = os.environ.get("GRAINKIT_BIN", str(ROOT / "target" / "release" / "grainkit"))
+DATA = ROOT / "tests" / "data"
+FACES = [18, 98, 200, 1000]
+
+
+def grainkit(*args):
+    out = subprocess.run([BIN, *map(str, args)], check=True, capture_output=True, text=True)
+    return out.stdout
+
+
+def error(simplified, dense):
+    h = json.loads(grainkit("hausdorff", simplified, dense, "--face-samples", 20000, "--json"))
+    return h["symmetric_relative"]
+
+
+@pytest.fixture(scope="module")
+def grains(tmp_path_factory):
+    d = tmp_path_factory.mktemp("grains")
+    out = []
+    for anm in sorted((DATA / "nist-anm").glob("IN-coarse-anm-*.dat")):
+        p = d / (anm.stem + ".ply")
+        grainkit("sh", "mesh", anm, "--resolution", 32, "--out", p)
+        out.append(p)
+    grainkit("synth", "--grains", 4, "--points", 100, "--resolution", 32, "--seed", 5,
+             "--out", d / "synth")
+    out += sorted((d / "synth").glob("*.ply"))
+    return out
+
+
+def test_decimation_is_exact_closed_and_no_worse_than_meshlab(grains, tmp_path):
+    ratios = {f: [] for f in FACES}
+    for dense in grains:
+        for f in FACES:
+            ms = pymeshlab.MeshSet()
+            ms.load_new_mesh(str(dense))
+            ms.meshing_decimation_quadric_edge_collapse(targetfacenum=f, preservetopology=True)
+            ml = tmp_path / f"{dense.stem}_{f}_meshlab.ply"
+            ms.save_current_mesh(str(ml))
+            gk = tmp_path / f"{dense.stem}_{f}.ply"
+            r = json.loads(grainkit("decimate", dense, "--faces", f, "--preserve-topology",
+                                    "--out", gk, "--json"))
+            assert r["faces"] == f and r["reached"]
+            info = json.loads(grainkit("info", gk, "--json"))
+            assert info["faces"] == f
+            assert info["closed"] and info["manifold"] and info["oriented"] and info["genus"] == 0
+            e_gk, e_ml = error(gk, dense), error(ml, dense)
+            ratios[f].append(e_gk / e_ml)
+            print(f"{dense.stem} {f:5d}: grainkit {e_gk:.5f} MeshLab {e_ml:.5f} ratio {e_gk / e_ml:.3f}")
+    every = [x for f in FACES for x in ratios[f]]
+    for f in FACES:
+        print(f"{f:5d} faces: mean ratio {statistics.mean(ratios[f]):.3f} max {max(ratios[f]):.3f}")
+    assert statistics.mean(every) <= 1.0
+    assert max(every) <= 1.1
+
+
+def test_seed_001_study_with_meshlab():
+    s = json.loads(grainkit("study", "simplification", "--meshlab", "--json"))
+    assert s["grains"] == 16 and s["meshlab"].startswith("pymeshlab")
+    methods = {row["method"] for row in s["summary"]}
+    assert {"meshlab-qec", "grainkit-qec", "sh-method2-grid", "sh-method3-equal-arc"} <= methods
+    by = {(r["method"], r["faces"]): r for r in s["summary"]}
+    for f in [18, 98, 200]:
+        # Seed 001's conclusion: quadric edge collapse beats the SH parametric methods.
+        qec = min(by[("meshlab-qec", f)]["descriptor_error"], by[("grainkit-qec", f)]["descriptor_error"])
+        sh = min(by[("sh-method2-grid", f)]["descriptor_error"],
+                 by[("sh-method3-equal-arc", f)]["descriptor_error"])
+        assert qec < sh
+        assert by[("grainkit-qec", f)]["mean_hausdorff"] < by[("meshlab-qec", f)]["mean_hausdorff"]
+    assert all(b["method"].startswith("grainkit-qec") for b in s["best"])
