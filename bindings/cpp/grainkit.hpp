@@ -116,6 +116,33 @@ class Mesh {
     check(gk_mesh_convex_hull(h_, &out));
     return Mesh(out);
   }
+  /// Quadric edge-collapse decimation to `faces` faces with MeshLab's defaults and
+  /// grainkit's fit (`options` null), or with `options` (its target is used as given).
+  Mesh decimate(std::size_t faces, const gk_decimate_options* options = nullptr,
+                gk_decimate_result* result = nullptr) const {
+    gk_decimate_options o{};
+    if (options) {
+      o = *options;
+    } else {
+      check(gk_decimate_options_default(&o));
+      o.target_faces = faces;
+    }
+    gk_mesh* out = nullptr;
+    check(gk_mesh_decimate(h_, &o, nullptr, 0, &out, result));
+    return Mesh(out);
+  }
+  Mesh subdivide_loop(std::size_t iterations) const {
+    gk_mesh* out = nullptr;
+    check(gk_mesh_subdivide_loop(h_, iterations, &out));
+    return Mesh(out);
+  }
+  /// Sampled Hausdorff distance to `other` (every vertex plus `face_samples` per mesh).
+  gk_hausdorff_result hausdorff(const Mesh& other, std::size_t face_samples = 0,
+                                std::uint64_t seed = 0) const {
+    gk_hausdorff_result r{};
+    check(gk_hausdorff(h_, other.h_, face_samples, seed, &r));
+    return r;
+  }
   gk_mesh* get() const noexcept { return h_; }
   /// Gives up ownership; the caller must gk_mesh_free the result.
   gk_mesh* release() noexcept { return std::exchange(h_, nullptr); }

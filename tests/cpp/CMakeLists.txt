@@ -63,7 +63,15 @@ add_executable(bench_cgal bench_cgal.cpp)
 target_link_libraries(bench_cgal PRIVATE grainkit CGAL::CGAL)
 
 enable_testing()
+# OpenMesh cross-check of the decimator (Debian's libopenmesh-dev ships no CMake package).
+find_library(OPENMESH_CORE OpenMeshCore REQUIRED)
+find_library(OPENMESH_TOOLS OpenMeshTools REQUIRED)
+add_executable(openmesh_decimate openmesh_decimate.cpp)
+target_compile_definitions(openmesh_decimate PRIVATE _USE_MATH_DEFINES)
+target_link_libraries(openmesh_decimate PRIVATE grainkit ${OPENMESH_TOOLS} ${OPENMESH_CORE})
+
 add_test(NAME c_smoke COMMAND c_smoke "${DATA_DIR}")
+add_test(NAME openmesh_decimate COMMAND openmesh_decimate "${DATA_DIR}")
 add_test(NAME c_misuse COMMAND c_misuse "${DATA_DIR}")
 add_test(NAME cpp_wrapper COMMAND cpp_wrapper "${DATA_DIR}")
 add_test(NAME c_sh COMMAND c_sh "${DATA_DIR}")
