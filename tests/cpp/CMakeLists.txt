@@ -70,6 +70,11 @@ add_executable(openmesh_decimate openmesh_decimate.cpp)
 target_compile_definitions(openmesh_decimate PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(openmesh_decimate PRIVATE grainkit ${OPENMESH_TOOLS} ${OPENMESH_CORE})
 
+# Benchmark (not a test): benches/decimate.py runs it beside pymeshlab.
+add_executable(bench_decimate bench_decimate.cpp)
+target_compile_definitions(bench_decimate PRIVATE _USE_MATH_DEFINES)
+target_link_libraries(bench_decimate PRIVATE grainkit ${OPENMESH_TOOLS} ${OPENMESH_CORE})
+
 add_test(NAME c_smoke COMMAND c_smoke "${DATA_DIR}")
 add_test(NAME openmesh_decimate COMMAND openmesh_decimate "${DATA_DIR}")
 add_test(NAME c_misuse COMMAND c_misuse "${DATA_DIR}")
