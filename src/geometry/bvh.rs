@@ -24,6 +24,8 @@ pub struct Bvh {
     tris: Vec<[Point3; 3]>,
     /// The mesh face of each triangle.
     faces: Vec<u32>,
+    /// The triangle of each mesh face.
+    slot: Vec<u32>,
 }
 
 impl Bvh {
@@ -39,8 +41,17 @@ impl Bvh {
         }];
         let n = items.len();
         build(&mut nodes, 0, &mut items, 0, n);
-        let (tris, faces) = items.into_iter().unzip();
-        Bvh { nodes, tris, faces }
+        let (tris, faces): (Vec<_>, Vec<u32>) = items.into_iter().unzip();
+        let mut slot = vec![0; faces.len()];
+        for (i, &f) in faces.iter().enumerate() {
+            slot[f as usize] = i as u32;
+        }
+        Bvh {
+            nodes,
+            tris,
+            faces,
+            slot,
+        }
     }
 
     /// Distances t > 0 of every intersection of the ray o + t·u with the triangles, sorted.
@@ -79,12 +90,27 @@ impl Bvh {
 
     /// [`Bvh::closest_point`] with the mesh face it lies on.
     pub fn closest_face(&self, q: Point3) -> Option<(f64, Point3, usize)> {
+        self.closest_face_near(q, None)
+    }
+
+    /// [`Bvh::closest_face`] starting from mesh face `hint` (a likely answer, e.g. the last
+    /// one of a point that moved a little): its distance prunes the search from the start.
+    pub fn closest_face_near(&self, q: Point3, hint: Option<usize>) -> Option<(f64, Point3, usize)> {
         if self.tris.is_empty() {
             return None;
         }
         let mut best = (f64::INFINITY, [0.0; 3], 0usize);
-        let mut stack = vec![0usize];
-        while let Some(i) = stack.pop() {
+        if let Some(f) = hint.filter(|&f| f < self.slot.len()) {
+            let c = closest_on_triangle(q, &self.tris[self.slot[f] as usize]);
+            let d = sub(c, q);
+            best = (dot(d, d), c, f);
+        }
+        // Nearer child pushed last; the depth of the median-split tree bounds the stack.
+        let mut stack = [0usize; 128];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let i = stack[top];
             let nd = self.nodes[i];
             if box_distance2(nd.lo, nd.hi, q) >= best.0 {
                 continue;
@@ -106,16 +132,32 @@ impl Bvh {
                     box_distance2(self.nodes[l].lo, self.nodes[l].hi, q),
                     box_distance2(self.nodes[r].lo, self.nodes[r].hi, q),
                 );
-                if dl < dr {
-                    stack.push(r);
-                    stack.push(l);
-                } else {
-                    stack.push(l);
-                    stack.push(r);
+                let (far, near) = if dl < dr { (r, l) } else { (l, r) };
+                if top + 2 > stack.len() {
+                    // Unreachable for median splits; stay correct anyway.
+                    return self.closest_face_slow(q);
                 }
+                stack[top] = far;
+                stack[top + 1] = near;
+                top += 2;
             }
         }
         Some(best)
+    }
+}
+
+impl Bvh {
+    /// Brute force over every triangle (the fallback of a too-deep traversal).
+    fn closest_face_slow(&self, q: Point3) -> Option<(f64, Point3, usize)> {
+        let mut best = (f64::INFINITY, [0.0; 3], 0usize);
+        for (t, &f) in self.tris.iter().zip(&self.faces) {
+            let c = closest_on_triangle(q, t);
+            let d = sub(c, q);
+            if dot(d, d) < best.0 {
+                best = (dot(d, d), c, f as usize);
+            }
+        }
+        (!self.tris.is_empty()).then_some(best)
     }
 }
 

@@ -15,6 +15,9 @@ use crate::geometry::vector::{cross, dot, norm, sub};
 use crate::mesh::{bbox_diagonal, Point3, TriMesh};
 use rayon::prelude::*;
 
+/// Rounds without a new best after which the fit stops.
+const STALL: usize = 8;
+
 /// How the fit runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RefitOptions {
@@ -60,16 +63,21 @@ pub fn refit(
     let mut current = coarse.clone();
     let mut best: Option<(TriMesh, f64)> = None;
     let mut before = 0.0;
+    let mut hints = Hints::new(coarse, samples.len());
+    let mut stale = 0;
     for it in 0..=o.iterations {
-        let proj = project(&current, samples, &dense_bvh);
+        let proj = project(&current, samples, &dense_bvh, &mut hints);
         let h = proj.iter().map(|p| p.3).fold(0.0, f64::max);
         if it == 0 {
             before = h;
         }
         if best.as_ref().is_none_or(|b| h < b.1) {
             best = Some((current.clone(), h));
+            stale = 0;
+        } else {
+            stale += 1;
         }
-        if it == o.iterations {
+        if it == o.iterations || stale >= STALL {
             break;
         }
         let Some(next) = step(&current, &proj, &graph, fixed, o, diag) else {
@@ -91,46 +99,73 @@ type Pair = (usize, [f64; 3], Point3, f64);
 /// The pairs of the two one-sided distances: dense vertices with their closest coarse
 /// points, and points of the coarse faces with their closest dense points. Their largest
 /// distance is the symmetric Hausdorff distance so sampled.
-fn project(m: &TriMesh, samples: &[Point3], dense_bvh: &Bvh) -> Vec<Pair> {
+fn project(m: &TriMesh, samples: &[Point3], dense_bvh: &Bvh, hints: &mut Hints) -> Vec<Pair> {
     let bvh = Bvh::new(m);
     let mut proj: Vec<Pair> = samples
         .par_iter()
+        .zip(hints.forward.par_iter_mut())
         .with_min_len(512)
-        .map(|&x| {
-            let (d2, c, f) = bvh.closest_face(x).expect("faces");
+        .map(|(&x, hint)| {
+            let (d2, c, f) = bvh.closest_face_near(x, *hint).expect("faces");
+            *hint = Some(f);
             (f, barycentric(c, m.triangle(f)), x, d2.sqrt())
         })
         .collect();
-    // Coarse faces get barycentric grids of order r ≥ 2 with about as many points in all as
-    // there are dense samples, spread by area.
-    let areas: Vec<f64> = (0..m.face_count())
-        .map(|f| {
-            let t = m.triangle(f);
-            norm(cross(sub(t[1], t[0]), sub(t[2], t[0])))
-        })
-        .collect();
-    let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    let budget = samples.len().max(7 * m.face_count()) as f64;
-    let back: Vec<Pair> = (0..m.face_count())
-        .into_par_iter()
-        .flat_map_iter(|f| {
-            let tri = m.triangle(f);
-            let r = ((2.0 * budget * areas[f] / total).sqrt().ceil() as usize).clamp(2, 64);
-            let grid = (0..=r).flat_map(move |i| (0..=r - i).map(move |j| (i, j)));
-            grid.map(move |(i, j)| {
-                let b = [
-                    i as f64 / r as f64,
-                    j as f64 / r as f64,
-                    (r - i - j) as f64 / r as f64,
-                ];
-                let p = [0, 1, 2].map(|k| b[0] * tri[0][k] + b[1] * tri[1][k] + b[2] * tri[2][k]);
-                let (d2, y) = dense_bvh.closest_point(p).expect("faces");
-                (f, b, y, d2.sqrt())
-            })
+    let back: Vec<Pair> = hints
+        .back
+        .par_iter_mut()
+        .with_min_len(256)
+        .map(|(f, b, hint)| {
+            let tri = m.triangle(*f);
+            let p = [0, 1, 2].map(|k| b[0] * tri[0][k] + b[1] * tri[1][k] + b[2] * tri[2][k]);
+            let (d2, y, g) = dense_bvh.closest_face_near(p, *hint).expect("faces");
+            *hint = Some(g);
+            (*f, *b, y, d2.sqrt())
         })
         .collect();
     proj.extend(back);
     proj
+}
+
+/// The last closest face of every sample, to start the next search from (the coarse mesh
+/// moves a little per iteration), and the fixed barycentric sample points of the coarse
+/// faces.
+struct Hints {
+    forward: Vec<Option<usize>>,
+    back: Vec<(usize, [f64; 3], Option<usize>)>,
+}
+
+impl Hints {
+    /// Coarse faces get barycentric grids of order r ≥ 2 with about as many points in all
+    /// as there are dense samples, spread by area.
+    fn new(m: &TriMesh, samples: usize) -> Self {
+        let areas: Vec<f64> = (0..m.face_count())
+            .map(|f| {
+                let t = m.triangle(f);
+                norm(cross(sub(t[1], t[0]), sub(t[2], t[0])))
+            })
+            .collect();
+        let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        let budget = samples.max(7 * m.face_count()) as f64;
+        let mut back = Vec::new();
+        for (f, &a) in areas.iter().enumerate() {
+            let r = ((2.0 * budget * a / total).sqrt().ceil() as usize).clamp(2, 64);
+            for i in 0..=r {
+                for j in 0..=r - i {
+                    let b = [
+                        i as f64 / r as f64,
+                        j as f64 / r as f64,
+                        (r - i - j) as f64 / r as f64,
+                    ];
+                    back.push((f, b, None));
+                }
+            }
+        }
+        Hints {
+            forward: vec![None; samples],
+            back,
+        }
+    }
 }
 
 /// The symmetric sparsity pattern of the coarse mesh: each vertex, then its neighbours,
@@ -183,7 +218,14 @@ fn step(
         return None;
     }
     let floor = 1e-3 * rms;
-    let weight = |d: f64| (d.max(floor) / rms).powf(o.power - 2.0);
+    let weight = |d: f64| {
+        let x = d.max(floor) / rms;
+        if o.power == 4.0 {
+            x * x
+        } else {
+            x.powf(o.power - 2.0)
+        }
+    };
     let mut a = vec![0.0; g.cols.len()];
     let mut rhs = vec![[0.0; 3]; n];
     let mut total = 0.0;
@@ -298,9 +340,9 @@ fn conjugate_gradient(g: &Graph, a: &[f64], b: &[[f64; 3]], x0: &[Point3]) -> Ve
     let mut rz = dotk(&r, &z);
     let bnorm = dotk(b, b);
     let mut ap = vec![[0.0; 3]; n];
-    for _ in 0..(4 * n).clamp(50, 2000) {
+    for _ in 0..(2 * n).clamp(50, 500) {
         let rr = dotk(&r, &r);
-        if (0..3).all(|k| rr[k] <= 1e-24 * bnorm[k].max(1e-300)) {
+        if (0..3).all(|k| rr[k] <= 1e-20 * bnorm[k].max(1e-300)) {
             break;
         }
         mul(&p, &mut ap);
