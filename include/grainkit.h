@@ -806,6 +806,17 @@ gk_status gk_alpha_shape_regular_facets(const gk_cloud *cloud,
 gk_status gk_mesh_subdivide_loop(const gk_mesh *mesh, size_t iterations, gk_mesh **out);
 
 /**
+ * Loop subdivision that splits only edges longer than `threshold` (an absolute length, as
+ * MeshLab's edge threshold; 0 splits every edge, as `gk_mesh_subdivide_loop`). Every old
+ * vertex still moves by the even mask. Same output rules and errors as
+ * `gk_mesh_subdivide_loop`; a negative or non-finite threshold is an error.
+ */
+gk_status gk_mesh_subdivide_loop_threshold(const gk_mesh *mesh,
+                                           size_t iterations,
+                                           double threshold,
+                                           gk_mesh **out);
+
+/**
  * Hausdorff distance between two meshes by sampling, as MeshLab's
  * `get_hausdorff_distance`: every vertex, plus `face_samples` area-uniform random points
  * (from `seed`) on the faces, of each mesh measured to the other's surface. With

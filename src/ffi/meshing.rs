@@ -181,6 +181,26 @@ pub extern "C" fn gk_mesh_subdivide_loop(
     })
 }
 
+/// Loop subdivision that splits only edges longer than `threshold` (an absolute length, as
+/// MeshLab's edge threshold; 0 splits every edge, as `gk_mesh_subdivide_loop`). Every old
+/// vertex still moves by the even mask. Same output rules and errors as
+/// `gk_mesh_subdivide_loop`; a negative or non-finite threshold is an error.
+#[no_mangle]
+pub extern "C" fn gk_mesh_subdivide_loop_threshold(
+    mesh: *const gk_mesh,
+    iterations: usize,
+    threshold: f64,
+    out: *mut *mut gk_mesh,
+) -> gk_status {
+    out_mesh(out, || {
+        Ok(crate::meshing::subdivide::loop_subdivide_threshold(
+            &deref(mesh, "mesh")?.inner,
+            iterations,
+            threshold,
+        )?)
+    })
+}
+
 /// Distances from one mesh's samples to the other's surface (see `gk_hausdorff`).
 #[allow(non_camel_case_types)]
 #[repr(C)]

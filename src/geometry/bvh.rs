@@ -95,7 +95,11 @@ impl Bvh {
 
     /// [`Bvh::closest_face`] starting from mesh face `hint` (a likely answer, e.g. the last
     /// one of a point that moved a little): its distance prunes the search from the start.
-    pub fn closest_face_near(&self, q: Point3, hint: Option<usize>) -> Option<(f64, Point3, usize)> {
+    pub fn closest_face_near(
+        &self,
+        q: Point3,
+        hint: Option<usize>,
+    ) -> Option<(f64, Point3, usize)> {
         if self.tris.is_empty() {
             return None;
         }

@@ -10,7 +10,7 @@
 //! of the sorted edge keys. Needs every edge on one or two faces.
 
 use crate::error::{GkError, Result};
-use crate::geometry::vector::{add, scale};
+use crate::geometry::vector::{add, norm, scale, sub};
 use crate::mesh::topology::EdgeTable;
 use crate::mesh::{Point3, TriMesh};
 
@@ -19,6 +19,23 @@ pub const MAX_FACES: usize = 200_000_000;
 
 /// `iterations` rounds of Loop subdivision (0 returns the mesh unchanged).
 pub fn loop_subdivide(mesh: &TriMesh, iterations: usize) -> Result<TriMesh> {
+    loop_subdivide_threshold(mesh, iterations, 0.0)
+}
+
+/// Loop subdivision that splits only edges longer than `threshold` (MeshLab's "edge
+/// threshold", an absolute length; 0 splits every edge). Every old vertex still moves by the
+/// even mask; a face with one split edge becomes two triangles, with two becomes three (the
+/// quad left beside the split corner is cut along its shorter diagonal).
+pub fn loop_subdivide_threshold(
+    mesh: &TriMesh,
+    iterations: usize,
+    threshold: f64,
+) -> Result<TriMesh> {
+    if threshold.is_nan() || threshold < 0.0 || threshold.is_infinite() {
+        return Err(GkError::InvalidArgument(format!(
+            "Loop edge threshold {threshold} must be finite and ≥ 0"
+        )));
+    }
     let grows = (0..iterations).try_fold(mesh.face_count(), |f, _| f.checked_mul(4));
     if grows.is_none_or(|f| f > MAX_FACES) {
         return Err(GkError::InvalidArgument(format!(
@@ -28,7 +45,7 @@ pub fn loop_subdivide(mesh: &TriMesh, iterations: usize) -> Result<TriMesh> {
     }
     let mut m = mesh.clone();
     for _ in 0..iterations {
-        m = step(&m)?;
+        m = step(&m, threshold)?;
     }
     Ok(m)
 }
@@ -40,7 +57,7 @@ pub fn loop_beta(k: usize) -> f64 {
     (5.0 / 8.0 - c * c) / k
 }
 
-fn step(mesh: &TriMesh) -> Result<TriMesh> {
+fn step(mesh: &TriMesh, threshold: f64) -> Result<TriMesh> {
     if mesh.is_empty() {
         return Err(GkError::InvalidMesh(
             "Loop subdivision of an empty mesh".into(),
@@ -97,7 +114,13 @@ fn step(mesh: &TriMesh) -> Result<TriMesh> {
                 )))
             }
         };
-        out.push(odd);
+        let split = threshold <= 0.0 || norm(sub(pa, pb)) > threshold;
+        let new = if split {
+            out.push(odd);
+            (out.len() - 1) as u32
+        } else {
+            u32::MAX
+        };
         for (x, y) in [(a, pb), (b, pa)] {
             ring_sum[x as usize] = add(ring_sum[x as usize], y);
             valence[x as usize] += 1;
@@ -110,7 +133,7 @@ fn step(mesh: &TriMesh) -> Result<TriMesh> {
                     (p.min(q), p.max(q)) == (a, b)
                 })
                 .expect("the face has the edge");
-            face_edge[3 * u.face as usize + j] = e as u32;
+            face_edge[3 * u.face as usize + j] = new;
         }
     }
     for i in 0..nv {
@@ -127,12 +150,51 @@ fn step(mesh: &TriMesh) -> Result<TriMesh> {
     }
     let mut faces = Vec::with_capacity(4 * f.len());
     for (i, t) in f.iter().enumerate() {
-        let m = [0, 1, 2].map(|j| nv as u32 + face_edge[3 * i + j]);
-        // m[0] on t0–t1, m[1] on t1–t2, m[2] on t2–t0.
-        faces.push([t[0], m[0], m[2]]);
-        faces.push([t[1], m[1], m[0]]);
-        faces.push([t[2], m[2], m[1]]);
-        faces.push([m[0], m[1], m[2]]);
+        // m[j] on the edge t[j]–t[j+1] (u32::MAX: not split).
+        let m = [0, 1, 2].map(|j| face_edge[3 * i + j]);
+        let split: Vec<usize> = (0..3).filter(|&j| m[j] != u32::MAX).collect();
+        match split.len() {
+            3 => {
+                faces.push([t[0], m[0], m[2]]);
+                faces.push([t[1], m[1], m[0]]);
+                faces.push([t[2], m[2], m[1]]);
+                faces.push([m[0], m[1], m[2]]);
+            }
+            0 => faces.push(*t),
+            1 => {
+                let j = split[0];
+                let (a, b, c) = (t[j], t[(j + 1) % 3], t[(j + 2) % 3]);
+                faces.push([a, m[j], c]);
+                faces.push([m[j], b, c]);
+            }
+            _ => {
+                // Edges j and j+1 split, edge j+2 (c–a) not.
+                let j = if m[2] == u32::MAX {
+                    0
+                } else if m[0] == u32::MAX {
+                    1
+                } else {
+                    2
+                };
+                let (a, b, c) = (t[j], t[(j + 1) % 3], t[(j + 2) % 3]);
+                let (mab, mbc) = (m[j], m[(j + 1) % 3]);
+                faces.push([mab, b, mbc]);
+                let p = |x: u32| {
+                    if (x as usize) < nv {
+                        v[x as usize]
+                    } else {
+                        out[x as usize]
+                    }
+                };
+                if norm(sub(p(a), p(mbc))) <= norm(sub(p(mab), p(c))) {
+                    faces.push([a, mab, mbc]);
+                    faces.push([a, mbc, c]);
+                } else {
+                    faces.push([a, mab, c]);
+                    faces.push([mab, mbc, c]);
+                }
+            }
+        }
     }
     TriMesh::new(out, faces)
 }
@@ -203,7 +265,7 @@ mod tests {
         let mut s = m.clone();
         let mut errs = Vec::new();
         for _ in 0..6 {
-            s = step(&s).unwrap();
+            s = step(&s, 0.0).unwrap();
             errs.push(err(&s));
         }
         let rate = 3.0 / 8.0 + (2.0 * std::f64::consts::PI / 5.0).cos() / 4.0;

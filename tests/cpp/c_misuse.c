@@ -110,6 +110,7 @@ int main(int argc, char **argv) {
          "not closed (3 boundary edges)");
   expect("hull of coplanar points", gk_mesh_convex_hull(open, &m), GK_ERR_DEGENERATE, "at least 4");
   expect("absurd subdivision", gk_mesh_subdivide_loop(open, 30, &m), GK_ERR_INVALID_ARGUMENT, "exceed");
+  expect("negative Loop threshold", gk_mesh_subdivide_loop_threshold(open, 1, -1.0, &m), GK_ERR_INVALID_ARGUMENT, "threshold");
   gk_decimate_options dopt;
   gk_decimate_options_default(&dopt);
   const double small_q[2] = {1.0, 2.0};

@@ -38,6 +38,11 @@ int main(int argc, char **argv) {
   CHECK(gk_hausdorff(box, sub, 100, 7, &h) == GK_OK && h.symmetric > 0 && h.a_to_b.samples == 108);
   CHECK(h.symmetric == (h.a_to_b.max > h.b_to_a.max ? h.a_to_b.max : h.b_to_a.max));
   CHECK(h.a_to_b.mean <= h.a_to_b.rms);
+  /* A threshold above every edge of the box splits nothing (its corners still move). */
+  gk_mesh *same = NULL;
+  CHECK(gk_mesh_subdivide_loop_threshold(box, 1, 1e6, &same) == GK_OK);
+  CHECK(gk_mesh_face_count(same, &sf) == GK_OK && sf == nf);
+  gk_mesh_free(same);
   /* Decimation: the subdivided box (8 x 12 x 16 faces) back to 12 faces, still closed. */
   gk_decimate_options dopt;
   CHECK(gk_decimate_options_default(&dopt) == GK_OK);

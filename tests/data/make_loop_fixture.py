@@ -1,7 +1,8 @@
 """Writes tests/data/loop_input.obj (a closed, irregular 80-face mesh: a subdivided
 icosahedron with radii varied per vertex) and tests/data/loop_meshlab.obj, MeshLab's Loop
 subdivision of it (pymeshlab meshing_surface_subdivision_loop, weights 'Loop', 2 iterations,
-threshold 0 = uniform). Coordinates are written with 17 significant digits.
+threshold 0 = uniform) and tests/data/loop_meshlab_threshold.obj (threshold 0.5, an absolute
+edge length). Coordinates are written with 17 significant digits.
 Run: python3 tests/data/make_loop_fixture.py (needs pymeshlab, numpy)."""
 import math
 import os
@@ -36,3 +37,14 @@ ms.meshing_surface_subdivision_loop(
 s = ms.current_mesh()
 write_obj(os.path.join(here, "loop_meshlab.obj"), s.vertex_matrix(), s.face_matrix())
 print("input", len(v), len(f), "-> meshlab", s.vertex_number(), s.face_number())
+
+# Selective Loop: only edges longer than 0.5 (absolute) split, 2 iterations ->
+# loop_meshlab_threshold.obj.
+ms = pymeshlab.MeshSet()
+ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=f))
+ms.meshing_surface_subdivision_loop(
+    loopweight="Loop", iterations=2, threshold=pymeshlab.PureValue(0.5)
+)
+s = ms.current_mesh()
+write_obj(os.path.join(here, "loop_meshlab_threshold.obj"), s.vertex_matrix(), s.face_matrix())
+print("threshold 0.5:", s.vertex_number(), s.face_number())

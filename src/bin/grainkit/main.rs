@@ -74,6 +74,9 @@ enum Command {
         input: PathBuf,
         #[arg(long, default_value_t = 1)]
         iterations: usize,
+        /// Split only edges longer than this (absolute length; 0: every edge, uniform Loop).
+        #[arg(long, default_value_t = 0.0)]
+        threshold: f64,
         #[arg(long, short)]
         out: PathBuf,
         #[arg(long)]
@@ -480,11 +483,13 @@ fn run(cmd: Command) -> Result<(), GkError> {
         Command::Subdivide {
             input,
             iterations,
+            threshold,
             out,
             json,
         } => {
             let m = read_mesh(&input)?;
-            let s = grainkit::meshing::subdivide::loop_subdivide(&m, iterations)?;
+            let s =
+                grainkit::meshing::subdivide::loop_subdivide_threshold(&m, iterations, threshold)?;
             write_mesh(&out, &s, &WriteOptions::default())?;
             let v = json!({"input": input.display().to_string(), "iterations": iterations,
                 "faces_in": m.face_count(), "faces": s.face_count(), "vertices": s.vertex_count(),
