@@ -887,3 +887,114 @@ fn hausdorff_reports_both_sides() {
     let o = grainkit(&["hausdorff", "tests/data/loop_input.obj", "missing.obj"]);
     assert_ne!(o.status.code(), Some(0));
 }
+
+#[test]
+fn decimate_reaches_the_target_and_reports_what_it_cannot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d.ply");
+    let out_s = out.to_str().unwrap();
+    let v = grainkit_json(&[
+        "decimate",
+        "tests/data/loop_meshlab.obj",
+        "--faces",
+        "98",
+        "--preserve-topology",
+        "--out",
+        out_s,
+        "--json",
+    ]);
+    assert_eq!(
+        (v["faces_in"].as_u64(), v["faces"].as_u64()),
+        (Some(1280), Some(98))
+    );
+    assert_eq!(v["reached"], true);
+    assert_eq!(v["topology_checked"], true);
+    assert!(v["hausdorff"].as_f64().unwrap() <= v["hausdorff_before_fit"].as_f64().unwrap());
+    let info = grainkit_json(&["info", out_s, "--json"]);
+    assert_eq!(
+        (info["closed"].clone(), info["genus"].clone()),
+        (true.into(), 0.into())
+    );
+    // MeshLab's algorithm alone, by fraction, with every flag.
+    let v = grainkit_json(&[
+        "decimate",
+        "tests/data/loop_meshlab.obj",
+        "--fraction",
+        "0.25",
+        "--fit-iterations",
+        "0",
+        "--preserve-normal",
+        "--planar-quadric",
+        "--no-optimal-placement",
+        "--quality-threshold",
+        "0.1",
+        "--out",
+        out_s,
+        "--json",
+    ]);
+    assert_eq!(v["faces"].as_u64(), Some(320));
+    assert!(v["hausdorff"].is_null());
+    // An odd target on a closed mesh ends one below, with a warning.
+    let o = grainkit(&[
+        "decimate",
+        "tests/data/loop_meshlab.obj",
+        "--faces",
+        "99",
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("faces in pairs"));
+    // No target: a usage error; a bad fraction: a failure with one line.
+    let o = grainkit(&["decimate", "tests/data/loop_meshlab.obj", "--out", out_s]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = grainkit(&[
+        "decimate",
+        "tests/data/loop_meshlab.obj",
+        "--fraction",
+        "3",
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("(0, 1]"));
+}
+
+#[test]
+fn study_simplification_prints_the_table() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        data("nist-anm/IN-coarse-anm-00005.dat"),
+        dir.path().join("IN-coarse-anm-00005.dat"),
+    )
+    .unwrap();
+    let v = grainkit_json(&[
+        "study",
+        "simplification",
+        "--anm-dir",
+        dir.path().to_str().unwrap(),
+        "--resolution",
+        "12",
+        "--faces",
+        "18,98",
+        "--json",
+    ]);
+    assert_eq!(v["grains"], 1);
+    assert_eq!(v["dense_faces"], 2880);
+    assert_eq!(v["summary"].as_array().unwrap().len(), 8);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 8);
+    let qec = rows
+        .iter()
+        .find(|r| r["method"] == "grainkit-qec" && r["faces"] == 18)
+        .unwrap();
+    assert_eq!(qec["mesh_faces"], 18);
+    let grid = rows
+        .iter()
+        .find(|r| r["method"] == "sh-method2-grid" && r["faces"] == 18)
+        .unwrap();
+    assert_eq!(grid["mesh_faces"], 12);
+    assert!(qec["hausdorff"].as_f64().unwrap() < grid["hausdorff"].as_f64().unwrap());
+    let o = grainkit(&["study", "simplification", "--anm-dir", "/nonexistent"]);
+    assert_eq!(o.status.code(), Some(1));
+}

@@ -26,9 +26,8 @@ use super::quadric::Quadric;
 use super::refit::{refit, RefitOptions};
 use crate::error::{GkError, Result};
 use crate::geometry::vector::{add, cross, dot, norm, normalize, scale, sub};
-use crate::mesh::topology::EdgeTable;
-use crate::mesh::{bbox_diagonal, validate, Point3, TriMesh};
-use std::cmp::Ordering;
+use crate::mesh::topology::{non_manifold_vertex_count, EdgeTable};
+use crate::mesh::{bbox_diagonal, Point3, TriMesh};
 use std::collections::BinaryHeap;
 
 /// MeshLab's `meshing_decimation_quadric_edge_collapse` parameters; `Default` is MeshLab's
@@ -165,10 +164,16 @@ pub fn decimate_weighted(
             "face {f} repeats a vertex: repair the mesh before decimating"
         )));
     }
-    let closed_manifold = validate::report(mesh).is_closed_oriented_manifold();
+    let edges = EdgeTable::new(mesh);
+    let closed_manifold = edges
+        .edges
+        .iter()
+        .enumerate()
+        .all(|(e, _)| matches!(edges.uses_of(e), [u, w] if u.forward != w.forward))
+        && non_manifold_vertex_count(mesh, &edges) == 0;
     let topology = options.preserve_topology || closed_manifold;
     let pass = |update: Update| -> Result<Decimation> {
-        let mut s = State::new(mesh, options, topology, vertex_quality, update);
+        let mut s = State::new(mesh, &edges, options, topology, vertex_quality, update);
         s.run(target);
         let reached = s.alive_faces == target;
         let (collapses, refused_geometry, refused_topology, last_cost) = (
@@ -267,31 +272,26 @@ const NORMAL_COSINE: f64 = std::f64::consts::FRAC_1_SQRT_2;
 /// A queued collapse; valid while both endpoints keep the versions it was computed with.
 #[derive(Clone, Copy, Debug)]
 struct Entry {
-    cost: f64,
     a: u32,
     b: u32,
     va: u32,
     vb: u32,
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
+/// The heap key of entry `i` with cost `cost`: the cost's f32 bits (monotone for the
+/// non-negative costs) above the entry index (ties: queued first, popped first), reversed so
+/// `BinaryHeap` pops the cheapest. A compact key keeps the heap fast.
+fn key(cost: f64, i: usize) -> std::cmp::Reverse<u64> {
+    let c = if cost.is_nan() {
+        f32::INFINITY
+    } else {
+        cost as f32
+    };
+    std::cmp::Reverse(((c.max(0.0).to_bits() as u64) << 32) | i as u64)
 }
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Entry {
-    /// Reversed, so `BinaryHeap` pops the cheapest; ties by vertex pair (deterministic).
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.cost
-            .total_cmp(&self.cost)
-            .then_with(|| (o.a, o.b).cmp(&(self.a, self.b)))
-    }
+
+fn key_cost(k: u64) -> f32 {
+    f32::from_bits((k >> 32) as u32)
 }
 
 /// Why a collapse cannot be done now.
@@ -310,7 +310,11 @@ struct State {
     alive: Vec<bool>,
     frozen: Vec<bool>,
     boundary: Vec<bool>,
-    heap: BinaryHeap<Entry>,
+    heap: BinaryHeap<std::cmp::Reverse<u64>>,
+    entries: Vec<Entry>,
+    /// Face normals (cross products) and their lengths at the current positions.
+    normal: Vec<Point3>,
+    normal_len: Vec<f64>,
     mark: Vec<u32>,
     stamp: u32,
     alive_faces: usize,
@@ -332,6 +336,7 @@ struct State {
 impl State {
     fn new(
         mesh: &TriMesh,
+        edges: &EdgeTable,
         o: &DecimateOptions,
         topology: bool,
         quality: Option<&[f64]>,
@@ -346,7 +351,6 @@ impl State {
                 vf[v as usize].push(f as u32);
             }
         }
-        let edges = EdgeTable::new(mesh);
         let mut boundary = vec![false; n];
         // border[f][j]: edge (t[j], t[j+1]) of face f has no other face.
         let mut border = vec![[false; 3]; faces.len()];
@@ -402,6 +406,14 @@ impl State {
             }
         }
         let alive_faces = faces.len();
+        let normal: Vec<Point3> = faces
+            .iter()
+            .map(|t| {
+                let p = t.map(|v| pos[v as usize]);
+                cross(sub(p[1], p[0]), sub(p[2], p[0]))
+            })
+            .collect();
+        let normal_len = normal.iter().map(|&n| norm(n)).collect();
         let mut s = State {
             face_alive: vec![true; faces.len()],
             pos,
@@ -413,6 +425,9 @@ impl State {
             frozen,
             boundary,
             heap: BinaryHeap::new(),
+            entries: Vec::new(),
+            normal,
+            normal_len,
             mark: vec![0; n],
             stamp: 0,
             alive_faces,
@@ -435,7 +450,7 @@ impl State {
     fn run(&mut self, target: usize) {
         let mut progress = false;
         while self.alive_faces > target {
-            let Some(e) = self.heap.pop() else {
+            let Some(std::cmp::Reverse(k)) = self.heap.pop() else {
                 if !progress {
                     break;
                 }
@@ -443,6 +458,7 @@ impl State {
                 self.queue_all();
                 continue;
             };
+            let e = self.entries[(k & 0xffff_ffff) as usize];
             let (a, b) = (e.a as usize, e.b as usize);
             if !self.alive[a]
                 || !self.alive[b]
@@ -458,8 +474,9 @@ impl State {
                     continue;
                 }
             };
-            if cost > e.cost && self.heap.peek().is_some_and(|top| top.cost < cost) {
-                self.heap.push(Entry { cost, ..e });
+            let c32 = cost as f32;
+            if c32 > key_cost(k) && self.heap.peek().is_some_and(|top| key_cost(top.0) < c32) {
+                self.heap.push(key(cost, (k & 0xffff_ffff) as usize));
                 continue;
             }
             if self.topology && !self.link_condition(a, b) {
@@ -504,13 +521,13 @@ impl State {
 
     fn push(&mut self, a: usize, b: usize) {
         if let Ok((cost, _)) = self.evaluate(a, b) {
-            self.heap.push(Entry {
-                cost,
+            self.entries.push(Entry {
                 a: a as u32,
                 b: b as u32,
                 va: self.version[a],
                 vb: self.version[b],
             });
+            self.heap.push(key(cost, self.entries.len() - 1));
         }
     }
 
@@ -660,7 +677,7 @@ impl State {
             if ta.contains(&(b as u32)) {
                 continue;
             }
-            let ea: Vec<u32> = ta.iter().copied().filter(|&w| w as usize != a).collect();
+            let ea = other_two(ta, a as u32);
             for &fb in &self.vf[b] {
                 let tb = self.faces[fb as usize];
                 if !tb.contains(&(a as u32)) && tb.contains(&ea[0]) && tb.contains(&ea[1]) {
@@ -702,6 +719,12 @@ impl State {
                 self.vf[a].push(f);
             }
         }
+        for &f in &self.vf[a] {
+            let p = self.faces[f as usize].map(|w| self.pos[w as usize]);
+            let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            self.normal[f as usize] = n;
+            self.normal_len[f as usize] = norm(n);
+        }
         self.alive[b] = false;
         self.boundary[a] |= self.boundary[b];
         self.version[a] = self.version[a].wrapping_add(1);
@@ -710,7 +733,7 @@ impl State {
         self.mark[a] = st;
         for i in 0..self.vf[a].len() {
             let t = self.faces[self.vf[a][i] as usize];
-            let others: Vec<usize> = t.iter().map(|&w| w as usize).filter(|&w| w != a).collect();
+            let others = other_two(t, a as u32).map(|w| w as usize);
             for &w in &others {
                 if self.mark[w] != st {
                     self.mark[w] = st;
@@ -747,6 +770,17 @@ impl State {
     }
 }
 
+/// The corners of `t` other than `v`, in face order.
+fn other_two(t: [u32; 3], v: u32) -> [u32; 2] {
+    if t[0] == v {
+        [t[1], t[2]]
+    } else if t[1] == v {
+        [t[0], t[2]]
+    } else {
+        [t[0], t[1]]
+    }
+}
+
 /// vcglib's triangle quality: twice the area over the longest squared edge (equilateral
 /// √3/2), from the cross-product length `double_area`.
 fn triangle_quality(p: [Point3; 3], double_area: f64) -> f64 {
@@ -765,7 +799,7 @@ mod tests {
     use crate::mesh::primitives::{cuboid, geodesic_sphere, icosphere};
 
     fn closed_genus(m: &TriMesh) -> Option<u64> {
-        let r = validate::report(m);
+        let r = crate::mesh::validate::report(m);
         assert!(r.is_closed_oriented_manifold(), "{r:?}");
         assert_eq!(r.zero_area_faces, 0);
         r.genus

@@ -15,6 +15,10 @@ use crate::geometry::vector::{cross, dot, norm, sub};
 use crate::mesh::{bbox_diagonal, Point3, TriMesh};
 use rayon::prelude::*;
 
+/// Most points sampled on the coarse faces (beyond 7 per face) for their distance to the
+/// dense surface.
+const BACK_BUDGET: usize = 20_000;
+
 /// Rounds without a new best after which the fit stops.
 const STALL: usize = 8;
 
@@ -146,7 +150,7 @@ impl Hints {
             })
             .collect();
         let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-        let budget = samples.max(7 * m.face_count()) as f64;
+        let budget = samples.clamp(7 * m.face_count(), BACK_BUDGET.max(7 * m.face_count())) as f64;
         let mut back = Vec::new();
         for (f, &a) in areas.iter().enumerate() {
             let r = ((2.0 * budget * a / total).sqrt().ceil() as usize).clamp(2, 64);
