@@ -190,3 +190,61 @@ fn synthetic_grains_stay_closed_spheres_down_to_18_faces() {
         assert!(d.hausdorff.unwrap() <= d.hausdorff_before_fit.unwrap());
     });
 }
+
+/// Inputs that are not closed manifolds decimate without panicking, to a mesh that keeps
+/// every face valid, or fail with an error.
+#[test]
+fn awkward_inputs_never_panic() {
+    use grainkit::mesh::primitives::{cuboid, icosphere, regular_tetrahedron};
+    let sphere = icosphere(3, 1.0);
+    let (v, f) = sphere.clone().into_parts();
+    let mut cases: Vec<(&str, TriMesh)> = Vec::new();
+    // An open cap.
+    let cap: Vec<[u32; 3]> = f
+        .iter()
+        .copied()
+        .filter(|t| t.iter().map(|&i| v[i as usize][2]).sum::<f64>() > 0.5)
+        .collect();
+    cases.push(("open cap", TriMesh::new(v.clone(), cap).unwrap()));
+    // Two spheres (two components).
+    let mut v2 = v.clone();
+    v2.extend(v.iter().map(|p| [p[0] + 3.0, p[1], p[2]]));
+    let mut f2 = f.clone();
+    f2.extend(f.iter().map(|t| t.map(|i| i + v.len() as u32)));
+    cases.push(("two spheres", TriMesh::new(v2, f2).unwrap()));
+    // A non-manifold fin: an extra face on an edge of the sphere.
+    let mut v3 = v.clone();
+    v3.push([0.0, 0.0, 3.0]);
+    let mut f3 = f.clone();
+    f3.push([f[0][0], f[0][1], (v3.len() - 1) as u32]);
+    cases.push(("fin", TriMesh::new(v3, f3).unwrap()));
+    // Zero-area faces: a vertex welded onto its neighbour's position.
+    let mut v4 = v.clone();
+    v4[f[0][1] as usize] = v4[f[0][0] as usize];
+    cases.push(("zero-area faces", TriMesh::new(v4, f.clone()).unwrap()));
+    cases.push(("tetrahedron", regular_tetrahedron(1.0)));
+    cases.push(("box", cuboid(1.0, 2.0, 3.0)));
+    for (name, m) in &cases {
+        for target in [2, 10, 100] {
+            for preserve_topology in [false, true] {
+                let o = DecimateOptions {
+                    preserve_topology,
+                    ..DecimateOptions::to_faces(target)
+                };
+                if let Ok(d) = decimate(m, &o) {
+                    let r = report(&d.mesh);
+                    assert_eq!(r.repeated_index_faces, 0, "{name} → {target}");
+                    assert!(d.mesh.face_count() <= m.face_count(), "{name}");
+                    if d.reached {
+                        assert_eq!(d.mesh.face_count(), target, "{name}");
+                    }
+                }
+            }
+        }
+    }
+    // A closed mesh cannot go below a tetrahedron.
+    let d = decimate(&sphere, &DecimateOptions::to_faces(2)).unwrap();
+    assert_eq!(d.mesh.face_count(), 4);
+    assert!(!d.reached);
+    assert_closed_sphere(&d.mesh, "sphere to 2");
+}
