@@ -10,7 +10,7 @@
 //! the result is never worse than the input by that measure.
 
 use crate::error::Result;
-use crate::geometry::bvh::Bvh;
+use crate::geometry::bvh::{closest_on_triangle, Bvh};
 use crate::geometry::vector::{cross, dot, norm, sub};
 use crate::mesh::{bbox_diagonal, Point3, TriMesh};
 use rayon::prelude::*;
@@ -69,8 +69,22 @@ pub fn refit(
     let mut before = 0.0;
     let mut hints = Hints::new(coarse, samples.len());
     let mut stale = 0;
+    let walks = Walks {
+        coarse: VertexFaces::new(coarse),
+        dense: VertexFaces::new(dense),
+        dense_mesh: dense,
+    };
     for it in 0..=o.iterations {
-        let proj = project(&current, samples, &dense_bvh, &mut hints);
+        // Exact BVH projections now and then; walks from the last closest faces between.
+        let exact = it % EXACT_EVERY == 0;
+        let proj = project(
+            &current,
+            samples,
+            &dense_bvh,
+            &mut hints,
+            (!exact).then_some(&walks),
+        );
+        // A walk ends at a local minimum, so its distances bound the exact ones from above.
         let h = proj.iter().map(|p| p.3).fold(0.0, f64::max);
         if it == 0 {
             before = h;
@@ -89,12 +103,102 @@ pub fn refit(
         };
         current = next;
     }
-    let (mesh, after) = best.expect("iteration 0");
+    let (mesh, _) = best.expect("iteration 0");
+    // The exact distance of the winner; never worse than the input.
+    let after = project(&mesh, samples, &dense_bvh, &mut hints, None)
+        .iter()
+        .map(|p| p.3)
+        .fold(0.0, f64::max);
+    let (mesh, after) = if after <= before {
+        (mesh, after)
+    } else {
+        (coarse.clone(), before)
+    };
     Ok(Refit {
         mesh,
         hausdorff_before: before,
         hausdorff_after: after,
     })
+}
+
+/// Rounds between exact (BVH) projections.
+const EXACT_EVERY: usize = 8;
+
+/// Faces around each vertex.
+struct VertexFaces {
+    offsets: Vec<usize>,
+    faces: Vec<u32>,
+}
+
+impl VertexFaces {
+    fn new(m: &TriMesh) -> Self {
+        let mut count = vec![0usize; m.vertex_count() + 1];
+        for t in m.faces() {
+            for &v in t {
+                count[v as usize + 1] += 1;
+            }
+        }
+        for i in 0..m.vertex_count() {
+            count[i + 1] += count[i];
+        }
+        let mut next = count.clone();
+        let mut faces = vec![0u32; count[m.vertex_count()]];
+        for (f, t) in m.faces().iter().enumerate() {
+            for &v in t {
+                faces[next[v as usize]] = f as u32;
+                next[v as usize] += 1;
+            }
+        }
+        VertexFaces {
+            offsets: count,
+            faces,
+        }
+    }
+
+    fn of(&self, v: u32) -> &[u32] {
+        &self.faces[self.offsets[v as usize]..self.offsets[v as usize + 1]]
+    }
+}
+
+/// The adjacency both walks need.
+struct Walks<'a> {
+    coarse: VertexFaces,
+    dense: VertexFaces,
+    dense_mesh: &'a TriMesh,
+}
+
+/// The closest point to `q` found by walking over `m` from face `start` to the closest face
+/// sharing a vertex with the current one, until none is closer.
+fn walk(m: &TriMesh, vf: &VertexFaces, q: Point3, start: usize) -> (f64, Point3, usize) {
+    let dist = |f: usize| {
+        let c = closest_on_triangle(q, &m.triangle(f));
+        let d = sub(c, q);
+        (dot(d, d), c)
+    };
+    let (mut d2, mut c) = dist(start);
+    let mut f = start;
+    let mut ring = Vec::with_capacity(32);
+    for _ in 0..64 {
+        // The faces sharing a vertex with f, each once.
+        ring.clear();
+        for &v in &m.faces()[f] {
+            ring.extend(vf.of(v).iter().copied().filter(|&g| g as usize != f));
+        }
+        ring.sort_unstable();
+        ring.dedup();
+        let mut next = f;
+        for &g in &ring {
+            let (dg, cg) = dist(g as usize);
+            if dg < d2 {
+                (d2, c, next) = (dg, cg, g as usize);
+            }
+        }
+        if next == f {
+            break;
+        }
+        f = next;
+    }
+    (d2, c, f)
 }
 
 /// A coarse face, barycentric weights on it, the point it should reach, and the distance.
@@ -103,14 +207,28 @@ type Pair = (usize, [f64; 3], Point3, f64);
 /// The pairs of the two one-sided distances: dense vertices with their closest coarse
 /// points, and points of the coarse faces with their closest dense points. Their largest
 /// distance is the symmetric Hausdorff distance so sampled.
-fn project(m: &TriMesh, samples: &[Point3], dense_bvh: &Bvh, hints: &mut Hints) -> Vec<Pair> {
-    let bvh = Bvh::new(m);
+fn project(
+    m: &TriMesh,
+    samples: &[Point3],
+    dense_bvh: &Bvh,
+    hints: &mut Hints,
+    walks: Option<&Walks>,
+) -> Vec<Pair> {
+    let bvh = if walks.is_none() {
+        Some(Bvh::new(m))
+    } else {
+        None
+    };
     let mut proj: Vec<Pair> = samples
         .par_iter()
         .zip(hints.forward.par_iter_mut())
         .with_min_len(512)
         .map(|(&x, hint)| {
-            let (d2, c, f) = bvh.closest_face_near(x, *hint).expect("faces");
+            let (d2, c, f) = match (walks, *hint, &bvh) {
+                (Some(w), Some(h), _) => walk(m, &w.coarse, x, h),
+                (_, _, Some(b)) => b.closest_face_near(x, *hint).expect("faces"),
+                _ => unreachable!("walks start from an exact projection"),
+            };
             *hint = Some(f);
             (f, barycentric(c, m.triangle(f)), x, d2.sqrt())
         })
@@ -122,7 +240,10 @@ fn project(m: &TriMesh, samples: &[Point3], dense_bvh: &Bvh, hints: &mut Hints) 
         .map(|(f, b, hint)| {
             let tri = m.triangle(*f);
             let p = [0, 1, 2].map(|k| b[0] * tri[0][k] + b[1] * tri[1][k] + b[2] * tri[2][k]);
-            let (d2, y, g) = dense_bvh.closest_face_near(p, *hint).expect("faces");
+            let (d2, y, g) = match (walks, *hint) {
+                (Some(w), Some(h)) => walk(w.dense_mesh, &w.dense, p, h),
+                _ => dense_bvh.closest_face_near(p, *hint).expect("faces"),
+            };
             *hint = Some(g);
             (*f, *b, y, d2.sqrt())
         })
