@@ -23,6 +23,11 @@
 #include <stdint.h>
 
 /**
+ * Relative volume defect (1 − V/V_hull) above which a mesh is not convex.
+ */
+#define CONVEXITY_TOLERANCE 1e-9
+
+/**
  * Hulls with at most this many edges get the exact edge–edge caliper search (O(E²·V)).
  */
 #define EDGE_PAIR_LIMIT 300
@@ -31,6 +36,26 @@
  * Above this sample size the asymptotic p-value is used (scipy's MAX_AUTO_N).
  */
 #define MAX_EXACT_N 10000
+
+/**
+ * No contact within the alert distance.
+ */
+#define GK_CONTACT_NONE 0
+
+/**
+ * One contact point (vertex–face, edge–edge): LMGC90's simple contact.
+ */
+#define GK_CONTACT_SIMPLE 1
+
+/**
+ * Two points (edge–face): a double contact.
+ */
+#define GK_CONTACT_DOUBLE 2
+
+/**
+ * Three or four points (face–face): a triple contact.
+ */
+#define GK_CONTACT_TRIPLE 3
 
 /**
  * `gk_sampler_options.kernel`: Soize's covariance-preserving kernel density estimate.
@@ -149,6 +174,11 @@ typedef int32_t gk_status;
 #endif // __cplusplus
 
 /**
+ * A unit quaternion (w, x, y, z) for orientations.
+ */
+typedef struct Quaternion Quaternion;
+
+/**
  * Opaque point cloud of f64 points.
  */
 typedef struct gk_cloud gk_cloud;
@@ -169,6 +199,11 @@ typedef struct gk_mesh gk_mesh;
 typedef struct gk_pod_model gk_pod_model;
 
 /**
+ * A rigid convex polyhedron in its principal frame (opaque; `gk_polyhedron_free`).
+ */
+typedef struct gk_polyhedron gk_polyhedron;
+
+/**
  * Opaque sampler: holds what it needs from the model (the model may be freed after
  * `gk_sampler_new`) and the seed of its population.
  */
@@ -179,6 +214,52 @@ typedef struct gk_sampler gk_sampler;
  * Condon–Shortley phase; θ polar from +z, φ azimuth).
  */
 typedef struct gk_sh gk_sh;
+
+/**
+ * Mass properties of a `gk_polyhedron`, and the pose that puts its body frame back on the
+ * mesh it was made from.
+ */
+typedef struct {
+  double volume;
+  double mass;
+  /**
+   * Principal moments of inertia (ascending) about the body axes.
+   */
+  double inertia[3];
+  /**
+   * Bounding-sphere radius about the centroid.
+   */
+  double radius;
+  double initial_position[3];
+  double initial_orientation[4];
+} gk_polyhedron_info;
+
+/**
+ * Where a body is: x_world = position + R(orientation) x_body, orientation a unit
+ * quaternion (w, x, y, z) (normalised on use).
+ */
+typedef struct {
+  double position[3];
+  double orientation[4];
+} gk_pose;
+
+/**
+ * A contact: `contact_class` is `GK_CONTACT_NONE` (the rest unset) or the class of its
+ * `point_count` (1–4) points, stored as xyz triples in `points`.
+ */
+typedef struct {
+  uint32_t contact_class;
+  /**
+   * Distance between the two support planes along `normal` (< 0: interpenetration).
+   */
+  double gap;
+  /**
+   * Unit normal from the first body (or the plane) to the second.
+   */
+  double normal[3];
+  size_t point_count;
+  double points[12];
+} gk_contact;
 
 /**
  * Options of the descriptors; fill with `gk_descriptor_options_default` first.
@@ -523,6 +604,8 @@ typedef struct {
   double volume;
 } gk_scan_report;
 
+
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -563,6 +646,45 @@ gk_status gk_cloud_get_points(const gk_cloud *cloud, double *xyz, size_t capacit
  * extreme points. `GK_ERR_DEGENERATE` for fewer than 4 points or coplanar points.
  */
 gk_status gk_cloud_convex_hull(const gk_cloud *cloud, gk_mesh **out);
+
+/**
+ * A rigid body from a closed, outward, convex mesh (checked) with mass density
+ * `density` > 0, in its principal frame. Free with `gk_polyhedron_free`.
+ */
+gk_status gk_polyhedron_new(const gk_mesh *mesh, double density, gk_polyhedron **out);
+
+/**
+ * Releases a polyhedron (NULL is ignored).
+ */
+void gk_polyhedron_free(gk_polyhedron *p);
+
+/**
+ * Volume, mass, principal inertia, radius and initial pose of a polyhedron.
+ */
+gk_status gk_polyhedron_get_info(const gk_polyhedron *p, gk_polyhedron_info *out);
+
+/**
+ * The contact between polyhedra `a` at `pose_a` and `b` at `pose_b` when their gap is at
+ * most `alert` (else `contact_class` = `GK_CONTACT_NONE`): separating-axis normal and gap,
+ * 1–4 contact points and LMGC90's class.
+ */
+gk_status gk_contact_polyhedra(const gk_polyhedron *a,
+                               const gk_pose *pose_a,
+                               const gk_polyhedron *b,
+                               const gk_pose *pose_b,
+                               double alert,
+                               gk_contact *out);
+
+/**
+ * The contact between the plane through `origin` with normal `normal` (towards the body;
+ * any non-zero length) and polyhedron `b` at `pose_b`, as `gk_contact_polyhedra`.
+ */
+gk_status gk_contact_plane(const double (*origin)[3],
+                           const double (*normal)[3],
+                           const gk_polyhedron *b,
+                           const gk_pose *pose_b,
+                           double alert,
+                           gk_contact *out);
 
 /**
  * Fills `*out` with the default options (seed 000's values).

@@ -15,6 +15,7 @@
 // the indices the algorithms are written in.
 #![allow(clippy::needless_range_loop)]
 
+pub mod dem;
 pub mod descriptors;
 pub mod error;
 pub mod ffi;

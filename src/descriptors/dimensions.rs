@@ -14,7 +14,7 @@ use crate::error::Result;
 use crate::geometry::hull::convex_hull;
 use crate::geometry::mass::MassProperties;
 use crate::geometry::polygon::{convex_hull_2d, min_area_rectangle, Point2};
-use crate::geometry::vector::{cross, dot, norm, normalize, scale};
+use crate::geometry::vector::{cross, dot, norm, normalize, plane_basis, scale};
 use crate::mesh::{Point3, TriMesh};
 use rayon::prelude::*;
 
@@ -39,17 +39,6 @@ impl OrientedBox {
 pub fn sorted_desc(mut d: [f64; 3]) -> [f64; 3] {
     d.sort_by(|a, b| b.total_cmp(a));
     d
-}
-
-/// An orthonormal pair spanning the plane normal to the unit vector `n`.
-fn plane_basis(n: Point3) -> (Point3, Point3) {
-    let a = if n[0].abs() < 0.6 {
-        [1.0, 0.0, 0.0]
-    } else {
-        [0.0, 1.0, 0.0]
-    };
-    let u = normalize(cross(n, a));
-    (u, cross(n, u))
 }
 
 /// Extent of `points` along the unit direction `n`: (min, max).

@@ -18,6 +18,7 @@
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 pub mod cloud;
+pub mod dem;
 pub mod descriptors;
 pub mod generate;
 pub mod mesh;

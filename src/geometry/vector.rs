@@ -63,3 +63,14 @@ pub fn solid_angle(a: Point3, b: Point3, c: Point3) -> f64 {
     let den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
     2.0 * num.atan2(den)
 }
+
+/// An orthonormal pair spanning the plane normal to the unit vector `n` (u × v = n).
+pub fn plane_basis(n: Point3) -> (Point3, Point3) {
+    let a = if n[0].abs() < 0.6 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let u = normalize(cross(n, a));
+    (u, cross(n, u))
+}

@@ -1,0 +1,529 @@
+//! Narrow-phase contact between two convex polyhedra (and a polyhedron and a plane), as
+//! LMGC90's PRPRx detection classifies it.
+//!
+//! The normal and gap come from the separating-axis test: over the face normals of both
+//! bodies and the cross products of their edge directions, the axis d (from A to B) that
+//! maximises sep(d) = min_B d·x − max_A d·x. Face axes win ties against edge axes, so resting
+//! faces give face normals. With gap = sep(d) below the alert distance, the touching features
+//! are the vertices within a tolerance of each support plane (a vertex, an edge or a face);
+//! their convex outlines, projected on the plane ⊥ d, are intersected (polygon clipping,
+//! segment–polygon and segment–segment cases), and each intersection vertex becomes a contact
+//! point halfway between the two support planes. One point is a *simple* contact (vertex–face,
+//! edge–edge), two a *double* (edge–face), three or more a *triple* (face–face); points beyond
+//! four are reduced to the four spanning the largest area.
+
+use super::body::{Polyhedron, Pose};
+use crate::geometry::vector::{add, cross, dot, norm, normalize, plane_basis, scale, sub};
+use crate::mesh::Point3;
+
+/// LMGC90's PRPRx contact classes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactClass {
+    /// One point: vertex–face or edge–edge.
+    Simple,
+    /// Two points: edge–face.
+    Double,
+    /// Three or more points: face–face.
+    Triple,
+}
+
+impl ContactClass {
+    /// The class of a contact with `n` ≥ 1 points.
+    pub fn of_points(n: usize) -> Self {
+        match n {
+            0 | 1 => ContactClass::Simple,
+            2 => ContactClass::Double,
+            _ => ContactClass::Triple,
+        }
+    }
+}
+
+/// A contact between A and B.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Contact {
+    /// Distance between the support planes along `normal`: > 0 apart, < 0 interpenetrating.
+    pub gap: f64,
+    /// Unit normal from A to B.
+    pub normal: Point3,
+    /// 1–4 contact points, halfway between the two surfaces.
+    pub points: Vec<Point3>,
+    pub class: ContactClass,
+}
+
+/// A convex polyhedron placed in the world, with what the separating-axis test needs.
+#[derive(Clone, Debug)]
+pub struct Placed {
+    pub vertices: Vec<Point3>,
+    /// Distinct outward face normals (unit).
+    pub normals: Vec<Point3>,
+    /// Distinct edge directions (unit, up to sign).
+    pub edges: Vec<Point3>,
+    pub center: Point3,
+    pub radius: f64,
+}
+
+impl Placed {
+    pub fn new(body: &Polyhedron, pose: &Pose) -> Self {
+        let vertices = body.world_vertices(pose);
+        let mut normals: Vec<Point3> = Vec::new();
+        let mut edges: Vec<Point3> = Vec::new();
+        for t in &body.faces {
+            let p = t.map(|i| vertices[i as usize]);
+            let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            if norm(n) > 0.0 {
+                let n = normalize(n);
+                if !normals.iter().any(|&m| dot(m, n) > 1.0 - PARALLEL) {
+                    normals.push(n);
+                }
+            }
+            for k in 0..3 {
+                let e = sub(p[(k + 1) % 3], p[k]);
+                if norm(e) > 0.0 {
+                    let e = normalize(e);
+                    if !edges.iter().any(|&m| dot(m, e).abs() > 1.0 - PARALLEL) {
+                        edges.push(e);
+                    }
+                }
+            }
+        }
+        Placed {
+            vertices,
+            normals,
+            edges,
+            center: pose.position,
+            radius: body.radius,
+        }
+    }
+}
+
+/// 1 − cos of the angle under which two directions count as the same.
+const PARALLEL: f64 = 1e-12;
+
+fn support_max(v: &[Point3], d: Point3) -> f64 {
+    v.iter()
+        .map(|&p| dot(p, d))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn support_min(v: &[Point3], d: Point3) -> f64 {
+    v.iter().map(|&p| dot(p, d)).fold(f64::INFINITY, f64::min)
+}
+
+/// The contact between A and B when their gap is at most `alert`, else `None`.
+pub fn contact(a: &Placed, b: &Placed, alert: f64) -> Option<Contact> {
+    // Bounding spheres first.
+    if norm(sub(b.center, a.center)) - a.radius - b.radius > alert {
+        return None;
+    }
+    let scale_len = a.radius.max(b.radius);
+    let tie = 1e-9 * scale_len;
+    let mut best: Option<(f64, Point3)> = None;
+    let mut consider = |d: Point3, bias: f64| {
+        let sep = support_min(&b.vertices, d) - support_max(&a.vertices, d);
+        if best.is_none_or(|(s, _)| sep > s + bias) {
+            best = Some((sep, d));
+        }
+    };
+    for &n in &a.normals {
+        consider(n, 0.0);
+    }
+    for &n in &b.normals {
+        consider(scale(n, -1.0), 0.0);
+    }
+    let ab = sub(b.center, a.center);
+    for &ea in &a.edges {
+        for &eb in &b.edges {
+            let c = cross(ea, eb);
+            if norm(c) < 1e-9 {
+                continue;
+            }
+            let mut d = normalize(c);
+            if dot(d, ab) < 0.0 {
+                d = scale(d, -1.0);
+            }
+            consider(d, tie);
+        }
+    }
+    let (gap, d) = best?;
+    if gap > alert {
+        return None;
+    }
+    let points = touching_points(&a.vertices, &b.vertices, d, 1e-7 * scale_len);
+    let class = ContactClass::of_points(points.len());
+    Some(Contact {
+        gap,
+        normal: d,
+        points,
+        class,
+    })
+}
+
+/// The contact of body B with the half-space below the plane through `origin` with unit
+/// normal `normal` (pointing into the free side, towards B).
+pub fn contact_plane(origin: Point3, normal: Point3, b: &Placed, alert: f64) -> Option<Contact> {
+    let n = normalize(normal);
+    let h = dot(origin, n);
+    let gap = support_min(&b.vertices, n) - h;
+    if gap > alert {
+        return None;
+    }
+    // The plane as a large square feature centred under B.
+    let (u, v) = plane_basis(n);
+    let c = sub(b.center, scale(n, dot(b.center, n) - h));
+    let r = 4.0 * b.radius + 1.0;
+    let square: Vec<Point3> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(s, t)| add(c, add(scale(u, s * r), scale(v, t * r))))
+        .collect();
+    let points = touching_points(&square, &b.vertices, n, 1e-7 * b.radius);
+    let class = ContactClass::of_points(points.len());
+    Some(Contact {
+        gap,
+        normal: n,
+        points,
+        class,
+    })
+}
+
+/// The contact points between A's support feature (vertices within `tol` of max d·x) and
+/// B's (within `tol` of min d·x).
+fn touching_points(a: &[Point3], b: &[Point3], d: Point3, tol: f64) -> Vec<Point3> {
+    let (ha, hb) = (support_max(a, d), support_min(b, d));
+    let (u, v) = plane_basis(d);
+    let to2 = |p: Point3| [dot(p, u), dot(p, v)];
+    let fa: Vec<[f64; 2]> = a
+        .iter()
+        .filter(|&&p| dot(p, d) >= ha - tol)
+        .map(|&p| to2(p))
+        .collect();
+    let fb: Vec<[f64; 2]> = b
+        .iter()
+        .filter(|&&p| dot(p, d) <= hb + tol)
+        .map(|&p| to2(p))
+        .collect();
+    let (pa, pb) = (hull2(fa, tol), hull2(fb, tol));
+    let mut pts = intersect(&pa, &pb, tol);
+    if pts.is_empty() {
+        // Numerically touching outlines: take B's feature centroid.
+        let n = pb.len() as f64;
+        pts.push([
+            pb.iter().map(|p| p[0]).sum::<f64>() / n,
+            pb.iter().map(|p| p[1]).sum::<f64>() / n,
+        ]);
+    }
+    let pts = reduce_to_four(dedup(pts, tol));
+    let h = 0.5 * (ha + hb);
+    pts.iter()
+        .map(|p| add(add(scale(u, p[0]), scale(v, p[1])), scale(d, h)))
+        .collect()
+}
+
+fn cross2(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+}
+
+fn dedup(pts: Vec<[f64; 2]>, tol: f64) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    for p in pts {
+        if !out.iter().any(|&q| dist2(p, q) <= tol) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// Convex outline (counter-clockwise) of a few points: 1 point, 2 (a segment) or a polygon.
+fn hull2(pts: Vec<[f64; 2]>, tol: f64) -> Vec<[f64; 2]> {
+    let mut p = dedup(pts, tol);
+    if p.len() <= 2 {
+        return p;
+    }
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    let mut h: Vec<[f64; 2]> = Vec::new();
+    for pass in 0..2 {
+        let start = h.len();
+        let it: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
+        for &q in it {
+            while h.len() >= start + 2 && cross2(h[h.len() - 2], h[h.len() - 1], q) <= tol * tol {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+    }
+    if h.len() < 3 {
+        // Collinear: the two extreme points.
+        return vec![p[0], p[p.len() - 1]];
+    }
+    h
+}
+
+/// The vertices of the intersection of two convex outlines (points, segments or polygons).
+fn intersect(a: &[[f64; 2]], b: &[[f64; 2]], tol: f64) -> Vec<[f64; 2]> {
+    match (a.len(), b.len()) {
+        (1, _) => vec![a[0]],
+        (_, 1) => vec![b[0]],
+        (2, 2) => segment_segment(a[0], a[1], b[0], b[1], tol),
+        (2, _) => clip(a, b, tol),
+        (_, 2) => clip(b, a, tol),
+        _ => clip(b, a, tol),
+    }
+}
+
+/// Sutherland–Hodgman: `subject` (a segment or a polygon) clipped by the convex polygon
+/// `clipper` (counter-clockwise).
+fn clip(subject: &[[f64; 2]], clipper: &[[f64; 2]], tol: f64) -> Vec<[f64; 2]> {
+    let closed = subject.len() > 2;
+    let mut out = subject.to_vec();
+    for i in 0..clipper.len() {
+        let (c0, c1) = (clipper[i], clipper[(i + 1) % clipper.len()]);
+        let len = dist2(c0, c1).max(f64::MIN_POSITIVE);
+        // Inside within `tol`; crossings on the exact line.
+        let side = |p: [f64; 2]| cross2(c0, c1, p) / len;
+        let inside = |s: f64| s + tol >= 0.0;
+        let input = std::mem::take(&mut out);
+        if input.is_empty() {
+            break;
+        }
+        let n = input.len();
+        let edges = if closed { n } else { n - 1 };
+        if n == 1 {
+            if inside(side(input[0])) {
+                out.push(input[0]);
+            }
+            continue;
+        }
+        for k in 0..edges {
+            let (p, q) = (input[k], input[(k + 1) % n]);
+            let (sp, sq) = (side(p), side(q));
+            if inside(sp) {
+                out.push(p);
+            }
+            if inside(sp) != inside(sq) {
+                let t = (sp / (sp - sq)).clamp(0.0, 1.0);
+                out.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+            }
+            if !closed && k == edges - 1 && inside(sq) {
+                out.push(q);
+            }
+        }
+        if !closed {
+            out = dedup(out, tol);
+        }
+    }
+    out
+}
+
+fn segment_segment(
+    p0: [f64; 2],
+    p1: [f64; 2],
+    q0: [f64; 2],
+    q1: [f64; 2],
+    tol: f64,
+) -> Vec<[f64; 2]> {
+    let r = [p1[0] - p0[0], p1[1] - p0[1]];
+    let s = [q1[0] - q0[0], q1[1] - q0[1]];
+    let den = r[0] * s[1] - r[1] * s[0];
+    let (lr, ls) = (dist2(p0, p1), dist2(q0, q1));
+    if den.abs() > 1e-12 * lr * ls {
+        let qp = [q0[0] - p0[0], q0[1] - p0[1]];
+        let t = ((qp[0] * s[1] - qp[1] * s[0]) / den).clamp(0.0, 1.0);
+        let u = ((qp[0] * r[1] - qp[1] * r[0]) / den).clamp(0.0, 1.0);
+        let a = [p0[0] + t * r[0], p0[1] + t * r[1]];
+        let b = [q0[0] + u * s[0], q0[1] + u * s[1]];
+        return vec![[(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]];
+    }
+    // Parallel: the overlap of their projections on p's line.
+    let dir = [r[0] / lr, r[1] / lr];
+    let at = |x: [f64; 2]| (x[0] - p0[0]) * dir[0] + (x[1] - p0[1]) * dir[1];
+    let (a0, a1): (f64, f64) = (0.0, lr);
+    let (b0, b1) = (at(q0).min(at(q1)), at(q0).max(at(q1)));
+    let (lo, hi) = (a0.max(b0), a1.min(b1));
+    let point = |t: f64| [p0[0] + t * dir[0], p0[1] + t * dir[1]];
+    if hi - lo > tol {
+        vec![point(lo), point(hi)]
+    } else {
+        vec![point(0.5 * (lo + hi))]
+    }
+}
+
+/// At most four points: the two farthest apart, then the farthest from their line on each
+/// side.
+fn reduce_to_four(p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    if p.len() <= 4 {
+        return p;
+    }
+    let mut i = 0;
+    let mut j = 0;
+    let mut far = -1.0;
+    for a in 0..p.len() {
+        for b in a + 1..p.len() {
+            let d = dist2(p[a], p[b]);
+            if d > far {
+                (far, i, j) = (d, a, b);
+            }
+        }
+    }
+    let side = |k: usize| cross2(p[i], p[j], p[k]);
+    let left = (0..p.len())
+        .max_by(|&a, &b| side(a).total_cmp(&side(b)))
+        .unwrap();
+    let right = (0..p.len())
+        .min_by(|&a, &b| side(a).total_cmp(&side(b)))
+        .unwrap();
+    vec![p[i], p[left], p[j], p[right]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::body::Quaternion;
+    use crate::mesh::primitives::cuboid;
+    use std::f64::consts::{FRAC_PI_4, PI};
+
+    fn cube() -> Polyhedron {
+        Polyhedron::new(&cuboid(1.0, 1.0, 1.0), 1.0).unwrap()
+    }
+
+    fn at(p: Point3, q: Quaternion) -> Pose {
+        Pose {
+            position: p,
+            orientation: q,
+        }
+    }
+
+    fn close(a: Point3, b: Point3) -> bool {
+        norm(sub(a, b)) < 1e-9
+    }
+
+    const G: f64 = 0.01;
+
+    #[test]
+    fn face_on_face_is_triple_with_the_overlap_corners() {
+        let c = cube();
+        let a = Placed::new(&c, &Pose::IDENTITY);
+        let b = Placed::new(&c, &at([0.3, 0.0, 1.0 + G], Quaternion::IDENTITY));
+        let k = contact(&a, &b, 0.1).unwrap();
+        assert!((k.gap - G).abs() < 1e-12, "{k:?}");
+        assert!(close(k.normal, [0.0, 0.0, 1.0]));
+        assert_eq!(k.class, ContactClass::Triple);
+        assert_eq!(k.points.len(), 4);
+        for p in &k.points {
+            assert!((p[2] - (0.5 + G / 2.0)).abs() < 1e-12);
+            assert!(p[0] > -0.2 - 1e-9 && p[0] < 0.5 + 1e-9, "{k:?}");
+        }
+        let xs: f64 = k.points.iter().map(|p| p[0]).sum::<f64>() / 4.0;
+        assert!((xs - 0.15).abs() < 1e-9);
+        // Far apart: none.
+        let far = Placed::new(&c, &at([0.0, 0.0, 1.5], Quaternion::IDENTITY));
+        assert!(contact(&a, &far, 0.1).is_none());
+    }
+
+    #[test]
+    fn edge_on_face_is_double() {
+        let c = cube();
+        let a = Placed::new(&c, &Pose::IDENTITY);
+        // Rotated 45° about x: its lowest edge runs along x, √2/2 below its centre.
+        let q = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
+        let b = Placed::new(&c, &at([0.0, 0.0, 0.5 + 0.5_f64.sqrt() + G], q));
+        let k = contact(&a, &b, 0.1).unwrap();
+        assert!((k.gap - G).abs() < 1e-12, "{k:?}");
+        assert!(close(k.normal, [0.0, 0.0, 1.0]));
+        assert_eq!(k.class, ContactClass::Double);
+        let mut xs: Vec<f64> = k.points.iter().map(|p| p[0]).collect();
+        xs.sort_by(f64::total_cmp);
+        assert!(
+            (xs[0] + 0.5).abs() < 1e-9 && (xs[1] - 0.5).abs() < 1e-9,
+            "{xs:?}"
+        );
+    }
+
+    #[test]
+    fn vertex_on_face_is_simple() {
+        let c = cube();
+        let a = Placed::new(&c, &Pose::IDENTITY);
+        // A body diagonal along z: rotate (1, 1, 1) onto (0, 0, 1).
+        let axis = cross([1.0, 1.0, 1.0], [0.0, 0.0, 1.0]);
+        let angle = (1.0 / 3.0_f64.sqrt()).acos();
+        let q = Quaternion::from_axis_angle(axis, angle);
+        let half_diag = 3.0_f64.sqrt() / 2.0;
+        let b = Placed::new(&c, &at([0.1, -0.2, 0.5 + half_diag + G], q));
+        let k = contact(&a, &b, 0.1).unwrap();
+        assert!((k.gap - G).abs() < 1e-9, "{k:?}");
+        assert!(close(k.normal, [0.0, 0.0, 1.0]));
+        assert_eq!(k.class, ContactClass::Simple);
+        assert!(close(k.points[0], [0.1, -0.2, 0.5 + G / 2.0]));
+    }
+
+    #[test]
+    fn crossed_edges_are_simple_with_the_edge_axis() {
+        let c = cube();
+        let s = 0.5_f64.sqrt();
+        // A's top edge along x, B's bottom edge along y.
+        let qa = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
+        let qb = Quaternion::from_axis_angle([0.0, 1.0, 0.0], FRAC_PI_4);
+        let a = Placed::new(&c, &at([0.0, 0.0, 0.0], qa));
+        let b = Placed::new(&c, &at([0.0, 0.0, 2.0 * s + G], qb));
+        let k = contact(&a, &b, 0.1).unwrap();
+        assert!((k.gap - G).abs() < 1e-12, "{k:?}");
+        assert!(close(k.normal, [0.0, 0.0, 1.0]));
+        assert_eq!(k.class, ContactClass::Simple);
+        assert!(close(k.points[0], [0.0, 0.0, s + G / 2.0]));
+    }
+
+    #[test]
+    fn contacts_move_with_rigid_motions_and_report_penetration() {
+        let c = cube();
+        let q = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
+        let pa = Pose::IDENTITY;
+        let pb = at([0.0, 0.0, 0.5 + 0.5_f64.sqrt() - 0.02], q);
+        let k = contact(&Placed::new(&c, &pa), &Placed::new(&c, &pb), 0.1).unwrap();
+        assert!((k.gap + 0.02).abs() < 1e-12);
+        let m = at(
+            [3.0, -1.0, 7.0],
+            Quaternion::from_axis_angle([0.3, -0.5, 0.8], 0.3 * PI),
+        );
+        let k2 = contact(
+            &Placed::new(&c, &m.compose(&pa)),
+            &Placed::new(&c, &m.compose(&pb)),
+            0.1,
+        )
+        .unwrap();
+        assert!((k2.gap - k.gap).abs() < 1e-12);
+        assert_eq!(k2.class, k.class);
+        assert!(close(k2.normal, m.orientation.rotate(k.normal)));
+        for (p, q) in k.points.iter().zip(&k2.points) {
+            let moved = m.apply(*p);
+            assert!(k2.points.iter().any(|r| close(*r, moved)) || close(*q, moved));
+        }
+    }
+
+    #[test]
+    fn a_cube_on_a_plane_by_face_edge_and_vertex() {
+        let c = cube();
+        let up = [0.0, 0.0, 1.0];
+        let flat = Placed::new(&c, &at([0.0, 0.0, 0.5 + G], Quaternion::IDENTITY));
+        let k = contact_plane([0.0; 3], up, &flat, 0.1).unwrap();
+        assert_eq!((k.class, k.points.len()), (ContactClass::Triple, 4));
+        assert!((k.gap - G).abs() < 1e-12);
+        let q = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
+        let edge = Placed::new(&c, &at([0.0, 0.0, 0.5_f64.sqrt() + G], q));
+        let k = contact_plane([0.0; 3], up, &edge, 0.1).unwrap();
+        assert_eq!(k.class, ContactClass::Double);
+        assert!((k.gap - G).abs() < 1e-12);
+        let axis = cross([1.0, 1.0, 1.0], [0.0, 0.0, 1.0]);
+        let qv = Quaternion::from_axis_angle(axis, (1.0 / 3.0_f64.sqrt()).acos());
+        let vertex = Placed::new(&c, &at([0.0, 0.0, 3.0_f64.sqrt() / 2.0 + G], qv));
+        let k = contact_plane([0.0; 3], up, &vertex, 0.1).unwrap();
+        assert_eq!(k.class, ContactClass::Simple);
+        assert!(contact_plane([0.0; 3], up, &vertex, 0.001).is_none());
+    }
+}

@@ -1,0 +1,7 @@
+//! Discrete-element building blocks (issue 9, LMGC90's conventions, DESIGN.md §5):
+//! - [`body`]: rigid convex polyhedra (mass, principal inertia, local frame) and poses;
+//! - [`contact`]: the narrow phase between two convex polyhedra — gap, normal, contact points
+//!   and LMGC90's PRPRx classes (simple, double, triple).
+
+pub mod body;
+pub mod contact;

@@ -1,0 +1,65 @@
+/* C11 test of the contact-detection API on its own: unit cubes as gk_polyhedron, face-on-face
+ * (triple), edge-on-face (double), vertex-on-face (simple) and plane contacts with exact
+ * gaps and normals; misuse. */
+#include "check.h"
+
+#include <math.h>
+#include <stdio.h>
+
+static const double cube_xyz[24] = {-0.5, -0.5, -0.5, 0.5, -0.5, -0.5, 0.5, 0.5, -0.5, -0.5, 0.5, -0.5,
+                                    -0.5, -0.5, 0.5,  0.5, -0.5, 0.5,  0.5, 0.5, 0.5,  -0.5, 0.5, 0.5};
+static const uint32_t cube_tri[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                      1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+
+int main(void) {
+  gk_mesh *mesh = NULL;
+  CHECK(gk_mesh_from_arrays(cube_xyz, 8, cube_tri, 12, &mesh) == GK_OK);
+  gk_polyhedron *cube = NULL;
+  CHECK(gk_polyhedron_new(mesh, 2000.0, &cube) == GK_OK && cube != NULL);
+  gk_polyhedron_info info;
+  CHECK(gk_polyhedron_get_info(cube, &info) == GK_OK);
+  CHECK(fabs(info.mass - 2000.0) < 1e-9 && fabs(info.inertia[0] - 2000.0 / 6.0) < 1e-9);
+  CHECK(fabs(info.radius - sqrt(3.0) / 2.0) < 1e-12);
+
+  const double pi = 3.14159265358979323846;
+  const double g = 0.01, s = sqrt(0.5), c8 = cos(pi / 8), s8 = sin(pi / 8);
+  gk_pose a = {{0, 0, 0}, {1, 0, 0, 0}};
+  gk_pose b = {{0.3, 0, 1 + g}, {1, 0, 0, 0}};
+  gk_contact k;
+  CHECK(gk_contact_polyhedra(cube, &a, cube, &b, 0.1, &k) == GK_OK);
+  CHECK(k.contact_class == GK_CONTACT_TRIPLE && k.point_count == 4 && fabs(k.gap - g) < 1e-12);
+  CHECK(fabs(k.normal[2] - 1) < 1e-12);
+  /* 45° about x: an edge down. */
+  gk_pose e = {{0, 0, 0.5 + s + g}, {c8, s8, 0, 0}};
+  CHECK(gk_contact_polyhedra(cube, &a, cube, &e, 0.1, &k) == GK_OK);
+  CHECK(k.contact_class == GK_CONTACT_DOUBLE && k.point_count == 2 && fabs(k.gap - g) < 1e-12);
+  /* Out of reach. */
+  gk_pose far = {{0, 0, 3}, {1, 0, 0, 0}};
+  CHECK(gk_contact_polyhedra(cube, &a, cube, &far, 0.1, &k) == GK_OK && k.contact_class == GK_CONTACT_NONE);
+  /* On a plane, by an edge; a quaternion of any length is normalised. */
+  const double origin[3] = {0, 0, 0}, up[3] = {0, 0, 2};
+  gk_pose e2 = {{0, 0, s + g}, {2 * c8, 2 * s8, 0, 0}};
+  CHECK(gk_contact_plane(&origin, &up, cube, &e2, 0.1, &k) == GK_OK);
+  CHECK(k.contact_class == GK_CONTACT_DOUBLE && fabs(k.gap - g) < 1e-12);
+
+  /* Misuse. */
+  gk_pose bad = {{0, 0, 0}, {0, 0, 0, 0}};
+  CHECK(gk_contact_polyhedra(cube, &a, cube, &bad, 0.1, &k) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_contact_polyhedra(cube, &a, cube, &b, -1.0, &k) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_contact_polyhedra(NULL, &a, cube, &b, 0.1, &k) == GK_ERR_NULL);
+  CHECK(gk_contact_plane(&origin, &origin, cube, &b, 0.1, &k) == GK_ERR_INVALID_ARGUMENT);
+  gk_polyhedron *p = NULL;
+  CHECK(gk_polyhedron_new(mesh, -1.0, &p) == GK_ERR_INVALID_ARGUMENT && p == NULL);
+  /* A dented cube is not convex. */
+  double dent[24];
+  for (int i = 0; i < 24; ++i) dent[i] = cube_xyz[i];
+  dent[20] = 0.0; /* vertex 6 pulled in to z = 0 */
+  gk_mesh *dm = NULL;
+  CHECK(gk_mesh_from_arrays(dent, 8, cube_tri, 12, &dm) == GK_OK);
+  CHECK(gk_polyhedron_new(dm, 1.0, &p) == GK_ERR_INVALID_MESH && p == NULL);
+  gk_mesh_free(dm);
+  gk_polyhedron_free(NULL);
+  gk_polyhedron_free(cube);
+  gk_mesh_free(mesh);
+  return finish("c_dem");
+}
