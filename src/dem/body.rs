@@ -6,7 +6,7 @@
 use crate::error::{GkError, Result};
 use crate::geometry::hull::convex_hull;
 use crate::geometry::mass::{integrate, mass_properties};
-use crate::geometry::vector::{add, cross, dot, norm, scale, sub};
+use crate::geometry::vector::{add, cross, dot, norm, normalize, scale, sub};
 use crate::mesh::validate::require_closed_oriented;
 use crate::mesh::{Point3, TriMesh};
 
@@ -25,6 +25,10 @@ pub struct Polyhedron {
     pub inertia: [f64; 3],
     /// Radius of the sphere about the centroid that holds every vertex.
     pub radius: f64,
+    /// Distinct outward face normals (unit, body frame): the separating-axis candidates.
+    pub normals: Vec<Point3>,
+    /// Distinct edge directions (unit, up to sign, body frame).
+    pub edges: Vec<Point3>,
     /// Where the body frame sits in the input mesh's frame (its centroid and axes): the pose
     /// that puts the body back where the mesh was.
     pub initial_pose: Pose,
@@ -65,7 +69,10 @@ impl Polyhedron {
             })
             .collect();
         let radius = vertices.iter().map(|&p| norm(p)).fold(0.0, f64::max);
+        let (normals, edges) = directions(&vertices, mesh.faces());
         Ok(Polyhedron {
+            normals,
+            edges,
             vertices,
             faces: mesh.faces().to_vec(),
             volume: mp.volume,
@@ -83,6 +90,35 @@ impl Polyhedron {
     pub fn world_vertices(&self, pose: &Pose) -> Vec<Point3> {
         self.vertices.iter().map(|&p| pose.apply(p)).collect()
     }
+}
+
+/// 1 − cos of the angle under which two directions count as the same.
+const PARALLEL: f64 = 1e-12;
+
+/// The distinct unit face normals and edge directions (up to sign) of a mesh.
+fn directions(v: &[Point3], faces: &[[u32; 3]]) -> (Vec<Point3>, Vec<Point3>) {
+    let mut normals: Vec<Point3> = Vec::new();
+    let mut edges: Vec<Point3> = Vec::new();
+    for t in faces {
+        let p = t.map(|i| v[i as usize]);
+        let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+        if norm(n) > 0.0 {
+            let n = normalize(n);
+            if !normals.iter().any(|&m| dot(m, n) > 1.0 - PARALLEL) {
+                normals.push(n);
+            }
+        }
+        for k in 0..3 {
+            let e = sub(p[(k + 1) % 3], p[k]);
+            if norm(e) > 0.0 {
+                let e = normalize(e);
+                if !edges.iter().any(|&m| dot(m, e).abs() > 1.0 - PARALLEL) {
+                    edges.push(e);
+                }
+            }
+        }
+    }
+    (normals, edges)
 }
 
 /// A unit quaternion (w, x, y, z) for orientations.

@@ -63,41 +63,19 @@ pub struct Placed {
 }
 
 impl Placed {
+    /// The body's vertices, face normals and edge directions (distinct, precomputed in the
+    /// body frame) moved by `pose`.
     pub fn new(body: &Polyhedron, pose: &Pose) -> Self {
-        let vertices = body.world_vertices(pose);
-        let mut normals: Vec<Point3> = Vec::new();
-        let mut edges: Vec<Point3> = Vec::new();
-        for t in &body.faces {
-            let p = t.map(|i| vertices[i as usize]);
-            let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-            if norm(n) > 0.0 {
-                let n = normalize(n);
-                if !normals.iter().any(|&m| dot(m, n) > 1.0 - PARALLEL) {
-                    normals.push(n);
-                }
-            }
-            for k in 0..3 {
-                let e = sub(p[(k + 1) % 3], p[k]);
-                if norm(e) > 0.0 {
-                    let e = normalize(e);
-                    if !edges.iter().any(|&m| dot(m, e).abs() > 1.0 - PARALLEL) {
-                        edges.push(e);
-                    }
-                }
-            }
-        }
+        let r = |d: &Point3| pose.orientation.rotate(*d);
         Placed {
-            vertices,
-            normals,
-            edges,
+            vertices: body.world_vertices(pose),
+            normals: body.normals.iter().map(r).collect(),
+            edges: body.edges.iter().map(r).collect(),
             center: pose.position,
             radius: body.radius,
         }
     }
 }
-
-/// 1 − cos of the angle under which two directions count as the same.
-const PARALLEL: f64 = 1e-12;
 
 fn support_max(v: &[Point3], d: Point3) -> f64 {
     v.iter()
@@ -243,22 +221,20 @@ fn hull2(pts: Vec<[f64; 2]>, tol: f64) -> Vec<[f64; 2]> {
         return p;
     }
     p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    // Andrew's monotone chain: lower hull left to right, upper hull right to left.
     let mut h: Vec<[f64; 2]> = Vec::new();
-    for pass in 0..2 {
-        let start = h.len();
-        let it: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
-        for &q in it {
-            while h.len() >= start + 2 && cross2(h[h.len() - 2], h[h.len() - 1], q) <= tol * tol {
-                h.pop();
-            }
-            h.push(q);
+    let order: Vec<[f64; 2]> = p.iter().chain(p.iter().rev().skip(1)).copied().collect();
+    let mut start = 0;
+    for (i, &q) in order.iter().enumerate() {
+        if i == p.len() {
+            start = h.len() - 1;
         }
-        h.pop();
+        while h.len() >= start + 2 && cross2(h[h.len() - 2], h[h.len() - 1], q) <= tol * tol {
+            h.pop();
+        }
+        h.push(q);
     }
+    h.pop();
     if h.len() < 3 {
         // Collinear: the two extreme points.
         return vec![p[0], p[p.len() - 1]];

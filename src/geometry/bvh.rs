@@ -109,8 +109,9 @@ impl Bvh {
             let d = sub(c, q);
             best = (dot(d, d), c, f);
         }
-        // Nearer child pushed last; the depth of the median-split tree bounds the stack.
-        let mut stack = [0usize; 128];
+        // Nearer child pushed last. Each level pops one node and pushes two, so the stack
+        // holds at most depth + 1 ≤ 65 nodes (median splits: depth ≤ log2 of the count).
+        let mut stack = [0usize; 72];
         let mut top = 1;
         while top > 0 {
             top -= 1;
@@ -137,31 +138,12 @@ impl Bvh {
                     box_distance2(self.nodes[r].lo, self.nodes[r].hi, q),
                 );
                 let (far, near) = if dl < dr { (r, l) } else { (l, r) };
-                if top + 2 > stack.len() {
-                    // Unreachable for median splits; stay correct anyway.
-                    return self.closest_face_slow(q);
-                }
                 stack[top] = far;
                 stack[top + 1] = near;
                 top += 2;
             }
         }
         Some(best)
-    }
-}
-
-impl Bvh {
-    /// Brute force over every triangle (the fallback of a too-deep traversal).
-    fn closest_face_slow(&self, q: Point3) -> Option<(f64, Point3, usize)> {
-        let mut best = (f64::INFINITY, [0.0; 3], 0usize);
-        for (t, &f) in self.tris.iter().zip(&self.faces) {
-            let c = closest_on_triangle(q, t);
-            let d = sub(c, q);
-            if dot(d, d) < best.0 {
-                best = (dot(d, d), c, f as usize);
-            }
-        }
-        (!self.tris.is_empty()).then_some(best)
     }
 }
 

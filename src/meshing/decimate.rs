@@ -26,8 +26,8 @@ use super::quadric::Quadric;
 use super::refit::{refit, RefitOptions};
 use crate::error::{GkError, Result};
 use crate::geometry::vector::{add, cross, dot, norm, normalize, scale, sub};
-use crate::mesh::topology::{non_manifold_vertex_count, EdgeTable};
-use crate::mesh::{bbox_diagonal, Point3, TriMesh};
+use crate::mesh::topology::EdgeTable;
+use crate::mesh::{bbox_diagonal, validate, Point3, TriMesh};
 use std::collections::BinaryHeap;
 
 /// MeshLab's `meshing_decimation_quadric_edge_collapse` parameters; `Default` is MeshLab's
@@ -115,8 +115,6 @@ pub struct Decimation {
     pub refused_geometry: usize,
     /// Collapses refused by the link condition.
     pub refused_topology: usize,
-    /// The cost of the last collapse (size-independent quadric units).
-    pub last_cost: f64,
     /// With `fit_iterations`: the symmetric vertex Hausdorff distance to the input before
     /// and after the fit.
     pub hausdorff_before_fit: Option<f64>,
@@ -164,24 +162,22 @@ pub fn decimate_weighted(
             "face {f} repeats a vertex: repair the mesh before decimating"
         )));
     }
-    let edges = EdgeTable::new(mesh);
-    let closed_manifold = edges
-        .edges
-        .iter()
-        .enumerate()
-        .all(|(e, _)| matches!(edges.uses_of(e), [u, w] if u.forward != w.forward))
-        && non_manifold_vertex_count(mesh, &edges) == 0;
+    let t = validate::topology(mesh);
+    let closed_manifold = t.boundary_edges == 0
+        && t.non_manifold_edges == 0
+        && t.inconsistent_edges == 0
+        && t.non_manifold_vertices == 0;
+    let edges = t.edges;
     let topology = options.preserve_topology || closed_manifold;
+    // Quadrics, normals and the first queue are the same for every pass.
+    let start = State::new(mesh, &edges, options, topology, vertex_quality);
     let pass = |update: Update| -> Result<Decimation> {
-        let mut s = State::new(mesh, &edges, options, topology, vertex_quality, update);
+        let mut s = start.clone();
+        s.update = update;
         s.run(target);
         let reached = s.alive_faces == target;
-        let (collapses, refused_geometry, refused_topology, last_cost) = (
-            s.collapses,
-            s.refused_geometry,
-            s.refused_topology,
-            s.last_cost,
-        );
+        let (collapses, refused_geometry, refused_topology) =
+            (s.collapses, s.refused_geometry, s.refused_topology);
         let (out, frozen) = s.into_mesh()?;
         let mut d = Decimation {
             target_faces: target,
@@ -190,7 +186,6 @@ pub fn decimate_weighted(
             topology_checked: topology,
             refused_geometry,
             refused_topology,
-            last_cost,
             hausdorff_before_fit: None,
             hausdorff: None,
             mesh: out,
@@ -294,11 +289,7 @@ fn key_cost(k: u64) -> f32 {
     f32::from_bits((k >> 32) as u32)
 }
 
-/// Why a collapse cannot be done now.
-enum Refusal {
-    Geometry,
-}
-
+#[derive(Clone)]
 struct State {
     pos: Vec<Point3>,
     faces: Vec<[u32; 3]>,
@@ -330,7 +321,6 @@ struct State {
     collapses: usize,
     refused_geometry: usize,
     refused_topology: usize,
-    last_cost: f64,
 }
 
 impl State {
@@ -340,7 +330,6 @@ impl State {
         o: &DecimateOptions,
         topology: bool,
         quality: Option<&[f64]>,
-        update: Update,
     ) -> Self {
         let n = mesh.vertex_count();
         let pos = mesh.vertices().to_vec();
@@ -437,11 +426,10 @@ impl State {
             normal_check: o.preserve_normal,
             optimal: o.optimal_placement,
             topology,
-            update,
+            update: Update::StarAndLink,
             collapses: 0,
             refused_geometry: 0,
             refused_topology: 0,
-            last_cost: 0.0,
         };
         s.queue_all();
         s
@@ -467,12 +455,9 @@ impl State {
             {
                 continue;
             }
-            let (cost, p) = match self.evaluate(a, b) {
-                Ok(c) => c,
-                Err(Refusal::Geometry) => {
-                    self.refused_geometry += 1;
-                    continue;
-                }
+            let Some((cost, p)) = self.evaluate(a, b) else {
+                self.refused_geometry += 1;
+                continue;
             };
             let c32 = cost as f32;
             if c32 > key_cost(k) && self.heap.peek().is_some_and(|top| key_cost(top.0) < c32) {
@@ -485,7 +470,6 @@ impl State {
             }
             self.collapse(a, b, p);
             self.collapses += 1;
-            self.last_cost = cost;
             progress = true;
         }
     }
@@ -520,7 +504,7 @@ impl State {
     }
 
     fn push(&mut self, a: usize, b: usize) {
-        if let Ok((cost, _)) = self.evaluate(a, b) {
+        if let Some((cost, _)) = self.evaluate(a, b) {
             self.entries.push(Entry {
                 a: a as u32,
                 b: b as u32,
@@ -531,10 +515,11 @@ impl State {
         }
     }
 
-    /// The cost and placement of collapsing edge (a, b).
-    fn evaluate(&self, a: usize, b: usize) -> std::result::Result<(f64, Point3), Refusal> {
+    /// The cost and placement of collapsing edge (a, b); `None` when it would move a frozen
+    /// vertex or flip or degenerate a face.
+    fn evaluate(&self, a: usize, b: usize) -> Option<(f64, Point3)> {
         if self.frozen[a] || self.frozen[b] {
-            return Err(Refusal::Geometry);
+            return None;
         }
         let q = self.quadric[a].sum(&self.quadric[b]);
         if self.optimal {
@@ -549,22 +534,15 @@ impl State {
         let ca = self.cost(a, b, self.pos[a], &q);
         let cb = self.cost(a, b, self.pos[b], &q);
         match (ca, cb) {
-            (Ok(x), Ok(y)) if y < x => Ok((y, self.pos[b])),
-            (Ok(x), _) => Ok((x, self.pos[a])),
-            (_, Ok(y)) => Ok((y, self.pos[b])),
-            (Err(e), _) => Err(e),
+            (Some(x), Some(y)) if y < x => Some((y, self.pos[b])),
+            (Some(x), _) => Some((x, self.pos[a])),
+            (_, y) => y.map(|y| (y, self.pos[b])),
         }
     }
 
-    fn cost(
-        &self,
-        a: usize,
-        b: usize,
-        p: Point3,
-        q: &Quadric,
-    ) -> std::result::Result<f64, Refusal> {
+    fn cost(&self, a: usize, b: usize, p: Point3, q: &Quadric) -> Option<f64> {
         if !p.iter().all(|c| c.is_finite()) {
-            return Err(Refusal::Geometry);
+            return None;
         }
         let mut min_quality = f64::INFINITY;
         let mut min_cos = f64::INFINITY;
@@ -587,11 +565,11 @@ impl State {
                 let (l_old, l_new) = (norm(n_old), norm(n_new));
                 if l_old > self.area_eps {
                     if l_new <= self.area_eps {
-                        return Err(Refusal::Geometry);
+                        return None;
                     }
                     let c = dot(n_old, n_new) / (l_old * l_new);
                     if c <= 0.0 {
-                        return Err(Refusal::Geometry);
+                        return None;
                     }
                     min_cos = min_cos.min(c);
                 }
@@ -610,9 +588,9 @@ impl State {
             denom *= (min_cos.min(NORMAL_COSINE) + 1.0) / 2.0;
         }
         if denom <= 0.0 {
-            return Ok(f64::MAX);
+            return Some(f64::MAX);
         }
-        Ok(err / denom)
+        Some(err / denom)
     }
 
     /// Faces containing both a and b, with their third vertices.

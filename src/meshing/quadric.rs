@@ -153,6 +153,16 @@ mod tests {
         (0..3).all(|i| (a[i] - b[i]).abs() <= tol)
     }
 
+    /// |x − want| ≤ bias·|reference − want| (to 1 %), and x strictly between.
+    fn within_bias(x: Point3, reference: Point3, want: Point3, bias: f64) {
+        let d = |a: Point3, b: Point3| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
+        let (err, span) = (d(x, want), d(reference, want));
+        assert!(
+            err <= 1.01 * bias * span && err > 0.5 * bias * span,
+            "{x:?}: {err}"
+        );
+    }
+
     #[test]
     fn three_planes_meet_at_their_corner() {
         let mut q = Quadric::plane([1.0, 0.0, 0.0], 2.0);
@@ -171,9 +181,9 @@ mod tests {
         let n = [1.0, 1.0, 0.0];
         let q = Quadric::plane(n, 1.0).scaled(3.0);
         let x = q.minimum_near([5.0, 0.0, 7.0]);
-        // Foot of the perpendicular from (5, 0, 7) on x + y = 1: (3, −2, 7), to the
-        // regularisation's relative 10⁻⁶.
-        assert!(close(x, [3.0, -2.0, 7.0], 1e-5), "{x:?}");
+        // Foot of the perpendicular from (5, 0, 7) on x + y = 1: (3, −2, 7), short of it by
+        // the regularisation's μ/(λ + μ) of the way (λ = 6, μ = 10⁻⁶ trace = 6·10⁻⁶).
+        within_bias(x, [5.0, 0.0, 7.0], [3.0, -2.0, 7.0], 6e-6 / 6.0);
     }
 
     #[test]
@@ -181,7 +191,8 @@ mod tests {
         let mut q = Quadric::plane([1.0, 0.0, 0.0], 1.0);
         q.add(&Quadric::plane([0.0, 1.0, 0.0], 2.0));
         let x = q.minimum_near([0.0, 0.0, 4.0]);
-        assert!(close(x, [1.0, 2.0, 4.0], 1e-5), "{x:?}");
+        // λ = 1 on both constrained axes, μ = 2·10⁻⁶.
+        within_bias(x, [0.0, 0.0, 4.0], [1.0, 2.0, 4.0], 2e-6);
     }
 
     #[test]

@@ -12,6 +12,7 @@
 use crate::error::Result;
 use crate::geometry::bvh::{closest_on_triangle, Bvh};
 use crate::geometry::vector::{cross, dot, norm, sub};
+use crate::mesh::halfedge::VertexStar;
 use crate::mesh::{bbox_diagonal, Point3, TriMesh};
 use rayon::prelude::*;
 
@@ -70,8 +71,8 @@ pub fn refit(
     let mut hints = Hints::new(coarse, samples.len());
     let mut stale = 0;
     let walks = Walks {
-        coarse: VertexFaces::new(coarse),
-        dense: VertexFaces::new(dense),
+        coarse: VertexStar::new(coarse),
+        dense: VertexStar::new(dense),
         dense_mesh: dense,
     };
     for it in 0..=o.iterations {
@@ -124,52 +125,16 @@ pub fn refit(
 /// Rounds between exact (BVH) projections.
 const EXACT_EVERY: usize = 8;
 
-/// Faces around each vertex.
-struct VertexFaces {
-    offsets: Vec<usize>,
-    faces: Vec<u32>,
-}
-
-impl VertexFaces {
-    fn new(m: &TriMesh) -> Self {
-        let mut count = vec![0usize; m.vertex_count() + 1];
-        for t in m.faces() {
-            for &v in t {
-                count[v as usize + 1] += 1;
-            }
-        }
-        for i in 0..m.vertex_count() {
-            count[i + 1] += count[i];
-        }
-        let mut next = count.clone();
-        let mut faces = vec![0u32; count[m.vertex_count()]];
-        for (f, t) in m.faces().iter().enumerate() {
-            for &v in t {
-                faces[next[v as usize]] = f as u32;
-                next[v as usize] += 1;
-            }
-        }
-        VertexFaces {
-            offsets: count,
-            faces,
-        }
-    }
-
-    fn of(&self, v: u32) -> &[u32] {
-        &self.faces[self.offsets[v as usize]..self.offsets[v as usize + 1]]
-    }
-}
-
 /// The adjacency both walks need.
 struct Walks<'a> {
-    coarse: VertexFaces,
-    dense: VertexFaces,
+    coarse: VertexStar,
+    dense: VertexStar,
     dense_mesh: &'a TriMesh,
 }
 
 /// The closest point to `q` found by walking over `m` from face `start` to the closest face
 /// sharing a vertex with the current one, until none is closer.
-fn walk(m: &TriMesh, vf: &VertexFaces, q: Point3, start: usize) -> (f64, Point3, usize) {
+fn walk(m: &TriMesh, star: &VertexStar, q: Point3, start: usize) -> (f64, Point3, usize) {
     let dist = |f: usize| {
         let c = closest_on_triangle(q, &m.triangle(f));
         let d = sub(c, q);
@@ -182,7 +147,12 @@ fn walk(m: &TriMesh, vf: &VertexFaces, q: Point3, start: usize) -> (f64, Point3,
         // The faces sharing a vertex with f, each once.
         ring.clear();
         for &v in &m.faces()[f] {
-            ring.extend(vf.of(v).iter().copied().filter(|&g| g as usize != f));
+            ring.extend(
+                star.of(v)
+                    .iter()
+                    .map(|&(_, g)| g)
+                    .filter(|&g| g as usize != f),
+            );
         }
         ring.sort_unstable();
         ring.dedup();
