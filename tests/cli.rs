@@ -998,3 +998,103 @@ fn study_simplification_prints_the_table() {
     let o = grainkit(&["study", "simplification", "--anm-dir", "/nonexistent"]);
     assert_eq!(o.status.code(), Some(1));
 }
+
+#[test]
+fn dem_compress_and_lmgc90_export_write_their_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let pop = dir.path().join("pop");
+    let p = pop.to_str().unwrap();
+    let out = grainkit(&[
+        "synth",
+        "--grains",
+        "4",
+        "--seed",
+        "2",
+        "--points",
+        "100",
+        "--resolution",
+        "8",
+        "--out",
+        p,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = dir.path().join("run");
+    let v = grainkit_json(&[
+        "dem",
+        "compress",
+        p,
+        "--count",
+        "8",
+        "--faces",
+        "40",
+        "--friction",
+        "0.3",
+        "--force",
+        "5",
+        "--section",
+        "0.2",
+        "--max-time",
+        "0.004",
+        "--dt",
+        "2e-4",
+        "--vtk-every",
+        "10",
+        "--out",
+        run.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["grains"], 8);
+    assert_eq!(v["steps"], 20);
+    assert_eq!(v["equilibrium"], false);
+    for k in ["solid_fraction", "z1", "z2", "z3", "rattler_fraction"] {
+        assert!(v[k].as_f64().unwrap().is_finite(), "{k}");
+    }
+    assert!(v["benchmark"]["steps_per_second"].as_f64().unwrap() > 0.0);
+    let csv = std::fs::read_to_string(run.join("timeseries.csv")).unwrap();
+    assert!(csv.starts_with("step,time,solid_fraction,z1,z2,z3"));
+    assert_eq!(csv.lines().count(), 1 + 2);
+    let vtk = std::fs::read_to_string(run.join("grains_0000010.vtk")).unwrap();
+    assert!(vtk.starts_with("# vtk DataFile Version 3.0") && vtk.contains("POLYGONS"));
+    assert!(run.join("result.json").is_file() && run.join("grains_0000000.vtk").is_file());
+    let deck = dir.path().join("deck").join("DATBOX");
+    let out = grainkit(&[
+        "export",
+        "lmgc90",
+        p,
+        "--count",
+        "8",
+        "--faces",
+        "40",
+        "--section",
+        "0.2",
+        "--out",
+        deck.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bodies = grainkit::dem::lmgc90::read_bodies(
+        &std::fs::read_to_string(deck.join("BODIES.DAT")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(bodies.len(), 10);
+    assert!(dir.path().join("deck/gen_sample.py").is_file());
+    // Too small a section for the grains: exit code 1 and one line.
+    let out = grainkit(&[
+        "dem",
+        "compress",
+        p,
+        "--section",
+        "0.01",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
+}

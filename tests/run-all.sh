@@ -42,6 +42,9 @@ cat target/tmp/generate_validation.txt
 section "cargo build --release (libgrainkit.so, grainkit CLI)"
 cargo build --release --locked 2>&1
 
+section "DEM compression at reduced size (release; seed 000 §4 grid, 30 grains)"
+cargo test --release --locked --test dem_compression -- --nocapture 2>&1
+
 section "C/C++ suite (ctest)"
 build=tests/cpp/build
 cmake -S tests/cpp -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null

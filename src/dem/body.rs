@@ -27,8 +27,9 @@ pub struct Polyhedron {
     pub radius: f64,
     /// Distinct outward face normals (unit, body frame): the separating-axis candidates.
     pub normals: Vec<Point3>,
-    /// Distinct edge directions (unit, up to sign, body frame).
-    pub edges: Vec<Point3>,
+    /// The edges between faces that are not coplanar, with their two outward face normals
+    /// (body frame): the edge–edge separating-axis candidates (Gauss-map arcs).
+    pub edges: Vec<Edge>,
     /// Where the body frame sits in the input mesh's frame (its centroid and axes): the pose
     /// that puts the body back where the mesh was.
     pub initial_pose: Pose,
@@ -92,29 +93,49 @@ impl Polyhedron {
     }
 }
 
+/// An edge of a convex polyhedron: its end vertices and the outward normals of its two faces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Edge {
+    pub ends: [u32; 2],
+    pub normals: [Point3; 2],
+}
+
 /// 1 − cos of the angle under which two directions count as the same.
 const PARALLEL: f64 = 1e-12;
 
-/// The distinct unit face normals and edge directions (up to sign) of a mesh.
-fn directions(v: &[Point3], faces: &[[u32; 3]]) -> (Vec<Point3>, Vec<Point3>) {
+/// The distinct unit face normals of a mesh, and its edges between non-coplanar faces.
+fn directions(v: &[Point3], faces: &[[u32; 3]]) -> (Vec<Point3>, Vec<Edge>) {
     let mut normals: Vec<Point3> = Vec::new();
-    let mut edges: Vec<Point3> = Vec::new();
+    let mut face_normal = Vec::with_capacity(faces.len());
     for t in faces {
         let p = t.map(|i| v[i as usize]);
         let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-        if norm(n) > 0.0 {
-            let n = normalize(n);
-            if !normals.iter().any(|&m| dot(m, n) > 1.0 - PARALLEL) {
-                normals.push(n);
-            }
+        let n = if norm(n) > 0.0 {
+            normalize(n)
+        } else {
+            [0.0; 3]
+        };
+        if norm(n) > 0.0 && !normals.iter().any(|&m| dot(m, n) > 1.0 - PARALLEL) {
+            normals.push(n);
         }
+        face_normal.push(n);
+    }
+    // Each undirected edge meets two faces (the mesh is closed and manifold).
+    let mut half: std::collections::HashMap<(u32, u32), usize> = Default::default();
+    let mut edges = Vec::new();
+    for (f, t) in faces.iter().enumerate() {
         for k in 0..3 {
-            let e = sub(p[(k + 1) % 3], p[k]);
-            if norm(e) > 0.0 {
-                let e = normalize(e);
-                if !edges.iter().any(|&m| dot(m, e).abs() > 1.0 - PARALLEL) {
-                    edges.push(e);
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            if let Some(g) = half.remove(&(b, a)) {
+                let (n0, n1) = (face_normal[g], face_normal[f]);
+                if dot(n0, n1) < 1.0 - PARALLEL && norm(sub(v[a as usize], v[b as usize])) > 0.0 {
+                    edges.push(Edge {
+                        ends: [a, b],
+                        normals: [n0, n1],
+                    });
                 }
+            } else {
+                half.insert((a, b), f);
             }
         }
     }

@@ -47,7 +47,20 @@ pub struct Contact {
     pub normal: Point3,
     /// 1–4 contact points, halfway between the two surfaces.
     pub points: Vec<Point3>,
+    /// The gap at each point: B's surface minus A's along `normal` there (equal to `gap` for
+    /// parallel features; they differ when a feature tolerance takes in tilted ones).
+    pub gaps: Vec<f64>,
     pub class: ContactClass,
+}
+
+/// An edge placed in the world: a point on it, its unit direction, and its faces' normals
+/// with their cross product (the Gauss-map arc).
+#[derive(Clone, Copy, Debug)]
+pub struct PlacedEdge {
+    pub point: Point3,
+    pub dir: Point3,
+    pub normals: [Point3; 2],
+    arc: Point3,
 }
 
 /// A convex polyhedron placed in the world, with what the separating-axis test needs.
@@ -56,24 +69,52 @@ pub struct Placed {
     pub vertices: Vec<Point3>,
     /// Distinct outward face normals (unit).
     pub normals: Vec<Point3>,
-    /// Distinct edge directions (unit, up to sign).
-    pub edges: Vec<Point3>,
+    /// Edges between non-coplanar faces.
+    pub edges: Vec<PlacedEdge>,
     pub center: Point3,
     pub radius: f64,
 }
 
 impl Placed {
-    /// The body's vertices, face normals and edge directions (distinct, precomputed in the
-    /// body frame) moved by `pose`.
+    /// The body's vertices, face normals and edges (precomputed in the body frame) moved by
+    /// `pose`.
     pub fn new(body: &Polyhedron, pose: &Pose) -> Self {
-        let r = |d: &Point3| pose.orientation.rotate(*d);
+        let r = |d: Point3| pose.orientation.rotate(d);
+        let vertices = body.world_vertices(pose);
+        let edges = body
+            .edges
+            .iter()
+            .map(|e| {
+                let (p, q) = (vertices[e.ends[0] as usize], vertices[e.ends[1] as usize]);
+                let normals = e.normals.map(r);
+                PlacedEdge {
+                    point: p,
+                    dir: normalize(sub(q, p)),
+                    normals,
+                    arc: cross(normals[1], normals[0]),
+                }
+            })
+            .collect();
         Placed {
-            vertices: body.world_vertices(pose),
-            normals: body.normals.iter().map(r).collect(),
-            edges: body.edges.iter().map(r).collect(),
+            vertices,
+            normals: body.normals.iter().map(|&n| r(n)).collect(),
+            edges,
             center: pose.position,
             radius: body.radius,
         }
+    }
+
+    /// The same body translated by `t` (a periodic image).
+    pub fn translated(&self, t: Point3) -> Self {
+        let mut p = self.clone();
+        for v in &mut p.vertices {
+            *v = add(*v, t);
+        }
+        for e in &mut p.edges {
+            e.point = add(e.point, t);
+        }
+        p.center = add(p.center, t);
+        p
     }
 }
 
@@ -87,51 +128,99 @@ fn support_min(v: &[Point3], d: Point3) -> f64 {
     v.iter().map(|&p| dot(p, d)).fold(f64::INFINITY, f64::min)
 }
 
-/// The contact between A and B when their gap is at most `alert`, else `None`.
+/// Relative feature tolerance of [`contact`] and [`contact_plane`]: vertices within
+/// 1e-7 × the larger bounding radius of a support plane belong to the touching feature.
+pub(crate) const FEATURE_TOLERANCE: f64 = 1e-7;
+
+/// Whether the Gauss-map arcs of edge A (face normals a, b) and of edge B (face normals of
+/// the Minkowski difference c = −n₀, d = −n₁) cross, i.e. the pair spans a face of A ⊖ B and
+/// its axis must be tested (Gregorius, "The separating axis test between convex polyhedra",
+/// GDC 2013); the others cannot give the largest separation.
+fn minkowski_face(ea: &PlacedEdge, eb: &PlacedEdge) -> bool {
+    let [a, b] = ea.normals;
+    let (c, d) = (scale(eb.normals[0], -1.0), scale(eb.normals[1], -1.0));
+    let cba = dot(c, ea.arc);
+    let dba = dot(d, ea.arc);
+    if cba * dba >= 0.0 {
+        return false;
+    }
+    // B's arc negated: d × c = n₁ × n₀ = eb.arc.
+    let adc = dot(a, eb.arc);
+    let bdc = dot(b, eb.arc);
+    adc * bdc < 0.0 && cba * bdc > 0.0
+}
+
+/// The contact between A and B when their gap is at most `alert`, else `None`; touching
+/// features within [`FEATURE_TOLERANCE`] of the support planes.
 pub fn contact(a: &Placed, b: &Placed, alert: f64) -> Option<Contact> {
+    contact_with(a, b, alert, FEATURE_TOLERANCE * a.radius.max(b.radius))
+}
+
+/// [`contact`] with an absolute feature tolerance: vertices within `feature_tol` of a support
+/// plane make up the touching feature (each contact point then carries its own gap).
+pub fn contact_with(a: &Placed, b: &Placed, alert: f64, feature_tol: f64) -> Option<Contact> {
     // Bounding spheres first.
     if norm(sub(b.center, a.center)) - a.radius - b.radius > alert {
         return None;
     }
-    let scale_len = a.radius.max(b.radius);
-    let tie = 1e-9 * scale_len;
-    let mut best: Option<(f64, Point3)> = None;
-    let mut consider = |d: Point3, bias: f64| {
-        let sep = support_min(&b.vertices, d) - support_max(&a.vertices, d);
-        if best.is_none_or(|(s, _)| sep > s + bias) {
-            best = Some((sep, d));
-        }
-    };
+    let tie = 1e-9 * a.radius.max(b.radius);
+    // Any axis's separation bounds the distance from below: one above `alert` ends the test.
+    let mut best: (f64, Point3) = (f64::NEG_INFINITY, [0.0, 0.0, 1.0]);
     for &n in &a.normals {
-        consider(n, 0.0);
+        let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
+        if sep > alert {
+            return None;
+        }
+        if sep > best.0 {
+            best = (sep, n);
+        }
     }
-    for &n in &b.normals {
-        consider(scale(n, -1.0), 0.0);
+    for &m in &b.normals {
+        let n = scale(m, -1.0);
+        let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
+        if sep > alert {
+            return None;
+        }
+        if sep > best.0 {
+            best = (sep, n);
+        }
     }
-    let ab = sub(b.center, a.center);
-    for &ea in &a.edges {
-        for &eb in &b.edges {
-            let c = cross(ea, eb);
-            if norm(c) < 1e-9 {
+    for ea in &a.edges {
+        for eb in &b.edges {
+            if !minkowski_face(ea, eb) {
                 continue;
             }
-            let mut d = normalize(c);
-            if dot(d, ab) < 0.0 {
+            let c = cross(ea.dir, eb.dir);
+            let len = norm(c);
+            if len < 1e-9 {
+                continue;
+            }
+            let mut d = scale(c, 1.0 / len);
+            // Outward from A (its centroid is inside it).
+            if dot(d, sub(ea.point, a.center)) < 0.0 {
                 d = scale(d, -1.0);
             }
-            consider(d, tie);
+            let sep = dot(d, sub(eb.point, ea.point));
+            if sep > alert {
+                return None;
+            }
+            // Face axes win ties: resting faces give face normals.
+            if sep > best.0 + tie {
+                best = (sep, d);
+            }
         }
     }
-    let (gap, d) = best?;
-    if gap > alert {
+    let (gap, d) = best;
+    if !gap.is_finite() {
         return None;
     }
-    let points = touching_points(&a.vertices, &b.vertices, d, 1e-7 * scale_len);
+    let (points, gaps) = touching_points(&a.vertices, &b.vertices, d, feature_tol);
     let class = ContactClass::of_points(points.len());
     Some(Contact {
         gap,
         normal: d,
         points,
+        gaps,
         class,
     })
 }
@@ -139,6 +228,17 @@ pub fn contact(a: &Placed, b: &Placed, alert: f64) -> Option<Contact> {
 /// The contact of body B with the half-space below the plane through `origin` with unit
 /// normal `normal` (pointing into the free side, towards B).
 pub fn contact_plane(origin: Point3, normal: Point3, b: &Placed, alert: f64) -> Option<Contact> {
+    contact_plane_with(origin, normal, b, alert, FEATURE_TOLERANCE * b.radius)
+}
+
+/// [`contact_plane`] with an absolute feature tolerance.
+pub fn contact_plane_with(
+    origin: Point3,
+    normal: Point3,
+    b: &Placed,
+    alert: f64,
+    feature_tol: f64,
+) -> Option<Contact> {
     let n = normalize(normal);
     let h = dot(origin, n);
     let gap = support_min(&b.vertices, n) - h;
@@ -153,34 +253,94 @@ pub fn contact_plane(origin: Point3, normal: Point3, b: &Placed, alert: f64) -> 
         .iter()
         .map(|&(s, t)| add(c, add(scale(u, s * r), scale(v, t * r))))
         .collect();
-    let points = touching_points(&square, &b.vertices, n, 1e-7 * b.radius);
+    let (points, gaps) = touching_points(&square, &b.vertices, n, feature_tol);
     let class = ContactClass::of_points(points.len());
     Some(Contact {
         gap,
         normal: n,
         points,
+        gaps,
         class,
     })
 }
 
+/// A touching feature: its points in the contact plane's coordinates with their heights
+/// along the normal.
+type Feature = Vec<([f64; 2], f64)>;
+
+/// The height of a feature above the contact plane at `q`: its vertex, its segment's linear
+/// interpolation, or its least-squares plane.
+fn height_at(f: &Feature, q: [f64; 2]) -> f64 {
+    let along = |i: usize, j: usize| {
+        let (p0, p1) = (f[i].0, f[j].0);
+        let e = [p1[0] - p0[0], p1[1] - p0[1]];
+        let l2 = e[0] * e[0] + e[1] * e[1];
+        if l2 == 0.0 {
+            return 0.5 * (f[i].1 + f[j].1);
+        }
+        let t = (((q[0] - p0[0]) * e[0] + (q[1] - p0[1]) * e[1]) / l2).clamp(0.0, 1.0);
+        f[i].1 + t * (f[j].1 - f[i].1)
+    };
+    match f.len() {
+        1 => f[0].1,
+        2 => along(0, 1),
+        n => {
+            let m = 1.0 / n as f64;
+            let (mx, my, mh) = f.iter().fold((0.0, 0.0, 0.0), |s, &(p, h)| {
+                (s.0 + m * p[0], s.1 + m * p[1], s.2 + m * h)
+            });
+            let (mut sxx, mut sxy, mut syy, mut sxh, mut syh) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            for &(p, h) in f {
+                let (x, y, z) = (p[0] - mx, p[1] - my, h - mh);
+                sxx += x * x;
+                sxy += x * y;
+                syy += y * y;
+                sxh += x * z;
+                syh += y * z;
+            }
+            let det = sxx * syy - sxy * sxy;
+            if det <= 1e-12 * (sxx + syy).powi(2) {
+                // Collinear: interpolate between the two farthest points.
+                let (mut i, mut j, mut far) = (0, 0, -1.0);
+                for a in 0..n {
+                    for b in a + 1..n {
+                        let d = dist2(f[a].0, f[b].0);
+                        if d > far {
+                            (i, j, far) = (a, b, d);
+                        }
+                    }
+                }
+                return along(i, j);
+            }
+            let gx = (sxh * syy - syh * sxy) / det;
+            let gy = (syh * sxx - sxh * sxy) / det;
+            mh + gx * (q[0] - mx) + gy * (q[1] - my)
+        }
+    }
+}
+
 /// The contact points between A's support feature (vertices within `tol` of max d·x) and
-/// B's (within `tol` of min d·x).
-fn touching_points(a: &[Point3], b: &[Point3], d: Point3, tol: f64) -> Vec<Point3> {
+/// B's (within `tol` of min d·x), each halfway between the two features, with its gap.
+fn touching_points(a: &[Point3], b: &[Point3], d: Point3, tol: f64) -> (Vec<Point3>, Vec<f64>) {
     let (ha, hb) = (support_max(a, d), support_min(b, d));
     let (u, v) = plane_basis(d);
-    let to2 = |p: Point3| [dot(p, u), dot(p, v)];
-    let fa: Vec<[f64; 2]> = a
+    let to2 = |p: Point3| ([dot(p, u), dot(p, v)], dot(p, d));
+    let fa: Feature = a
         .iter()
         .filter(|&&p| dot(p, d) >= ha - tol)
         .map(|&p| to2(p))
         .collect();
-    let fb: Vec<[f64; 2]> = b
+    let fb: Feature = b
         .iter()
         .filter(|&&p| dot(p, d) <= hb + tol)
         .map(|&p| to2(p))
         .collect();
-    let (pa, pb) = (hull2(fa, tol), hull2(fb, tol));
-    let mut pts = intersect(&pa, &pb, tol);
+    // Outlines merge and clip within a tolerance relative to their size, so a large feature
+    // tolerance does not merge distinct corners.
+    let eps = tol.min(1e-7 * outline_size(&fa).max(outline_size(&fb)));
+    let pa = hull2(fa.iter().map(|x| x.0).collect(), eps);
+    let pb = hull2(fb.iter().map(|x| x.0).collect(), eps);
+    let mut pts = intersect(&pa, &pb, eps);
     if pts.is_empty() {
         // Numerically touching outlines: take B's feature centroid.
         let n = pb.len() as f64;
@@ -189,11 +349,31 @@ fn touching_points(a: &[Point3], b: &[Point3], d: Point3, tol: f64) -> Vec<Point
             pb.iter().map(|p| p[1]).sum::<f64>() / n,
         ]);
     }
-    let pts = reduce_to_four(dedup(pts, tol));
-    let h = 0.5 * (ha + hb);
-    pts.iter()
-        .map(|p| add(add(scale(u, p[0]), scale(v, p[1])), scale(d, h)))
-        .collect()
+    let pts = reduce_to_four(dedup(pts, eps));
+    let mut points = Vec::with_capacity(pts.len());
+    let mut gaps = Vec::with_capacity(pts.len());
+    for p in pts {
+        let (za, zb) = (height_at(&fa, p), height_at(&fb, p));
+        points.push(add(
+            add(scale(u, p[0]), scale(v, p[1])),
+            scale(d, 0.5 * (za + zb)),
+        ));
+        gaps.push(zb - za);
+    }
+    (points, gaps)
+}
+
+/// The largest extent of a feature's outline in the plane.
+fn outline_size(f: &Feature) -> f64 {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for &(p, _) in f {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (hi[0] - lo[0]).max(hi[1] - lo[1]).max(0.0)
 }
 
 fn cross2(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -501,5 +681,120 @@ mod tests {
         let k = contact_plane([0.0; 3], up, &vertex, 0.1).unwrap();
         assert_eq!(k.class, ContactClass::Simple);
         assert!(contact_plane([0.0; 3], up, &vertex, 0.001).is_none());
+    }
+
+    /// The largest separation over every face normal and every edge-direction cross product
+    /// (no Gauss-map pruning): the truth the pruned test must reproduce.
+    fn brute_force_separation(a: &Placed, b: &Placed) -> f64 {
+        let sep = |d: Point3| support_min(&b.vertices, d) - support_max(&a.vertices, d);
+        let mut best = f64::NEG_INFINITY;
+        for &n in &a.normals {
+            best = best.max(sep(n));
+        }
+        for &n in &b.normals {
+            best = best.max(sep(scale(n, -1.0)));
+        }
+        for ea in &a.edges {
+            for eb in &b.edges {
+                let c = cross(ea.dir, eb.dir);
+                if norm(c) > 1e-9 {
+                    let d = normalize(c);
+                    best = best.max(sep(d)).max(sep(scale(d, -1.0)));
+                }
+            }
+        }
+        best
+    }
+
+    fn random_body(seed: u64) -> Polyhedron {
+        use rand::Rng;
+        let mut rng = crate::random::stream(seed, 0);
+        let pts: Vec<Point3> = (0..40)
+            .map(|_| {
+                let d = normalize([
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                ]);
+                scale(d, rng.gen_range(0.8..1.0))
+            })
+            .collect();
+        let hull = crate::geometry::hull::convex_hull(&pts).unwrap();
+        Polyhedron::new(&hull.mesh, 1.0).unwrap()
+    }
+
+    #[test]
+    fn pruned_separating_axes_give_the_brute_force_gap() {
+        use rand::Rng;
+        let mut rng = crate::random::stream(99, 1);
+        let (mut edge_axes, mut overlapping) = (0, 0);
+        for trial in 0..200 {
+            let (ba, bb) = (random_body(2 * trial), random_body(2 * trial + 1));
+            let q = |rng: &mut rand_chacha::ChaCha8Rng| {
+                Quaternion::from_axis_angle(
+                    [rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), 0.5],
+                    rng.gen_range(0.0..PI),
+                )
+            };
+            let a = Placed::new(&ba, &at([0.0; 3], q(&mut rng)));
+            let dir = normalize([rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), 0.3]);
+            let b = Placed::new(&bb, &at(scale(dir, rng.gen_range(1.2..1.9)), q(&mut rng)));
+            let truth = brute_force_separation(&a, &b);
+            let k = contact(&a, &b, 10.0).unwrap();
+            if truth < 0.0 {
+                // Overlapping: the deepest axis is a face normal or a Minkowski-face edge
+                // pair, so pruning loses nothing.
+                assert!(
+                    (k.gap - truth).abs() < 1e-12,
+                    "trial {trial}: {} vs {truth}",
+                    k.gap
+                );
+                overlapping += 1;
+            } else {
+                // Apart: every axis bounds the distance from below; pruned ones too.
+                assert!(k.gap <= truth + 1e-12);
+                continue;
+            }
+            let on_face = a.normals.iter().any(|&n| dot(n, k.normal) > 1.0 - 1e-12)
+                || b.normals.iter().any(|&n| dot(n, k.normal) < -1.0 + 1e-12);
+            edge_axes += usize::from(!on_face);
+            // Early exits never hide a contact within the alert distance.
+            assert!(contact(&a, &b, truth + 1e-9).is_some());
+            assert!(contact(&a, &b, truth - 1e-6).is_none());
+        }
+        // Random convex pairs come apart along edge–edge axes a good share of the time.
+        assert!(
+            overlapping > 100 && edge_axes > 20,
+            "{overlapping} {edge_axes}"
+        );
+    }
+
+    #[test]
+    fn a_tilted_face_gets_one_gap_per_point_with_a_feature_tolerance() {
+        let c = cube();
+        let a = Placed::new(&c, &Pose::IDENTITY);
+        // Tilted by 1e-4 rad about y: B's bottom face rises by 1e-4 across its width.
+        let t = 1e-4;
+        let q = Quaternion::from_axis_angle([0.0, 1.0, 0.0], t);
+        let b = Placed::new(&c, &at([0.0, 0.0, 1.0 + G], q));
+        let exact = contact(&a, &b, 0.1).unwrap();
+        assert_eq!(exact.class, ContactClass::Double, "{exact:?}");
+        let k = contact_with(&a, &b, 0.1, 1e-3).unwrap();
+        assert_eq!(k.class, ContactClass::Triple, "{k:?}");
+        assert_eq!(k.points.len(), 4);
+        let (lo, hi) = k
+            .gaps
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &g| {
+                (l.min(g), h.max(g))
+            });
+        assert!((lo - k.gap).abs() < 1e-12, "{k:?}");
+        // The face rises by tan(t) across the overlap (B's width, clipped at A's edge).
+        assert!((hi - lo - t.tan()).abs() < 1e-8, "{k:?}");
+        for (p, g) in k.points.iter().zip(&k.gaps) {
+            // B's bottom face: −sin t·x − cos t·(z − z_c) = 1/2; A's top face z = 1/2.
+            let below = 1.0 + G - (0.5 + p[0] * t.sin()) / t.cos();
+            assert!((g - (below - 0.5)).abs() < 1e-12, "{p:?} {g}");
+        }
     }
 }

@@ -2,8 +2,17 @@
 //! - [`body`]: rigid convex polyhedra (mass, principal inertia, local frame) and poses;
 //! - [`broad`]: the broad phase (a cell grid over bounding spheres, periodic images in x, y);
 //! - [`contact`]: the narrow phase between two convex polyhedra — gap, normal, contact points
-//!   and LMGC90's PRPRx classes (simple, double, triple).
+//!   and LMGC90's PRPRx classes (simple, double, triple);
+//! - [`solver`]: Non-Smooth Contact Dynamics (Moreau–Jean θ-scheme, NLGS on Signorini and
+//!   Coulomb);
+//! - [`scene`]: grains, walls and the periodic cell stepped in time;
+//! - [`compression`]: seed 000's 1D compression test and its statistics;
+//! - [`lmgc90`]: DATBOX export (and a pylmgc90 script) for LMGC90.
 
 pub mod body;
 pub mod broad;
+pub mod compression;
 pub mod contact;
+pub mod lmgc90;
+pub mod scene;
+pub mod solver;

@@ -14,6 +14,7 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod dem;
 mod study;
 
 #[derive(Parser)]
@@ -267,12 +268,122 @@ enum Command {
     /// Reproductions of the seed papers' studies.
     #[command(subcommand)]
     Study(StudyCommand),
+    /// Discrete-element runs (seed 000 §4): the 1D compression test.
+    #[command(subcommand)]
+    Dem(DemCommand),
+    /// Input decks for other codes.
+    #[command(subcommand)]
+    Export(ExportCommand),
     Demo {
         /// Directory for the meshes written on the way.
         #[arg(long, short, default_value = "grainkit-demo")]
         out: PathBuf,
         #[arg(long)]
         json: bool,
+    },
+}
+
+/// Which grains and how they become DEM bodies.
+#[derive(clap::Args)]
+struct GrainArgs {
+    /// Directory of grain meshes (the first --count, cycled if fewer).
+    grains_dir: PathBuf,
+    #[arg(long, default_value_t = 300)]
+    count: usize,
+    /// Faces after decimation of each grain's convex hull (then convexified again).
+    #[arg(long, default_value_t = 100)]
+    faces: usize,
+    /// Metres per mesh unit (1e-3: meshes in mm).
+    #[arg(long, default_value_t = 1e-3)]
+    unit: f64,
+    /// Grain density (kg/m³).
+    #[arg(long, default_value_t = 2700.0)]
+    density: f64,
+    /// Grain–grain friction coefficient (walls are frictionless).
+    #[arg(long, default_value_t = 0.3)]
+    friction: f64,
+    /// Force on the upper wall (N).
+    #[arg(long, default_value_t = 500.0)]
+    force: f64,
+    /// Cell section side (m), periodic in x and y.
+    #[arg(long, default_value_t = 0.3)]
+    section: f64,
+    /// Orientation seed of the initial lattice.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+impl GrainArgs {
+    fn split(&self) -> (dem::Grains, grainkit::dem::compression::CompressionOptions) {
+        (
+            dem::Grains {
+                dir: self.grains_dir.clone(),
+                count: self.count,
+                faces: self.faces,
+                unit: self.unit,
+                density: self.density,
+            },
+            grainkit::dem::compression::CompressionOptions {
+                section: [self.section, self.section],
+                force: self.force,
+                friction: self.friction,
+                density: self.density,
+                seed: self.seed,
+                ..Default::default()
+            },
+        )
+    }
+}
+
+#[derive(Subcommand)]
+enum DemCommand {
+    /// Seed 000's compression: grains on a lattice, upper wall pushed by --force until the
+    /// kinetic energy ratio and the wall forces settle. Writes timeseries.csv, result.json and
+    /// grains_*.vtk (ParaView) into --out.
+    Compress {
+        #[command(flatten)]
+        grains: GrainArgs,
+        #[arg(long, short)]
+        out: PathBuf,
+        /// Time step (s).
+        #[arg(long, default_value_t = 2e-4)]
+        dt: f64,
+        /// Simulated time limit (s).
+        #[arg(long, default_value_t = 5.0)]
+        max_time: f64,
+        /// Equilibrium when K = E_c/(σD³) falls below this (and the walls carry the force).
+        #[arg(long, default_value_t = 1e-5)]
+        kinetic_threshold: f64,
+        /// Time over which the upper wall alone would travel the initial height (sets its
+        /// mass M = F T²/2H0).
+        #[arg(long, default_value_t = 0.6)]
+        compression_time: f64,
+        /// NLGS tolerance and iteration cap (LMGC90's reference: 1.666e-5, 400).
+        #[arg(long, default_value_t = 1.666e-5)]
+        tolerance: f64,
+        #[arg(long, default_value_t = 400)]
+        iterations: usize,
+        /// Write a VTK snapshot every N steps (0: first and last only).
+        #[arg(long, default_value_t = 500)]
+        vtk_every: u64,
+        /// Time-series row every N steps.
+        #[arg(long, default_value_t = 10)]
+        csv_every: u64,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum ExportCommand {
+    /// The initial compression sample as an LMGC90 DATBOX folder (BODIES.DAT, DOF.INI,
+    /// DRV_DOF.DAT, TACT_BEHAV.DAT, BULK_BEHAV.DAT, MODELS.DAT) and gen_sample.py (pylmgc90)
+    /// beside it.
+    Lmgc90 {
+        #[command(flatten)]
+        grains: GrainArgs,
+        #[arg(long, short)]
+        out: PathBuf,
     },
 }
 
@@ -646,6 +757,44 @@ fn run(cmd: Command) -> Result<(), GkError> {
             }
         }
         Command::Demo { out, json } => demo(&out, json)?,
+        Command::Dem(DemCommand::Compress {
+            grains,
+            out,
+            dt,
+            max_time,
+            kinetic_threshold,
+            compression_time,
+            tolerance,
+            iterations,
+            vtk_every,
+            csv_every,
+            json,
+        }) => {
+            let files = mesh_files(&grains.grains_dir)?;
+            let (g, mut o) = grains.split();
+            o.dt = dt;
+            o.max_time = max_time;
+            o.kinetic_threshold = kinetic_threshold;
+            o.compression_time = compression_time;
+            o.tolerance = tolerance;
+            o.max_iterations = iterations;
+            dem::compress(
+                dem::CompressArgs {
+                    grains: g,
+                    options: o,
+                    out,
+                    vtk_every,
+                    csv_every,
+                    json,
+                },
+                &files,
+            )?;
+        }
+        Command::Export(ExportCommand::Lmgc90 { grains, out }) => {
+            let files = mesh_files(&grains.grains_dir)?;
+            let (g, o) = grains.split();
+            dem::export_lmgc90(g, o, &out, &files)?;
+        }
         Command::Study(StudyCommand::Simplification {
             anm_dir,
             resolution,

@@ -1,0 +1,465 @@
+//! Seed 000's assembling test (§4, Table 3): one-dimensional compression of N convex grains
+//! between two planes, periodic in x and y, no gravity. The grains start at rest, their
+//! circumscribed spheres on a square lattice filling the cell's section from the fixed bottom
+//! wall up; the frictionless upper wall, on rails along z, is pushed down by a constant force
+//! F0. The run ends when the kinetic energy ratio K = E_c / (σ D³) (E_c per grain, σ = F0/S,
+//! D the mean volume-equivalent diameter) is below a threshold and both walls carry F0 to a
+//! tolerance (averaged over [`FORCE_WINDOW`]), or at a time limit.
+//!
+//! Statistics (as seed 000 reports them): solid fraction ρ = ΣV / (S·h); a contact carries
+//! force when one of its points has a positive normal impulse, and its class is the number of
+//! such points (1 simple, 2 double, ≥ 3 triple); rattlers are grains with fewer than two
+//! force-carrying contacts (walls included), x0 their share; z1, z2, z3 are 2 N_k / N over the
+//! N non-rattlers, with N_k the force-carrying grain–grain contacts of class k; the
+//! connectivity distribution P(Z) is the share of grains with exactly Z force-carrying grain
+//! neighbours.
+
+use super::body::{Polyhedron, Pose, Quaternion};
+use super::broad::PeriodicCell;
+use super::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
+use super::solver::NlgsParams;
+use crate::error::{GkError, Result};
+use crate::geometry::hull::convex_hull;
+use crate::mesh::TriMesh;
+use crate::meshing::decimate::{decimate, DecimateOptions};
+use rand::Rng;
+
+/// The test's settings (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CompressionOptions {
+    /// Cell section lx × ly (m): seed 000 uses 0.3 × 0.3.
+    pub section: [f64; 2],
+    /// Force on the upper wall (N): 500.
+    pub force: f64,
+    /// Grain–grain friction (seed 000: 0, 0.3, 0.8); walls are frictionless.
+    pub friction: f64,
+    /// Grain density (kg/m³).
+    pub density: f64,
+    /// Upper wall mass (kg); `None`: the mass that the force alone would carry over the
+    /// initial height in `compression_time` (M = F0 T² / 2H0), which sets the pace.
+    pub wall_mass: Option<f64>,
+    pub compression_time: f64,
+    pub dt: f64,
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    /// Largest overlap recovered per step, relative to the mean grain radius.
+    pub max_correction: f64,
+    /// Alert distance relative to the mean grain diameter.
+    pub alert: f64,
+    /// Feature tolerance relative to the bounding radius (see [`SceneParams`]).
+    pub feature_tolerance: f64,
+    /// Equilibrium: K below this and both wall forces within `force_tolerance` × F0.
+    pub kinetic_threshold: f64,
+    pub force_tolerance: f64,
+    /// Give up after this simulated time (s).
+    pub max_time: f64,
+    /// Orientation seed.
+    pub seed: u64,
+}
+
+impl Default for CompressionOptions {
+    fn default() -> Self {
+        CompressionOptions {
+            section: [0.3, 0.3],
+            force: 500.0,
+            friction: 0.3,
+            density: 2700.0,
+            wall_mass: None,
+            compression_time: 0.6,
+            dt: 2e-4,
+            tolerance: 1.666e-5,
+            max_iterations: 400,
+            max_correction: 1e-3,
+            alert: 0.02,
+            feature_tolerance: 1e-3,
+            kinetic_threshold: 1e-5,
+            force_tolerance: 0.02,
+            max_time: 5.0,
+            seed: 1,
+        }
+    }
+}
+
+/// One row of the time series.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample {
+    pub step: u64,
+    pub time: f64,
+    pub solid_fraction: f64,
+    pub z: [f64; 3],
+    pub kinetic_ratio: f64,
+    pub bottom_force: f64,
+    pub top_force: f64,
+    pub height: f64,
+    pub contacts: usize,
+    pub points: usize,
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+impl Sample {
+    pub const CSV_HEADER: &'static str = "step,time,solid_fraction,z1,z2,z3,kinetic_ratio,\
+        bottom_force,top_force,height,contacts,points,nlgs_iterations,nlgs_residual";
+
+    pub fn csv_row(&self) -> String {
+        format!(
+            "{},{:.6},{:.6},{:.4},{:.4},{:.4},{:.6e},{:.4},{:.4},{:.6},{},{},{},{:.3e}",
+            self.step,
+            self.time,
+            self.solid_fraction,
+            self.z[0],
+            self.z[1],
+            self.z[2],
+            self.kinetic_ratio,
+            self.bottom_force,
+            self.top_force,
+            self.height,
+            self.contacts,
+            self.points,
+            self.iterations,
+            self.residual
+        )
+    }
+}
+
+/// Coordination statistics of a packing.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Packing {
+    pub solid_fraction: f64,
+    /// z1, z2, z3 over the non-rattlers.
+    pub z: [f64; 3],
+    pub rattler_fraction: f64,
+    /// P(Z) for Z = 0, 1, 2, … force-carrying grain neighbours.
+    pub connectivity: Vec<f64>,
+}
+
+/// What the run gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompressionResult {
+    pub samples: Vec<Sample>,
+    pub packing: Packing,
+    pub equilibrium: bool,
+    pub steps: u64,
+    pub time: f64,
+    pub mean_diameter: f64,
+    pub grains: usize,
+    /// Bottom and top wall forces averaged over the last [`FORCE_WINDOW`].
+    pub wall_forces: [f64; 2],
+}
+
+/// A grain ready for the test: its convex hull decimated to `faces` (when it has more) and
+/// made convex again (decimation can dent a convex surface slightly).
+pub fn prepare_grain(mesh: &TriMesh, faces: usize) -> Result<TriMesh> {
+    let hull = convex_hull(mesh.vertices())?.mesh;
+    if hull.face_count() <= faces {
+        return Ok(hull);
+    }
+    let d = decimate(&hull, &DecimateOptions::to_faces(faces))?;
+    Ok(convex_hull(d.mesh.vertices())?.mesh)
+}
+
+/// The index of the walls in the scene: bottom then top.
+pub(crate) const BOTTOM: usize = 0;
+pub(crate) const TOP: usize = 1;
+
+/// Seed 000's initial state: bodies (SI units) at rest in random orientations, their
+/// circumscribed spheres on a square lattice over the section, layer after layer from the
+/// bottom wall; the top wall just above the last layer.
+pub fn deposit(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<Scene> {
+    if bodies.is_empty() {
+        return Err(GkError::InvalidArgument("no grains to compress".into()));
+    }
+    let ok = |x: f64| x.is_finite() && x > 0.0;
+    if !(ok(o.section[0])
+        && ok(o.section[1])
+        && ok(o.force)
+        && ok(o.max_time)
+        && ok(o.kinetic_threshold)
+        && ok(o.force_tolerance))
+        || o.wall_mass.is_some_and(|m| !ok(m))
+    {
+        return Err(GkError::InvalidArgument(format!(
+            "compression options out of range: {o:?}"
+        )));
+    }
+    let rmax = bodies.iter().map(|b| b.radius).fold(0.0, f64::max);
+    let spacing = 2.0 * rmax * 1.02;
+    let nx = (o.section[0] / spacing).floor() as usize;
+    let ny = (o.section[1] / spacing).floor() as usize;
+    if nx == 0 || ny == 0 {
+        return Err(GkError::InvalidArgument(format!(
+            "section {:?} m is smaller than one grain's circumscribed sphere ({spacing} m): \
+             are the meshes in mm (use a unit scale)?",
+            o.section
+        )));
+    }
+    let mut rng = crate::random::stream(o.seed, 0);
+    let (dx, dy) = (o.section[0] / nx as f64, o.section[1] / ny as f64);
+    let mut top = 0.0_f64;
+    let grains: Vec<Grain> = bodies
+        .into_iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let (layer, site) = (i / (nx * ny), i % (nx * ny));
+            let z = spacing * (layer as f64 + 0.5);
+            top = top.max(z + 0.5 * spacing);
+            let position = [
+                dx * ((site % nx) as f64 + 0.5),
+                dy * ((site / nx) as f64 + 0.5),
+                z,
+            ];
+            Grain::at_rest(
+                b,
+                Pose {
+                    position,
+                    orientation: random_orientation(&mut rng),
+                },
+            )
+        })
+        .collect();
+    let ct = o.compression_time;
+    if !(ct.is_finite() && ct > 0.0) {
+        return Err(GkError::InvalidArgument(format!(
+            "compression time {ct} must be > 0"
+        )));
+    }
+    let walls = vec![
+        Wall {
+            origin: [0.0; 3],
+            normal: [0.0, 0.0, 1.0],
+            motion: WallMotion::Fixed,
+            velocity: 0.0,
+            friction: 0.0,
+        },
+        Wall {
+            origin: [0.0, 0.0, top],
+            normal: [0.0, 0.0, -1.0],
+            motion: WallMotion::Pushed {
+                mass: o.wall_mass.unwrap_or(o.force * ct * ct / (2.0 * top)),
+                force: o.force,
+            },
+            velocity: 0.0,
+            friction: 0.0,
+        },
+    ];
+    let d = mean_diameter(&grains);
+    let params = SceneParams {
+        solver: NlgsParams {
+            dt: o.dt,
+            theta: 0.5,
+            tolerance: o.tolerance,
+            max_iterations: o.max_iterations,
+            max_correction: o.max_correction * 0.5 * d,
+        },
+        alert: o.alert * d,
+        feature_tolerance: o.feature_tolerance,
+        friction: o.friction,
+        gravity: [0.0; 3],
+    };
+    Scene::new(
+        grains,
+        walls,
+        Some(PeriodicCell {
+            lx: o.section[0],
+            ly: o.section[1],
+        }),
+        params,
+    )
+}
+
+/// A uniformly random rotation (Shoemake's method).
+fn random_orientation(rng: &mut impl Rng) -> Quaternion {
+    let (u1, u2, u3): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
+    let tau = std::f64::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    Quaternion {
+        w: a * (tau * u2).sin(),
+        x: a * (tau * u2).cos(),
+        y: b * (tau * u3).sin(),
+        z: b * (tau * u3).cos(),
+    }
+    .normalized()
+}
+
+/// Mean volume-equivalent diameter (6V/π)^(1/3).
+fn mean_diameter(grains: &[Grain]) -> f64 {
+    let n = grains.len().max(1) as f64;
+    grains
+        .iter()
+        .map(|g| (6.0 * g.body.volume / std::f64::consts::PI).cbrt())
+        .sum::<f64>()
+        / n
+}
+
+/// Whether a point's normal impulse counts as carrying force.
+fn carries(rn: f64, scale: f64) -> bool {
+    rn > 1e-9 * scale
+}
+
+/// The packing statistics of a scene of the compression test.
+pub fn packing(scene: &Scene) -> Packing {
+    let n = scene.grains.len();
+    let height = scene.walls[TOP].origin[2] - scene.walls[BOTTOM].origin[2];
+    let volume: f64 = scene.grains.iter().map(|g| g.body.volume).sum();
+    let section = scene.cell.map_or(1.0, |c| c.lx * c.ly);
+    let scale = match scene.walls[TOP].motion {
+        WallMotion::Pushed { force, .. } => force * scene.params.solver.dt,
+        WallMotion::Fixed => 1.0,
+    };
+    let mut contacts = vec![0usize; n];
+    let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut counts = [0usize; 3];
+    for c in scene.contacts() {
+        let k = c.normal_impulses().filter(|&r| carries(r, scale)).count();
+        if k == 0 {
+            continue;
+        }
+        match (c.a, c.b) {
+            (Entity::Grain(a), Entity::Grain(b)) => {
+                contacts[a] += 1;
+                contacts[b] += 1;
+                counts[k.min(3) - 1] += 1;
+                if !neighbours[a].contains(&b) {
+                    neighbours[a].push(b);
+                    neighbours[b].push(a);
+                }
+            }
+            (Entity::Wall(_), Entity::Grain(b)) => contacts[b] += 1,
+            _ => {}
+        }
+    }
+    let rattlers = contacts.iter().filter(|&&c| c < 2).count();
+    let active = (n - rattlers).max(1) as f64;
+    let zmax = neighbours.iter().map(Vec::len).max().unwrap_or(0);
+    let mut connectivity = vec![0.0; zmax + 1];
+    for nb in &neighbours {
+        connectivity[nb.len()] += 1.0 / n.max(1) as f64;
+    }
+    Packing {
+        solid_fraction: volume / (section * height),
+        z: counts.map(|c| 2.0 * c as f64 / active),
+        rattler_fraction: rattlers as f64 / n.max(1) as f64,
+        connectivity,
+    }
+}
+
+/// The state of the run as a time-series row.
+pub fn sample(scene: &Scene, o: &CompressionOptions, report: &super::scene::StepReport) -> Sample {
+    let p = packing(scene);
+    let f = scene.wall_forces();
+    let d = mean_diameter(&scene.grains);
+    let sigma = o.force / (o.section[0] * o.section[1]);
+    let ec = scene.kinetic_energy() / scene.grains.len() as f64;
+    Sample {
+        step: scene.steps,
+        time: scene.time,
+        solid_fraction: p.solid_fraction,
+        z: p.z,
+        kinetic_ratio: ec / (sigma * d * d * d),
+        bottom_force: f[BOTTOM],
+        top_force: f[TOP],
+        height: scene.walls[TOP].origin[2] - scene.walls[BOTTOM].origin[2],
+        contacts: report.contacts,
+        points: report.points,
+        iterations: report.nlgs.iterations,
+        residual: report.nlgs.residual,
+    }
+}
+
+/// The time over which wall forces are averaged for the equilibrium test (s).
+pub(crate) const FORCE_WINDOW: f64 = 0.02;
+
+/// Run the compression to equilibrium (or `max_time`), calling `each` after every step (for
+/// progress, CSV rows and snapshots). A time series row is kept every `every` steps.
+pub fn run(
+    scene: &mut Scene,
+    o: &CompressionOptions,
+    every: u64,
+    mut each: impl FnMut(&Scene, &Sample) -> Result<()>,
+) -> Result<CompressionResult> {
+    let mut samples = Vec::new();
+    let mut equilibrium = false;
+    let every = every.max(1);
+    // Wall forces averaged over a window: NLGS stopped by its iteration cap leaves them
+    // noisy step to step.
+    let window = (FORCE_WINDOW / o.dt).ceil().max(1.0) as usize;
+    let mut recent: std::collections::VecDeque<(f64, f64)> = Default::default();
+    let mut averaged = [0.0; 2];
+    while scene.time < o.max_time {
+        let report = scene.step()?;
+        let s = sample(scene, o, &report);
+        if scene.steps % every == 0 {
+            samples.push(s);
+        }
+        each(scene, &s)?;
+        recent.push_back((s.bottom_force, s.top_force));
+        if recent.len() > window {
+            recent.pop_front();
+        }
+        let m = recent.len() as f64;
+        let bottom = recent.iter().map(|f| f.0).sum::<f64>() / m;
+        let top = recent.iter().map(|f| f.1).sum::<f64>() / m;
+        averaged = [bottom, top];
+        let tol = o.force_tolerance * o.force;
+        if recent.len() == window
+            && s.kinetic_ratio < o.kinetic_threshold
+            && (bottom - o.force).abs() < tol
+            && (top - o.force).abs() < tol
+        {
+            equilibrium = true;
+            if scene.steps % every != 0 {
+                samples.push(s);
+            }
+            break;
+        }
+    }
+    Ok(CompressionResult {
+        samples,
+        packing: packing(scene),
+        equilibrium,
+        steps: scene.steps,
+        time: scene.time,
+        mean_diameter: mean_diameter(&scene.grains),
+        grains: scene.grains.len(),
+        wall_forces: averaged,
+    })
+}
+
+/// The grains of a scene as one legacy VTK polydata file (ParaView), each grain's triangles
+/// with a `grain` cell field, in world coordinates.
+pub fn write_vtk(scene: &Scene, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let nv: usize = scene.grains.iter().map(|g| g.body.vertices.len()).sum();
+    let nf: usize = scene.grains.iter().map(|g| g.body.faces.len()).sum();
+    writeln!(w, "# vtk DataFile Version 3.0")?;
+    writeln!(w, "grainkit DEM t = {}", scene.time)?;
+    writeln!(w, "ASCII\nDATASET POLYDATA\nPOINTS {nv} double")?;
+    for g in &scene.grains {
+        for p in g.body.world_vertices(&g.pose) {
+            writeln!(w, "{} {} {}", p[0], p[1], p[2])?;
+        }
+    }
+    writeln!(w, "POLYGONS {nf} {}", 4 * nf)?;
+    let mut base = 0;
+    for g in &scene.grains {
+        for f in &g.body.faces {
+            writeln!(
+                w,
+                "3 {} {} {}",
+                base + f[0] as usize,
+                base + f[1] as usize,
+                base + f[2] as usize
+            )?;
+        }
+        base += g.body.vertices.len();
+    }
+    writeln!(
+        w,
+        "CELL_DATA {nf}\nSCALARS grain int 1\nLOOKUP_TABLE default"
+    )?;
+    for (i, g) in scene.grains.iter().enumerate() {
+        for _ in &g.body.faces {
+            writeln!(w, "{i}")?;
+        }
+    }
+    Ok(())
+}

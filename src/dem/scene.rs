@@ -1,0 +1,586 @@
+//! A DEM scene: rigid convex grains, planar walls (fixed, or on rails along their normal under
+//! an imposed force), an optional cell periodic in x and y, and the time step that ties the
+//! broad phase, the narrow phase (both parallel over pairs with rayon, collected in a fixed
+//! order) and the NSCD solver ([`super::solver`]) together.
+//!
+//! Each contact point carries its own gap; impulses are warm-started from the previous step's
+//! at the nearest point of the same pair. Positions follow the θ-scheme,
+//! x⁺ = x⁻ + h(θ v⁺ + (1−θ) v⁻), orientations the exponential map of the θ angular velocity.
+
+use super::body::{Polyhedron, Pose, Quaternion};
+use super::broad::{candidate_pairs, PeriodicCell};
+use super::contact::{contact_plane_with, contact_with, Contact, ContactClass, Placed};
+use super::solver::{local_frame, solve, ContactPoint, Dof, NlgsParams, NlgsReport};
+use crate::error::{GkError, Result};
+use crate::geometry::vector::{add, dot, norm, normalize, scale, sub};
+use crate::mesh::Point3;
+use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+/// A contact's bodies and periodic image (cell periods), for warm starts.
+type PairKey = (Entity, Entity, [i64; 2]);
+
+/// A grain: its body and its state.
+#[derive(Clone, Debug)]
+pub struct Grain {
+    pub body: Polyhedron,
+    pub pose: Pose,
+    pub velocity: Point3,
+    /// Angular velocity (world frame).
+    pub spin: Point3,
+}
+
+impl Grain {
+    pub fn at_rest(body: Polyhedron, pose: Pose) -> Self {
+        Grain {
+            body,
+            pose,
+            velocity: [0.0; 3],
+            spin: [0.0; 3],
+        }
+    }
+
+    pub fn kinetic_energy(&self) -> f64 {
+        let b = &self.body;
+        let w = self.pose.orientation.conjugate().rotate(self.spin);
+        0.5 * b.mass * dot(self.velocity, self.velocity)
+            + 0.5
+                * (b.inertia[0] * w[0] * w[0]
+                    + b.inertia[1] * w[1] * w[1]
+                    + b.inertia[2] * w[2] * w[2])
+    }
+}
+
+/// How a wall moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallMotion {
+    Fixed,
+    /// On rails along its normal, with a mass and a constant force along its normal (> 0
+    /// pushes towards the grains).
+    Pushed {
+        mass: f64,
+        force: f64,
+    },
+}
+
+/// A plane through `origin` with unit `normal` pointing into the grains' side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wall {
+    pub origin: Point3,
+    pub normal: Point3,
+    pub motion: WallMotion,
+    /// Velocity along the normal.
+    pub velocity: f64,
+    /// Friction coefficient of grain–wall contacts.
+    pub friction: f64,
+}
+
+/// What a step needs besides the bodies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneParams {
+    pub solver: NlgsParams,
+    /// Contacts are detected up to this gap.
+    pub alert: f64,
+    /// Vertices within this fraction of the larger bounding radius of a support plane belong
+    /// to the touching feature.
+    pub feature_tolerance: f64,
+    /// Grain–grain friction coefficient.
+    pub friction: f64,
+    pub gravity: Point3,
+}
+
+/// Which body: grain index or wall index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Entity {
+    Grain(usize),
+    Wall(usize),
+}
+
+/// A contact of the last step with its solved impulses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactRecord {
+    pub a: Entity,
+    pub b: Entity,
+    /// Periodic shift applied to B (grain pairs across the boundary).
+    pub shift: Point3,
+    pub normal: Point3,
+    pub points: Vec<Point3>,
+    pub gaps: Vec<f64>,
+    /// Impulse on B at each point in the world frame (−impulse on A).
+    pub impulses: Vec<Point3>,
+    /// LMGC90's class of the detected contact (its detected points).
+    pub class: ContactClass,
+}
+
+impl ContactRecord {
+    /// The normal impulse at each point.
+    pub fn normal_impulses(&self) -> impl Iterator<Item = f64> + '_ {
+        self.impulses.iter().map(|p| dot(*p, self.normal))
+    }
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepReport {
+    pub time: f64,
+    pub contacts: usize,
+    pub points: usize,
+    pub nlgs: NlgsReport,
+}
+
+/// A scene and its clock.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub grains: Vec<Grain>,
+    pub walls: Vec<Wall>,
+    pub cell: Option<PeriodicCell>,
+    pub params: SceneParams,
+    pub time: f64,
+    pub steps: u64,
+    contacts: Vec<ContactRecord>,
+}
+
+impl Scene {
+    /// A scene, its parameters checked.
+    pub fn new(
+        grains: Vec<Grain>,
+        walls: Vec<Wall>,
+        cell: Option<PeriodicCell>,
+        params: SceneParams,
+    ) -> Result<Self> {
+        let s = &params.solver;
+        let finite = |x: f64| x.is_finite();
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        let non_negative = |x: f64| x.is_finite() && x >= 0.0;
+        let valid = positive(s.dt)
+            && s.theta > 0.0
+            && s.theta <= 1.0
+            && positive(s.tolerance)
+            && s.max_iterations > 0
+            && non_negative(s.max_correction)
+            && non_negative(params.alert)
+            && non_negative(params.feature_tolerance)
+            && non_negative(params.friction)
+            && params.gravity.iter().all(|g| g.is_finite());
+        if !valid {
+            return Err(GkError::InvalidArgument(format!(
+                "scene parameters out of range: {params:?} (dt > 0, 0 < θ ≤ 1, tolerance > 0, \
+                 iterations ≥ 1, alert, feature tolerance and friction ≥ 0)"
+            )));
+        }
+        for (i, w) in walls.iter().enumerate() {
+            let ok_motion = match w.motion {
+                WallMotion::Fixed => true,
+                WallMotion::Pushed { mass, force } => finite(mass) && mass > 0.0 && finite(force),
+            };
+            if !(norm(w.normal) > 0.0
+                && w.origin.iter().chain(&w.normal).all(|x| x.is_finite())
+                && ok_motion
+                && finite(w.velocity)
+                && finite(w.friction)
+                && w.friction >= 0.0)
+            {
+                return Err(GkError::InvalidArgument(format!(
+                    "wall {i} is invalid: {w:?}"
+                )));
+            }
+        }
+        let walls = walls
+            .into_iter()
+            .map(|w| Wall {
+                normal: normalize(w.normal),
+                ..w
+            })
+            .collect();
+        for (i, g) in grains.iter().enumerate() {
+            let q = g.pose.orientation;
+            if !g
+                .pose
+                .position
+                .iter()
+                .chain(&g.velocity)
+                .chain(&g.spin)
+                .chain(&[q.w, q.x, q.y, q.z])
+                .all(|x| x.is_finite())
+            {
+                return Err(GkError::InvalidArgument(format!(
+                    "grain {i} has a non-finite state"
+                )));
+            }
+        }
+        let mut scene = Scene {
+            grains,
+            walls,
+            cell,
+            params,
+            time: 0.0,
+            steps: 0,
+            contacts: Vec::new(),
+        };
+        for g in &mut scene.grains {
+            g.pose.orientation = g.pose.orientation.normalized();
+        }
+        scene.wrap();
+        // Fails early on a cell too small for the grains.
+        scene.detect()?;
+        Ok(scene)
+    }
+
+    /// The contacts of the last step (detected at its beginning) with their impulses.
+    pub fn contacts(&self) -> &[ContactRecord] {
+        &self.contacts
+    }
+
+    /// Total kinetic energy of the grains.
+    pub fn kinetic_energy(&self) -> f64 {
+        self.grains.iter().map(Grain::kinetic_energy).sum()
+    }
+
+    /// Force on each wall from the grains over the last step (along its normal, > 0 when the
+    /// grains push on it).
+    pub fn wall_forces(&self) -> Vec<f64> {
+        let mut f = vec![0.0; self.walls.len()];
+        for c in &self.contacts {
+            if let Entity::Wall(k) = c.a {
+                f[k] += c.normal_impulses().sum::<f64>() / self.params.solver.dt;
+            }
+        }
+        f
+    }
+
+    /// Periodic positions back into the cell.
+    fn wrap(&mut self) {
+        if let Some(c) = self.cell {
+            for g in &mut self.grains {
+                let p = &mut g.pose.position;
+                p[0] = p[0].rem_euclid(c.lx);
+                p[1] = p[1].rem_euclid(c.ly);
+            }
+        }
+    }
+
+    /// The contacts within the alert distance, in a fixed order (grain pairs by index, then
+    /// walls by grain).
+    fn detect(&self) -> Result<Vec<(Entity, Entity, Point3, Contact)>> {
+        let mut p = self.params;
+        p.alert = self.effective_alert();
+        let p = &p;
+        let placed: Vec<Placed> = self
+            .grains
+            .par_iter()
+            .map(|g| Placed::new(&g.body, &g.pose))
+            .collect();
+        let centers: Vec<Point3> = placed.iter().map(|g| g.center).collect();
+        let radii: Vec<f64> = placed.iter().map(|g| g.radius).collect();
+        let pairs = candidate_pairs(&centers, &radii, self.cell, p.alert)?;
+        let mut found: Vec<(Entity, Entity, Point3, Contact)> = pairs
+            .par_iter()
+            .filter_map(|pair| {
+                let a = &placed[pair.a];
+                let tol = p.feature_tolerance * a.radius.max(placed[pair.b].radius);
+                let c = if pair.shift == [0.0; 3] {
+                    contact_with(a, &placed[pair.b], p.alert, tol)
+                } else {
+                    contact_with(a, &placed[pair.b].translated(pair.shift), p.alert, tol)
+                };
+                c.map(|c| (Entity::Grain(pair.a), Entity::Grain(pair.b), pair.shift, c))
+            })
+            .collect();
+        let walls: Vec<(Entity, Entity, Point3, Contact)> = placed
+            .par_iter()
+            .enumerate()
+            .flat_map_iter(|(i, g)| {
+                self.walls.iter().enumerate().filter_map(move |(k, w)| {
+                    if dot(sub(g.center, w.origin), w.normal) - g.radius > p.alert {
+                        return None;
+                    }
+                    contact_plane_with(
+                        w.origin,
+                        w.normal,
+                        g,
+                        p.alert,
+                        p.feature_tolerance * g.radius,
+                    )
+                    .map(|c| {
+                        (
+                            Entity::Wall(k),
+                            Entity::Grain(i),
+                            [0.0; 3],
+                            with_near_vertices(c, w, g, p.alert),
+                        )
+                    })
+                })
+            })
+            .collect();
+        found.extend(walls);
+        Ok(found)
+    }
+
+    /// The alert distance, widened to twice the largest distance a body's surface can travel
+    /// in one step, so no contact is first seen already interpenetrating.
+    pub fn effective_alert(&self) -> f64 {
+        let h = self.params.solver.dt;
+        let grain = self
+            .grains
+            .iter()
+            .map(|g| norm(g.velocity) + norm(g.spin) * g.body.radius)
+            .fold(0.0, f64::max);
+        let wall = self
+            .walls
+            .iter()
+            .map(|w| w.velocity.abs())
+            .fold(0.0, f64::max);
+        let wide = self.params.alert.max(2.0 * h * (2.0 * grain + wall));
+        // No wider than the periodic images allow (the broad phase's condition).
+        match self.cell {
+            Some(c) => {
+                let rmax = self
+                    .grains
+                    .iter()
+                    .map(|g| g.body.radius)
+                    .fold(0.0, f64::max);
+                let room = 0.999 * (0.5 * c.lx.min(c.ly) - 2.0 * rmax);
+                wide.min(room.max(self.params.alert))
+            }
+            None => wide,
+        }
+    }
+
+    /// The index of an entity among the solver's bodies: grains, then walls.
+    fn dof_index(&self, e: Entity) -> usize {
+        match e {
+            Entity::Grain(i) => i,
+            Entity::Wall(k) => self.grains.len() + k,
+        }
+    }
+
+    /// Position of an entity's reference point (walls: their origin), B's shifted.
+    fn reference(&self, e: Entity, shift: Point3) -> Point3 {
+        match e {
+            Entity::Grain(i) => add(self.grains[i].pose.position, shift),
+            Entity::Wall(k) => self.walls[k].origin,
+        }
+    }
+
+    /// Advance one time step.
+    pub fn step(&mut self) -> Result<StepReport> {
+        let p = self.params;
+        let h = p.solver.dt;
+        let theta = p.solver.theta;
+        let found = self.detect()?;
+        // Bodies at the beginning of the step.
+        let mut dofs: Vec<Dof> = self
+            .grains
+            .iter()
+            .map(|g| {
+                let r = rotation(g.pose.orientation);
+                let b = &g.body;
+                let inv_i = Matrix3::from_diagonal(&Vector3::new(
+                    1.0 / b.inertia[0],
+                    1.0 / b.inertia[1],
+                    1.0 / b.inertia[2],
+                ));
+                Dof {
+                    inv_mass: Matrix3::identity() / b.mass,
+                    inv_inertia: r * inv_i * r.transpose(),
+                    v: Vector3::from(g.velocity),
+                    w: Vector3::from(g.spin),
+                }
+            })
+            .collect();
+        dofs.extend(self.walls.iter().map(|w| {
+            let n = Vector3::from(w.normal);
+            let inv_mass = match w.motion {
+                WallMotion::Fixed => Matrix3::zeros(),
+                WallMotion::Pushed { mass, .. } => n * n.transpose() / mass,
+            };
+            Dof {
+                inv_mass,
+                inv_inertia: Matrix3::zeros(),
+                v: n * w.velocity,
+                w: Vector3::zeros(),
+            }
+        }));
+        let begin: Vec<Dof> = dofs.clone();
+        // Warm starts from the last step: pair key → (point, world impulse).
+        let mut previous: HashMap<PairKey, Vec<(Point3, Point3)>> = HashMap::new();
+        for c in &self.contacts {
+            previous.insert(
+                (c.a, c.b, self.shift_key(c.shift)),
+                c.points
+                    .iter()
+                    .copied()
+                    .zip(c.impulses.iter().copied())
+                    .collect(),
+            );
+        }
+        let mut points = Vec::new();
+        let mut owner = Vec::new();
+        for (ci, (ea, eb, shift, c)) in found.iter().enumerate() {
+            let (ia, ib) = (self.dof_index(*ea), self.dof_index(*eb));
+            let (xa, xb) = (self.reference(*ea, [0.0; 3]), self.reference(*eb, *shift));
+            let n = Vector3::from(c.normal);
+            let frame = local_frame(n);
+            let friction = match ea {
+                Entity::Wall(k) => self.walls[*k].friction,
+                Entity::Grain(_) => p.friction,
+            };
+            let old = previous.get(&(*ea, *eb, self.shift_key(*shift)));
+            let reach = 0.1 * self.radius_of(*eb);
+            for (x, &gap) in c.points.iter().zip(&c.gaps) {
+                let ra = Vector3::from(sub(*x, xa));
+                let rb = Vector3::from(sub(*x, xb));
+                let un = n.dot(&(begin[ib].velocity_at(&rb) - begin[ia].velocity_at(&ra)));
+                let r = old
+                    .and_then(|o| {
+                        o.iter()
+                            .map(|(q, imp)| (norm(sub(*q, *x)), *imp))
+                            .filter(|(d, _)| *d <= reach)
+                            .min_by(|a, b| a.0.total_cmp(&b.0))
+                    })
+                    .map(|(_, imp)| {
+                        let mut r = frame * Vector3::from(imp);
+                        r.z = r.z.max(0.0);
+                        r
+                    })
+                    .unwrap_or_else(Vector3::zeros);
+                points.push(ContactPoint {
+                    a: ia,
+                    b: ib,
+                    ra,
+                    rb,
+                    frame,
+                    gap,
+                    un_begin: un,
+                    friction,
+                    group: ci,
+                    r,
+                });
+                owner.push(ci);
+            }
+        }
+        // Free velocities: gravity on grains, gyroscopic torque, wall forces.
+        let g = Vector3::from(p.gravity);
+        for (i, gr) in self.grains.iter().enumerate() {
+            let d = &mut dofs[i];
+            let r = rotation(gr.pose.orientation);
+            let b = &gr.body;
+            let inertia = r
+                * Matrix3::from_diagonal(&Vector3::new(b.inertia[0], b.inertia[1], b.inertia[2]))
+                * r.transpose();
+            let gyro = -d.w.cross(&(inertia * d.w));
+            d.v += h * g;
+            d.w += h * (d.inv_inertia * gyro);
+        }
+        for (k, w) in self.walls.iter().enumerate() {
+            if let WallMotion::Pushed { mass, force } = w.motion {
+                dofs[self.grains.len() + k].v += Vector3::from(w.normal) * (h * force / mass);
+            }
+        }
+        let report = solve(&mut dofs, &mut points, &p.solver);
+        // Records for statistics and the next warm start.
+        let mut records: Vec<ContactRecord> = found
+            .iter()
+            .map(|(a, b, shift, c)| ContactRecord {
+                a: *a,
+                b: *b,
+                shift: *shift,
+                normal: c.normal,
+                points: c.points.clone(),
+                gaps: c.gaps.clone(),
+                impulses: Vec::with_capacity(c.points.len()),
+                class: c.class,
+            })
+            .collect();
+        for (pt, &ci) in points.iter().zip(&owner) {
+            let imp = pt.frame.transpose() * pt.r;
+            records[ci].impulses.push([imp.x, imp.y, imp.z]);
+        }
+        // θ-scheme positions.
+        for (i, gr) in self.grains.iter_mut().enumerate() {
+            let (v0, w0) = (begin[i].v, begin[i].w);
+            let (v1, w1) = (dofs[i].v, dofs[i].w);
+            let vt = v1 * theta + v0 * (1.0 - theta);
+            let wt = w1 * theta + w0 * (1.0 - theta);
+            gr.pose.position = add(gr.pose.position, [h * vt.x, h * vt.y, h * vt.z]);
+            let angle = wt.norm() * h;
+            if angle > 0.0 {
+                let dq = Quaternion::from_axis_angle([wt.x, wt.y, wt.z], angle);
+                gr.pose.orientation = dq.then_after(gr.pose.orientation).normalized();
+            }
+            gr.velocity = [v1.x, v1.y, v1.z];
+            gr.spin = [w1.x, w1.y, w1.z];
+        }
+        let n = self.grains.len();
+        for (k, w) in self.walls.iter_mut().enumerate() {
+            let nrm = Vector3::from(w.normal);
+            let u1 = dofs[n + k].v.dot(&nrm);
+            let s = h * (theta * u1 + (1.0 - theta) * w.velocity);
+            w.origin = add(w.origin, scale(w.normal, s));
+            w.velocity = u1;
+        }
+        self.wrap();
+        self.contacts = records;
+        self.time += h;
+        self.steps += 1;
+        if self.grains.iter().any(|g| {
+            !g.pose
+                .position
+                .iter()
+                .chain(&g.velocity)
+                .all(|x| x.is_finite())
+        }) {
+            return Err(GkError::Numerical(format!(
+                "the state became non-finite at step {} (time step too large?)",
+                self.steps
+            )));
+        }
+        Ok(StepReport {
+            time: self.time,
+            contacts: self.contacts.len(),
+            points: points.len(),
+            nlgs: report,
+        })
+    }
+
+    fn shift_key(&self, s: Point3) -> [i64; 2] {
+        match self.cell {
+            Some(c) => [(s[0] / c.lx).round() as i64, (s[1] / c.ly).round() as i64],
+            None => [0, 0],
+        }
+    }
+
+    fn radius_of(&self, e: Entity) -> f64 {
+        match e {
+            Entity::Grain(i) => self.grains[i].body.radius,
+            Entity::Wall(_) => f64::INFINITY,
+        }
+    }
+}
+
+/// A wall contact with every vertex within the alert distance of the plane as a point of its
+/// own (beyond the touching feature), so a spinning grain's next vertex is held before it
+/// crosses the wall rather than one step late.
+fn with_near_vertices(mut c: Contact, w: &Wall, g: &Placed, alert: f64) -> Contact {
+    let h = dot(w.origin, w.normal);
+    for &v in &g.vertices {
+        let gap = dot(v, w.normal) - h;
+        if gap <= alert
+            && !c
+                .points
+                .iter()
+                .any(|&q| norm(sub(q, v)) < 1e-9 * g.radius + 0.5 * gap.abs())
+        {
+            c.points.push(sub(v, scale(w.normal, 0.5 * gap)));
+            c.gaps.push(gap);
+        }
+    }
+    c
+}
+
+/// The rotation matrix of a unit quaternion (columns: the rotated axes).
+fn rotation(q: Quaternion) -> Matrix3<f64> {
+    let c = |e: Point3| Vector3::from(q.rotate(e));
+    Matrix3::from_columns(&[c([1.0, 0.0, 0.0]), c([0.0, 1.0, 0.0]), c([0.0, 0.0, 1.0])])
+}

@@ -1,0 +1,295 @@
+//! Non-Smooth Contact Dynamics (Moreau 1988, Jean 1999), as LMGC90 runs it: the θ-scheme
+//! (Moreau–Jean) over one time step, and a non-linear Gauss–Seidel (NLGS) over the contact
+//! points, each with its local frame (t, s, n), on Signorini's condition and Coulomb's law
+//! written in impulses and velocities.
+//!
+//! For a step h the velocities are v⁺ = v_free + M⁻¹ Hr, with v_free = v⁻ + h M⁻¹ F (the
+//! caller's). At a contact point the relative velocity u = vel_B − vel_A in the local frame is
+//! u = u_free + Σ W_αβ r_β. The gap at the end of the step, g⁺ = g + h((1−θ) u_n⁻ + θ u_n⁺),
+//! must not be negative: with the predicted gap g_p = g + h(1−θ) u_n⁻ and
+//! ũ_n = u_n⁺ + max(g_p, −δ)/(hθ), Signorini reads ũ_n ≥ 0, r_n ≥ 0, ũ_n r_n = 0. Contacts
+//! open now but closing within the step are caught, a rest contact stays at its gap without
+//! drift, and an overlap (the θ-scheme's h(1−θ)|u_n⁻| at an impact) is recovered by at most δ
+//! per step: δ = 0 is LMGC90's inelastic quasi-shock law IQS_CLB (overlaps kept from
+//! growing, never pushed apart, but repeated impacts pile them up), δ > 0 its gap-based
+//! GAP_SGR_CLB with the push-out speed bounded (no restitution either way); and
+//! Coulomb ‖r_t‖ ≤ μ r_n, sliding against u_t⁺. NLGS visits the points in order, solving each
+//! one's 3 × 3 local problem with the others frozen, until the relative change of the
+//! impulses over a sweep falls below a tolerance or an iteration cap is hit. The sweep is
+//! sequential and in a fixed order: results do not depend on the thread count.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// The mechanical state one contact point needs of a body (a grain, or a wall that only
+/// translates along its normal, or a fixed wall with zero inverse masses).
+#[derive(Clone, Copy, Debug)]
+pub struct Dof {
+    /// Inverse translational mass (m⁻¹ I for a grain, n nᵀ / m for a wall on rails).
+    pub inv_mass: Matrix3<f64>,
+    /// Inverse inertia tensor in the world frame (R I⁻¹ Rᵀ; zero for walls).
+    pub inv_inertia: Matrix3<f64>,
+    /// Velocity of the reference point and angular velocity (world frame).
+    pub v: Vector3<f64>,
+    pub w: Vector3<f64>,
+}
+
+impl Dof {
+    /// Velocity of the material point at lever arm `r` from the reference point.
+    pub fn velocity_at(&self, r: &Vector3<f64>) -> Vector3<f64> {
+        self.v + self.w.cross(r)
+    }
+
+    /// Apply the impulse `p` at lever arm `r`.
+    fn push(&mut self, p: &Vector3<f64>, r: &Vector3<f64>) {
+        self.v += self.inv_mass * p;
+        self.w += self.inv_inertia * r.cross(p);
+    }
+
+    /// The point compliance K(r): velocity change at r per unit impulse at r.
+    fn compliance(&self, r: &Vector3<f64>) -> Matrix3<f64> {
+        let rx = r.cross_matrix();
+        self.inv_mass - rx * self.inv_inertia * rx
+    }
+}
+
+/// One contact point between bodies `a` and `b` (indices into the `Dof` slice), its impulse
+/// `r` on B (−r on A) in the local frame (t, s, n) as output and warm start.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactPoint {
+    pub a: usize,
+    pub b: usize,
+    /// Lever arms from each body's reference point to the contact point.
+    pub ra: Vector3<f64>,
+    pub rb: Vector3<f64>,
+    /// Rows t, s, n: two tangents and the unit normal from A to B.
+    pub frame: Matrix3<f64>,
+    /// Gap at the beginning of the step and the normal relative velocity then (u_n⁻).
+    pub gap: f64,
+    pub un_begin: f64,
+    pub friction: f64,
+    /// The contact (body pair) the point belongs to: convergence is measured on each
+    /// contact's resultant, which is unique where the split between its points is not.
+    pub group: usize,
+    /// Local impulse (r_t, r_s, r_n) over the step.
+    pub r: Vector3<f64>,
+}
+
+/// NLGS settings: LMGC90's reference example uses θ = 0.5, a tolerance 1.666e-5 and 400
+/// iterations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NlgsParams {
+    pub dt: f64,
+    pub theta: f64,
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    /// Largest overlap recovered per step (δ above, a length; 0: IQS).
+    pub max_correction: f64,
+}
+
+impl Default for NlgsParams {
+    fn default() -> Self {
+        NlgsParams {
+            dt: 1e-3,
+            theta: 0.5,
+            tolerance: 1.666e-5,
+            max_iterations: 400,
+            max_correction: 0.0,
+        }
+    }
+}
+
+/// How a solve went.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NlgsReport {
+    pub iterations: usize,
+    /// Relative change of the contacts' resultant impulses over the last sweep,
+    /// Σ‖ΔR‖ / Σ‖R‖.
+    pub residual: f64,
+    pub converged: bool,
+}
+
+/// A frame (rows t, s, n) for the unit normal `n`.
+pub fn local_frame(n: Vector3<f64>) -> Matrix3<f64> {
+    let (t, s) = crate::geometry::vector::plane_basis([n.x, n.y, n.z]);
+    Matrix3::from_rows(&[
+        Vector3::from(t).transpose(),
+        Vector3::from(s).transpose(),
+        n.transpose(),
+    ])
+}
+
+/// Solve the contact impulses of one step. On entry `dofs` hold the free velocities and
+/// `points` their warm-start impulses; on return the velocities are v⁺ and the impulses
+/// satisfy the contact laws to the tolerance.
+pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> NlgsReport {
+    let h = p.dt;
+    // Delassus blocks and the gap terms.
+    let mut w_loc = Vec::with_capacity(points.len());
+    let mut offset = Vec::with_capacity(points.len());
+    for c in points.iter_mut() {
+        let k = dofs[c.a].compliance(&c.ra) + dofs[c.b].compliance(&c.rb);
+        w_loc.push(c.frame * k * c.frame.transpose());
+        // An overlap is recovered by at most `max_correction` per step.
+        let predicted = c.gap + h * (1.0 - p.theta) * c.un_begin;
+        offset.push(predicted.max(-p.max_correction) / (h * p.theta));
+        if !(c.r.iter().all(|x| x.is_finite()) && c.r.z >= 0.0) {
+            c.r = Vector3::zeros();
+        }
+        // Warm start: the previous step's impulses applied once.
+        let imp = c.frame.transpose() * c.r;
+        dofs[c.b].push(&imp, &c.rb);
+        dofs[c.a].push(&-imp, &c.ra);
+    }
+    let mut report = NlgsReport::default();
+    if points.is_empty() {
+        report.converged = true;
+        return report;
+    }
+    let groups = points.iter().map(|c| c.group + 1).max().unwrap_or(0);
+    let mut delta = vec![Vector3::zeros(); groups];
+    let mut resultant = vec![Vector3::zeros(); groups];
+    for it in 1..=p.max_iterations.max(1) {
+        delta.iter_mut().for_each(|d| *d = Vector3::zeros());
+        resultant.iter_mut().for_each(|d| *d = Vector3::zeros());
+        for (i, c) in points.iter_mut().enumerate() {
+            let u = c.frame * (dofs[c.b].velocity_at(&c.rb) - dofs[c.a].velocity_at(&c.ra));
+            let w = &w_loc[i];
+            let mut q = u - w * c.r;
+            q.z += offset[i];
+            let r = local_solve(w, &q, c.friction, &c.r);
+            let dr = r - c.r;
+            if dr != Vector3::zeros() {
+                let imp = c.frame.transpose() * dr;
+                dofs[c.b].push(&imp, &c.rb);
+                dofs[c.a].push(&-imp, &c.ra);
+                c.r = r;
+                delta[c.group] += imp;
+            }
+            resultant[c.group] += c.frame.transpose() * r;
+        }
+        let change: f64 = delta.iter().map(|d| d.norm()).sum();
+        let total: f64 = resultant.iter().map(|d| d.norm()).sum();
+        report.iterations = it;
+        report.residual = if total > 0.0 { change / total } else { 0.0 };
+        if report.residual <= p.tolerance {
+            report.converged = true;
+            break;
+        }
+    }
+    report
+}
+
+/// The impulse of one contact point given q, its local velocity without its own impulse
+/// (the gap term added to q_n), so that u = q + W r: separation (r = 0 when q_n ≥ 0), stick
+/// (r = −W⁻¹ q inside the cone) or slip (r_t = −μ r_n û_t, solved by a fixed point with the
+/// tangential block split at its mean diagonal).
+fn local_solve(w: &Matrix3<f64>, q: &Vector3<f64>, mu: f64, start: &Vector3<f64>) -> Vector3<f64> {
+    if q.z >= 0.0 {
+        return Vector3::zeros();
+    }
+    if mu <= 0.0 {
+        return Vector3::new(0.0, 0.0, -q.z / w[(2, 2)]);
+    }
+    if let Some(inv) = w.try_inverse() {
+        let r = -(inv * q);
+        if r.z > 0.0 && r.x.hypot(r.y) <= mu * r.z {
+            return r;
+        }
+    }
+    let wt = 0.5 * (w[(0, 0)] + w[(1, 1)]);
+    let mut r = *start;
+    r.z = r.z.max(0.0);
+    for _ in 0..50 {
+        let rn = (-(q.z + w[(2, 0)] * r.x + w[(2, 1)] * r.y) / w[(2, 2)]).max(0.0);
+        let ut_x = q.x + w[(0, 2)] * rn + (w[(0, 0)] - wt) * r.x + w[(0, 1)] * r.y;
+        let ut_y = q.y + w[(1, 2)] * rn + w[(1, 0)] * r.x + (w[(1, 1)] - wt) * r.y;
+        let (mut tx, mut ty) = (-ut_x / wt, -ut_y / wt);
+        let len = tx.hypot(ty);
+        if len > mu * rn {
+            let f = mu * rn / len;
+            tx *= f;
+            ty *= f;
+        }
+        let next = Vector3::new(tx, ty, rn);
+        let done = (next - r).norm() <= 1e-14 * next.norm();
+        r = next;
+        if done {
+            break;
+        }
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ball(m: f64, v: Vector3<f64>) -> Dof {
+        Dof {
+            inv_mass: Matrix3::identity() / m,
+            inv_inertia: Matrix3::zeros(),
+            v,
+            w: Vector3::zeros(),
+        }
+    }
+
+    fn fixed() -> Dof {
+        Dof {
+            inv_mass: Matrix3::zeros(),
+            inv_inertia: Matrix3::zeros(),
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+        }
+    }
+
+    fn point(a: usize, b: usize, gap: f64, un: f64, mu: f64) -> ContactPoint {
+        ContactPoint {
+            a,
+            b,
+            ra: Vector3::zeros(),
+            rb: Vector3::zeros(),
+            frame: local_frame(Vector3::z()),
+            gap,
+            un_begin: un,
+            friction: mu,
+            group: 0,
+            r: Vector3::zeros(),
+        }
+    }
+
+    #[test]
+    fn the_local_law_separates_sticks_and_slips() {
+        let w = Matrix3::identity() * 2.0;
+        // Separating.
+        assert_eq!(
+            local_solve(&w, &Vector3::new(1.0, 0.0, 0.5), 0.5, &Vector3::zeros()),
+            Vector3::zeros()
+        );
+        // Sticking: r = −q / 2 inside the cone.
+        let r = local_solve(&w, &Vector3::new(0.1, 0.0, -1.0), 0.5, &Vector3::zeros());
+        assert!((r - Vector3::new(-0.05, 0.0, 0.5)).norm() < 1e-14);
+        // Slipping: r_n = 0.5, |r_t| = μ r_n against the slip.
+        let r = local_solve(&w, &Vector3::new(3.0, 4.0, -1.0), 0.2, &Vector3::zeros());
+        assert!((r.z - 0.5).abs() < 1e-12);
+        assert!((r.x.hypot(r.y) - 0.1).abs() < 1e-12);
+        assert!((r.x / r.y - 0.75).abs() < 1e-9 && r.x < 0.0);
+    }
+
+    #[test]
+    fn an_impact_stops_the_normal_velocity_and_keeps_the_gap() {
+        // A ball falling at 2 m/s onto a fixed wall, 1 mm away, h = 1 ms, θ = 1/2: the end gap
+        // is exactly zero: g + h(u⁻ + u⁺)/2 = 0 gives u⁺ = −2g/h − u⁻ = 0.
+        let mut dofs = vec![fixed(), ball(3.0, Vector3::new(0.0, 0.0, -2.0))];
+        let mut pts = vec![point(0, 1, 1e-3, -2.0, 0.0)];
+        let p = NlgsParams::default();
+        let rep = solve(&mut dofs, &mut pts, &p);
+        assert!(rep.converged);
+        assert!(dofs[1].v.norm() < 1e-12, "{:?}", dofs[1].v);
+        assert!((pts[0].r.z - 6.0).abs() < 1e-12);
+        // Far away (gap 1 m): nothing.
+        let mut dofs = vec![fixed(), ball(3.0, Vector3::new(0.0, 0.0, -2.0))];
+        let mut pts = vec![point(0, 1, 1.0, -2.0, 0.0)];
+        solve(&mut dofs, &mut pts, &p);
+        assert_eq!(pts[0].r, Vector3::zeros());
+    }
+}

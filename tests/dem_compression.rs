@@ -1,0 +1,100 @@
+//! Seed 000's compression test at reduced size: 30 grains of 100 faces at half scale in a
+//! cell whose section keeps the paper's grains-per-area (300 in 30 × 30 cm at full scale),
+//! σ = F0/S as the paper's, for μ = 0, 0.3, 0.8. Release builds only (a minute of simulated
+//! contact dynamics); `tests/run-all.sh` runs it with `cargo test --release`.
+
+use grainkit::dem::body::Polyhedron;
+use grainkit::dem::compression::{deposit, packing, prepare_grain, run, CompressionOptions};
+use grainkit::mesh::TriMesh;
+use grainkit::synth::{grain, SynthOptions};
+
+fn grains(n: usize, scale: f64) -> Vec<Polyhedron> {
+    let so = SynthOptions {
+        resolution: 8,
+        points: 100,
+        ..Default::default()
+    };
+    (0..n)
+        .map(|i| {
+            let g = grain(5, i as u64, &so).unwrap();
+            let (v, f) = prepare_grain(&g.mesh, 100).unwrap().into_parts();
+            let v = v.iter().map(|p| p.map(|x| x * scale)).collect();
+            Polyhedron::new(&TriMesh::new(v, f).unwrap(), 2700.0).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: run with cargo test --release"
+)]
+fn the_reduced_compression_grid_reaches_equilibrium_with_the_papers_trends() {
+    let bodies = grains(30, 0.5e-3);
+    assert!(bodies.iter().all(|b| b.faces.len() <= 100));
+    // 300 grains per 0.09 m² at full scale → 30 per 0.0475² m² at half scale.
+    let side = 0.0475;
+    let force = 500.0 * side * side / 0.09;
+    let mut rho = Vec::new();
+    for mu in [0.0, 0.3, 0.8] {
+        let o = CompressionOptions {
+            section: [side, side],
+            force,
+            friction: mu,
+            dt: 2.5e-4,
+            max_time: 3.0,
+            ..Default::default()
+        };
+        let mut scene = deposit(bodies.clone(), &o).unwrap();
+        let rho0 = packing(&scene).solid_fraction;
+        let r = run(&mut scene, &o, 100, |_, _| Ok(())).unwrap();
+        let p = &r.packing;
+        eprintln!(
+            "μ = {mu}: equilibrium {} at t = {:.3} s ({} steps), ρ {:.3} (from {rho0:.3}), \
+             z {:.2} {:.2} {:.2}, x0 {:.1} %",
+            r.equilibrium,
+            r.time,
+            r.steps,
+            p.solid_fraction,
+            p.z[0],
+            p.z[1],
+            p.z[2],
+            100.0 * p.rattler_fraction
+        );
+        assert!(
+            r.equilibrium,
+            "μ = {mu}: no equilibrium in {} s",
+            o.max_time
+        );
+        // Compacted from the loose lattice to a random packing of angular grains.
+        assert!(rho0 < 0.2 && p.solid_fraction > 0.45 && p.solid_fraction < 0.75);
+        // Both walls carry F0 (averaged over the stopping test's window).
+        for f in r.wall_forces {
+            assert!(
+                (f - force).abs() < 0.021 * force,
+                "{:?} vs {force}",
+                r.wall_forces
+            );
+        }
+        assert!(
+            p.z.iter().sum::<f64>() > 2.0 && p.rattler_fraction < 0.7,
+            "{p:?}"
+        );
+        let total: f64 = p.connectivity.iter().sum();
+        assert!((total - 1.0).abs() < 1e-9);
+        // No grain left deep inside another or a wall.
+        let d = r.mean_diameter;
+        let deepest = scene
+            .contacts()
+            .iter()
+            .flat_map(|c| c.gaps.iter().copied())
+            .fold(0.0, f64::min);
+        assert!(deepest > -0.01 * d, "overlap {deepest} against D = {d}");
+        rho.push((p.solid_fraction, p.rattler_fraction));
+    }
+    // Seed 000 (Table 3): frictionless grains pack densest, ρ falls and x0 rises with μ.
+    assert!(
+        rho[0].0 > rho[2].0 && rho[0].1 < rho[2].1,
+        "(ρ, x0)(μ) = {rho:?}"
+    );
+}
