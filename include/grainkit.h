@@ -189,6 +189,12 @@ typedef struct gk_cloud gk_cloud;
 typedef struct gk_delaunay gk_delaunay;
 
 /**
+ * A DEM scene (opaque; `gk_dem_free`). Calls on one scene are not to be made from two
+ * threads at once; distinct scenes are independent.
+ */
+typedef struct gk_dem gk_dem;
+
+/**
  * Opaque triangle mesh: f64 vertices, uint32 counter-clockwise (outward) triangles.
  */
 typedef struct gk_mesh gk_mesh;
@@ -259,7 +265,87 @@ typedef struct {
   double normal[3];
   size_t point_count;
   double points[12];
+  /**
+   * The gap at each point (equal to `gap` for parallel touching features).
+   */
+  double gaps[4];
 } gk_contact;
+
+/**
+ * Settings of a `gk_dem` scene (SI units or any consistent set). `gk_dem_params_default`
+ * fills LMGC90's reference values.
+ */
+typedef struct {
+  /**
+   * Time step, θ of the Moreau–Jean scheme (0.5), NLGS tolerance and iteration cap.
+   */
+  double dt;
+  double theta;
+  double tolerance;
+  size_t max_iterations;
+  /**
+   * Largest overlap recovered per step (0: kept from growing only, as IQS_CLB).
+   */
+  double max_correction;
+  /**
+   * Contacts are detected up to this gap (widened to the fastest body's travel).
+   */
+  double alert;
+  /**
+   * Vertices within this fraction of the bounding radius of a support plane form the
+   * touching feature.
+   */
+  double feature_tolerance;
+  /**
+   * Grain–grain friction coefficient.
+   */
+  double friction;
+  double gravity[3];
+  /**
+   * Periods in x and y; both 0: not periodic.
+   */
+  double period[2];
+} gk_dem_params;
+
+/**
+ * What the last `gk_dem_step` did and where the scene stands.
+ */
+typedef struct {
+  double time;
+  uint64_t steps;
+  double kinetic_energy;
+  /**
+   * Contacts (body pairs) and contact points of the last step.
+   */
+  size_t contacts;
+  size_t points;
+  /**
+   * Contacts whose points carry force, by class: simple, double, triple.
+   */
+  size_t active[3];
+  /**
+   * NLGS iterations, residual and convergence of the last step.
+   */
+  size_t iterations;
+  double residual;
+  bool converged;
+} gk_dem_stats;
+
+/**
+ * A contact of the last step (its first four points; wall contacts can hold more). Bodies are numbered grains first (0 … grains − 1), then walls
+ * (grains + wall index); `b` is always a grain. `impulses` are the normal impulses of the
+ * step at each point (divide by dt for forces).
+ */
+typedef struct {
+  size_t a;
+  size_t b;
+  uint32_t contact_class;
+  double normal[3];
+  size_t point_count;
+  double points[12];
+  double gaps[4];
+  double impulses[4];
+} gk_dem_contact;
 
 /**
  * Options of the descriptors; fill with `gk_descriptor_options_default` first.
@@ -685,6 +771,82 @@ gk_status gk_contact_plane(const double (*origin)[3],
                            const gk_pose *pose_b,
                            double alert,
                            gk_contact *out);
+
+/**
+ * LMGC90's reference settings: dt = 2e-3, θ = 0.5, tolerance 1.666e-5, 400 iterations, no
+ * overlap recovery, alert 1e-3, feature tolerance 1e-3, no friction, no gravity, no cell.
+ */
+gk_status gk_dem_params_default(gk_dem_params *out);
+
+/**
+ * An empty scene with `params` (checked). Free with `gk_dem_free`.
+ */
+gk_status gk_dem_new(const gk_dem_params *params, gk_dem **out);
+
+/**
+ * Releases a scene (NULL is ignored).
+ */
+void gk_dem_free(gk_dem *d);
+
+/**
+ * Adds a grain: a copy of `body` at `pose` with `velocity` and angular velocity `spin`
+ * (world frame; NULL: zero). Its index goes to `*index` (may be NULL).
+ */
+gk_status gk_dem_add_grain(gk_dem *d,
+                           const gk_polyhedron *body,
+                           const gk_pose *pose_body,
+                           const double (*velocity)[3],
+                           const double (*spin)[3],
+                           size_t *index);
+
+/**
+ * Adds a plane wall through `origin` with `normal` towards the grains. `mass` = 0: fixed;
+ * `mass` > 0: it moves along its normal under `force` (> 0 pushes towards the grains).
+ * `friction`: grain–wall Coulomb coefficient. Its index (among walls) goes to `*index`.
+ */
+gk_status gk_dem_add_wall(gk_dem *d,
+                          const double (*origin)[3],
+                          const double (*normal)[3],
+                          double mass,
+                          double force,
+                          double friction,
+                          size_t *index);
+
+/**
+ * Advances `steps` time steps; `*out` (may be NULL) gets the statistics after the last.
+ * On an error (e.g. a periodic cell too small for the grains) the scene keeps the state of
+ * the last completed step.
+ */
+gk_status gk_dem_step(gk_dem *d, size_t steps, gk_dem_stats *out);
+
+/**
+ * Numbers of grains, walls and contacts (of the last step); any pointer may be NULL.
+ */
+gk_status gk_dem_counts(const gk_dem *d, size_t *grains, size_t *walls, size_t *contacts);
+
+/**
+ * The pose, velocity and spin of grain `i` (any output may be NULL).
+ */
+gk_status gk_dem_grain_state(const gk_dem *d,
+                             size_t i,
+                             gk_pose *pose_out,
+                             double (*velocity)[3],
+                             double (*spin)[3]);
+
+/**
+ * Wall `k`'s origin, velocity along its normal and the force the grains put on it over the
+ * last step (along its normal, > 0 when pushed); any output may be NULL.
+ */
+gk_status gk_dem_wall_state(const gk_dem *d,
+                            size_t k,
+                            double (*origin)[3],
+                            double *velocity,
+                            double *force);
+
+/**
+ * Contact `i` of the last step (0 ≤ i < the count from `gk_dem_counts`).
+ */
+gk_status gk_dem_get_contact(const gk_dem *d, size_t i, gk_dem_contact *out);
 
 /**
  * Fills `*out` with the default options (seed 000's values).

@@ -51,7 +51,7 @@ fn the_reduced_compression_grid_reaches_equilibrium_with_the_papers_trends() {
         let p = &r.packing;
         eprintln!(
             "μ = {mu}: equilibrium {} at t = {:.3} s ({} steps), ρ {:.3} (from {rho0:.3}), \
-             z {:.2} {:.2} {:.2}, x0 {:.1} %",
+             z {:.2} {:.2} {:.2} (by loaded points {:.2} {:.2} {:.2}), x0 {:.1} %",
             r.equilibrium,
             r.time,
             r.steps,
@@ -59,6 +59,9 @@ fn the_reduced_compression_grid_reaches_equilibrium_with_the_papers_trends() {
             p.z[0],
             p.z[1],
             p.z[2],
+            p.z_loaded[0],
+            p.z_loaded[1],
+            p.z_loaded[2],
             100.0 * p.rattler_fraction
         );
         assert!(

@@ -8,7 +8,8 @@
 //!
 //! Statistics (as seed 000 reports them): solid fraction ρ = ΣV / (S·h); a contact carries
 //! force when one of its points has a positive normal impulse, and its class is the number of
-//! such points (1 simple, 2 double, ≥ 3 triple); rattlers are grains with fewer than two
+//! its detected points (1 simple, 2 double, ≥ 3 triple; also reported by force-carrying
+//! points); rattlers are grains with fewer than two
 //! force-carrying contacts (walls included), x0 their share; z1, z2, z3 are 2 N_k / N over the
 //! N non-rattlers, with N_k the force-carrying grain–grain contacts of class k; the
 //! connectivity distribution P(Z) is the share of grains with exactly Z force-carrying grain
@@ -126,8 +127,13 @@ impl Sample {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Packing {
     pub solid_fraction: f64,
-    /// z1, z2, z3 over the non-rattlers.
+    /// z1, z2, z3 over the non-rattlers: force-carrying contacts classed by their detected
+    /// points, as LMGC90's PRPRx classes them (the points of the touching features within
+    /// the feature tolerance).
     pub z: [f64; 3],
+    /// The same classed by the points that carry force (a stricter count: a face resting
+    /// on three of its four corners stays triple, one on two becomes double).
+    pub z_loaded: [f64; 3],
     pub rattler_fraction: f64,
     /// P(Z) for Z = 0, 1, 2, … force-carrying grain neighbours.
     pub connectivity: Vec<f64>,
@@ -308,7 +314,8 @@ pub fn packing(scene: &Scene) -> Packing {
     };
     let mut contacts = vec![0usize; n];
     let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
-    let mut counts = [0usize; 3];
+    let mut loaded = [0usize; 3];
+    let mut detected = [0usize; 3];
     for c in scene.contacts() {
         let k = c.normal_impulses().filter(|&r| carries(r, scale)).count();
         if k == 0 {
@@ -318,7 +325,8 @@ pub fn packing(scene: &Scene) -> Packing {
             (Entity::Grain(a), Entity::Grain(b)) => {
                 contacts[a] += 1;
                 contacts[b] += 1;
-                counts[k.min(3) - 1] += 1;
+                loaded[k.min(3) - 1] += 1;
+                detected[c.points.len().min(3) - 1] += 1;
                 if !neighbours[a].contains(&b) {
                     neighbours[a].push(b);
                     neighbours[b].push(a);
@@ -337,7 +345,8 @@ pub fn packing(scene: &Scene) -> Packing {
     }
     Packing {
         solid_fraction: volume / (section * height),
-        z: counts.map(|c| 2.0 * c as f64 / active),
+        z: detected.map(|c| 2.0 * c as f64 / active),
+        z_loaded: loaded.map(|c| 2.0 * c as f64 / active),
         rattler_fraction: rattlers as f64 / n.max(1) as f64,
         connectivity,
     }

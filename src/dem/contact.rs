@@ -67,8 +67,9 @@ pub struct PlacedEdge {
 #[derive(Clone, Debug)]
 pub struct Placed {
     pub vertices: Vec<Point3>,
-    /// Distinct outward face normals (unit).
+    /// Distinct outward face normals (unit) and their planes' offsets (n·x ≤ offset inside).
     pub normals: Vec<Point3>,
+    pub offsets: Vec<f64>,
     /// Edges between non-coplanar faces.
     pub edges: Vec<PlacedEdge>,
     pub center: Point3,
@@ -95,9 +96,12 @@ impl Placed {
                 }
             })
             .collect();
+        let normals: Vec<Point3> = body.normals.iter().map(|&n| r(n)).collect();
+        let offsets = normals.iter().map(|&n| support_max(&vertices, n)).collect();
         Placed {
             vertices,
-            normals: body.normals.iter().map(|&n| r(n)).collect(),
+            normals,
+            offsets,
             edges,
             center: pose.position,
             radius: body.radius,
@@ -112,6 +116,9 @@ impl Placed {
         }
         for e in &mut p.edges {
             e.point = add(e.point, t);
+        }
+        for (c, n) in p.offsets.iter_mut().zip(&p.normals) {
+            *c += dot(*n, t);
         }
         p.center = add(p.center, t);
         p
@@ -214,7 +221,14 @@ pub fn contact_with(a: &Placed, b: &Placed, alert: f64, feature_tol: f64) -> Opt
     if !gap.is_finite() {
         return None;
     }
-    let (points, gaps) = touching_points(&a.vertices, &b.vertices, d, feature_tol);
+    let (points, gaps) = touching_points(
+        &a.vertices,
+        &b.vertices,
+        d,
+        feature_tol,
+        |q| a.exit(q, d),
+        |q| b.entry(q, d),
+    );
     let class = ContactClass::of_points(points.len());
     Some(Contact {
         gap,
@@ -253,7 +267,14 @@ pub fn contact_plane_with(
         .iter()
         .map(|&(s, t)| add(c, add(scale(u, s * r), scale(v, t * r))))
         .collect();
-    let (points, gaps) = touching_points(&square, &b.vertices, n, feature_tol);
+    let (points, gaps) = touching_points(
+        &square,
+        &b.vertices,
+        n,
+        feature_tol,
+        |_| h,
+        |q| b.entry(q, n),
+    );
     let class = ContactClass::of_points(points.len());
     Some(Contact {
         gap,
@@ -264,73 +285,54 @@ pub fn contact_plane_with(
     })
 }
 
-/// A touching feature: its points in the contact plane's coordinates with their heights
-/// along the normal.
-type Feature = Vec<([f64; 2], f64)>;
+impl Placed {
+    /// Where the line q + t d leaves the body (its upper surface along d): the least t over
+    /// the faces facing d. Exact for a convex body, whatever the feature tolerance.
+    fn exit(&self, q: Point3, d: Point3) -> f64 {
+        let mut t = f64::INFINITY;
+        for (n, c) in self.normals.iter().zip(&self.offsets) {
+            let nd = dot(*n, d);
+            if nd > 1e-12 {
+                t = t.min((c - dot(*n, q)) / nd);
+            }
+        }
+        t
+    }
 
-/// The height of a feature above the contact plane at `q`: its vertex, its segment's linear
-/// interpolation, or its least-squares plane.
-fn height_at(f: &Feature, q: [f64; 2]) -> f64 {
-    let along = |i: usize, j: usize| {
-        let (p0, p1) = (f[i].0, f[j].0);
-        let e = [p1[0] - p0[0], p1[1] - p0[1]];
-        let l2 = e[0] * e[0] + e[1] * e[1];
-        if l2 == 0.0 {
-            return 0.5 * (f[i].1 + f[j].1);
-        }
-        let t = (((q[0] - p0[0]) * e[0] + (q[1] - p0[1]) * e[1]) / l2).clamp(0.0, 1.0);
-        f[i].1 + t * (f[j].1 - f[i].1)
-    };
-    match f.len() {
-        1 => f[0].1,
-        2 => along(0, 1),
-        n => {
-            let m = 1.0 / n as f64;
-            let (mx, my, mh) = f.iter().fold((0.0, 0.0, 0.0), |s, &(p, h)| {
-                (s.0 + m * p[0], s.1 + m * p[1], s.2 + m * h)
-            });
-            let (mut sxx, mut sxy, mut syy, mut sxh, mut syh) = (0.0, 0.0, 0.0, 0.0, 0.0);
-            for &(p, h) in f {
-                let (x, y, z) = (p[0] - mx, p[1] - my, h - mh);
-                sxx += x * x;
-                sxy += x * y;
-                syy += y * y;
-                sxh += x * z;
-                syh += y * z;
+    /// Where the line q + t d enters the body (its lower surface along d).
+    fn entry(&self, q: Point3, d: Point3) -> f64 {
+        let mut t = f64::NEG_INFINITY;
+        for (n, c) in self.normals.iter().zip(&self.offsets) {
+            let nd = dot(*n, d);
+            if nd < -1e-12 {
+                t = t.max((c - dot(*n, q)) / nd);
             }
-            let det = sxx * syy - sxy * sxy;
-            if det <= 1e-12 * (sxx + syy).powi(2) {
-                // Collinear: interpolate between the two farthest points.
-                let (mut i, mut j, mut far) = (0, 0, -1.0);
-                for a in 0..n {
-                    for b in a + 1..n {
-                        let d = dist2(f[a].0, f[b].0);
-                        if d > far {
-                            (i, j, far) = (a, b, d);
-                        }
-                    }
-                }
-                return along(i, j);
-            }
-            let gx = (sxh * syy - syh * sxy) / det;
-            let gy = (syh * sxx - sxh * sxy) / det;
-            mh + gx * (q[0] - mx) + gy * (q[1] - my)
         }
+        t
     }
 }
 
 /// The contact points between A's support feature (vertices within `tol` of max d·x) and
-/// B's (within `tol` of min d·x), each halfway between the two features, with its gap.
-fn touching_points(a: &[Point3], b: &[Point3], d: Point3, tol: f64) -> (Vec<Point3>, Vec<f64>) {
+/// B's (within `tol` of min d·x), each halfway between the two surfaces, with its gap: the
+/// distance along d between A's upper surface (`top_a`: the height t where q + t d leaves
+/// A) and B's lower one (`bottom_b`) over the point.
+fn touching_points(
+    a: &[Point3],
+    b: &[Point3],
+    d: Point3,
+    tol: f64,
+    top_a: impl Fn(Point3) -> f64,
+    bottom_b: impl Fn(Point3) -> f64,
+) -> (Vec<Point3>, Vec<f64>) {
     let (ha, hb) = (support_max(a, d), support_min(b, d));
     let (u, v) = plane_basis(d);
-    let to2 = |p: Point3| ([dot(p, u), dot(p, v)], dot(p, d));
-    let fa: Feature = a
+    let to2 = |p: Point3| [dot(p, u), dot(p, v)];
+    let fa: Vec<[f64; 2]> = a
         .iter()
         .filter(|&&p| dot(p, d) >= ha - tol)
         .map(|&p| to2(p))
         .collect();
-    let fb: Feature = b
+    let fb: Vec<[f64; 2]> = b
         .iter()
         .filter(|&&p| dot(p, d) <= hb + tol)
         .map(|&p| to2(p))
@@ -338,8 +340,8 @@ fn touching_points(a: &[Point3], b: &[Point3], d: Point3, tol: f64) -> (Vec<Poin
     // Outlines merge and clip within a tolerance relative to their size, so a large feature
     // tolerance does not merge distinct corners.
     let eps = tol.min(1e-7 * outline_size(&fa).max(outline_size(&fb)));
-    let pa = hull2(fa.iter().map(|x| x.0).collect(), eps);
-    let pb = hull2(fb.iter().map(|x| x.0).collect(), eps);
+    let pa = hull2(fa, eps);
+    let pb = hull2(fb, eps);
     let mut pts = intersect(&pa, &pb, eps);
     if pts.is_empty() {
         // Numerically touching outlines: take B's feature centroid.
@@ -353,21 +355,22 @@ fn touching_points(a: &[Point3], b: &[Point3], d: Point3, tol: f64) -> (Vec<Poin
     let mut points = Vec::with_capacity(pts.len());
     let mut gaps = Vec::with_capacity(pts.len());
     for p in pts {
-        let (za, zb) = (height_at(&fa, p), height_at(&fb, p));
-        points.push(add(
-            add(scale(u, p[0]), scale(v, p[1])),
-            scale(d, 0.5 * (za + zb)),
-        ));
+        let q = add(scale(u, p[0]), scale(v, p[1]));
+        // The surfaces over q (clamped to the support planes where q sits on an outline's
+        // edge and the line only grazes a body).
+        let za = top_a(q).clamp(ha - tol, ha);
+        let zb = bottom_b(q).clamp(hb, hb + tol);
+        points.push(add(q, scale(d, 0.5 * (za + zb))));
         gaps.push(zb - za);
     }
     (points, gaps)
 }
 
 /// The largest extent of a feature's outline in the plane.
-fn outline_size(f: &Feature) -> f64 {
+fn outline_size(f: &[[f64; 2]]) -> f64 {
     let mut lo = [f64::INFINITY; 2];
     let mut hi = [f64::NEG_INFINITY; 2];
-    for &(p, _) in f {
+    for p in f {
         for k in 0..2 {
             lo[k] = lo[k].min(p[k]);
             hi[k] = hi[k].max(p[k]);
@@ -773,28 +776,25 @@ mod tests {
     fn a_tilted_face_gets_one_gap_per_point_with_a_feature_tolerance() {
         let c = cube();
         let a = Placed::new(&c, &Pose::IDENTITY);
-        // Tilted by 1e-4 rad about y: B's bottom face rises by 1e-4 across its width.
-        let t = 1e-4;
-        let q = Quaternion::from_axis_angle([0.0, 1.0, 0.0], t);
-        let b = Placed::new(&c, &at([0.0, 0.0, 1.0 + G], q));
-        let exact = contact(&a, &b, 0.1).unwrap();
-        assert_eq!(exact.class, ContactClass::Double, "{exact:?}");
-        let k = contact_with(&a, &b, 0.1, 1e-3).unwrap();
-        assert_eq!(k.class, ContactClass::Triple, "{k:?}");
-        assert_eq!(k.points.len(), 4);
-        let (lo, hi) = k
-            .gaps
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &g| {
-                (l.min(g), h.max(g))
-            });
-        assert!((lo - k.gap).abs() < 1e-12, "{k:?}");
-        // The face rises by tan(t) across the overlap (B's width, clipped at A's edge).
-        assert!((hi - lo - t.tan()).abs() < 1e-8, "{k:?}");
-        for (p, g) in k.points.iter().zip(&k.gaps) {
-            // B's bottom face: −sin t·x − cos t·(z − z_c) = 1/2; A's top face z = 1/2.
-            let below = 1.0 + G - (0.5 + p[0] * t.sin()) / t.cos();
-            assert!((g - (below - 0.5)).abs() < 1e-12, "{p:?} {g}");
+        // Tilted about y: B's bottom face rises across its width; the tolerance takes the
+        // whole face into the feature (1e-4 rad: 1e-4 rise; 0.1 rad: 0.1 rise).
+        for (t, tol) in [(1e-4_f64, 1e-3), (0.1, 0.2)] {
+            let q = Quaternion::from_axis_angle([0.0, 1.0, 0.0], t);
+            let b = Placed::new(&c, &at([0.0, 0.0, 1.0 + G], q));
+            let exact = contact(&a, &b, 0.1).unwrap();
+            assert_eq!(exact.class, ContactClass::Double, "{exact:?}");
+            let k = contact_with(&a, &b, 0.1, tol).unwrap();
+            assert_eq!(k.class, ContactClass::Triple, "{k:?}");
+            assert_eq!(k.points.len(), 4);
+            let lo = k.gaps.iter().copied().fold(f64::INFINITY, f64::min);
+            assert!((lo - k.gap).abs() < 1e-12, "{k:?}");
+            for (p, g) in k.points.iter().zip(&k.gaps) {
+                // B's bottom face: −sin t·x − cos t·(z − z_c) = 1/2; A's top face z = 1/2.
+                let below = 1.0 + G - (0.5 + p[0] * t.sin()) / t.cos();
+                assert!((g - (below - 0.5)).abs() < 1e-12, "{p:?} {g}");
+                // Each point is halfway between the surfaces.
+                assert!((p[2] - 0.5 * (0.5 + below)).abs() < 1e-12);
+            }
         }
     }
 }

@@ -150,7 +150,6 @@ impl Scene {
         params: SceneParams,
     ) -> Result<Self> {
         let s = &params.solver;
-        let finite = |x: f64| x.is_finite();
         let positive = |x: f64| x.is_finite() && x > 0.0;
         let non_negative = |x: f64| x.is_finite() && x >= 0.0;
         let valid = positive(s.dt)
@@ -169,45 +168,13 @@ impl Scene {
                  iterations ≥ 1, alert, feature tolerance and friction ≥ 0)"
             )));
         }
-        for (i, w) in walls.iter().enumerate() {
-            let ok_motion = match w.motion {
-                WallMotion::Fixed => true,
-                WallMotion::Pushed { mass, force } => finite(mass) && mass > 0.0 && finite(force),
-            };
-            if !(norm(w.normal) > 0.0
-                && w.origin.iter().chain(&w.normal).all(|x| x.is_finite())
-                && ok_motion
-                && finite(w.velocity)
-                && finite(w.friction)
-                && w.friction >= 0.0)
-            {
-                return Err(GkError::InvalidArgument(format!(
-                    "wall {i} is invalid: {w:?}"
-                )));
-            }
-        }
         let walls = walls
             .into_iter()
-            .map(|w| Wall {
-                normal: normalize(w.normal),
-                ..w
-            })
-            .collect();
+            .enumerate()
+            .map(|(i, w)| check_wall(i, w))
+            .collect::<Result<Vec<_>>>()?;
         for (i, g) in grains.iter().enumerate() {
-            let q = g.pose.orientation;
-            if !g
-                .pose
-                .position
-                .iter()
-                .chain(&g.velocity)
-                .chain(&g.spin)
-                .chain(&[q.w, q.x, q.y, q.z])
-                .all(|x| x.is_finite())
-            {
-                return Err(GkError::InvalidArgument(format!(
-                    "grain {i} has a non-finite state"
-                )));
-            }
+            check_grain(i, g)?;
         }
         let mut scene = Scene {
             grains,
@@ -225,6 +192,27 @@ impl Scene {
         // Fails early on a cell too small for the grains.
         scene.detect()?;
         Ok(scene)
+    }
+
+    /// Add a grain (its state checked; cell room checked at the next step); its index.
+    pub fn add_grain(&mut self, mut g: Grain) -> Result<usize> {
+        check_grain(self.grains.len(), &g)?;
+        g.pose.orientation = g.pose.orientation.normalized();
+        if let Some(c) = self.cell {
+            g.pose.position[0] = g.pose.position[0].rem_euclid(c.lx);
+            g.pose.position[1] = g.pose.position[1].rem_euclid(c.ly);
+        }
+        self.grains.push(g);
+        // Wall indices among the solver's bodies follow the grains: old records are stale.
+        self.contacts.clear();
+        Ok(self.grains.len() - 1)
+    }
+
+    /// Add a wall (checked, normal normalised); its index.
+    pub fn add_wall(&mut self, w: Wall) -> Result<usize> {
+        let w = check_wall(self.walls.len(), w)?;
+        self.walls.push(w);
+        Ok(self.walls.len() - 1)
     }
 
     /// The contacts of the last step (detected at its beginning) with their impulses.
@@ -557,6 +545,49 @@ impl Scene {
             Entity::Wall(_) => f64::INFINITY,
         }
     }
+}
+
+fn check_wall(i: usize, w: Wall) -> Result<Wall> {
+    let finite = |x: f64| x.is_finite();
+    let ok_motion = match w.motion {
+        WallMotion::Fixed => true,
+        WallMotion::Pushed { mass, force } => finite(mass) && mass > 0.0 && finite(force),
+    };
+    if !(norm(w.normal) > 0.0
+        && w.origin.iter().chain(&w.normal).all(|x| x.is_finite())
+        && ok_motion
+        && finite(w.velocity)
+        && finite(w.friction)
+        && w.friction >= 0.0)
+    {
+        return Err(GkError::InvalidArgument(format!(
+            "wall {i} is invalid: {w:?} (finite origin, non-zero normal, mass > 0, friction ≥ 0)"
+        )));
+    }
+    Ok(Wall {
+        normal: normalize(w.normal),
+        ..w
+    })
+}
+
+fn check_grain(i: usize, g: &Grain) -> Result<()> {
+    let q = g.pose.orientation;
+    let n = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+    if !(g
+        .pose
+        .position
+        .iter()
+        .chain(&g.velocity)
+        .chain(&g.spin)
+        .chain(&[q.w, q.x, q.y, q.z])
+        .all(|x| x.is_finite())
+        && n > 1e-24)
+    {
+        return Err(GkError::InvalidArgument(format!(
+            "grain {i} has a non-finite state or a zero quaternion"
+        )));
+    }
+    Ok(())
 }
 
 /// A wall contact with every vertex within the alert distance of the plane as a point of its

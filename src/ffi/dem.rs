@@ -1,12 +1,16 @@
 //! Rigid convex polyhedra and their contact detection across the C boundary
 //! (`gk_polyhedron`, `gk_contact_polyhedra`, `gk_contact_plane`): usable by other DEM codes
-//! on their own.
+//! on their own; and `gk_dem`, a whole NSCD scene (grains, walls, periodic cell) to build,
+//! step and query.
 
 use super::mesh::gk_mesh;
-use super::panic::{boundary, deref, free_handle, new_handle, put};
+use super::panic::{boundary, deref, deref_mut, free_handle, new_handle, optional, put};
 use super::status::{gk_status, invalid, FfiError};
 use crate::dem::body::{Polyhedron, Pose, Quaternion};
+use crate::dem::broad::PeriodicCell;
 use crate::dem::contact::{contact, contact_plane, Contact, ContactClass, Placed};
+use crate::dem::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
+use crate::dem::solver::NlgsParams;
 
 /// No contact within the alert distance.
 pub const GK_CONTACT_NONE: u32 = 0;
@@ -62,6 +66,8 @@ pub struct gk_contact {
     pub normal: [f64; 3],
     pub point_count: usize,
     pub points: [f64; 12],
+    /// The gap at each point (equal to `gap` for parallel touching features).
+    pub gaps: [f64; 4],
 }
 
 impl From<Option<Contact>> for gk_contact {
@@ -79,9 +85,11 @@ impl From<Option<Contact>> for gk_contact {
             normal: c.normal,
             point_count: c.points.len(),
             points: [0.0; 12],
+            gaps: [0.0; 4],
         };
         for (i, p) in c.points.iter().enumerate() {
             out.points[3 * i..3 * i + 3].copy_from_slice(p);
+            out.gaps[i] = c.gaps[i];
         }
         out
     }
@@ -204,5 +212,396 @@ pub extern "C" fn gk_contact_plane(
         }
         let pb = Placed::new(&deref(b, "b")?.inner, &pose(pose_b, "pose_b")?);
         put(out, contact_plane(o, n, &pb, alert).into(), "out")
+    })
+}
+
+/// Settings of a `gk_dem` scene (SI units or any consistent set). `gk_dem_params_default`
+/// fills LMGC90's reference values.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gk_dem_params {
+    /// Time step, θ of the Moreau–Jean scheme (0.5), NLGS tolerance and iteration cap.
+    pub dt: f64,
+    pub theta: f64,
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    /// Largest overlap recovered per step (0: kept from growing only, as IQS_CLB).
+    pub max_correction: f64,
+    /// Contacts are detected up to this gap (widened to the fastest body's travel).
+    pub alert: f64,
+    /// Vertices within this fraction of the bounding radius of a support plane form the
+    /// touching feature.
+    pub feature_tolerance: f64,
+    /// Grain–grain friction coefficient.
+    pub friction: f64,
+    pub gravity: [f64; 3],
+    /// Periods in x and y; both 0: not periodic.
+    pub period: [f64; 2],
+}
+
+impl From<&gk_dem_params> for SceneParams {
+    fn from(p: &gk_dem_params) -> Self {
+        SceneParams {
+            solver: NlgsParams {
+                dt: p.dt,
+                theta: p.theta,
+                tolerance: p.tolerance,
+                max_iterations: p.max_iterations,
+                max_correction: p.max_correction,
+            },
+            alert: p.alert,
+            feature_tolerance: p.feature_tolerance,
+            friction: p.friction,
+            gravity: p.gravity,
+        }
+    }
+}
+
+/// A DEM scene (opaque; `gk_dem_free`). Calls on one scene are not to be made from two
+/// threads at once; distinct scenes are independent.
+#[allow(non_camel_case_types)]
+pub struct gk_dem {
+    inner: Scene,
+}
+
+/// What the last `gk_dem_step` did and where the scene stands.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_dem_stats {
+    pub time: f64,
+    pub steps: u64,
+    pub kinetic_energy: f64,
+    /// Contacts (body pairs) and contact points of the last step.
+    pub contacts: usize,
+    pub points: usize,
+    /// Contacts whose points carry force, by class: simple, double, triple.
+    pub active: [usize; 3],
+    /// NLGS iterations, residual and convergence of the last step.
+    pub iterations: usize,
+    pub residual: f64,
+    pub converged: bool,
+}
+
+/// A contact of the last step (its first four points; wall contacts can hold more). Bodies are numbered grains first (0 … grains − 1), then walls
+/// (grains + wall index); `b` is always a grain. `impulses` are the normal impulses of the
+/// step at each point (divide by dt for forces).
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_dem_contact {
+    pub a: usize,
+    pub b: usize,
+    pub contact_class: u32,
+    pub normal: [f64; 3],
+    pub point_count: usize,
+    pub points: [f64; 12],
+    pub gaps: [f64; 4],
+    pub impulses: [f64; 4],
+}
+
+/// LMGC90's reference settings: dt = 2e-3, θ = 0.5, tolerance 1.666e-5, 400 iterations, no
+/// overlap recovery, alert 1e-3, feature tolerance 1e-3, no friction, no gravity, no cell.
+#[no_mangle]
+pub extern "C" fn gk_dem_params_default(out: *mut gk_dem_params) -> gk_status {
+    boundary(|| {
+        let s = NlgsParams::default();
+        put(
+            out,
+            gk_dem_params {
+                dt: 2e-3,
+                theta: s.theta,
+                tolerance: s.tolerance,
+                max_iterations: s.max_iterations,
+                max_correction: 0.0,
+                alert: 1e-3,
+                feature_tolerance: 1e-3,
+                friction: 0.0,
+                gravity: [0.0; 3],
+                period: [0.0; 2],
+            },
+            "out",
+        )
+    })
+}
+
+/// An empty scene with `params` (checked). Free with `gk_dem_free`.
+#[no_mangle]
+pub extern "C" fn gk_dem_new(params: *const gk_dem_params, out: *mut *mut gk_dem) -> gk_status {
+    new_handle(out, || {
+        let p = deref(params, "params")?;
+        let cell = match p.period {
+            [x, y] if x == 0.0 && y == 0.0 => None,
+            [x, y] if x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0 => {
+                Some(PeriodicCell { lx: x, ly: y })
+            }
+            _ => {
+                return Err(invalid(format!(
+                    "periods {:?} must both be 0 (no cell) or both finite and > 0",
+                    p.period
+                )))
+            }
+        };
+        Ok(gk_dem {
+            inner: Scene::new(Vec::new(), Vec::new(), cell, p.into())?,
+        })
+    })
+}
+
+/// Releases a scene (NULL is ignored).
+#[no_mangle]
+pub extern "C" fn gk_dem_free(d: *mut gk_dem) {
+    free_handle(d)
+}
+
+fn vec3(p: *const [f64; 3], name: &'static str) -> Result<[f64; 3], FfiError> {
+    Ok(optional(p).copied().unwrap_or([0.0; 3])).and_then(|v| {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(v)
+        } else {
+            Err(invalid(format!("{name} must be finite")))
+        }
+    })
+}
+
+/// Adds a grain: a copy of `body` at `pose` with `velocity` and angular velocity `spin`
+/// (world frame; NULL: zero). Its index goes to `*index` (may be NULL).
+#[no_mangle]
+pub extern "C" fn gk_dem_add_grain(
+    d: *mut gk_dem,
+    body: *const gk_polyhedron,
+    pose_body: *const gk_pose,
+    velocity: *const [f64; 3],
+    spin: *const [f64; 3],
+    index: *mut usize,
+) -> gk_status {
+    boundary(|| {
+        let scene = &mut deref_mut(d, "dem")?.inner;
+        let g = Grain {
+            body: deref(body, "body")?.inner.clone(),
+            pose: pose(pose_body, "pose")?,
+            velocity: vec3(velocity, "velocity")?,
+            spin: vec3(spin, "spin")?,
+        };
+        let i = scene.add_grain(g)?;
+        if !index.is_null() {
+            put(index, i, "index")?;
+        }
+        Ok(())
+    })
+}
+
+/// Adds a plane wall through `origin` with `normal` towards the grains. `mass` = 0: fixed;
+/// `mass` > 0: it moves along its normal under `force` (> 0 pushes towards the grains).
+/// `friction`: grain–wall Coulomb coefficient. Its index (among walls) goes to `*index`.
+#[no_mangle]
+pub extern "C" fn gk_dem_add_wall(
+    d: *mut gk_dem,
+    origin: *const [f64; 3],
+    normal: *const [f64; 3],
+    mass: f64,
+    force: f64,
+    friction: f64,
+    index: *mut usize,
+) -> gk_status {
+    boundary(|| {
+        let scene = &mut deref_mut(d, "dem")?.inner;
+        let motion = if mass == 0.0 {
+            WallMotion::Fixed
+        } else {
+            WallMotion::Pushed { mass, force }
+        };
+        let k = scene.add_wall(Wall {
+            origin: *deref(origin, "origin")?,
+            normal: *deref(normal, "normal")?,
+            motion,
+            velocity: 0.0,
+            friction,
+        })?;
+        if !index.is_null() {
+            put(index, k, "index")?;
+        }
+        Ok(())
+    })
+}
+
+fn stats(scene: &Scene, last: &crate::dem::scene::StepReport) -> gk_dem_stats {
+    let mut active = [0usize; 3];
+    for c in scene.contacts() {
+        let k = c.normal_impulses().filter(|&r| r > 0.0).count();
+        if k > 0 {
+            active[k.min(3) - 1] += 1;
+        }
+    }
+    gk_dem_stats {
+        time: scene.time,
+        steps: scene.steps,
+        kinetic_energy: scene.kinetic_energy(),
+        contacts: scene.contacts().len(),
+        points: last.points,
+        active,
+        iterations: last.nlgs.iterations,
+        residual: last.nlgs.residual,
+        converged: last.nlgs.converged,
+    }
+}
+
+/// Advances `steps` time steps; `*out` (may be NULL) gets the statistics after the last.
+/// On an error (e.g. a periodic cell too small for the grains) the scene keeps the state of
+/// the last completed step.
+#[no_mangle]
+pub extern "C" fn gk_dem_step(d: *mut gk_dem, steps: usize, out: *mut gk_dem_stats) -> gk_status {
+    boundary(|| {
+        let scene = &mut deref_mut(d, "dem")?.inner;
+        let mut last = crate::dem::scene::StepReport::default();
+        for _ in 0..steps {
+            let backup = scene.clone();
+            match scene.step() {
+                Ok(r) => last = r,
+                Err(e) => {
+                    *scene = backup;
+                    return Err(e.into());
+                }
+            }
+        }
+        if !out.is_null() {
+            put(out, stats(scene, &last), "out")?;
+        }
+        Ok(())
+    })
+}
+
+/// Numbers of grains, walls and contacts (of the last step); any pointer may be NULL.
+#[no_mangle]
+pub extern "C" fn gk_dem_counts(
+    d: *const gk_dem,
+    grains: *mut usize,
+    walls: *mut usize,
+    contacts: *mut usize,
+) -> gk_status {
+    boundary(|| {
+        let s = &deref(d, "dem")?.inner;
+        for (p, v) in [
+            (grains, s.grains.len()),
+            (walls, s.walls.len()),
+            (contacts, s.contacts().len()),
+        ] {
+            if !p.is_null() {
+                put(p, v, "count")?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The pose, velocity and spin of grain `i` (any output may be NULL).
+#[no_mangle]
+pub extern "C" fn gk_dem_grain_state(
+    d: *const gk_dem,
+    i: usize,
+    pose_out: *mut gk_pose,
+    velocity: *mut [f64; 3],
+    spin: *mut [f64; 3],
+) -> gk_status {
+    boundary(|| {
+        let s = &deref(d, "dem")?.inner;
+        let g = s
+            .grains
+            .get(i)
+            .ok_or_else(|| invalid(format!("grain {i} of {}", s.grains.len())))?;
+        let q = g.pose.orientation;
+        if !pose_out.is_null() {
+            put(
+                pose_out,
+                gk_pose {
+                    position: g.pose.position,
+                    orientation: [q.w, q.x, q.y, q.z],
+                },
+                "pose",
+            )?;
+        }
+        if !velocity.is_null() {
+            put(velocity, g.velocity, "velocity")?;
+        }
+        if !spin.is_null() {
+            put(spin, g.spin, "spin")?;
+        }
+        Ok(())
+    })
+}
+
+/// Wall `k`'s origin, velocity along its normal and the force the grains put on it over the
+/// last step (along its normal, > 0 when pushed); any output may be NULL.
+#[no_mangle]
+pub extern "C" fn gk_dem_wall_state(
+    d: *const gk_dem,
+    k: usize,
+    origin: *mut [f64; 3],
+    velocity: *mut f64,
+    force: *mut f64,
+) -> gk_status {
+    boundary(|| {
+        let s = &deref(d, "dem")?.inner;
+        let w = s
+            .walls
+            .get(k)
+            .ok_or_else(|| invalid(format!("wall {k} of {}", s.walls.len())))?;
+        if !origin.is_null() {
+            put(origin, w.origin, "origin")?;
+        }
+        if !velocity.is_null() {
+            put(velocity, w.velocity, "velocity")?;
+        }
+        if !force.is_null() {
+            put(force, s.wall_forces()[k], "force")?;
+        }
+        Ok(())
+    })
+}
+
+/// Contact `i` of the last step (0 ≤ i < the count from `gk_dem_counts`).
+#[no_mangle]
+pub extern "C" fn gk_dem_get_contact(
+    d: *const gk_dem,
+    i: usize,
+    out: *mut gk_dem_contact,
+) -> gk_status {
+    boundary(|| {
+        let s = &deref(d, "dem")?.inner;
+        let c = s
+            .contacts()
+            .get(i)
+            .ok_or_else(|| invalid(format!("contact {i} of {}", s.contacts().len())))?;
+        let n = s.grains.len();
+        let id = |e: Entity| match e {
+            Entity::Grain(g) => g,
+            Entity::Wall(k) => n + k,
+        };
+        let mut o = gk_dem_contact {
+            a: id(c.a),
+            b: id(c.b),
+            contact_class: match c.class {
+                ContactClass::Simple => GK_CONTACT_SIMPLE,
+                ContactClass::Double => GK_CONTACT_DOUBLE,
+                ContactClass::Triple => GK_CONTACT_TRIPLE,
+            },
+            normal: c.normal,
+            point_count: c.points.len().min(4),
+            ..Default::default()
+        };
+        for (k, ((p, g), r)) in c
+            .points
+            .iter()
+            .zip(&c.gaps)
+            .zip(c.normal_impulses())
+            .take(4)
+            .enumerate()
+        {
+            o.points[3 * k..3 * k + 3].copy_from_slice(p);
+            o.gaps[k] = *g;
+            o.impulses[k] = r;
+        }
+        put(out, o, "out")
     })
 }

@@ -1,6 +1,7 @@
 /* C11 test of the contact-detection API on its own: unit cubes as gk_polyhedron, face-on-face
  * (triple), edge-on-face (double), vertex-on-face (simple) and plane contacts with exact
- * gaps and normals; misuse. */
+ * gaps and normals; misuse. Then a gk_dem scene: a cube resting on a fixed floor under
+ * gravity carries m g without drift; a cube on a force-driven wall; misuse. */
 #include "check.h"
 
 #include <math.h>
@@ -58,6 +59,61 @@ int main(void) {
   CHECK(gk_mesh_from_arrays(dent, 8, cube_tri, 12, &dm) == GK_OK);
   CHECK(gk_polyhedron_new(dm, 1.0, &p) == GK_ERR_INVALID_MESH && p == NULL);
   gk_mesh_free(dm);
+
+  /* A scene: the cube (m = 2000 kg) resting on a fixed floor under gravity. */
+  gk_dem_params prm;
+  CHECK(gk_dem_params_default(&prm) == GK_OK && prm.max_iterations == 400);
+  prm.dt = 1e-3;
+  prm.tolerance = 1e-12;
+  prm.max_iterations = 1000;
+  prm.gravity[2] = -9.81;
+  gk_dem *dem = NULL;
+  CHECK(gk_dem_new(&prm, &dem) == GK_OK && dem != NULL);
+  const double zero[3] = {0, 0, 0}, zup[3] = {0, 0, 1};
+  size_t wi = 99, gi = 99;
+  CHECK(gk_dem_add_wall(dem, &zero, &zup, 0.0, 0.0, 0.5, &wi) == GK_OK && wi == 0);
+  gk_pose rest = {{0, 0, 0.5}, {1, 0, 0, 0}};
+  CHECK(gk_dem_add_grain(dem, cube, &rest, NULL, NULL, &gi) == GK_OK && gi == 0);
+  gk_dem_stats st;
+  CHECK(gk_dem_step(dem, 200, &st) == GK_OK);
+  CHECK(st.steps == 200 && fabs(st.time - 0.2) < 1e-12 && st.converged);
+  CHECK(st.contacts == 1 && st.points == 4 && st.active[2] == 1);
+  double force = 0, vel = 1;
+  CHECK(gk_dem_wall_state(dem, 0, NULL, &vel, &force) == GK_OK);
+  CHECK(fabs(force - 2000.0 * 9.81) < 1e-6 * 2000.0 * 9.81 && vel == 0.0);
+  gk_pose now;
+  double v[3];
+  CHECK(gk_dem_grain_state(dem, 0, &now, &v, NULL) == GK_OK);
+  CHECK(fabs(now.position[2] - 0.5) < 1e-12 && fabs(v[2]) < 1e-9);
+  size_t ng = 0, nw = 0, nc = 0;
+  CHECK(gk_dem_counts(dem, &ng, &nw, &nc) == GK_OK && ng == 1 && nw == 1 && nc == 1);
+  gk_dem_contact dc;
+  CHECK(gk_dem_get_contact(dem, 0, &dc) == GK_OK);
+  CHECK(dc.a == 1 && dc.b == 0 && dc.contact_class == GK_CONTACT_TRIPLE && dc.point_count == 4);
+  double sum = 0;
+  for (size_t i = 0; i < dc.point_count; ++i) sum += dc.impulses[i];
+  CHECK(fabs(sum - 2000.0 * 9.81 * 1e-3) < 1e-6 * 2000.0 * 9.81 * 1e-3);
+  /* Misuse: indices out of range, a zero normal, NULL scene. */
+  CHECK(gk_dem_get_contact(dem, 1, &dc) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_dem_grain_state(dem, 5, &now, NULL, NULL) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_dem_add_wall(dem, &zero, &zero, 0.0, 0.0, 0.0, NULL) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_dem_step(NULL, 1, NULL) == GK_ERR_NULL);
+  gk_dem_free(dem);
+  gk_dem_params badp = prm;
+  badp.dt = -1;
+  gk_dem *bd = NULL;
+  CHECK(gk_dem_new(&badp, &bd) == GK_ERR_INVALID_ARGUMENT && bd == NULL);
+  badp = prm;
+  badp.period[0] = 1.0; /* one period without the other */
+  CHECK(gk_dem_new(&badp, &bd) == GK_ERR_INVALID_ARGUMENT && bd == NULL);
+  /* A periodic cell too small for the grain fails at the step, the state kept. */
+  badp = prm;
+  badp.period[0] = badp.period[1] = 1.0;
+  CHECK(gk_dem_new(&badp, &bd) == GK_OK);
+  CHECK(gk_dem_add_grain(bd, cube, &rest, NULL, NULL, NULL) == GK_OK);
+  CHECK(gk_dem_step(bd, 3, NULL) == GK_ERR_INVALID_ARGUMENT && gk_last_error()[0] != 0);
+  gk_dem_free(bd);
+  gk_dem_free(NULL);
   gk_polyhedron_free(NULL);
   gk_polyhedron_free(cube);
   gk_mesh_free(mesh);

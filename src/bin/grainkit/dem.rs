@@ -136,6 +136,7 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
         "steps": r.steps,
         "solid_fraction": p.solid_fraction,
         "z1": p.z[0], "z2": p.z[1], "z3": p.z[2],
+        "z_loaded": p.z_loaded,
         "rattler_fraction": p.rattler_fraction,
         "connectivity": p.connectivity,
         "wall_forces": r.wall_forces,
