@@ -1,6 +1,6 @@
 //! The `grainkit` binary: JSON keys, file outputs, exit codes and one-line errors.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn grainkit(args: &[&str]) -> std::process::Output {
@@ -19,6 +19,36 @@ fn grainkit_json(args: &[&str]) -> serde_json::Value {
         String::from_utf8_lossy(&out.stderr)
     );
     serde_json::from_slice(&out.stdout).expect("JSON output")
+}
+
+/// `grainkit synth` into `dir/pop`: its path.
+fn synth(dir: &Path, grains: usize, seed: u64, points: usize, resolution: usize) -> PathBuf {
+    let pop = dir.join("pop");
+    let (g, s, p, r) = (
+        grains.to_string(),
+        seed.to_string(),
+        points.to_string(),
+        resolution.to_string(),
+    );
+    let out = grainkit(&[
+        "synth",
+        "--grains",
+        &g,
+        "--seed",
+        &s,
+        "--points",
+        &p,
+        "--resolution",
+        &r,
+        "--out",
+        pop.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    pop
 }
 
 fn data(name: &str) -> String {
@@ -479,22 +509,8 @@ fn synth_then_pod_fit() {
 #[test]
 fn scan_clean_and_pod_fit_from_scans() {
     let dir = tempfile::tempdir().unwrap();
-    let pop = dir.path().join("pop");
+    let pop = synth(dir.path(), 6, 4, 8000, 16);
     let p = pop.to_str().unwrap();
-    let out = grainkit(&[
-        "synth",
-        "--grains",
-        "6",
-        "--seed",
-        "4",
-        "--points",
-        "8000",
-        "--resolution",
-        "16",
-        "--out",
-        p,
-    ]);
-    assert!(out.status.success());
     let clean = dir.path().join("clean");
     let rows = grainkit_json(&[
         "scan",
@@ -1002,26 +1018,8 @@ fn study_simplification_prints_the_table() {
 #[test]
 fn dem_compress_and_lmgc90_export_write_their_files() {
     let dir = tempfile::tempdir().unwrap();
-    let pop = dir.path().join("pop");
+    let pop = synth(dir.path(), 4, 2, 100, 8);
     let p = pop.to_str().unwrap();
-    let out = grainkit(&[
-        "synth",
-        "--grains",
-        "4",
-        "--seed",
-        "2",
-        "--points",
-        "100",
-        "--resolution",
-        "8",
-        "--out",
-        p,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let run = dir.path().join("run");
     let v = grainkit_json(&[
         "dem",

@@ -220,48 +220,30 @@ pub fn write_datbox(scene: &Scene, density: f64, dir: &Path) -> Result<()> {
         Ok(())
     })?;
     write_atomic(&dir.join("DRV_DOF.DAT"), |w| {
+        // One driven dof: a constant (ct) with no oscillation (amp, omg, phi = 0).
+        let driven = |w: &mut dyn Write, kind: &str, dof: usize, ct: f64| {
+            let z = num(0.0);
+            writeln!(
+                w,
+                " {kind} {dof:>6}  ct =  {}  amp=  {z}  omg=  {z}  phi=  {z}",
+                num(ct)
+            )
+        };
         writeln!(w, "! File DRV_DOF\n")?;
-        writeln!(
-            w,
-            "$bdyty\n RBDY3 {bottom:>6}\n$nodty\n NO6xx {:>6}\n$dofty",
-            1
-        )?;
-        for dof in 1..=6 {
+        for (body, free) in [(bottom, None), (top, Some(3))] {
             writeln!(
                 w,
-                " vlocy {dof:>6}  ct =  {}  amp=  {}  omg=  {}  phi=  {}",
-                num(0.0),
-                num(0.0),
-                num(0.0),
-                num(0.0)
+                "$bdyty\n RBDY3 {body:>6}\n$nodty\n NO6xx {:>6}\n$dofty",
+                1
             )?;
+            for dof in (1..=6).filter(|&d| Some(d) != free) {
+                driven(w, "vlocy", dof, 0.0)?;
+            }
+            if let Some(dof) = free {
+                driven(w, "force", dof, -force)?;
+            }
+            writeln!(w, "$$$$$$")?;
         }
-        writeln!(w, "$$$$$$")?;
-        writeln!(
-            w,
-            "$bdyty\n RBDY3 {top:>6}\n$nodty\n NO6xx {:>6}\n$dofty",
-            1
-        )?;
-        for dof in [1, 2, 4, 5, 6] {
-            writeln!(
-                w,
-                " vlocy {dof:>6}  ct =  {}  amp=  {}  omg=  {}  phi=  {}",
-                num(0.0),
-                num(0.0),
-                num(0.0),
-                num(0.0)
-            )?;
-        }
-        writeln!(
-            w,
-            " force {:>6}  ct =  {}  amp=  {}  omg=  {}  phi=  {}",
-            3,
-            num(-force),
-            num(0.0),
-            num(0.0),
-            num(0.0)
-        )?;
-        writeln!(w, "$$$$$$")?;
         Ok(())
     })?;
     let mu = scene.params.friction;
