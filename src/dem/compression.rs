@@ -297,11 +297,6 @@ fn mean_diameter(grains: &[Grain]) -> f64 {
         / n
 }
 
-/// Whether a point's normal impulse counts as carrying force.
-fn carries(rn: f64, scale: f64) -> bool {
-    rn > 1e-9 * scale
-}
-
 /// The packing statistics of a scene of the compression test.
 pub fn packing(scene: &Scene) -> Packing {
     let n = scene.grains.len();
@@ -317,7 +312,7 @@ pub fn packing(scene: &Scene) -> Packing {
     let mut loaded = [0usize; 3];
     let mut detected = [0usize; 3];
     for c in scene.contacts() {
-        let k = c.normal_impulses().filter(|&r| carries(r, scale)).count();
+        let k = c.loaded_points(1e-9 * scale);
         if k == 0 {
             continue;
         }

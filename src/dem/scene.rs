@@ -114,6 +114,11 @@ pub struct ContactRecord {
 }
 
 impl ContactRecord {
+    /// How many points carry a normal impulse above `min_impulse`.
+    pub fn loaded_points(&self, min_impulse: f64) -> usize {
+        self.normal_impulses().filter(|&r| r > min_impulse).count()
+    }
+
     /// The normal impulse at each point.
     pub fn normal_impulses(&self) -> impl Iterator<Item = f64> + '_ {
         self.impulses.iter().map(|p| dot(*p, self.normal))
@@ -189,8 +194,6 @@ impl Scene {
             g.pose.orientation = g.pose.orientation.normalized();
         }
         scene.wrap();
-        // Fails early on a cell too small for the grains.
-        scene.detect()?;
         Ok(scene)
     }
 
@@ -351,7 +354,8 @@ impl Scene {
         }
     }
 
-    /// Advance one time step.
+    /// Advance one time step. On an error (a periodic cell too small for the grains, a
+    /// non-finite solution) the scene is left as it was.
     pub fn step(&mut self) -> Result<StepReport> {
         let p = self.params;
         let h = p.solver.dt;
@@ -485,6 +489,16 @@ impl Scene {
             let imp = pt.frame.transpose() * pt.r;
             records[ci].impulses.push([imp.x, imp.y, imp.z]);
         }
+        // Nothing is changed before here, so a failed step leaves the scene as it was.
+        if dofs
+            .iter()
+            .any(|d| !(d.v.iter().chain(d.w.iter()).all(|x| x.is_finite())))
+        {
+            return Err(GkError::Numerical(format!(
+                "the velocities became non-finite at step {} (time step too large?)",
+                self.steps + 1
+            )));
+        }
         // θ-scheme positions.
         for (i, gr) in self.grains.iter_mut().enumerate() {
             let (v0, w0) = (begin[i].v, begin[i].w);
@@ -512,18 +526,6 @@ impl Scene {
         self.contacts = records;
         self.time += h;
         self.steps += 1;
-        if self.grains.iter().any(|g| {
-            !g.pose
-                .position
-                .iter()
-                .chain(&g.velocity)
-                .all(|x| x.is_finite())
-        }) {
-            return Err(GkError::Numerical(format!(
-                "the state became non-finite at step {} (time step too large?)",
-                self.steps
-            )));
-        }
         Ok(StepReport {
             time: self.time,
             contacts: self.contacts.len(),

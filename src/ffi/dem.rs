@@ -76,11 +76,7 @@ impl From<Option<Contact>> for gk_contact {
             return gk_contact::default();
         };
         let mut out = gk_contact {
-            contact_class: match c.class {
-                ContactClass::Simple => GK_CONTACT_SIMPLE,
-                ContactClass::Double => GK_CONTACT_DOUBLE,
-                ContactClass::Triple => GK_CONTACT_TRIPLE,
-            },
+            contact_class: class_code(c.class),
             gap: c.gap,
             normal: c.normal,
             point_count: c.points.len(),
@@ -92,6 +88,14 @@ impl From<Option<Contact>> for gk_contact {
             out.gaps[i] = c.gaps[i];
         }
         out
+    }
+}
+
+fn class_code(c: ContactClass) -> u32 {
+    match c {
+        ContactClass::Simple => GK_CONTACT_SIMPLE,
+        ContactClass::Double => GK_CONTACT_DOUBLE,
+        ContactClass::Triple => GK_CONTACT_TRIPLE,
     }
 }
 
@@ -429,7 +433,7 @@ pub extern "C" fn gk_dem_add_wall(
 fn stats(scene: &Scene, last: &crate::dem::scene::StepReport) -> gk_dem_stats {
     let mut active = [0usize; 3];
     for c in scene.contacts() {
-        let k = c.normal_impulses().filter(|&r| r > 0.0).count();
+        let k = c.loaded_points(0.0);
         if k > 0 {
             active[k.min(3) - 1] += 1;
         }
@@ -456,14 +460,8 @@ pub extern "C" fn gk_dem_step(d: *mut gk_dem, steps: usize, out: *mut gk_dem_sta
         let scene = &mut deref_mut(d, "dem")?.inner;
         let mut last = crate::dem::scene::StepReport::default();
         for _ in 0..steps {
-            let backup = scene.clone();
-            match scene.step() {
-                Ok(r) => last = r,
-                Err(e) => {
-                    *scene = backup;
-                    return Err(e.into());
-                }
-            }
+            // A failed step leaves the scene unchanged.
+            last = scene.step()?;
         }
         if !out.is_null() {
             put(out, stats(scene, &last), "out")?;
@@ -581,11 +579,7 @@ pub extern "C" fn gk_dem_get_contact(
         let mut o = gk_dem_contact {
             a: id(c.a),
             b: id(c.b),
-            contact_class: match c.class {
-                ContactClass::Simple => GK_CONTACT_SIMPLE,
-                ContactClass::Double => GK_CONTACT_DOUBLE,
-                ContactClass::Triple => GK_CONTACT_TRIPLE,
-            },
+            contact_class: class_code(c.class),
             normal: c.normal,
             point_count: c.points.len().min(4),
             ..Default::default()
