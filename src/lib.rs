@@ -25,6 +25,7 @@ pub mod mesh;
 pub mod meshing;
 pub mod pod;
 pub mod random;
+pub mod report;
 pub mod scan;
 pub mod sh;
 pub mod sphere;

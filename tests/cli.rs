@@ -1096,3 +1096,78 @@ fn dem_compress_and_lmgc90_export_write_their_files() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }
+
+#[test]
+fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let pop = synth(dir.path(), 12, 4, 8000, 10);
+    let out = dir.path().join("run");
+    let v = grainkit_json(&[
+        "pipeline",
+        "--input",
+        pop.to_str().unwrap(),
+        "--grains",
+        "12",
+        "--directions",
+        "120",
+        "--dem-grains",
+        "4",
+        "--max-time",
+        "0.4",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["grains"], 12);
+    let k = v["modes"].as_u64().unwrap();
+    assert!((1..12).contains(&k));
+    assert!(v["epsilon_k"].as_f64().unwrap() <= 0.05);
+    assert_eq!(v["dem"]["grains"], 4);
+    for key in ["volume", "convexity", "large_faces", "zeta_lf"] {
+        let p = v["ks"][key]["p"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&p), "{key}");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let figures = v["figures"].as_u64().unwrap() as usize;
+    assert_eq!(html.matches("<figure id=").count(), figures);
+    assert!(html.contains(&format!("data-figures=\"{figures}\"")));
+    for id in [
+        "fig-epsilon",
+        "fig-mode1",
+        "fig-pdf-volume",
+        "fig-pdf-aspect_ratio",
+        "fig-large-faces",
+        "fig-zeta",
+        "fig-mesh-alpha",
+        "fig-mesh-decimated_100",
+        "fig-mesh-hull",
+        "fig-dem-rho",
+        "fig-dem-z",
+        "fig-dem-k",
+        "fig-dem-forces",
+    ] {
+        let at = html.find(&format!("<figure id=\"{id}\"")).expect(id);
+        let svg = &html[at..at + html[at..].find("</figure>").unwrap()];
+        assert!(
+            svg.contains("<path") || svg.contains("<polygon"),
+            "{id} is empty"
+        );
+    }
+    // The outputs exist and parse back.
+    let deck = std::fs::read_to_string(out.join("lmgc90/DATBOX/BODIES.DAT")).unwrap();
+    assert_eq!(
+        grainkit::dem::lmgc90::read_bodies(&deck).unwrap().len(),
+        4 + 2
+    );
+    let csv = std::fs::read_to_string(out.join("dem/timeseries.csv")).unwrap();
+    assert!(csv.lines().count() >= 2);
+    grainkit::pod::file::load(out.join("model.gkpod")).unwrap();
+    let hull = grainkit::mesh::io::read_mesh(out.join("dem_grains/grain_00003.ply")).unwrap();
+    assert!(hull.face_count() <= 100);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["modes"], v["modes"]);
+    // Bad sizes are refused before anything runs.
+    let bad = grainkit(&["pipeline", "--grains", "2", "--out", out.to_str().unwrap()]);
+    assert_eq!(bad.status.code(), Some(1));
+}

@@ -20,6 +20,8 @@ command -v valgrind >/dev/null || missing+=(valgrind)
 command -v pkg-config >/dev/null || missing+=(pkg-config)
 [ -f /usr/include/CGAL/convex_hull_3.h ] || missing+=(libcgal-dev)
 [ -d /usr/include/OpenMesh ] || missing+=(libopenmesh-dev)
+command -v chromium >/dev/null || missing+=(chromium)
+command -v gfortran >/dev/null || missing+=(gfortran)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "installing: ${missing[*]}"
   sudo=""
@@ -55,7 +57,7 @@ fi
 grep -E 'Built target' "$build/build.log"
 (cd "$build" && ctest --output-on-failure -V)
 
-section "Python interop (pymeshlab, trimesh)"
+section "Python interop (pymeshlab, trimesh) and the report in headless Chromium"
 python3 -m pytest -q tests/python
 
 section "pkg-config link check"

@@ -163,3 +163,11 @@ fn bad_scans_rejected(s: &ScanOptions) {
     assert!(e.to_string().contains("partial"), "{e}");
     assert!(PointCloud::new(vec![[0.0, f64::NAN, 1.0]]).is_err());
 }
+
+#[test]
+fn the_default_scan_options_remove_outliers() {
+    // A default that skipped outlier removal meshed the scanner's stray points as spikes.
+    let d = ScanOptions::default();
+    assert_eq!(d, ScanOptions::standard());
+    assert!(d.outliers.is_some());
+}

@@ -39,8 +39,8 @@ impl Default for Mesher {
     }
 }
 
-/// What [`preprocess`] does.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// What [`preprocess`] does; the default is [`ScanOptions::standard`] (outliers removed).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScanOptions {
     /// `None` skips outlier removal.
     pub outliers: Option<OutlierOptions>,
@@ -62,6 +62,13 @@ impl ScanOptions {
             mesher: Mesher::Radial(radial),
             ..Self::standard()
         }
+    }
+}
+
+impl Default for ScanOptions {
+    /// [`ScanOptions::standard`]: a default that kept the outliers would mesh them as spikes.
+    fn default() -> Self {
+        Self::standard()
     }
 }
 

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod dem;
+mod pipeline;
 mod study;
 
 #[derive(Parser)]
@@ -274,6 +275,41 @@ enum Command {
     /// Input decks for other codes.
     #[command(subcommand)]
     Export(ExportCommand),
+    /// Seed 000's whole chain on built-in synthetic scans (or --input): surfaces, POD,
+    /// generation, descriptors and KS, meshing (α-shape, Loop, decimation to 100 faces, hull),
+    /// a DEM compression and an LMGC90 deck; writes DIR/report.html with the papers' plots
+    /// and DIR/summary.json.
+    Pipeline {
+        #[arg(long, short, default_value = "grainkit-pipeline")]
+        out: PathBuf,
+        /// Grains to scan (built-in) or to take from --input; as many are generated.
+        #[arg(long, default_value_t = 100)]
+        grains: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Directory of the user's scans (.xyz) or closed grain meshes instead of the
+        /// built-in synthetic scans.
+        #[arg(long)]
+        input: Option<PathBuf>,
+        /// Isotropic directions of the radii (seed 000: d ≈ 800).
+        #[arg(long, default_value_t = 800)]
+        directions: usize,
+        /// Generate from the fewest modes with ε(k) at most this.
+        #[arg(long, default_value_t = 0.05)]
+        error_level: f64,
+        /// Generated grains meshed for and compressed in the DEM.
+        #[arg(long, default_value_t = 40)]
+        dem_grains: usize,
+        /// Grain–grain friction coefficient of the compression.
+        #[arg(long, default_value_t = 0.3)]
+        friction: f64,
+        /// Simulated time limit of the compression (s).
+        #[arg(long, default_value_t = 3.0)]
+        max_time: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Built-in shapes checked against analytic values: formats, repair, mass, hulls, SH.
     Demo {
         /// Directory for the meshes written on the way.
         #[arg(long, short, default_value = "grainkit-demo")]
@@ -757,6 +793,29 @@ fn run(cmd: Command) -> Result<(), GkError> {
             }
         }
         Command::Demo { out, json } => demo(&out, json)?,
+        Command::Pipeline {
+            out,
+            grains,
+            seed,
+            input,
+            directions,
+            error_level,
+            dem_grains,
+            friction,
+            max_time,
+            json,
+        } => pipeline::run(pipeline::Args {
+            out,
+            grains,
+            seed,
+            input,
+            directions,
+            error_level,
+            dem_grains,
+            friction,
+            max_time,
+            json,
+        })?,
         Command::Dem(DemCommand::Compress {
             grains,
             out,
@@ -1049,6 +1108,27 @@ fn sh(cmd: ShCommand) -> Result<(), GkError> {
     Ok(())
 }
 
+/// Two-sample KS test of every scalar descriptor two sets of `describe_all` rows share.
+fn ks_table(ra: &[Value], rb: &[Value]) -> Result<serde_json::Map<String, Value>, GkError> {
+    use grainkit::descriptors::stats::ks_2samp;
+    let column = |rows: &[Value], k: &str| -> Vec<f64> {
+        rows.iter().filter_map(|r| r[k].as_f64()).collect()
+    };
+    let mut out = serde_json::Map::new();
+    for k in SCALARS {
+        let (x, y) = (column(ra, k), column(rb, k));
+        if x.is_empty() || y.is_empty() {
+            continue;
+        }
+        let r = ks_2samp(&x, &y)?;
+        out.insert(
+            k.into(),
+            json!({"D": r.statistic, "p": r.pvalue, "n_a": x.len(), "n_b": y.len()}),
+        );
+    }
+    Ok(out)
+}
+
 /// Descriptors of many meshes in parallel (order kept), with a progress bar on a terminal.
 fn describe_all(files: &[PathBuf], opts: &DescribeOptions) -> Vec<Value> {
     use rayon::prelude::*;
@@ -1336,25 +1416,10 @@ fn mesh_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
 }
 
 fn compare(a: &Path, b: &Path, as_json: bool) -> Result<(), GkError> {
-    use grainkit::descriptors::stats::ks_2samp;
     let opts = DescribeOptions::default();
     let ra = describe_all(&mesh_files(a)?, &opts);
     let rb = describe_all(&mesh_files(b)?, &opts);
-    let column = |rows: &[Value], k: &str| -> Vec<f64> {
-        rows.iter().filter_map(|r| r[k].as_f64()).collect()
-    };
-    let mut out = serde_json::Map::new();
-    for k in SCALARS {
-        let (x, y) = (column(&ra, k), column(&rb, k));
-        if x.is_empty() || y.is_empty() {
-            continue;
-        }
-        let r = ks_2samp(&x, &y)?;
-        out.insert(
-            k.into(),
-            json!({"D": r.statistic, "p": r.pvalue, "n_a": x.len(), "n_b": y.len()}),
-        );
-    }
+    let out = ks_table(&ra, &rb)?;
     let v = json!({"a": a.display().to_string(), "b": b.display().to_string(), "ks": out});
     if as_json {
         println!("{}", serde_json::to_string_pretty(&v).expect("json"));

@@ -1,0 +1,58 @@
+"""The pipeline's report in a real browser: headless Chromium (Debian's `chromium`) loads
+report.html from disk with no console messages (no errors, nothing fetched) and every figure
+renders (the page's own check writes data-rendered = data-figures on <body>); the docs
+screenshot step writes a PNG.
+
+Run by tests/run-all.sh after `cargo build --release`; GRAINKIT_BIN overrides the binary."""
+import json
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BIN = os.environ.get("GRAINKIT_BIN", str(ROOT / "target" / "release" / "grainkit"))
+BROWSER = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    assert BROWSER, "chromium is not installed (tests/run-all.sh installs it with apt)"
+    out = tmp_path_factory.mktemp("pipeline")
+    run = subprocess.run([BIN, "pipeline", "--grains", "30", "--dem-grains", "12", "--max-time", "0.6",
+                          "--out", str(out), "--json"], check=True, capture_output=True, text=True)
+    return out, json.loads(run.stdout)
+
+
+def test_the_report_loads_without_console_messages_and_renders_every_plot(report):
+    out, summary = report
+    page = out / "report.html"
+    r = subprocess.run([BROWSER, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
+                        "--v=0", "--virtual-time-budget=5000", "--dump-dom", page.as_uri()],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    console = [l for l in r.stderr.splitlines() if ":CONSOLE" in l]
+    assert console == [], console
+    body = re.search(r"<body([^>]*)>", r.stdout).group(1)
+    attrs = dict(re.findall(r'data-(\w+)="([^"]*)"', body))
+    assert int(attrs["figures"]) == summary["figures"] >= 25
+    assert attrs["rendered"] == attrs["figures"], attrs
+    assert attrs["errors"] == "0"
+    # Every figure the report promises is in the rendered DOM.
+    for fig in ["fig-epsilon", "fig-mode1", "fig-mode2", "fig-mode3", "fig-pdf-volume",
+                "fig-pdf-sphericity", "fig-large-faces", "fig-zeta", "fig-mesh-alpha", "fig-mesh-loop",
+                "fig-mesh-decimated_1000", "fig-mesh-decimated_100", "fig-mesh-hull", "fig-dem-rho",
+                "fig-dem-z", "fig-dem-k", "fig-dem-forces"]:
+        assert f'id="{fig}"' in r.stdout, fig
+
+
+def test_the_screenshot_step_writes_a_png(report, tmp_path):
+    out, _ = report
+    png = tmp_path / "report.png"
+    subprocess.run([str(ROOT / "scripts" / "report-screenshot.sh"), str(out / "report.html"), str(png), "1200"],
+                   check=True, capture_output=True, text=True, timeout=120)
+    data = png.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 50_000
