@@ -3,8 +3,12 @@
 #   1. cargo test (unit, integration, CLI, header staleness)
 #   2. the C/C++ suite (CMake + ctest: C11 smoke, misuse, C++ wrapper, CGAL cross-checks,
 #      valgrind memory checks) against target/release/libgrainkit.so
-#   3. the Python interop tests (pymeshlab, trimesh) with pytest
-#   4. linking a C program through the installed pkg-config file
+#   3. the Python interop tests (pymeshlab, trimesh) and the pipeline report in headless
+#      Chromium, with pytest
+#   4. the Python binding (bindings/python, pip-installed) and its MeshLab bridge
+#   5. linking a C program through the installed pkg-config file
+# The C/C++ suite includes the C++ examples (bindings/cpp/examples) and the Fortran binding's
+# test program (bindings/fortran, gfortran).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -29,9 +33,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
-if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy" 2>/dev/null; then
-  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy"
-  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy
+if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy, cffi" 2>/dev/null; then
+  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy cffi"
+  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy cffi
 fi
 echo "cmake $(cmake --version | head -1 | awk '{print $3}'), g++ $(g++ -dumpversion), CGAL $(grep -m1 'define CGAL_VERSION ' /usr/include/CGAL/version.h | awk '{print $3}')"
 
@@ -59,6 +63,10 @@ grep -E 'Built target' "$build/build.log"
 
 section "Python interop (pymeshlab, trimesh) and the report in headless Chromium"
 python3 -m pytest -q tests/python
+
+section "Python binding (pip install ./bindings/python) and the MeshLab bridge"
+python3 -m pip install -q --no-deps --force-reinstall ./bindings/python
+(cd "$(mktemp -d)" && python3 -m pytest -q "$root/bindings/python/tests")
 
 section "pkg-config link check"
 prefix=$(mktemp -d)

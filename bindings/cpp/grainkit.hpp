@@ -136,6 +136,12 @@ class Mesh {
     check(gk_mesh_subdivide_loop(h_, iterations, &out));
     return Mesh(out);
   }
+  /// Every shape descriptor (seed 000), with the default options when `options` is null.
+  gk_descriptors descriptors(const gk_descriptor_options* options = nullptr) const {
+    gk_descriptors d{};
+    check(gk_mesh_descriptors(h_, options, &d));
+    return d;
+  }
   /// Sampled Hausdorff distance to `other` (every vertex plus `face_samples` per mesh).
   gk_hausdorff_result hausdorff(const Mesh& other, std::size_t face_samples = 0,
                                 std::uint64_t seed = 0) const {
@@ -196,6 +202,121 @@ class Cloud {
  private:
   gk_cloud* h_ = nullptr;
 };
+
+/// Owning handle to a gk_polyhedron: a rigid convex DEM body (the hull of a mesh) in its
+/// principal frame.
+class Polyhedron {
+ public:
+  Polyhedron(const Mesh& mesh, double density) { check(gk_polyhedron_new(mesh.get(), density, &h_)); }
+  Polyhedron(const Polyhedron&) = delete;
+  Polyhedron& operator=(const Polyhedron&) = delete;
+  Polyhedron(Polyhedron&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
+  Polyhedron& operator=(Polyhedron&& o) noexcept {
+    std::swap(h_, o.h_);
+    return *this;
+  }
+  ~Polyhedron() { gk_polyhedron_free(h_); }
+  gk_polyhedron_info info() const {
+    gk_polyhedron_info i{};
+    check(gk_polyhedron_get_info(h_, &i));
+    return i;
+  }
+  /// Contact with `other` (this body at `pose`, the other at `other_pose`) within `alert`.
+  gk_contact contact(const gk_pose& pose, const Polyhedron& other, const gk_pose& other_pose,
+                     double alert) const {
+    gk_contact c{};
+    check(gk_contact_polyhedra(h_, &pose, other.h_, &other_pose, alert, &c));
+    return c;
+  }
+  /// Contact of the plane (origin, outward normal) with this body at `pose`.
+  gk_contact contact_plane(const double (&origin)[3], const double (&normal)[3], const gk_pose& pose,
+                           double alert) const {
+    gk_contact c{};
+    check(gk_contact_plane(&origin, &normal, h_, &pose, alert, &c));
+    return c;
+  }
+  gk_polyhedron* get() const noexcept { return h_; }
+
+ private:
+  gk_polyhedron* h_ = nullptr;
+};
+
+/// Owning handle to a gk_pod_model.
+class PodModel {
+ public:
+  /// Fits `n_grains` rows of radii along `directions` (3 doubles each) with `weights`.
+  PodModel(const std::vector<double>& radii, std::size_t n_grains, const std::vector<double>& directions,
+           const std::vector<double>& weights) {
+    check(gk_pod_fit(radii.data(), n_grains, directions.data(), weights.empty() ? nullptr : weights.data(),
+                     directions.size() / 3, &h_));
+  }
+  static PodModel load(const std::string& path) {
+    PodModel m;
+    check(gk_pod_load(path.c_str(), &m.h_));
+    return m;
+  }
+  PodModel(const PodModel&) = delete;
+  PodModel& operator=(const PodModel&) = delete;
+  PodModel(PodModel&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
+  PodModel& operator=(PodModel&& o) noexcept {
+    std::swap(h_, o.h_);
+    return *this;
+  }
+  ~PodModel() { gk_pod_free(h_); }
+  void save(const std::string& path) const { check(gk_pod_save(h_, path.c_str())); }
+  std::size_t directions() const {
+    std::size_t g = 0, d = 0, m = 0;
+    double delta = 0;
+    check(gk_pod_info(h_, &g, &d, &m, &delta));
+    return d;
+  }
+  double epsilon(std::size_t k) const {
+    double e = 0;
+    check(gk_pod_epsilon(h_, k, &e));
+    return e;
+  }
+  /// The star-shaped mesh of one grain's radii.
+  Mesh mesh(const std::vector<double>& radii) const {
+    gk_mesh* out = nullptr;
+    check(gk_pod_mesh(h_, radii.data(), &out));
+    return Mesh(out);
+  }
+  gk_pod_model* get() const noexcept { return h_; }
+
+ private:
+  PodModel() = default;
+  gk_pod_model* h_ = nullptr;
+};
+
+/// Owning handle to a gk_sampler: new grains of population `seed`.
+class Sampler {
+ public:
+  Sampler(const PodModel& model, std::uint64_t seed, const gk_sampler_options* options = nullptr)
+      : d_(model.directions()) {
+    check(gk_sampler_new(model.get(), options, seed, &h_));
+  }
+  Sampler(const Sampler&) = delete;
+  Sampler& operator=(const Sampler&) = delete;
+  Sampler(Sampler&& o) noexcept : h_(std::exchange(o.h_, nullptr)), d_(o.d_) {}
+  ~Sampler() { gk_sampler_free(h_); }
+  /// Radii of grains first .. first + count (count × d, row-major).
+  std::vector<double> draw(std::uint64_t first, std::size_t count) const {
+    std::vector<double> r(count * d_);
+    check(gk_sampler_draw(h_, first, count, r.data(), nullptr));
+    return r;
+  }
+
+ private:
+  gk_sampler* h_ = nullptr;
+  std::size_t d_ = 0;
+};
+
+/// `n` isotropic unit directions (3n doubles) and their Voronoi weights (n doubles).
+inline std::pair<std::vector<double>, std::vector<double>> sphere_directions(std::size_t n) {
+  std::pair<std::vector<double>, std::vector<double>> dw{std::vector<double>(3 * n), std::vector<double>(n)};
+  check(gk_sphere_directions(n, dw.first.data(), dw.second.data()));
+  return dw;
+}
 
 }  // namespace grainkit
 

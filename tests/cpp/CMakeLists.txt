@@ -2,7 +2,7 @@
 # (cargo build --release), then:
 #   cmake -S tests/cpp -B tests/cpp/build && cmake --build tests/cpp/build && ctest --test-dir tests/cpp/build
 cmake_minimum_required(VERSION 3.16)
-project(grainkit_cpp_tests C CXX)
+project(grainkit_cpp_tests C CXX Fortran)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -74,6 +74,23 @@ target_link_libraries(openmesh_decimate PRIVATE grainkit ${OPENMESH_TOOLS} ${OPE
 add_executable(bench_decimate bench_decimate.cpp)
 target_compile_definitions(bench_decimate PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(bench_decimate PRIVATE grainkit ${OPENMESH_TOOLS} ${OPENMESH_CORE})
+
+# The C++ examples users start from (bindings/cpp/examples), built and run as tests.
+foreach(t grain_to_dem generate_grains)
+  add_executable(${t} "${GRAINKIT_ROOT}/bindings/cpp/examples/${t}.cpp")
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Werror)
+  target_compile_definitions(${t} PRIVATE _USE_MATH_DEFINES)
+  target_link_libraries(${t} PRIVATE grainkit)
+endforeach()
+add_test(NAME example_grain_to_dem COMMAND grain_to_dem "${DATA_DIR}/trimesh_capsule.stl" 100)
+add_test(NAME example_generate_grains COMMAND generate_grains "${CMAKE_CURRENT_BINARY_DIR}" 12)
+
+# The Fortran binding (bindings/fortran) and its test program, strict Fortran 2018.
+add_executable(fortran_binding "${GRAINKIT_ROOT}/bindings/fortran/grainkit.f90"
+                               "${GRAINKIT_ROOT}/bindings/fortran/test_grainkit.f90")
+target_compile_options(fortran_binding PRIVATE -std=f2018 -Wall -Wextra -Werror -fcheck=all)
+target_link_libraries(fortran_binding PRIVATE grainkit)
+add_test(NAME fortran_binding COMMAND fortran_binding "${DATA_DIR}")
 
 add_test(NAME c_smoke COMMAND c_smoke "${DATA_DIR}")
 add_test(NAME openmesh_decimate COMMAND openmesh_decimate "${DATA_DIR}")

@@ -1,0 +1,430 @@
+"""grainkit: real grains from 3D scans to DEM-ready polyhedra (Python binding of the C ABI).
+
+Arrays are numpy: points and vertices (n, 3) float64, faces (m, 3) uint32, radii (n, d)
+float64. Every failure raises `grainkit.Error` with the library's message and status name.
+Handles (`Mesh`, `PodModel`, `Sampler`, `Polyhedron`) free their C object when collected."""
+import os
+
+import numpy as np
+
+from ._native import CONSTANTS, ffi, lib
+
+__all__ = [
+    "Error", "Mesh", "PodModel", "Sampler", "Polyhedron", "version", "convex_hull", "alpha_shape",
+    "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
+    "contact", "contact_plane", "CONSTANTS",
+]
+
+
+class Error(RuntimeError):
+    """A grainkit call failed: `status` is the gk_status name, the message gk_last_error()."""
+
+    def __init__(self, status, message):
+        super().__init__(f"{status}: {message}")
+        self.status = status
+
+
+def _check(status):
+    if status != 0:
+        name = ffi.string(lib.gk_status_name(status)).decode()
+        raise Error(name, ffi.string(lib.gk_last_error()).decode())
+
+
+def _doubles(a, cols=None, name="array"):
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    if cols is not None:
+        a = a.reshape(-1, cols) if a.size else a.reshape(0, cols)
+    return a
+
+
+def _ptr(a, ctype="double *"):
+    return ffi.cast(ctype, ffi.from_buffer(a)) if a.size else ffi.NULL
+
+
+def _struct(s):
+    """A cffi struct as a dict (arrays as lists)."""
+    out = {}
+    for name, field in ffi.typeof(s).fields:
+        v = getattr(s, name)
+        if field.type.kind == "array":
+            v = list(v)
+        elif field.type.kind == "struct":
+            v = _struct(v)
+        out[name] = v
+    return out
+
+
+def _path(p):
+    return os.fsencode(os.fspath(p))
+
+
+def version():
+    """The library's version string."""
+    return ffi.string(lib.gk_version()).decode()
+
+
+class Mesh:
+    """A triangle mesh (gk_mesh)."""
+
+    def __init__(self, handle):
+        self._h = ffi.gc(handle, lib.gk_mesh_free)
+
+    @classmethod
+    def from_arrays(cls, vertices, faces):
+        v = _doubles(vertices, 3)
+        f = np.ascontiguousarray(faces, dtype=np.uint32).reshape(-1, 3)
+        out = ffi.new("gk_mesh **")
+        _check(lib.gk_mesh_from_arrays(_ptr(v), len(v), _ptr(f, "uint32_t *"), len(f), out))
+        return cls(out[0])
+
+    @classmethod
+    def read(cls, path):
+        """.obj .ply .off .stl (format from the extension)."""
+        out = ffi.new("gk_mesh **")
+        _check(lib.gk_mesh_read(_path(path), out))
+        return cls(out[0])
+
+    def write(self, path, ascii=False):
+        """Written through a temporary file renamed into place."""
+        _check(lib.gk_mesh_write(self._h, _path(path), CONSTANTS["GK_WRITE_ASCII"] if ascii else 0))
+
+    @property
+    def vertices(self):
+        n = ffi.new("size_t *")
+        _check(lib.gk_mesh_vertex_count(self._h, n))
+        a = np.empty((n[0], 3))
+        _check(lib.gk_mesh_get_vertices(self._h, _ptr(a), a.size, n))
+        return a
+
+    @property
+    def faces(self):
+        n = ffi.new("size_t *")
+        _check(lib.gk_mesh_face_count(self._h, n))
+        a = np.empty((n[0], 3), dtype=np.uint32)
+        _check(lib.gk_mesh_get_faces(self._h, _ptr(a, "uint32_t *"), a.size, n))
+        return a
+
+    def __len__(self):
+        n = ffi.new("size_t *")
+        _check(lib.gk_mesh_face_count(self._h, n))
+        return n[0]
+
+    def report(self):
+        """Topology: closed, manifold, oriented, components, genus, defects (a dict)."""
+        r = ffi.new("gk_report *")
+        _check(lib.gk_mesh_report(self._h, r))
+        return _struct(r[0])
+
+    def repair(self, weld_tolerance=None):
+        """Repairs in place (weld, drop degenerate/duplicate faces, orient); returns the summary."""
+        o = ffi.new("gk_repair_options *")
+        _check(lib.gk_repair_options_default(o))
+        if weld_tolerance is not None:
+            o.weld_tolerance = weld_tolerance
+        s = ffi.new("gk_repair_summary *")
+        _check(lib.gk_mesh_repair(self._h, o, s))
+        return _struct(s[0])
+
+    def mass_properties(self):
+        """volume, area, centroid, inertia (3×3), principal_moments, principal_axes (rows)."""
+        m = ffi.new("gk_mass_properties *")
+        _check(lib.gk_mesh_mass_properties(self._h, m))
+        d = _struct(m[0])
+        d["centroid"] = np.array(d["centroid"])
+        d["inertia"] = np.array(d["inertia"]).reshape(3, 3)
+        d["principal_moments"] = np.array(d["principal_moments"])
+        d["principal_axes"] = np.array(d["principal_axes"]).reshape(3, 3)
+        return d
+
+    def convex_hull(self):
+        out = ffi.new("gk_mesh **")
+        _check(lib.gk_mesh_convex_hull(self._h, out))
+        return Mesh(out[0])
+
+    def descriptors(self, skip_faces=False, **options):
+        """Every shape descriptor (seed 000): volume, area, mean_radius, sphericity, convexity,
+        dims (pca, obb, caliper L/I/S), flatness, elongation, aspect_ratio, obb ratios,
+        large_faces and zeta_lf. `options`: k, epsilon, min_points, large_face_points,
+        edge_sigma."""
+        o = _descriptor_options(skip_faces=skip_faces, **options)
+        d = ffi.new("gk_descriptors *")
+        _check(lib.gk_mesh_descriptors(self._h, o, d))
+        d = _struct(d[0])
+        if d["large_faces"] < 0:
+            d["large_faces"] = None
+        return d
+
+    def subdivide_loop(self, iterations=1, threshold=0.0):
+        """Loop subdivision with MeshLab's masks; threshold > 0 splits only longer edges."""
+        out = ffi.new("gk_mesh **")
+        _check(lib.gk_mesh_subdivide_loop_threshold(self._h, iterations, threshold, out))
+        return Mesh(out[0])
+
+    def decimate(self, faces=None, fraction=None, **options):
+        """Quadric edge collapse with MeshLab's options (quality_threshold, preserve_boundary,
+        boundary_weight, preserve_normal, preserve_topology, optimal_placement,
+        planar_quadric, planar_weight, fit_iterations). Returns (mesh, result dict)."""
+        o = ffi.new("gk_decimate_options *")
+        _check(lib.gk_decimate_options_default(o))
+        if faces is not None:
+            o.target_faces = faces
+        if fraction is not None:
+            o.target_fraction = fraction
+        for k, v in options.items():
+            setattr(o, k, v)
+        out = ffi.new("gk_mesh **")
+        r = ffi.new("gk_decimate_result *")
+        _check(lib.gk_mesh_decimate(self._h, o, ffi.NULL, 0, out, r))
+        return Mesh(out[0]), _struct(r[0])
+
+    def hausdorff(self, other, face_samples=0, seed=0):
+        """Sampled Hausdorff distance (MeshLab's vertex sampling plus `face_samples`):
+        a_to_b, b_to_a, symmetric and the diagonal of `other`'s bounding box."""
+        r = ffi.new("gk_hausdorff_result *")
+        _check(lib.gk_hausdorff(self._h, other._h, face_samples, seed, r))
+        return _struct(r[0])
+
+    def principal_radii(self, directions):
+        """Radii along unit `directions` (n, 3) of the principal frame about the centre of mass."""
+        d = _doubles(directions, 3)
+        r = np.empty(len(d))
+        _check(lib.gk_mesh_principal_radii(self._h, _ptr(d), len(d), _ptr(r), ffi.NULL))
+        return r
+
+
+def _descriptor_options(skip_faces=False, **options):
+    o = ffi.new("gk_descriptor_options *")
+    _check(lib.gk_descriptor_options_default(o))
+    o.skip_faces = skip_faces
+    for k, v in options.items():
+        setattr(o, k, v)
+    return o
+
+
+class _Cloud:
+    def __init__(self, points):
+        p = _doubles(points, 3)
+        out = ffi.new("gk_cloud **")
+        _check(lib.gk_cloud_from_arrays(_ptr(p), len(p), out))
+        self._h = ffi.gc(out[0], lib.gk_cloud_free)
+
+
+def convex_hull(points):
+    """The convex hull of (n, 3) points as a closed outward Mesh (exact predicates)."""
+    out = ffi.new("gk_mesh **")
+    _check(lib.gk_cloud_convex_hull(_Cloud(points)._h, out))
+    return Mesh(out[0])
+
+
+def alpha_shape(points, alpha=None, grain=False):
+    """Regularized α-shape boundary (CGAL's semantics, α = squared radius). alpha=None: CGAL's
+    optimal α for one solid component; grain=True: the grain-aware α (one closed genus-0
+    surface). Returns (mesh, alpha used)."""
+    a = -1.0 if grain else (0.0 if alpha is None else float(alpha))
+    out = ffi.new("gk_mesh **")
+    used = ffi.new("double *")
+    _check(lib.gk_alpha_shape(_Cloud(points)._h, a, out, used))
+    return Mesh(out[0]), used[0]
+
+
+def delaunay(points):
+    """3D Delaunay tetrahedra (t, 4) uint32 of (n, 3) points (duplicates merged)."""
+    out = ffi.new("gk_delaunay **")
+    _check(lib.gk_delaunay_new(_Cloud(points)._h, out))
+    dt = ffi.gc(out[0], lib.gk_delaunay_free)
+    nv, nt, nd = ffi.new("size_t *"), ffi.new("size_t *"), ffi.new("size_t *")
+    _check(lib.gk_delaunay_counts(dt, nv, nt, nd))
+    t = np.empty((nt[0], 4), dtype=np.uint32)
+    _check(lib.gk_delaunay_get_tetrahedra(dt, _ptr(t, "uint32_t *"), t.size, nt))
+    return t
+
+
+def reconstruct_scan(points, mesher="alpha"):
+    """A scan (n, 3) to its closed surface: outliers removed, grain α-shape (or radial
+    binning). Returns (mesh, report dict with centre_of_mass and principal_axes)."""
+    o = ffi.new("gk_scan_options *")
+    _check(lib.gk_scan_options_default(o))
+    o.mesher = CONSTANTS["GK_MESHER_RADIAL"] if mesher == "radial" else CONSTANTS["GK_MESHER_ALPHA"]
+    out = ffi.new("gk_mesh **")
+    r = ffi.new("gk_scan_report *")
+    _check(lib.gk_cloud_reconstruct(_Cloud(points)._h, o, out, r))
+    rep = _struct(r[0])
+    rep["principal_axes"] = np.array(rep["principal_axes"]).reshape(3, 3)
+    return Mesh(out[0]), rep
+
+
+def sphere_directions(n=800):
+    """n isotropic unit directions (Riesz repulsion) and their Voronoi weights (sum 4π)."""
+    d = np.empty((n, 3))
+    w = np.empty(n)
+    _check(lib.gk_sphere_directions(n, _ptr(d), _ptr(w)))
+    return d, w
+
+
+def local_features(points, center=None, **options):
+    """k-NN normals (oriented away from `center`), surface variation σ, DBSCAN labels and
+    classes (0 large face, 1 small face, 2 edge, 3 rest), large-face count and ζ_LF."""
+    p = _doubles(points, 3)
+    n = len(p)
+    normals, sigma = np.empty((n, 3)), np.empty(n)
+    labels, classes = np.empty(n, dtype=np.int32), np.empty(n, dtype=np.uint8)
+    lf, zeta = ffi.new("size_t *"), ffi.new("double *")
+    c = _doubles(center) if center is not None else None
+    _check(lib.gk_points_local_features(_ptr(p), n, _ptr(c) if c is not None else ffi.NULL,
+                                        _descriptor_options(**options), _ptr(normals), _ptr(sigma),
+                                        _ptr(labels, "int32_t *"), _ptr(classes, "uint8_t *"), lf, zeta))
+    return {"normals": normals, "sigma": sigma, "labels": labels, "classes": classes,
+            "large_faces": lf[0], "zeta_lf": zeta[0]}
+
+
+def ks_2samp(a, b):
+    """Two-sample Kolmogorov–Smirnov test with scipy's semantics: (statistic, pvalue)."""
+    x, y = _doubles(a).ravel(), _doubles(b).ravel()
+    s, p, exact = ffi.new("double *"), ffi.new("double *"), ffi.new("bool *")
+    _check(lib.gk_ks_2samp(_ptr(x), len(x), _ptr(y), len(y), s, p, exact))
+    return s[0], p[0]
+
+
+class PodModel:
+    """The POD shape model (seed 000): mean grain, modes, singular values, coefficients."""
+
+    def __init__(self, handle):
+        self._h = ffi.gc(handle, lib.gk_pod_free)
+
+    @classmethod
+    def fit(cls, radii, directions, weights=None):
+        """From (n grains, d) radii along unit `directions` (d, 3) with quadrature weights."""
+        r, d = _doubles(radii), _doubles(directions, 3)
+        if r.ndim != 2 or r.shape[1] != len(d):
+            raise Error("GK_ERR_INVALID_ARGUMENT", f"radii {r.shape} do not match {len(d)} directions")
+        w = _doubles(weights) if weights is not None else None
+        out = ffi.new("gk_pod_model **")
+        _check(lib.gk_pod_fit(_ptr(r), r.shape[0], _ptr(d), _ptr(w) if w is not None else ffi.NULL,
+                              len(d), out))
+        return cls(out[0])
+
+    @classmethod
+    def fit_meshes(cls, meshes, directions=800):
+        """Radii of closed meshes along `directions` isotropic directions, then the fit."""
+        d, w = sphere_directions(directions)
+        return cls.fit(np.array([m.principal_radii(d) for m in meshes]), d, w)
+
+    @classmethod
+    def load(cls, path):
+        out = ffi.new("gk_pod_model **")
+        _check(lib.gk_pod_load(_path(path), out))
+        return cls(out[0])
+
+    def save(self, path):
+        _check(lib.gk_pod_save(self._h, _path(path)))
+
+    def info(self):
+        g, d, m, delta = (ffi.new("size_t *"), ffi.new("size_t *"), ffi.new("size_t *"),
+                          ffi.new("double *"))
+        _check(lib.gk_pod_info(self._h, g, d, m, delta))
+        return {"grains": g[0], "directions": d[0], "modes": m[0], "delta1": delta[0]}
+
+    @property
+    def singular_values(self):
+        n = ffi.new("size_t *")
+        m = self.info()["modes"]
+        a = np.empty(m)
+        _check(lib.gk_pod_singular_values(self._h, _ptr(a), m, n))
+        return a[: n[0]]
+
+    def epsilon(self, k):
+        """Truncation error ε(k) = 1 − Σ_{l≤k} σ_l² / Σ σ_l²."""
+        e = ffi.new("double *")
+        _check(lib.gk_pod_epsilon(self._h, k, e))
+        return e[0]
+
+    def reconstruct(self, grain, k):
+        """Training grain `grain` with `k` modes (d radii)."""
+        r = np.empty(self.info()["directions"])
+        _check(lib.gk_pod_reconstruct(self._h, grain, k, _ptr(r)))
+        return r
+
+    def project(self, radii):
+        """POD coefficients of a grain's d radii."""
+        r = _doubles(radii).ravel()
+        c = np.empty(self.info()["modes"])
+        _check(lib.gk_pod_project(self._h, _ptr(r), _ptr(c)))
+        return c
+
+    def mesh(self, radii):
+        """The star-shaped mesh of d radii over the directions' Delaunay triangulation."""
+        r = _doubles(radii).ravel()
+        out = ffi.new("gk_mesh **")
+        _check(lib.gk_pod_mesh(self._h, _ptr(r), out))
+        return Mesh(out[0])
+
+
+class Sampler:
+    """New grains from a kernel density estimate of the first `modes` POD coefficients
+    (kernel 'soize' keeps the data's covariance; 'gaussian' is the baseline)."""
+
+    def __init__(self, model, seed, modes=100, kernel="soize", bandwidth=1.0, min_radius_fraction=0.0):
+        o = ffi.new("gk_sampler_options *")
+        _check(lib.gk_sampler_options_default(o))
+        o.modes = min(modes, model.info()["modes"])
+        o.kernel = CONSTANTS["GK_KERNEL_GAUSSIAN"] if kernel == "gaussian" else CONSTANTS["GK_KERNEL_SOIZE"]
+        o.bandwidth = 0.0 if bandwidth == "loo" else float(bandwidth)
+        o.min_radius_fraction = min_radius_fraction
+        out = ffi.new("gk_sampler **")
+        _check(lib.gk_sampler_new(model._h, o, seed, out))
+        self._h = ffi.gc(out[0], lib.gk_sampler_free)
+        self._d = model.info()["directions"]
+        self.model = model
+
+    def draw(self, count, first=0):
+        """Radii (count, d) of grains first .. first+count (independent of threads and ranges)."""
+        r = np.empty((count, self._d))
+        _check(lib.gk_sampler_draw(self._h, first, count, _ptr(r), ffi.NULL))
+        return r
+
+
+class Polyhedron:
+    """A rigid convex polyhedron for the DEM (its mesh's convex hull), in its principal frame."""
+
+    def __init__(self, mesh, density=2700.0):
+        out = ffi.new("gk_polyhedron **")
+        _check(lib.gk_polyhedron_new(mesh._h, density, out))
+        self._h = ffi.gc(out[0], lib.gk_polyhedron_free)
+
+    def info(self):
+        i = ffi.new("gk_polyhedron_info *")
+        _check(lib.gk_polyhedron_get_info(self._h, i))
+        return _struct(i[0])
+
+
+def _pose(position=(0.0, 0.0, 0.0), orientation=(1.0, 0.0, 0.0, 0.0)):
+    p = ffi.new("gk_pose *")
+    p.position = list(map(float, position))
+    p.orientation = list(map(float, orientation))
+    return p
+
+
+_CLASSES = {0: "none", 1: "simple", 2: "double", 3: "triple"}
+
+
+def _contact(c):
+    n = c.point_count
+    return {"class": _CLASSES[c.contact_class], "gap": c.gap, "normal": np.array(list(c.normal)),
+            "points": np.array(list(c.points)[: 3 * n]).reshape(n, 3), "gaps": np.array(list(c.gaps)[:n])}
+
+
+def contact(a, b, pose_a=None, pose_b=None, alert=0.0):
+    """Contact between polyhedra at poses (position, orientation quaternion w,x,y,z): class
+    (none/simple/double/triple, LMGC90's), gap, normal from a to b, points and their gaps."""
+    c = ffi.new("gk_contact *")
+    _check(lib.gk_contact_polyhedra(a._h, _pose(*(pose_a or ())), b._h, _pose(*(pose_b or ())), alert, c))
+    return _contact(c[0])
+
+
+def contact_plane(origin, normal, b, pose_b=None, alert=0.0):
+    """Contact between the half-space plane (origin, outward normal) and a polyhedron."""
+    o, n = ffi.new("double[3]", list(map(float, origin))), ffi.new("double[3]", list(map(float, normal)))
+    c = ffi.new("gk_contact *")
+    _check(lib.gk_contact_plane(ffi.cast("double (*)[3]", o), ffi.cast("double (*)[3]", n), b._h,
+                                _pose(*(pose_b or ())), alert, c))
+    return _contact(c[0])

@@ -1,0 +1,206 @@
+"""The Python binding against independent truths: analytic volumes, numpy's SVD, scipy's
+Delaunay, hull and KS test; errors from gk_last_error. Run: pytest bindings/python/tests
+(after `pip install ./bindings/python`)."""
+import math
+import pathlib
+
+import numpy as np
+import pytest
+import scipy.spatial
+import scipy.stats
+
+import grainkit as gk
+
+DATA = pathlib.Path(__file__).resolve().parents[3] / "tests" / "data"
+
+
+def cube(side=2.0):
+    v = np.array([[x, y, z] for x in (0, side) for y in (0, side) for z in (0, side)], float)
+    return gk.convex_hull(v)
+
+
+def sphere_points(n, r=1.0, seed=0):
+    p = np.random.default_rng(seed).normal(size=(n, 3))
+    return r * p / np.linalg.norm(p, axis=1)[:, None]
+
+
+def ellipsoid_radii(d, a, b, c):
+    return 1.0 / np.sqrt((d[:, 0] / a) ** 2 + (d[:, 1] / b) ** 2 + (d[:, 2] / c) ** 2)
+
+
+def test_version_and_constants():
+    assert gk.version().count(".") == 2
+    assert gk.CONSTANTS["GK_ABI_VERSION"] >= 1
+
+
+def test_mesh_arrays_round_trip_files_and_mass_properties(tmp_path):
+    m = cube(2.0)
+    assert m.vertices.shape == (8, 3) and m.faces.shape == (12, 3) and m.faces.dtype == np.uint32
+    mp = m.mass_properties()
+    assert mp["volume"] == pytest.approx(8.0, rel=1e-14) and mp["area"] == pytest.approx(24.0, rel=1e-14)
+    assert mp["centroid"] == pytest.approx([1, 1, 1], abs=1e-14)
+    # Inertia of a solid cube about its centre: m s² / 6 on the diagonal (unit density).
+    assert np.diag(mp["inertia"]) == pytest.approx([8 * 4 / 6] * 3, rel=1e-12)
+    for ext in ["ply", "obj", "off", "stl"]:
+        p = tmp_path / f"cube.{ext}"
+        m.write(p, ascii=ext == "stl")
+        back = gk.Mesh.read(p)
+        back.repair()  # STL corners are not shared
+        assert back.mass_properties()["volume"] == pytest.approx(8.0, rel=1e-12)
+    r = m.report()
+    assert r["closed"] and r["manifold"] and r["oriented"] and r["genus"] == 0
+
+
+def test_hull_matches_scipy_and_errors_carry_the_library_message(tmp_path):
+    p = np.random.default_rng(3).uniform(-1, 1, size=(2000, 3))
+    h = gk.convex_hull(p)
+    assert h.mass_properties()["volume"] == pytest.approx(scipy.spatial.ConvexHull(p).volume, rel=1e-12)
+    with pytest.raises(gk.Error) as e:
+        gk.convex_hull(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], float))
+    assert e.value.status == "GK_ERR_DEGENERATE" and "coplanar" in str(e.value).lower()
+    with pytest.raises(gk.Error) as e:
+        gk.Mesh.from_arrays([[0, 0, 0], [1, 0, math.nan], [0, 1, 0]], [[0, 1, 2]])
+    assert e.value.status == "GK_ERR_INVALID_ARGUMENT"
+    with pytest.raises(gk.Error) as e:
+        gk.Mesh.read(tmp_path / "missing.ply")
+    assert e.value.status == "GK_ERR_IO" and "missing.ply" in str(e.value)
+    bad = tmp_path / "bad.off"
+    bad.write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")
+    with pytest.raises(gk.Error) as e:
+        gk.Mesh.read(bad)
+    assert e.value.status == "GK_ERR_PARSE"
+
+
+def test_descriptors_of_a_sphere_and_an_ellipsoid():
+    s = gk.convex_hull(10.0 * gk.sphere_directions(4000)[0])
+    d = s.descriptors()
+    assert d["volume"] == pytest.approx(4 / 3 * math.pi * 1000, rel=2e-3)
+    assert d["sphericity"] == pytest.approx(1.0, abs=2e-3) and d["convexity"] == pytest.approx(1.0, abs=1e-9)
+    dirs, _ = gk.sphere_directions(2000)
+    e = gk.convex_hull(dirs * ellipsoid_radii(dirs, 15, 10, 5)[:, None])
+    d = e.descriptors()
+    assert d["dims_caliper"] == pytest.approx([30, 20, 10], rel=5e-3)
+    assert d["flatness"] == pytest.approx(0.5, rel=1e-2) and d["elongation"] == pytest.approx(2 / 3, rel=1e-2)
+    assert e.descriptors(skip_faces=True)["large_faces"] is None
+
+
+def test_local_features_find_the_six_faces_of_a_cube():
+    g = np.linspace(-1, 1, 12)
+    pts = {tuple(np.round(p, 12)) for a in g for b in g for s in (-1, 1)
+           for p in ([s, a, b], [a, s, b], [a, b, s])}
+    f = gk.local_features(np.array(sorted(pts)))
+    assert f["large_faces"] == 6
+    assert f["normals"].shape == (len(pts), 3) and np.allclose(np.linalg.norm(f["normals"], axis=1), 1)
+
+
+def test_ks_2samp_matches_scipy():
+    rng = np.random.default_rng(5)
+    a, b = rng.normal(size=300), rng.normal(0.2, 1.1, size=250)
+    d, p = gk.ks_2samp(a, b)
+    ref = scipy.stats.ks_2samp(a, b)
+    assert d == pytest.approx(ref.statistic, abs=1e-15) and p == pytest.approx(ref.pvalue, rel=1e-9)
+
+
+def test_delaunay_has_scipys_tetrahedra_and_alpha_shapes_are_closed():
+    p = np.random.default_rng(2).uniform(size=(300, 3))
+    ours = {tuple(sorted(t)) for t in gk.delaunay(p).tolist()}
+    theirs = {tuple(sorted(t)) for t in scipy.spatial.Delaunay(p).simplices.tolist()}
+    assert ours == theirs
+    m, alpha = gk.alpha_shape(sphere_points(3000, 5.0), grain=True)
+    r = m.report()
+    assert r["closed"] and r["genus"] == 0 and alpha > 0
+    assert m.mass_properties()["volume"] == pytest.approx(4 / 3 * math.pi * 125, rel=0.02)
+
+
+def test_scan_reconstruction_recovers_an_ellipsoid():
+    rng = np.random.default_rng(9)
+    u = sphere_points(20000, 1.0, seed=4)
+    scan = u * ellipsoid_radii(u, 15, 10, 7)[:, None] + rng.normal(0, 0.01, size=u.shape)
+    m, rep = gk.reconstruct_scan(scan)
+    assert rep["points_in"] == 20000
+    assert m.mass_properties()["volume"] == pytest.approx(4 / 3 * math.pi * 15 * 10 * 7, rel=0.01)
+    # The first principal axis (least moment) is x, the longest.
+    assert abs(rep["principal_axes"][0][0]) > 0.999
+
+
+def test_pod_matches_numpys_svd_and_reconstructs_exactly(tmp_path):
+    dirs, w = gk.sphere_directions(200)
+    rng = np.random.default_rng(1)
+    radii = np.array([ellipsoid_radii(dirs, *(np.array([15, 10, 6]) * rng.uniform(0.8, 1.2, 3)))
+                      for _ in range(30)])
+    model = gk.PodModel.fit(radii, dirs, w)
+    assert model.info() == {"grains": 30, "directions": 200, "modes": 30, "delta1": pytest.approx(model.info()["delta1"])}
+    ref = np.linalg.svd(radii - radii.mean(0), compute_uv=False)
+    assert model.singular_values == pytest.approx(ref, abs=1e-9 * ref[0])
+    assert model.epsilon(0) == pytest.approx(1.0) and model.epsilon(30) == pytest.approx(0.0, abs=1e-12)
+    assert model.reconstruct(7, 30) == pytest.approx(radii[7], abs=1e-9)
+    c = model.project(radii[7])
+    assert np.sum(c ** 2) == pytest.approx(np.sum((radii[7] - radii.mean(0)) ** 2), rel=1e-9)
+    path = tmp_path / "m.gkpod"
+    model.save(path)
+    assert gk.PodModel.load(path).singular_values == pytest.approx(model.singular_values, abs=0)
+    mesh = model.mesh(radii[0])
+    assert mesh.report()["closed"]
+    # From meshes: the radii of an ellipsoid mesh about its centre in its principal frame.
+    e = gk.convex_hull(dirs * ellipsoid_radii(dirs, 12, 9, 6)[:, None] + [3.0, -1.0, 2.0])
+    m2 = gk.PodModel.fit_meshes([e, cube(), e.convex_hull()], directions=100)
+    assert m2.info()["grains"] == 3
+
+
+def test_sampler_is_deterministic_and_centred_on_the_data():
+    dirs, w = gk.sphere_directions(150)
+    rng = np.random.default_rng(4)
+    radii = np.array([ellipsoid_radii(dirs, *(np.array([15, 10, 6]) * rng.uniform(0.85, 1.15, 3)))
+                      for _ in range(40)])
+    model = gk.PodModel.fit(radii, dirs, w)
+    s = gk.Sampler(model, seed=11, modes=10)
+    many = s.draw(400)
+    assert many.shape == (400, 150) and (many > 0).all()
+    assert np.array_equal(s.draw(5, first=3), many[3:8])
+    assert not np.array_equal(gk.Sampler(model, seed=12, modes=10).draw(5), many[:5])
+    assert many.mean(0) == pytest.approx(radii.mean(0), rel=0.03)
+    gauss = gk.Sampler(model, seed=11, modes=10, kernel="gaussian").draw(3)
+    assert gauss.shape == (3, 150)
+
+
+def test_polyhedron_contacts_classify_face_edge_and_vertex_touches():
+    a = gk.Polyhedron(cube(1.0), density=1000.0)
+    info = a.info()
+    assert info["mass"] == pytest.approx(1000.0) and info["volume"] == pytest.approx(1.0)
+    # Face on face 0.01 apart: four points (LMGC90's triple), normal +z.
+    c = gk.contact(a, a, pose_a=((0, 0, 0),), pose_b=((0.2, 0.1, 1.01),), alert=0.05)
+    assert c["class"] == "triple" and c["points"].shape == (4, 3)
+    assert c["gap"] == pytest.approx(0.01, abs=1e-12) and c["normal"] == pytest.approx([0, 0, 1], abs=1e-12)
+    assert c["gaps"] == pytest.approx([0.01] * 4, abs=1e-12)
+    far = gk.contact(a, a, pose_b=((0, 0, 3.0),), alert=0.05)
+    assert far["class"] == "none"
+    # A cube resting on the plane z = 0, 0.02 above: the bottom face is the feature.
+    p = gk.contact_plane((0, 0, 0), (0, 0, 1), a, pose_b=((0, 0, 0.52),), alert=0.05)
+    assert p["class"] == "triple" and p["gap"] == pytest.approx(0.02, abs=1e-12)
+    # Rotated 45° about x: an edge down (two points, double).
+    q = (math.cos(math.pi / 8), math.sin(math.pi / 8), 0, 0)
+    e = gk.contact_plane((0, 0, 0), (0, 0, 1), a, pose_b=((0, 0, math.sqrt(0.5) + 0.01), q), alert=0.05)
+    assert e["class"] == "double" and e["gap"] == pytest.approx(0.01, abs=1e-12)
+
+
+def test_decimation_and_subdivision_keep_closed_manifolds():
+    m = gk.Mesh.read(DATA / "loop_input.obj")
+    fine = m.subdivide_loop(2)
+    assert len(fine) == 16 * len(m)
+    d, r = fine.decimate(100, preserve_topology=True)
+    assert len(d) == 100 and r["reached"] and d.report()["closed"]
+    h = d.hausdorff(fine)
+    assert 0 < h["symmetric"] < 0.05 * h["diagonal"]
+    with pytest.raises(AttributeError):
+        fine.decimate(100, no_such_option=True)
+
+
+def test_distinct_handles_from_many_threads_give_the_sequential_results():
+    from concurrent.futures import ThreadPoolExecutor
+
+    dirs, _ = gk.sphere_directions(600)
+    meshes = [gk.convex_hull(dirs * ellipsoid_radii(dirs, 10 + i, 8, 5)[:, None]) for i in range(8)]
+    seq = [m.descriptors()["volume"] for m in meshes]
+    with ThreadPoolExecutor(4) as ex:  # cffi releases the GIL during each call
+        par = list(ex.map(lambda m: m.descriptors()["volume"], meshes))
+    assert par == seq
