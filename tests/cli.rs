@@ -1101,13 +1101,15 @@ fn dem_compress_and_lmgc90_export_write_their_files() {
 fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
     let dir = tempfile::tempdir().unwrap();
     let pop = synth(dir.path(), 12, 4, 8000, 10);
+    // A bad scan among them is reported and left out.
+    std::fs::write(pop.join("grain_99999.xyz"), "0 0 0\n1 0 0\n0 1 0\n").unwrap();
     let out = dir.path().join("run");
     let v = grainkit_json(&[
         "pipeline",
         "--input",
         pop.to_str().unwrap(),
         "--grains",
-        "12",
+        "13",
         "--directions",
         "120",
         "--dem-grains",
@@ -1119,6 +1121,11 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
         "--json",
     ]);
     assert_eq!(v["grains"], 12);
+    assert_eq!(v["skipped"].as_array().unwrap().len(), 1);
+    assert!(v["skipped"][0]["file"]
+        .as_str()
+        .unwrap()
+        .ends_with("grain_99999.xyz"));
     let k = v["modes"].as_u64().unwrap();
     assert!((1..12).contains(&k));
     assert!(v["epsilon_k"].as_f64().unwrap() <= 0.05);
@@ -1145,6 +1152,7 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
         "fig-dem-z",
         "fig-dem-k",
         "fig-dem-forces",
+        "fig-dem-connectivity",
     ] {
         let at = html.find(&format!("<figure id=\"{id}\"")).expect(id);
         let svg = &html[at..at + html[at..].find("</figure>").unwrap()];
@@ -1170,4 +1178,36 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
     // Bad sizes are refused before anything runs.
     let bad = grainkit(&["pipeline", "--grains", "2", "--out", out.to_str().unwrap()]);
     assert_eq!(bad.status.code(), Some(1));
+}
+
+#[test]
+fn pipeline_takes_closed_meshes_when_the_input_has_no_scans() {
+    let dir = tempfile::tempdir().unwrap();
+    let pop = synth(dir.path(), 6, 8, 0, 8);
+    let meshes = dir.path().join("meshes");
+    std::fs::create_dir(&meshes).unwrap();
+    for e in std::fs::read_dir(&pop).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "ply") {
+            std::fs::copy(&p, meshes.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let out = dir.path().join("run");
+    let v = grainkit_json(&[
+        "pipeline",
+        "--input",
+        meshes.to_str().unwrap(),
+        "--directions",
+        "100",
+        "--dem-grains",
+        "3",
+        "--max-time",
+        "0.02",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["grains"], 6);
+    assert!(v["skipped"].as_array().unwrap().is_empty());
+    assert!(out.join("report.html").is_file() && !out.join("scans").exists());
 }

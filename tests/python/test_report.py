@@ -45,7 +45,7 @@ def test_the_report_loads_without_console_messages_and_renders_every_plot(report
     for fig in ["fig-epsilon", "fig-mode1", "fig-mode2", "fig-mode3", "fig-pdf-volume",
                 "fig-pdf-sphericity", "fig-large-faces", "fig-zeta", "fig-mesh-alpha", "fig-mesh-loop",
                 "fig-mesh-decimated_1000", "fig-mesh-decimated_100", "fig-mesh-hull", "fig-dem-rho",
-                "fig-dem-z", "fig-dem-k", "fig-dem-forces"]:
+                "fig-dem-z", "fig-dem-k", "fig-dem-forces", "fig-dem-connectivity"]:
         assert f'id="{fig}"' in r.stdout, fig
 
 

@@ -149,16 +149,9 @@ pub fn run(a: Args) -> Result<(), GkError> {
             )
         }
     };
-    if sources.len() < 3 {
-        return Err(GkError::InvalidArgument(format!(
-            "{}: {} grains; the POD needs at least 3",
-            scans_dir.display(),
-            sources.len()
-        )));
-    }
     let q = voronoi_quadrature(&repulsion(a.directions, 100))?;
     let b = bar(sources.len(), "surfaces");
-    let surfaces: Vec<(TriMesh, Vec<f64>)> = sources
+    let results: Vec<Result<(TriMesh, Vec<f64>), GkError>> = sources
         .par_iter()
         .enumerate()
         .map(|(i, f)| {
@@ -169,13 +162,33 @@ pub fn run(a: Args) -> Result<(), GkError> {
                 write_mesh(grain_path(&clean, i, "ply"), &m, &WriteOptions::default())?;
                 let radii = principal_radii(&m, &q.directions)?.radii;
                 Ok((m, radii))
-            })()
-            .map_err(|e: GkError| GkError::InvalidArgument(format!("{}: {e}", f.display())));
+            })();
             b.inc(1);
             r
         })
-        .collect::<Result<_, _>>()?;
+        .collect();
     b.finish_and_clear();
+    // A bad scan (partial, not a single grain, malformed) is reported and left out; the
+    // run goes on while the POD has grains enough.
+    let mut surfaces = Vec::with_capacity(results.len());
+    let mut skipped = Vec::new();
+    for (f, r) in sources.iter().zip(results) {
+        match r {
+            Ok(s) => surfaces.push(s),
+            Err(e) => {
+                eprintln!("grainkit: warning: skipped {}: {e}", f.display());
+                skipped.push(json!({"file": f.display().to_string(), "error": e.to_string()}));
+            }
+        }
+    }
+    if surfaces.len() < 3 {
+        return Err(GkError::InvalidArgument(format!(
+            "{}: {} of {} grains usable; the POD needs at least 3",
+            scans_dir.display(),
+            surfaces.len(),
+            sources.len()
+        )));
+    }
     st.end();
 
     // 2. POD.
@@ -327,6 +340,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
         "out": out.display().to_string(),
         "grains": n,
         "input": scans_dir.display().to_string(),
+        "skipped": skipped,
         "seed": a.seed,
         "directions": model.dimension(),
         "delta1": model.delta1(),
@@ -352,6 +366,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
         model: &model,
         triangles: &q.triangles,
         surfaces: &surfaces,
+        skipped: skipped.len(),
         rows_s: &rows_s,
         rows_k: &rows_k,
         rows_g: &rows_g,
@@ -486,6 +501,8 @@ struct ReportData<'a> {
     model: &'a PodModel,
     triangles: &'a [[u32; 3]],
     surfaces: &'a [(TriMesh, Vec<f64>)],
+    /// Inputs left out (their reasons are in summary.json).
+    skipped: usize,
     /// Descriptors of the scanned grains with all modes, with k modes, and of the generated.
     rows_s: &'a [Value],
     rows_k: &'a [Value],
@@ -573,7 +590,7 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
         id: "pod".into(),
         title: "Scans → POD shape model".into(),
         paragraphs: vec![format!(
-            "{n} grains from {}: outliers removed, closed surface by the grain α-shape, centred \
+            "{n} grains from {}{}: outliers removed, closed surface by the grain α-shape, centred \
              on the centre of mass of the surface and aligned with its principal axes of \
              inertia; radii along {} isotropic directions (Riesz repulsion, Voronoi weights). \
              δ1 = {:.4}; ε ≤ 10 % with {} modes, 5 % with {}, 1 % with {}.",
@@ -581,6 +598,11 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
                 "the input directory"
             } else {
                 "built-in synthetic ballast scans"
+            },
+            if d.skipped > 0 {
+                format!(" ({} inputs left out, see summary.json)", d.skipped)
+            } else {
+                String::new()
             },
             model.dimension(),
             model.delta1(),
@@ -643,7 +665,7 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
             &format!("fig-mode{}", l + 1),
             format!(
                 "Mode {}: r̄ − 2σ·φ{} (left) and r̄ + 2σ·φ{} (right), σ = {:.3} mm the \
-                 coefficients' RMS.",
+                 coefficients' RMS (seed 000, Fig. 8).",
                 l + 1,
                 l + 1,
                 l + 1,
@@ -720,7 +742,8 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
         gen.figures.push(fig(
             &format!("fig-pdf-{key}"),
             format!(
-                "PDF of {label}: scanned (all modes, and {k} modes) and generated; against \
+                "PDF of {label} (seed 000, Figs. 10 and 13): scanned (all modes, and {k} \
+                 modes) and generated; against \
                  {k} modes {}; against all modes {}.",
                 ks_text(d.ks, key),
                 ks_text(d.ks_all, key)
@@ -827,7 +850,10 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
     for (name, m) in c0.stages() {
         meshing.figures.push(fig(
             &format!("fig-mesh-{name}"),
-            format!("Generated grain 0, {name}: {} faces.", m.face_count()),
+            format!(
+                "Generated grain 0, {name}: {} faces (seed 000, Figs. 22–23).",
+                m.face_count()
+            ),
             mesh_svg(
                 m,
                 &format!("{name} ({} faces)", m.face_count()),
@@ -911,7 +937,7 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
     ));
     dem.figures.push(fig(
         "fig-dem-z",
-        "Coordination numbers z1 (simple), z2 (double), z3 (triple) (seed 000, Fig. 27).".into(),
+        "Coordination numbers z1 (simple), z2 (double), z3 (triple) contacts per grain (seed 000, Figs. 27–29).".into(),
         Chart::new("Coordination", "t (s)", "z")
             .with(Series::new("z1", t(|s| s.z[0]), SeriesKind::Line))
             .with(Series::new("z2", t(|s| s.z[1]), SeriesKind::Line))
@@ -920,7 +946,7 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
     ));
     dem.figures.push(fig(
         "fig-dem-k",
-        "Kinetic energy ratio K = E_c/(σD³) (seed 000, Fig. 28).".into(),
+        "Kinetic energy ratio K = E_c/(σD³), the equilibrium criterion.".into(),
         Chart::new("Kinetic energy", "t (s)", "K")
             .log_y()
             .with(Series::new("K", t(|s| s.kinetic_ratio), SeriesKind::Line))
@@ -929,7 +955,7 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
     dem.figures.push(fig(
         "fig-dem-forces",
         format!(
-            "Wall forces (seed 000, Fig. 29); the applied force is {:.1} N.",
+            "Forces on the walls; the applied force is {:.1} N.",
             o.force
         ),
         Chart::new("Wall forces", "t (s)", "force (N)")
@@ -939,6 +965,23 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
                 SeriesKind::Line,
             ))
             .with(Series::new("top", t(|s| s.top_force), SeriesKind::Line))
+            .to_svg(),
+    ));
+    let conn: Vec<[f64; 2]> = p
+        .connectivity
+        .iter()
+        .enumerate()
+        .map(|(z, &f)| [z as f64, f])
+        .collect();
+    let edges: Vec<f64> = (0..=conn.len()).map(|z| z as f64 - 0.5).collect();
+    let fractions: Vec<f64> = conn.iter().map(|c| c[1]).collect();
+    dem.figures.push(fig(
+        "fig-dem-connectivity",
+        "Connectivity: fraction of grains with exactly Z force-carrying neighbours at the \
+         end (seed 000, Fig. 30)."
+            .into(),
+        Chart::new("Connectivity", "Z", "fraction of grains")
+            .with(Series::histogram("P(Z)", &edges, &fractions))
             .to_svg(),
     ));
     sections.push(dem);
