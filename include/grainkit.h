@@ -98,14 +98,37 @@
 #define GK_ABI_VERSION 1
 
 /**
+ * Vertices of a mesh and points of a cloud (4.8 GB of coordinates).
+ */
+#define MAX_VERTICES 200000000
+
+/**
+ * Faces of a mesh, read or produced (subdivision included).
+ */
+#define MAX_FACES 200000000
+
+/**
+ * Isotropic directions of a POD model or a radii query.
+ */
+#define MAX_DIRECTIONS 100000
+
+/**
+ * Largest coordinate magnitude of a vertex or point: the exact insphere predicate takes
+ * fifth powers of coordinate differences and volumes third powers, which overflow f64 near
+ * 1e61 and 1e102; 1e50 leaves the predicates exact and every derived quantity finite.
+ */
+#define MAX_COORDINATE 1e50
+
+/**
+ * Elements of any one array passed to the C ABI (2³¹, 16 GiB of doubles): a length above
+ * it is refused before the pointer is read.
+ */
+#define MAX_ARRAY_ELEMENTS 2147483648
+
+/**
  * The infinite vertex.
  */
 #define INFINITE UINT32_MAX
-
-/**
- * Most faces a subdivision may produce (about 10 GB of mesh).
- */
-#define MAX_FACES 200000000
 
 #define VERSION 1
 

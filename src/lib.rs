@@ -19,8 +19,11 @@ pub mod dem;
 pub mod descriptors;
 pub mod error;
 pub mod ffi;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod generate;
 pub mod geometry;
+pub mod limits;
 pub mod mesh;
 pub mod meshing;
 pub mod pod;

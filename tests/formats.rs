@@ -366,3 +366,32 @@ fn writes_are_atomic() {
     );
     assert!(matches!(r, Err(GkError::Io { .. })));
 }
+
+#[test]
+fn headers_claiming_2_to_the_40_records_are_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &[u8]); 4] = [
+        (
+            "huge_binary.ply",
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\n\
+              property float y\nproperty float z\nend_header\n\0\0\0\0",
+        ),
+        (
+            "huge_ascii.ply",
+            b"ply\nformat ascii 1.0\nelement vertex 1099511627776\nproperty float x\n\
+              property float y\nproperty float z\nend_header\n0 0 0\n",
+        ),
+        ("huge.off", b"OFF\n1099511627776 1 0\n0 0 0\n"),
+        ("huge_faces.off", b"OFF\n3 1099511627776 0\n0 0 0\n1 0 0\n0 1 0\n"),
+    ];
+    for (name, data) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, data).unwrap();
+        let t = std::time::Instant::now();
+        let e = grainkit::mesh::io::read_mesh(&p).unwrap_err();
+        assert!(matches!(e, grainkit::GkError::Parse { .. }), "{name}: {e}");
+        assert!(e.to_string().contains("1099511627776"), "{name}: {e}");
+        assert!(e.to_string().contains("limit"), "{name}: {e}");
+        assert!(t.elapsed().as_secs_f64() < 1.0, "{name}: slow refusal");
+    }
+}

@@ -101,6 +101,7 @@ program test_grainkit
   call gk_mesh_free(hull)
   call gk_mesh_free(sphere)
   call gk_mesh_free(c_null_ptr)  ! NULL is ignored
+  deallocate(xyz)
   if (failures > 0) then
      print '(i0,a)', failures, ' check(s) failed'
      error stop 1

@@ -80,8 +80,11 @@ pub(crate) fn slice<'a, T>(
     if p.is_null() {
         return Err(FfiError::Null(name));
     }
-    if len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(invalid(format!("{name}: length {len} is absurd")));
+    if len > crate::limits::MAX_ARRAY_ELEMENTS {
+        return Err(invalid(format!(
+            "{name}: length {len} exceeds grainkit's limit of {} elements",
+            crate::limits::MAX_ARRAY_ELEMENTS
+        )));
     }
     // SAFETY: non-null, and the caller promises `len` readable elements.
     Ok(unsafe { std::slice::from_raw_parts(p, len) })
@@ -99,8 +102,11 @@ pub(crate) fn slice_mut<'a, T>(
     if p.is_null() {
         return Err(FfiError::Null(name));
     }
-    if len > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(invalid(format!("{name}: length {len} is absurd")));
+    if len > crate::limits::MAX_ARRAY_ELEMENTS {
+        return Err(invalid(format!(
+            "{name}: length {len} exceeds grainkit's limit of {} elements",
+            crate::limits::MAX_ARRAY_ELEMENTS
+        )));
     }
     // SAFETY: non-null, and the caller promises `len` writable elements used by no one else.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, len) })

@@ -40,12 +40,7 @@ struct Face {
 /// fewer than 4 points, or all points coincident, collinear or coplanar
 /// ([`GkError::Degenerate`]).
 pub fn convex_hull(points: &[Point3]) -> Result<ConvexHull> {
-    if let Some(i) = points.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
-        return Err(GkError::InvalidArgument(format!(
-            "point {i} has a non-finite coordinate {:?}",
-            points[i]
-        )));
-    }
+    crate::mesh::check_finite(points, "point")?;
     if points.len() > (u32::MAX - 1) as usize {
         return Err(GkError::InvalidArgument(
             "too many points for u32 indices".into(),

@@ -93,7 +93,11 @@ impl KdTree {
         self.search(q, k, near, rd, off, best);
         let old = off[ax];
         let rd_far = rd - old * old + d * d;
-        if best.len() < k || rd_far <= best[best.len() - 1].0 {
+        // A far cell at the k-th distance may hold a tie, except when that distance is 0:
+        // k exact duplicates are found already, and entering every cell that touches the
+        // query (all of them, for 10⁶ copies of a few points) made the search quadratic.
+        let worst = best.last().map_or(f64::INFINITY, |b| b.0);
+        if best.len() < k || rd_far < worst || (rd_far == worst && worst > 0.0) {
             off[ax] = d;
             self.search(q, k, far, rd_far, off, best);
             off[ax] = old;

@@ -32,12 +32,8 @@ impl TriMesh {
     /// counts them) so that readers never lose data silently.
     pub fn new(vertices: Vec<Point3>, faces: Vec<[u32; 3]>) -> Result<Self> {
         check_finite(&vertices, "vertex")?;
-        if vertices.len() > u32::MAX as usize {
-            return Err(GkError::InvalidArgument(format!(
-                "{} vertices exceed the u32 index range",
-                vertices.len()
-            )));
-        }
+        crate::limits::check("vertices", vertices.len(), crate::limits::MAX_VERTICES)?;
+        crate::limits::check("faces", faces.len(), crate::limits::MAX_FACES)?;
         let n = vertices.len() as u32;
         if let Some((i, f)) = faces
             .iter()
@@ -126,6 +122,7 @@ impl PointCloud {
     /// Builds a cloud, rejecting non-finite coordinates.
     pub fn new(points: Vec<Point3>) -> Result<Self> {
         check_finite(&points, "point")?;
+        crate::limits::check("points", points.len(), crate::limits::MAX_VERTICES)?;
         Ok(PointCloud { points })
     }
 
@@ -161,13 +158,24 @@ impl PointCloud {
     }
 }
 
-fn check_finite(points: &[Point3], what: &str) -> Result<()> {
+/// Every coordinate finite and within [`crate::limits::MAX_COORDINATE`].
+pub(crate) fn check_finite(points: &[Point3], what: &str) -> Result<()> {
     match points.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
         Some(i) => Err(GkError::InvalidArgument(format!(
             "{what} {i} has a non-finite coordinate {:?}",
             points[i]
         ))),
-        None => Ok(()),
+        None => {
+            let max = crate::limits::MAX_COORDINATE;
+            match points.iter().position(|p| p.iter().any(|c| c.abs() > max)) {
+                Some(i) => Err(GkError::InvalidArgument(format!(
+                    "{what} {i} = {:?} is beyond grainkit's coordinate limit of {max:e} in \
+                     magnitude (volumes and exact predicates would overflow)",
+                    points[i]
+                ))),
+                None => Ok(()),
+            }
+        }
     }
 }
 

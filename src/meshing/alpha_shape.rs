@@ -28,6 +28,9 @@ pub struct AlphaShape<'a> {
     alpha: Vec<f64>,
 }
 
+/// Rungs of 2^(1/4) the grain-α search may span (2^1024: every normal f64 ratio).
+const MAX_RUNGS: i32 = 4096;
+
 /// Squared circumradius of tetrahedron abcd.
 pub fn squared_circumradius(a: Point3, b: Point3, c: Point3, d: Point3) -> f64 {
     let (u, v, w) = (sub(b, a), sub(c, a), sub(d, a));
@@ -229,7 +232,13 @@ impl<'a> AlphaShape<'a> {
     /// [`AlphaShape::grain_alpha`] with the surface's [`CellBoundary`] facts.
     pub fn grain_boundary(&self) -> Result<(f64, CellBoundary)> {
         let spectrum = self.spectrum();
-        let top = spectrum.last().copied().unwrap_or(0.0);
+        // Near-flat tetrahedra of near-duplicate points can have infinite circumradii.
+        let top = spectrum
+            .iter()
+            .rev()
+            .copied()
+            .find(|a| a.is_finite())
+            .unwrap_or(0.0);
         let mut base = self.alpha_solid();
         if base <= 0.0 {
             base = spectrum.iter().copied().find(|&a| a > 0.0).unwrap_or(0.0);
@@ -239,7 +248,16 @@ impl<'a> AlphaShape<'a> {
             return Err(fail());
         }
         let step = 2f64.powf(0.25);
-        let last = ((1.2 * top / base).ln() / step.ln()).floor().max(0.0) as i32;
+        // Rungs up to 1.2× the largest α; a range beyond 2^(MAX_RUNGS/4) (subnormal radii
+        // next to normal ones) is refused rather than searched.
+        let rungs = ((1.2 * top / base).ln() / step.ln()).floor().max(0.0);
+        if !rungs.is_finite() || rungs > MAX_RUNGS as f64 {
+            return Err(GkError::Degenerate(format!(
+                "α spectrum from {base:e} to {top:e} is too wide for the grain-α search \
+                 (near-duplicate points?)"
+            )));
+        }
+        let last = rungs as i32;
         let at = |k: i32| base * step.powi(k);
         let sphere = |k: i32| -> Result<bool> {
             let inside = self.filled_interior(at(k));
@@ -258,7 +276,7 @@ impl<'a> AlphaShape<'a> {
                 return Err(fail());
             }
             lo = k;
-            k = (2 * k).max(1).min(last);
+            k = k.saturating_mul(2).max(1).min(last);
         };
         while hi - lo > 1 {
             let mid = (lo + hi) / 2;

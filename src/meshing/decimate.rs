@@ -190,7 +190,7 @@ pub fn decimate_weighted(
             hausdorff: None,
             mesh: out,
         };
-        if options.fit_iterations > 0 && d.collapses > 0 {
+        if options.fit_iterations > 0 && d.collapses > 0 && d.mesh.face_count() > 0 {
             let o = RefitOptions {
                 iterations: options.fit_iterations,
                 ..Default::default()

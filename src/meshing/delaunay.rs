@@ -149,11 +149,7 @@ fn insertion_order(points: &[Point3], ids: &[u32]) -> Vec<u32> {
 impl Delaunay {
     /// Triangulates `points` (finite coordinates).
     pub fn new(points: &[Point3]) -> Result<Delaunay> {
-        if points.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(GkError::InvalidArgument(
-                "Delaunay: coordinates must be finite".into(),
-            ));
-        }
+        crate::mesh::check_finite(points, "Delaunay: point")?;
         if points.len() > (u32::MAX - 1) as usize {
             return Err(GkError::InvalidArgument("Delaunay: too many points".into()));
         }

@@ -9,7 +9,7 @@
 //! until it does not; the iterate with the lowest symmetric vertex Hausdorff distance wins, so
 //! the result is never worse than the input by that measure.
 
-use crate::error::Result;
+use crate::error::{GkError, Result};
 use crate::geometry::bvh::{closest_on_triangle, Bvh};
 use crate::geometry::vector::{cross, dot, norm, sub};
 use crate::mesh::halfedge::VertexStar;
@@ -61,6 +61,12 @@ pub fn refit(
     fixed: Option<&[bool]>,
     o: &RefitOptions,
 ) -> Result<Refit> {
+    if coarse.face_count() == 0 || dense.face_count() == 0 {
+        // Nothing to project onto (found by fuzzing: a decimation that removed every face).
+        return Err(GkError::InvalidMesh(
+            "refit needs faces on both meshes".into(),
+        ));
+    }
     let dense_bvh = Bvh::new(dense);
     let samples = dense.vertices();
     let diag = bbox_diagonal(coarse.vertices());

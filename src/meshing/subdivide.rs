@@ -14,8 +14,7 @@ use crate::geometry::vector::{add, norm, scale, sub};
 use crate::mesh::topology::EdgeTable;
 use crate::mesh::{Point3, TriMesh};
 
-/// Most faces a subdivision may produce (about 10 GB of mesh).
-pub const MAX_FACES: usize = 200_000_000;
+use crate::limits::MAX_FACES;
 
 /// `iterations` rounds of Loop subdivision (0 returns the mesh unchanged).
 pub fn loop_subdivide(mesh: &TriMesh, iterations: usize) -> Result<TriMesh> {

@@ -39,10 +39,10 @@ target_compile_options(c_misuse PRIVATE ${WARN_C})
 target_link_libraries(c_misuse PRIVATE grainkit)
 
 # C tests that use libm.
-foreach(t c_sh c_descriptors c_pod c_scan c_generate c_dem)
+foreach(t c_sh c_descriptors c_pod c_scan c_generate c_dem c_ownership c_threads)
   add_executable(${t} ${t}.c)
   target_compile_options(${t} PRIVATE -Wall -Wextra -Werror)
-  target_link_libraries(${t} PRIVATE grainkit m)
+  target_link_libraries(${t} PRIVATE grainkit m Threads::Threads)
 endforeach()
 
 add_executable(c_leak_canary c_leak_canary.c)
@@ -102,6 +102,8 @@ add_test(NAME c_pod COMMAND c_pod)
 add_test(NAME c_scan COMMAND c_scan)
 add_test(NAME c_generate COMMAND c_generate)
 add_test(NAME c_dem COMMAND c_dem)
+add_test(NAME c_ownership COMMAND c_ownership)
+add_test(NAME c_threads COMMAND c_threads)
 add_test(NAME cgal_mass_properties COMMAND cgal_mass "${DATA_DIR}")
 add_test(NAME cgal_convex_hull COMMAND cgal_hull)
 add_test(NAME cgal_delaunay COMMAND cgal_delaunay)
@@ -109,13 +111,20 @@ add_test(NAME cgal_alpha_shape COMMAND cgal_alpha_shape)
 
 find_program(VALGRIND valgrind)
 if(VALGRIND)
-  foreach(t c_smoke c_misuse cpp_wrapper c_sh c_descriptors c_pod c_scan c_generate c_leak_canary)
+  foreach(t c_smoke c_misuse cpp_wrapper c_sh c_descriptors c_pod c_scan c_generate c_dem c_ownership
+            c_threads fortran_binding c_leak_canary)
     add_test(NAME valgrind_${t}
       COMMAND ${VALGRIND} --error-exitcode=99 --leak-check=full --show-leak-kinds=all
               --errors-for-leak-kinds=definite,indirect,possible
               --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp $<TARGET_FILE:${t}> "${DATA_DIR}")
     set_tests_properties(valgrind_${t} PROPERTIES ENVIRONMENT "RAYON_NUM_THREADS=2")
   endforeach()
+  set(VG ${VALGRIND} --error-exitcode=99 --leak-check=full --show-leak-kinds=all
+         --errors-for-leak-kinds=definite,indirect,possible
+         --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
+  add_test(NAME valgrind_grain_to_dem COMMAND ${VG} $<TARGET_FILE:grain_to_dem> "${DATA_DIR}/trimesh_capsule.stl" 100)
+  add_test(NAME valgrind_generate_grains COMMAND ${VG} $<TARGET_FILE:generate_grains> "${CMAKE_CURRENT_BINARY_DIR}" 4)
+  set_tests_properties(valgrind_grain_to_dem valgrind_generate_grains PROPERTIES ENVIRONMENT "RAYON_NUM_THREADS=2")
   # The canary leaks on purpose: valgrind must fail it.
   set_tests_properties(valgrind_c_leak_canary PROPERTIES WILL_FAIL TRUE)
 else()

@@ -70,6 +70,31 @@ pub fn read_mesh(path: impl AsRef<Path>) -> Result<TriMesh> {
     }
 }
 
+/// Parses a mesh file's bytes held in memory (`name` only labels errors), as [`read_mesh`]
+/// reads the file.
+pub fn parse_mesh(data: &[u8], format: Format, name: &Path) -> Result<TriMesh> {
+    match format {
+        Format::Obj => obj::parse(data, name),
+        Format::Ply => ply::parse(data, name).map(|(m, _)| m),
+        Format::Off => off::parse(data, name),
+        Format::Stl => stl::parse(data, name),
+        Format::Xyz => Err(GkError::Unsupported(format!(
+            "{}: an XYZ file holds points, not a mesh (read it as a point cloud)",
+            name.display()
+        ))),
+    }
+}
+
+/// Parses a point-cloud file's bytes held in memory, as [`read_cloud`] reads the file.
+pub fn parse_cloud(data: &[u8], format: Format, name: &Path) -> Result<PointCloud> {
+    match format {
+        Format::Xyz => xyz::parse(data, name),
+        Format::Ply => ply::parse(data, name).map(|(_, cloud)| cloud),
+        Format::Obj => obj::parse_vertices(data, name),
+        _ => PointCloud::new(parse_mesh(data, format, name)?.into_parts().0),
+    }
+}
+
 /// Reads a point cloud: the points of an XYZ file, or the vertices of any mesh file.
 pub fn read_cloud(path: impl AsRef<Path>) -> Result<PointCloud> {
     let path = path.as_ref();
@@ -158,6 +183,12 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
 /// Reads a whole text file; invalid UTF-8 is a parse error.
 pub(crate) fn read_text(path: &Path) -> Result<String> {
     String::from_utf8(read_bytes(path)?)
+        .map_err(|e| GkError::parse(path, 0, format!("not a UTF-8 text file ({e})")))
+}
+
+/// The bytes of a text file as text; invalid UTF-8 is a parse error naming `path`.
+pub(crate) fn as_text<'a>(data: &'a [u8], path: &Path) -> Result<&'a str> {
+    std::str::from_utf8(data)
         .map_err(|e| GkError::parse(path, 0, format!("not a UTF-8 text file ({e})")))
 }
 

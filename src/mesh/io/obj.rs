@@ -3,7 +3,7 @@
 //! order of first use, so unreferenced vertices are not kept; vertices shared between objects
 //! (`o`/`g`) are re-joined by exact welding.
 
-use super::{fan, fmt_f64, in_file, parse_coord, read_text};
+use super::{as_text, fan, fmt_f64, in_file, parse_coord, read_bytes};
 use crate::error::{GkError, Result};
 use crate::mesh::weld::exact_duplicate_map;
 use crate::mesh::{PointCloud, TriMesh};
@@ -11,21 +11,21 @@ use std::io::Write;
 use std::path::Path;
 
 pub fn read(path: &Path) -> Result<TriMesh> {
+    parse(&read_bytes(path)?, path)
+}
+
+/// An OBJ file's bytes (`path` labels errors); material libraries are not loaded.
+pub fn parse(data: &[u8], path: &Path) -> Result<TriMesh> {
     let opts = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
         ignore_points: true,
         ignore_lines: true,
     };
-    let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| match e {
-        tobj::LoadError::OpenFileFailed => GkError::io(
-            path,
-            std::fs::metadata(path)
-                .err()
-                .unwrap_or_else(|| std::io::Error::other("cannot open file")),
-        ),
-        other => GkError::parse(path, 0, format!("malformed OBJ: {other}")),
-    })?;
+    let mut reader = data;
+    let (models, _materials) =
+        tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
+            .map_err(|e| GkError::parse(path, 0, format!("malformed OBJ: {e}")))?;
     let mut vertices = Vec::new();
     let mut faces = Vec::new();
     for m in &models {
@@ -72,7 +72,12 @@ pub fn read(path: &Path) -> Result<TriMesh> {
 
 /// Reads every `v` record of an OBJ file (in file order) as a point cloud.
 pub fn read_vertices(path: &Path) -> Result<PointCloud> {
-    let text = read_text(path)?;
+    parse_vertices(&read_bytes(path)?, path)
+}
+
+/// Every `v` record of an OBJ file's bytes as a point cloud.
+pub fn parse_vertices(data: &[u8], path: &Path) -> Result<PointCloud> {
+    let text = as_text(data, path)?;
     let mut pts = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let mut t = line.split_whitespace();

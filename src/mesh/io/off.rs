@@ -1,14 +1,19 @@
 //! Object File Format (OFF, also the COFF/NOFF/CNOFF variants): counts, vertex lines (extra
 //! per-vertex values ignored), polygon lines `n i1 … in [colour]` (fan-triangulated).
 
-use super::{fan, fmt_f64, in_file, parse_coord, parse_num, read_text};
+use super::{as_text, fan, fmt_f64, in_file, parse_coord, parse_num, read_bytes};
 use crate::error::{GkError, Result};
 use crate::mesh::TriMesh;
 use std::io::Write;
 use std::path::Path;
 
 pub fn read(path: &Path) -> Result<TriMesh> {
-    let text = read_text(path)?;
+    parse(&read_bytes(path)?, path)
+}
+
+/// An OFF file's bytes (`path` labels errors).
+pub fn parse(data: &[u8], path: &Path) -> Result<TriMesh> {
+    let text = as_text(data, path)?;
     // Lines without comments or blanks, with their 1-based numbers.
     let mut lines = text
         .lines()
@@ -39,6 +44,17 @@ pub fn read(path: &Path) -> Result<TriMesh> {
     };
     let nv: usize = parse_num(path, ln, counts.first().copied(), "vertex count")?;
     let nf: usize = parse_num(path, ln, counts.get(1).copied(), "face count")?;
+    if nv > crate::limits::MAX_VERTICES || nf > crate::limits::MAX_FACES {
+        return Err(GkError::parse(
+            path,
+            ln,
+            format!(
+                "header claims {nv} vertices and {nf} faces, beyond grainkit's limits of {} and {}",
+                crate::limits::MAX_VERTICES,
+                crate::limits::MAX_FACES
+            ),
+        ));
+    }
     let available = text.lines().count();
     if nv.saturating_add(nf) > available {
         return Err(GkError::parse(

@@ -114,6 +114,13 @@ fn parse_header(path: &Path, data: &[u8]) -> Result<Header> {
                     .next()
                     .and_then(|c| c.parse::<usize>().ok())
                     .ok_or_else(|| err(line_no, format!("element '{name}' has no valid count")))?;
+                let limit = crate::limits::MAX_VERTICES.max(crate::limits::MAX_FACES);
+                if count > limit {
+                    return Err(err(
+                        line_no,
+                        format!("element '{name}' claims {count} records, beyond grainkit's limit of {limit}"),
+                    ));
+                }
                 elements.push(Element {
                     name: name.to_string(),
                     count,
@@ -408,8 +415,12 @@ fn read_elements(
 /// Reads a PLY file: the triangle mesh (fan-triangulated faces; no faces gives an empty face
 /// list) and, separately, the vertices as a point cloud.
 pub fn read(path: &Path) -> Result<(TriMesh, PointCloud)> {
-    let data = read_bytes(path)?;
-    let header = parse_header(path, &data)?;
+    parse(&read_bytes(path)?, path)
+}
+
+/// A PLY file's bytes (`path` labels errors), as [`read`].
+pub fn parse(data: &[u8], path: &Path) -> Result<(TriMesh, PointCloud)> {
+    let header = parse_header(path, data)?;
     let body = &data[header.body..];
     let (vertices, faces) = match header.encoding {
         Encoding::Ascii => {

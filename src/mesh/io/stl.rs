@@ -12,18 +12,22 @@ use std::io::Write;
 use std::path::Path;
 
 pub fn read(path: &Path) -> Result<TriMesh> {
-    let data = read_bytes(path)?;
+    parse(&read_bytes(path)?, path)
+}
+
+/// An STL file's bytes, ASCII or binary (`path` labels errors).
+pub fn parse(data: &[u8], path: &Path) -> Result<TriMesh> {
     let corners = if data.len() >= 84
         && data.len() as u64
             == 84 + 50 * u32::from_le_bytes(data[80..84].try_into().unwrap()) as u64
     {
-        read_binary(path, &data)?
+        read_binary(path, data)?
     } else if data
         .iter()
         .position(|b| !b.is_ascii_whitespace())
         .is_some_and(|i| data[i..].starts_with(b"solid"))
     {
-        read_ascii(path, &data)?
+        read_ascii(path, data)?
     } else if data.len() >= 84 {
         let n = u32::from_le_bytes(data[80..84].try_into().unwrap());
         return Err(GkError::parse(
@@ -61,6 +65,16 @@ pub fn read(path: &Path) -> Result<TriMesh> {
 
 fn read_binary(path: &Path, data: &[u8]) -> Result<Vec<Point3>> {
     let n = u32::from_le_bytes(data[80..84].try_into().unwrap()) as usize;
+    if n > crate::limits::MAX_FACES {
+        return Err(GkError::parse(
+            path,
+            0,
+            format!(
+                "{n} triangles, beyond grainkit's limit of {}",
+                crate::limits::MAX_FACES
+            ),
+        ));
+    }
     let mut corners = Vec::with_capacity(3 * n);
     for t in 0..n {
         let rec = &data[84 + 50 * t..84 + 50 * (t + 1)];

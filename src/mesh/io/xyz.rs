@@ -1,14 +1,19 @@
 //! XYZ point clouds: one point per line, `x y z` then any extra columns (normals, colours,
 //! intensities) which are ignored; separators are whitespace or commas; `#` starts a comment.
 
-use super::{fmt_f64, parse_coord, read_text};
+use super::{as_text, fmt_f64, parse_coord, read_bytes};
 use crate::error::Result;
 use crate::mesh::{Point3, PointCloud};
 use std::io::Write;
 use std::path::Path;
 
 pub fn read(path: &Path) -> Result<PointCloud> {
-    let text = read_text(path)?;
+    parse(&read_bytes(path)?, path)
+}
+
+/// An XYZ file's bytes (`path` labels errors).
+pub fn parse(data: &[u8], path: &Path) -> Result<PointCloud> {
+    let text = as_text(data, path)?;
     let mut pts = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let l = line.split('#').next().unwrap_or("").trim();
