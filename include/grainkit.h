@@ -120,6 +120,14 @@
 #define MAX_COORDINATE 1e50
 
 /**
+ * Smallest non-zero coordinate magnitude: below it products of coordinate differences in
+ * the exact predicates underflow, the predicates lose exactness and the triangulations built
+ * on them lose consistency (found by fuzzing: offsets of 1e-275 sent the Delaunay insertion
+ * into unbounded recursion).
+ */
+#define MIN_COORDINATE 1e-50
+
+/**
  * Elements of any one array passed to the C ABI (2³¹, 16 GiB of doubles): a length above
  * it is refused before the pointer is read.
  */

@@ -15,6 +15,11 @@ pub const MAX_DIRECTIONS: usize = 100_000;
 /// fifth powers of coordinate differences and volumes third powers, which overflow f64 near
 /// 1e61 and 1e102; 1e50 leaves the predicates exact and every derived quantity finite.
 pub const MAX_COORDINATE: f64 = 1e50;
+/// Smallest non-zero coordinate magnitude: below it products of coordinate differences in
+/// the exact predicates underflow, the predicates lose exactness and the triangulations built
+/// on them lose consistency (found by fuzzing: offsets of 1e-275 sent the Delaunay insertion
+/// into unbounded recursion).
+pub const MIN_COORDINATE: f64 = 1e-50;
 /// Elements of any one array passed to the C ABI (2³¹, 16 GiB of doubles): a length above
 /// it is refused before the pointer is read.
 pub const MAX_ARRAY_ELEMENTS: usize = 2_147_483_648;

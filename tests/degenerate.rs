@@ -3,7 +3,7 @@
 //! error within a time bound: never a panic, a hang, or a NaN in the output. Where the
 //! answer is known it is checked (a cospherical lattice's hull, a cube at 1e±12 scale).
 //! The outcome table is printed (`cargo test --test degenerate -- --nocapture`) for
-//! docs/reliability.md.
+//! docs/reliability.md. Release builds only; `tests/run-all.sh` runs it with --release.
 
 use grainkit::dem::body::Polyhedron;
 use grainkit::dem::contact::{contact, contact_plane, Placed};
@@ -264,6 +264,10 @@ fn contact_values(m: &TriMesh) -> Result<Vec<f64>, GkError> {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only (10⁶-point cases): cargo test --release --test degenerate"
+)]
 fn degenerate_inputs_give_answers_or_specific_errors() {
     let mut rows: Vec<(String, String, String)> = Vec::new();
     let mut record = |case: &str, op: &str, o: &Outcome| {

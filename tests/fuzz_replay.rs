@@ -31,7 +31,10 @@ fn replay(dir: &Path, f: Target) -> usize {
     let mut files: Vec<_> = rd.map(|e| e.unwrap().path()).collect();
     files.sort();
     for p in &files {
-        let data = std::fs::read(p).unwrap();
+        // A fuzzer running beside this test may drop corpus files meanwhile.
+        let Ok(data) = std::fs::read(p) else {
+            continue;
+        };
         let r = std::panic::catch_unwind(|| f(&data));
         assert!(r.is_ok(), "{} fails", p.display());
     }

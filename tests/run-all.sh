@@ -51,6 +51,18 @@ cargo build --release --locked 2>&1
 section "DEM compression at reduced size (release; seed 000 §4 grid, 30 grains)"
 cargo test --release --locked --test dem_compression -- --nocapture 2>&1
 
+section "degenerate-geometry suite (release; every case through every operation)"
+cargo test --release --locked --test degenerate -- --nocapture 2>&1 | grep -v '^  '
+
+
+section "ThreadSanitizer: the C ABI from 8 threads (nightly, std rebuilt)"
+mkdir -p target
+if ! scripts/tsan.sh > target/tsan.log 2>&1; then
+  tail -100 target/tsan.log
+  exit 1
+fi
+grep -E 'test result' target/tsan.log
+
 section "C/C++ suite (ctest)"
 build=tests/cpp/build
 cmake -S tests/cpp -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -166,11 +166,13 @@ pub(crate) fn check_finite(points: &[Point3], what: &str) -> Result<()> {
             points[i]
         ))),
         None => {
-            let max = crate::limits::MAX_COORDINATE;
-            match points.iter().position(|p| p.iter().any(|c| c.abs() > max)) {
+            let (min, max) = (crate::limits::MIN_COORDINATE, crate::limits::MAX_COORDINATE);
+            let outside = |c: f64| c.abs() > max || (c != 0.0 && c.abs() < min);
+            match points.iter().position(|p| p.iter().any(|&c| outside(c))) {
                 Some(i) => Err(GkError::InvalidArgument(format!(
-                    "{what} {i} = {:?} is beyond grainkit's coordinate limit of {max:e} in \
-                     magnitude (volumes and exact predicates would overflow)",
+                    "{what} {i} = {:?} is outside grainkit's coordinate range (0 or {min:e} to \
+                     {max:e} in magnitude; beyond it volumes and exact predicates over- or \
+                     underflow)",
                     points[i]
                 ))),
                 None => Ok(()),

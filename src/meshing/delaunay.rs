@@ -267,8 +267,12 @@ impl Delaunay {
             if o != 0.0 {
                 return o > 0.0;
             }
-            // On the hull facet's plane: as the finite tetrahedron behind the facet decides.
+            // On the hull facet's plane: as the finite tetrahedron behind the facet decides
+            // (never infinite in a consistent triangulation; checked, not recursed into).
             let behind = tet.n[k];
+            if self.tets[behind as usize].v.contains(&INFINITE) {
+                return false;
+            }
             return self.in_conflict(behind, p);
         }
         let q = tet.v.map(|v| self.point(v));
