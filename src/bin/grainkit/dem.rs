@@ -61,7 +61,8 @@ pub struct CompressArgs {
     pub json: bool,
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> GkError + '_ {
+/// Maps an I/O failure on `path` to [`GkError::Io`].
+pub fn io(path: &Path) -> impl Fn(std::io::Error) -> GkError + '_ {
     move |e| GkError::Io {
         path: path.to_path_buf(),
         source: e,

@@ -279,36 +279,7 @@ enum Command {
     /// generation, descriptors and KS, meshing (α-shape, Loop, decimation to 100 faces, hull),
     /// a DEM compression and an LMGC90 deck; writes DIR/report.html with the papers' plots
     /// and DIR/summary.json.
-    Pipeline {
-        #[arg(long, short, default_value = "grainkit-pipeline")]
-        out: PathBuf,
-        /// Grains to scan (built-in) or to take from --input; as many are generated.
-        #[arg(long, default_value_t = 100)]
-        grains: usize,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Directory of the user's scans (.xyz) or closed grain meshes instead of the
-        /// built-in synthetic scans.
-        #[arg(long)]
-        input: Option<PathBuf>,
-        /// Isotropic directions of the radii (seed 000: d ≈ 800).
-        #[arg(long, default_value_t = 800)]
-        directions: usize,
-        /// Generate from the fewest modes with ε(k) at most this.
-        #[arg(long, default_value_t = 0.05)]
-        error_level: f64,
-        /// Generated grains meshed for and compressed in the DEM.
-        #[arg(long, default_value_t = 40)]
-        dem_grains: usize,
-        /// Grain–grain friction coefficient of the compression.
-        #[arg(long, default_value_t = 0.3)]
-        friction: f64,
-        /// Simulated time limit of the compression (s).
-        #[arg(long, default_value_t = 3.0)]
-        max_time: f64,
-        #[arg(long)]
-        json: bool,
-    },
+    Pipeline(pipeline::Args),
     /// Built-in shapes checked against analytic values: formats, repair, mass, hulls, SH.
     Demo {
         /// Directory for the meshes written on the way.
@@ -793,29 +764,7 @@ fn run(cmd: Command) -> Result<(), GkError> {
             }
         }
         Command::Demo { out, json } => demo(&out, json)?,
-        Command::Pipeline {
-            out,
-            grains,
-            seed,
-            input,
-            directions,
-            error_level,
-            dem_grains,
-            friction,
-            max_time,
-            json,
-        } => pipeline::run(pipeline::Args {
-            out,
-            grains,
-            seed,
-            input,
-            directions,
-            error_level,
-            dem_grains,
-            friction,
-            max_time,
-            json,
-        })?,
+        Command::Pipeline(args) => pipeline::run(args)?,
         Command::Dem(DemCommand::Compress {
             grains,
             out,

@@ -3,6 +3,7 @@
 //! quadric decimation → hull) → DEM compression → LMGC90 deck, and a self-contained
 //! `report.html` with the papers' plots.
 
+use crate::dem::io;
 use crate::{describe_all, grain_surface, ks_table, mesh_files};
 use grainkit::dem::body::Polyhedron;
 use grainkit::dem::compression::{self, deposit, CompressionOptions, Sample};
@@ -29,24 +30,38 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// `grainkit pipeline`'s options.
+#[derive(clap::Args)]
 pub struct Args {
+    /// Directory for everything the run writes (created; report.html, summary.json, ...).
+    #[arg(long, short, default_value = "grainkit-pipeline")]
     pub out: PathBuf,
+    /// Grains to scan (built-in) or to take from --input; as many are generated.
+    #[arg(long, default_value_t = 100)]
     pub grains: usize,
+    #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Directory of the user's scans (.xyz) or closed grain meshes instead of the
+    /// built-in synthetic scans.
+    #[arg(long)]
     pub input: Option<PathBuf>,
+    /// Isotropic directions of the radii (seed 000: d ≈ 800).
+    #[arg(long, default_value_t = 800)]
     pub directions: usize,
+    /// Generate from the fewest modes with ε(k) at most this.
+    #[arg(long, default_value_t = 0.05)]
     pub error_level: f64,
+    /// Generated grains meshed for and compressed in the DEM.
+    #[arg(long, default_value_t = 40)]
     pub dem_grains: usize,
+    /// Grain–grain friction coefficient of the compression.
+    #[arg(long, default_value_t = 0.3)]
     pub friction: f64,
+    /// Simulated time limit of the compression (s).
+    #[arg(long, default_value_t = 3.0)]
     pub max_time: f64,
+    #[arg(long)]
     pub json: bool,
-}
-
-fn io(path: &Path) -> impl Fn(std::io::Error) -> GkError + '_ {
-    move |e| GkError::Io {
-        path: path.to_path_buf(),
-        source: e,
-    }
 }
 
 fn mkdir(p: &Path) -> Result<PathBuf, GkError> {
