@@ -208,10 +208,18 @@ fn deterministic_and_thread_count_independent() {
 
 #[test]
 fn tiny_and_huge_coordinates() {
-    // Without rescaling, orient3d's determinant (extent³) would underflow or overflow.
+    // Extents far from 1 are rescaled by a power of two (exact) before the predicates; the
+    // coordinate range of the library (limits::MIN/MAX_COORDINATE, 1e-50 to 1e50) bounds
+    // how far: 2^±120 is inside it, 2^-340 and 2^330 are refused with a clear error.
     let base = fibonacci_sphere(500);
     let reference = convex_hull(&base).unwrap();
     for e in [-340, 330] {
+        let s = 2f64.powi(e);
+        let pts: Vec<[f64; 3]> = base.iter().map(|p| p.map(|c| c * s)).collect();
+        let err = convex_hull(&pts).unwrap_err();
+        assert!(err.to_string().contains("coordinate range"), "{err}");
+    }
+    for e in [-120, 120] {
         let s = 2f64.powi(e);
         let pts: Vec<[f64; 3]> = base.iter().map(|p| p.map(|c| c * s)).collect();
         let h = convex_hull(&pts).unwrap();
