@@ -1077,12 +1077,10 @@ fn dem_compress_and_lmgc90_export_write_their_files() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let bodies = grainkit::dem::lmgc90::read_bodies(
-        &std::fs::read_to_string(deck.join("BODIES.DAT")).unwrap(),
-    )
-    .unwrap();
-    assert_eq!(bodies.len(), 10);
+    let read = grainkit::dem::lmgc90::read::read_datbox(&deck).unwrap();
+    assert_eq!(read.bodies.len(), 10);
     assert!(dir.path().join("deck/gen_sample.py").is_file());
+    assert!(dir.path().join("deck/command.py").is_file());
     // Too small a section for the grains: exit code 1 and one line.
     let out = grainkit(&[
         "dem",
@@ -1162,11 +1160,8 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
         );
     }
     // The outputs exist and parse back.
-    let deck = std::fs::read_to_string(out.join("lmgc90/DATBOX/BODIES.DAT")).unwrap();
-    assert_eq!(
-        grainkit::dem::lmgc90::read_bodies(&deck).unwrap().len(),
-        4 + 2
-    );
+    let deck = grainkit::dem::lmgc90::read::read_datbox(&out.join("lmgc90/DATBOX")).unwrap();
+    assert_eq!(deck.bodies.len(), 4 + 2);
     let csv = std::fs::read_to_string(out.join("dem/timeseries.csv")).unwrap();
     assert!(csv.lines().count() >= 2);
     grainkit::pod::file::load(out.join("model.gkpod")).unwrap();

@@ -22,6 +22,7 @@ fn params(gravity: [f64; 3], friction: f64) -> SceneParams {
             tolerance: 1e-12,
             max_iterations: 2000,
             max_correction: 1e-6,
+            velocity_recovery: false,
         },
         alert: 1e-3,
         feature_tolerance: 1e-6,
@@ -236,9 +237,13 @@ fn a_column_of_stacked_blocks_carries_the_load() {
 }
 
 #[test]
-fn an_lmgc90_datbox_parses_back_to_the_bodies() {
-    use grainkit::dem::compression::{deposit, prepare_grain, CompressionOptions};
-    use grainkit::dem::lmgc90::{read_bodies, write_datbox};
+fn a_compression_deck_reads_back_to_the_same_scene() {
+    use grainkit::dem::compression::{
+        command_settings, deposit, prepare_grain, CompressionOptions,
+    };
+    use grainkit::dem::lmgc90::convert::{scene_from_deck, RunSettings};
+    use grainkit::dem::lmgc90::{export_compression, read::read_datbox, Contactor};
+    use grainkit::dem::scene::WallMotion;
     use grainkit::mesh::TriMesh;
     let so = grainkit::synth::SynthOptions {
         resolution: 6,
@@ -261,68 +266,80 @@ fn an_lmgc90_datbox_parses_back_to_the_bodies() {
     let scene = deposit(bodies, &o).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let datbox = dir.path().join("DATBOX");
-    write_datbox(&scene, 2700.0, &datbox).unwrap();
-    let text = std::fs::read_to_string(datbox.join("BODIES.DAT")).unwrap();
-    let back = read_bodies(&text).unwrap();
-    assert_eq!(back.len(), scene.grains.len() + 2);
-    for (g, b) in scene.grains.iter().zip(&back) {
-        assert_eq!(b.color, "BLEUx");
-        assert_eq!(b.vertices.len(), g.body.vertices.len());
-        // World vertices: node + POLYR vertex, to the 8 significant digits written.
-        for (v, w) in g.body.world_vertices(&g.pose).iter().zip(&b.vertices) {
+    export_compression(&scene, &command_settings(&scene, &o), &datbox).unwrap();
+    let deck = read_datbox(&datbox).unwrap();
+    assert_eq!(deck.bodies.len(), scene.grains.len() + 2);
+    // Every grain's world vertices (node + frame · POLYR vertex) where the scene has them, to
+    // the 8 significant digits written.
+    for (g, b) in scene.grains.iter().zip(&deck.bodies) {
+        let Contactor::Polyr {
+            vertices, faces, ..
+        } = &b.contactor
+        else {
+            panic!("grain written as a plate")
+        };
+        for (v, w) in g.body.world_vertices(&g.pose).iter().zip(vertices) {
+            let x = b.to_world(*w);
             for k in 0..3 {
-                assert!((v[k] - (b.node[k] + w[k])).abs() < 1e-9, "{v:?} vs {w:?}");
+                assert!((v[k] - (b.node[k] + x[k])).abs() < 1e-9, "{v:?} vs {x:?}");
             }
         }
-        let faces: Vec<[u32; 3]> = b.faces.iter().map(|f| f.map(|i| i as u32 - 1)).collect();
+        let faces: Vec<[u32; 3]> = faces.iter().map(|f| f.map(|i| i as u32 - 1)).collect();
         assert_eq!(faces, g.body.faces);
-        // What LMGC90 recomputes from the POLYR: our volume, centroid at the node.
-        let m = grainkit::geometry::mass::mass_properties(
-            &TriMesh::new(b.vertices.clone(), faces).unwrap(),
-        )
-        .unwrap();
-        assert!((m.volume - g.body.volume).abs() < 1e-6 * g.body.volume);
-        assert!(m.centroid.iter().all(|c| c.abs() < 1e-9));
+        // LMGC90's mass: Umas · 4π avrd³/3.
+        let m = 2700.0 * 4.0 / 3.0 * std::f64::consts::PI * b.avrd.powi(3);
+        assert!((m - g.body.mass).abs() < 1e-6 * g.body.mass);
     }
-    let walls = &back[scene.grains.len()..];
-    assert!(walls
-        .iter()
-        .all(|w| w.color == "WALLx" && w.faces.len() == 12));
-    // The bottom box's top face is the bottom wall plane; the top box's bottom face the top.
-    let zmax = |b: &grainkit::dem::lmgc90::DatBody| {
-        b.vertices
-            .iter()
-            .map(|v| b.node[2] + v[2])
-            .fold(f64::MIN, f64::max)
-    };
-    let zmin = |b: &grainkit::dem::lmgc90::DatBody| {
-        b.vertices
-            .iter()
-            .map(|v| b.node[2] + v[2])
-            .fold(f64::MAX, f64::min)
-    };
-    assert!(zmax(&walls[0]).abs() < 1e-9);
-    assert!((zmin(&walls[1]) - scene.walls[1].origin[2]).abs() < 1e-9);
-    let drv = std::fs::read_to_string(datbox.join("DRV_DOF.DAT")).unwrap();
-    let force = drv
-        .lines()
-        .find(|l| l.trim_start().starts_with("force"))
-        .unwrap();
-    assert!(
-        force.contains("-5.0000000E2") && force.split_whitespace().nth(1) == Some("3"),
-        "{drv}"
-    );
-    let tact = std::fs::read_to_string(datbox.join("TACT_BEHAV.DAT")).unwrap();
-    assert!(
-        tact.contains("IQS_CLB") && tact.contains("fric=  3.0000000E-1"),
-        "{tact}"
-    );
-    for f in ["DOF.INI", "BULK_BEHAV.DAT", "MODELS.DAT"] {
-        assert!(datbox.join(f).is_file());
+    // The plates: their contact faces on the wall planes, the upper one as heavy as the wall.
+    let back = scene_from_deck(
+        &deck,
+        &RunSettings {
+            solver: scene.params.solver,
+            feature_tolerance: scene.params.feature_tolerance,
+            gravity: None,
+            cell: scene.cell,
+        },
+    )
+    .unwrap();
+    for (a, b) in scene.walls.iter().zip(&back.scene.walls) {
+        // The same plane: normal and offset along it.
+        let offset =
+            |w: &grainkit::dem::scene::Wall| (0..3).map(|k| w.origin[k] * w.normal[k]).sum::<f64>();
+        assert!((0..3).all(|k| (a.normal[k] - b.normal[k]).abs() < 1e-12));
+        assert!((offset(a) - offset(b)).abs() < 1e-9, "{a:?} vs {b:?}");
+        match (a.motion, b.motion) {
+            (WallMotion::Fixed, WallMotion::Fixed) => {}
+            (
+                WallMotion::Pushed {
+                    mass: m1,
+                    force: f1,
+                },
+                WallMotion::Pushed {
+                    mass: m2,
+                    force: f2,
+                },
+            ) => {
+                assert!((m1 - m2).abs() < 1e-6 * m1, "plate mass {m2} vs {m1}");
+                assert!((f1 - f2).abs() < 1e-9 * f1);
+            }
+            m => panic!("{m:?}"),
+        }
     }
+    for (a, b) in scene.grains.iter().zip(&back.scene.grains) {
+        for (v, w) in a
+            .body
+            .world_vertices(&a.pose)
+            .iter()
+            .zip(b.body.world_vertices(&b.pose))
+        {
+            assert!((0..3).all(|k| (v[k] - w[k]).abs() < 1e-9));
+        }
+    }
+    assert_eq!(back.scene.params.friction, 0.3);
+    let command = std::fs::read_to_string(dir.path().join("command.py")).unwrap();
+    assert!(command.contains("SetPeriodicCondition(xperiod=LX, yperiod=LY)"));
+    assert!(command.contains("DT, THETA = 2e-4, 5e-1"), "{command}");
     let py = std::fs::read_to_string(dir.path().join("gen_sample.py")).unwrap();
-    assert_eq!(py.matches("bodies.addAvatar(b)").count(), back.len());
-    // Malformed input is an error with its line, not a panic.
-    assert!(read_bodies("$bdyty\n RBDY3 1\n$tacty\n POLYR 1 color BLEUx nb_vertex= 1 nb_faces= 1\n ver1= 9 ver2= 1 ver3= 1\n").is_err());
-    assert!(read_bodies("$bdyty\n RBDY3 1\n").is_err());
+    assert_eq!(py.matches("bodies += b").count(), deck.bodies.len());
+    assert_eq!(py.matches("pre.rigidPlan(").count(), 2);
 }

@@ -37,6 +37,10 @@ if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy, cffi" 2>/dev/n
   echo "installing Python packages: pymeshlab trimesh pytest numpy scipy cffi"
   python3 -m pip install -q pymeshlab trimesh pytest numpy scipy cffi
 fi
+if ! python3 -c "import compas_lmgc90.solver" 2>/dev/null; then
+  echo "installing compas_lmgc90 (LMGC90's Fortran core, for the LMGC90 cross-checks)"
+  python3 -m pip install -q compas_lmgc90
+fi
 echo "cmake $(cmake --version | head -1 | awk '{print $3}'), g++ $(g++ -dumpversion), CGAL $(grep -m1 'define CGAL_VERSION ' /usr/include/CGAL/version.h | awk '{print $3}')"
 
 section "cargo test"
@@ -50,6 +54,12 @@ cargo build --release --locked 2>&1
 
 section "DEM compression at reduced size (release; seed 000 §4 grid, 30 grains)"
 cargo test --release --locked --test dem_compression -- --nocapture 2>&1
+
+section "DEM energy audit (release; monolayer, squeezed grain, gas of grains)"
+cargo test --release --locked --test dem_energy -- --nocapture 2>&1
+
+section "LMGC90 cross-checks (release; the same scenes in compas_lmgc90's LMGC90 core)"
+GRAINKIT_REQUIRE_LMGC90=1 cargo test --release --locked --test lmgc90_compas -- --nocapture --test-threads 1 2>&1
 
 section "degenerate-geometry suite (release; every case through every operation)"
 cargo test --release --locked --test degenerate -- --nocapture 2>&1 | grep -v '^  '

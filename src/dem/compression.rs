@@ -43,8 +43,11 @@ pub struct CompressionOptions {
     pub dt: f64,
     pub tolerance: f64,
     pub max_iterations: usize,
-    /// Largest overlap recovered per step, relative to the mean grain radius.
+    /// Largest overlap recovered per step, relative to the mean grain radius (by positions
+    /// only: see `solver::recover`).
     pub max_correction: f64,
+    /// Recover overlaps by a velocity push-out (see `NlgsParams::velocity_recovery`).
+    pub velocity_recovery: bool,
     /// Alert distance relative to the mean grain diameter.
     pub alert: f64,
     /// Feature tolerance relative to the bounding radius (see [`SceneParams`]).
@@ -71,6 +74,7 @@ impl Default for CompressionOptions {
             tolerance: 1.666e-5,
             max_iterations: 400,
             max_correction: 1e-3,
+            velocity_recovery: true,
             alert: 0.02,
             feature_tolerance: 1e-3,
             kinetic_threshold: 1e-5,
@@ -256,6 +260,7 @@ pub fn deposit(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<Scene>
             tolerance: o.tolerance,
             max_iterations: o.max_iterations,
             max_correction: o.max_correction * 0.5 * d,
+            velocity_recovery: o.velocity_recovery,
         },
         alert: o.alert * d,
         feature_tolerance: o.feature_tolerance,
@@ -288,7 +293,7 @@ fn random_orientation(rng: &mut impl Rng) -> Quaternion {
 }
 
 /// Mean volume-equivalent diameter (6V/π)^(1/3).
-fn mean_diameter(grains: &[Grain]) -> f64 {
+pub fn mean_diameter(grains: &[Grain]) -> f64 {
     let n = grains.len().max(1) as f64;
     grains
         .iter()
@@ -312,7 +317,7 @@ pub fn packing(scene: &Scene) -> Packing {
     let mut loaded = [0usize; 3];
     let mut detected = [0usize; 3];
     for c in scene.contacts() {
-        let k = c.loaded_points(1e-9 * scale);
+        let k = c.loaded_points(FORCE_THRESHOLD * scale);
         if k == 0 {
             continue;
         }
@@ -367,6 +372,31 @@ pub fn sample(scene: &Scene, o: &CompressionOptions, report: &super::scene::Step
         points: report.points,
         iterations: report.nlgs.iterations,
         residual: report.nlgs.residual,
+    }
+}
+
+/// A contact point carries force when its normal impulse exceeds this fraction of F0·dt (the
+/// impulse of the wall force over a step): one threshold for every statistic.
+pub const FORCE_THRESHOLD: f64 = 1e-9;
+
+/// The settings of LMGC90's `command.py` that reproduce this test on the scene's deck.
+pub fn command_settings(
+    scene: &Scene,
+    o: &CompressionOptions,
+) -> super::lmgc90::scripts::CommandSettings {
+    super::lmgc90::scripts::CommandSettings {
+        dt: o.dt,
+        theta: scene.params.solver.theta,
+        tolerance: o.tolerance,
+        max_iterations: o.max_iterations,
+        section: o.section,
+        force: o.force,
+        max_time: o.max_time,
+        kinetic_threshold: o.kinetic_threshold,
+        force_tolerance: o.force_tolerance,
+        force_window: FORCE_WINDOW,
+        mean_diameter: mean_diameter(&scene.grains),
+        force_threshold: FORCE_THRESHOLD,
     }
 }
 

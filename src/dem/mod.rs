@@ -7,12 +7,15 @@
 //!   Coulomb);
 //! - [`scene`]: grains, walls and the periodic cell stepped in time;
 //! - [`compression`]: seed 000's 1D compression test and its statistics;
-//! - [`lmgc90`]: DATBOX export (and a pylmgc90 script) for LMGC90.
+//! - [`energy`]: the energy audit (kinetic energy against the work of external forces);
+//! - [`lmgc90`]: LMGC90 decks (DATBOX written and read in its fixed columns, scenes from
+//!   decks, chipy and pylmgc90 scripts).
 
 pub mod body;
 pub mod broad;
 pub mod compression;
 pub mod contact;
+pub mod energy;
 pub mod lmgc90;
 pub mod scene;
 pub mod solver;

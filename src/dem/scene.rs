@@ -10,7 +10,7 @@
 use super::body::{Polyhedron, Pose, Quaternion};
 use super::broad::{candidate_pairs, PeriodicCell};
 use super::contact::{contact_plane_with, contact_with, Contact, ContactClass, Placed};
-use super::solver::{local_frame, solve, ContactPoint, Dof, NlgsParams, NlgsReport};
+use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsParams, NlgsReport};
 use crate::error::{GkError, Result};
 use crate::geometry::vector::{add, dot, norm, normalize, scale, sub};
 use crate::mesh::Point3;
@@ -29,6 +29,8 @@ pub struct Grain {
     pub velocity: Point3,
     /// Angular velocity (world frame).
     pub spin: Point3,
+    /// Held in place (a support block): infinite mass, never moves.
+    pub fixed: bool,
 }
 
 impl Grain {
@@ -38,10 +40,22 @@ impl Grain {
             pose,
             velocity: [0.0; 3],
             spin: [0.0; 3],
+            fixed: false,
+        }
+    }
+
+    /// A support block: a grain that never moves.
+    pub fn fixed(body: Polyhedron, pose: Pose) -> Self {
+        Grain {
+            fixed: true,
+            ..Grain::at_rest(body, pose)
         }
     }
 
     pub fn kinetic_energy(&self) -> f64 {
+        if self.fixed {
+            return 0.0;
+        }
         let b = &self.body;
         let w = self.pose.orientation.conjugate().rotate(self.spin);
         0.5 * b.mass * dot(self.velocity, self.velocity)
@@ -267,6 +281,7 @@ impl Scene {
         let pairs = candidate_pairs(&centers, &radii, self.cell, p.alert)?;
         let mut found: Vec<(Entity, Entity, Point3, Contact)> = pairs
             .par_iter()
+            .filter(|pair| !(self.grains[pair.a].fixed && self.grains[pair.b].fixed))
             .filter_map(|pair| {
                 let a = &placed[pair.a];
                 let tol = p.feature_tolerance * a.radius.max(placed[pair.b].radius);
@@ -281,6 +296,7 @@ impl Scene {
         let walls: Vec<(Entity, Entity, Point3, Contact)> = placed
             .par_iter()
             .enumerate()
+            .filter(|(i, _)| !self.grains[*i].fixed)
             .flat_map_iter(|(i, g)| {
                 self.walls.iter().enumerate().filter_map(move |(k, w)| {
                     if dot(sub(g.center, w.origin), w.normal) - g.radius > p.alert {
@@ -366,6 +382,14 @@ impl Scene {
             .grains
             .iter()
             .map(|g| {
+                if g.fixed {
+                    return Dof {
+                        inv_mass: Matrix3::zeros(),
+                        inv_inertia: Matrix3::zeros(),
+                        v: Vector3::zeros(),
+                        w: Vector3::zeros(),
+                    };
+                }
                 let r = rotation(g.pose.orientation);
                 let b = &g.body;
                 let inv_i = Matrix3::from_diagonal(&Vector3::new(
@@ -455,6 +479,9 @@ impl Scene {
         // Free velocities: gravity on grains, gyroscopic torque, wall forces.
         let g = Vector3::from(p.gravity);
         for (i, gr) in self.grains.iter().enumerate() {
+            if gr.fixed {
+                continue;
+            }
             let d = &mut dofs[i];
             let r = rotation(gr.pose.orientation);
             let b = &gr.body;
@@ -471,6 +498,7 @@ impl Scene {
             }
         }
         let report = solve(&mut dofs, &mut points, &p.solver);
+        let pseudo = recover(&dofs, &points, &p.solver);
         // Records for statistics and the next warm start.
         let mut records: Vec<ContactRecord> = found
             .iter()
@@ -501,10 +529,13 @@ impl Scene {
         }
         // θ-scheme positions.
         for (i, gr) in self.grains.iter_mut().enumerate() {
+            if gr.fixed {
+                continue;
+            }
             let (v0, w0) = (begin[i].v, begin[i].w);
             let (v1, w1) = (dofs[i].v, dofs[i].w);
-            let vt = v1 * theta + v0 * (1.0 - theta);
-            let wt = w1 * theta + w0 * (1.0 - theta);
+            let vt = (v1 + pseudo[i].0) * theta + v0 * (1.0 - theta);
+            let wt = (w1 + pseudo[i].1) * theta + w0 * (1.0 - theta);
             gr.pose.position = add(gr.pose.position, [h * vt.x, h * vt.y, h * vt.z]);
             let angle = wt.norm() * h;
             if angle > 0.0 {
@@ -518,7 +549,8 @@ impl Scene {
         for (k, w) in self.walls.iter_mut().enumerate() {
             let nrm = Vector3::from(w.normal);
             let u1 = dofs[n + k].v.dot(&nrm);
-            let s = h * (theta * u1 + (1.0 - theta) * w.velocity);
+            let uc = pseudo[n + k].0.dot(&nrm);
+            let s = h * (theta * (u1 + uc) + (1.0 - theta) * w.velocity);
             w.origin = add(w.origin, scale(w.normal, s));
             w.velocity = u1;
         }

@@ -7,12 +7,12 @@
 //! caller's). At a contact point the relative velocity u = vel_B − vel_A in the local frame is
 //! u = u_free + Σ W_αβ r_β. The gap at the end of the step, g⁺ = g + h((1−θ) u_n⁻ + θ u_n⁺),
 //! must not be negative: with the predicted gap g_p = g + h(1−θ) u_n⁻ and
-//! ũ_n = u_n⁺ + max(g_p, −δ)/(hθ), Signorini reads ũ_n ≥ 0, r_n ≥ 0, ũ_n r_n = 0. Contacts
-//! open now but closing within the step are caught, a rest contact stays at its gap without
-//! drift, and an overlap (the θ-scheme's h(1−θ)|u_n⁻| at an impact) is recovered by at most δ
-//! per step: δ = 0 is LMGC90's inelastic quasi-shock law IQS_CLB (overlaps kept from
-//! growing, never pushed apart, but repeated impacts pile them up), δ > 0 its gap-based
-//! GAP_SGR_CLB with the push-out speed bounded (no restitution either way); and
+//! ũ_n = u_n⁺ + max(g_p, 0)/h, Signorini reads ũ_n ≥ 0, r_n ≥ 0, ũ_n r_n = 0: LMGC90's
+//! inelastic quasi-shock law IQS_CLB. Contacts open now but closing within the step are
+//! caught and slowed (the end gap stays ≥ (1 − θ) g_p), a rest contact stays at its gap
+//! without drift, and an overlap is kept from growing, never pushed apart by a velocity (that
+//! would inject kinetic energy); what overlap remains (NLGS stopped at its cap, a mass ratio
+//! of 10⁵) is recovered by at most δ per step by [`recover`], through positions only; and
 //! Coulomb ‖r_t‖ ≤ μ r_n, sliding against u_t⁺. NLGS visits the points in order, solving each
 //! one's 3 × 3 local problem with the others frozen, until the relative change of the
 //! impulses over a sweep falls below a tolerance or an iteration cap is hit. The sweep is
@@ -84,6 +84,11 @@ pub struct NlgsParams {
     pub max_iterations: usize,
     /// Largest overlap recovered per step (δ above, a length; 0: IQS).
     pub max_correction: f64,
+    /// Recover overlaps by a velocity push-out (ũ_n = u_n⁺ + max(g_p, −δ)/(hθ) for every
+    /// point, grainkit's rule before issue 19) instead of positions only: not energy-safe
+    /// (it threw the lid of a sparse monolayer up), kept only for the compression test, whose
+    /// dense packings still grow deep overlaps under the split recovery (issue 19, open).
+    pub velocity_recovery: bool,
 }
 
 impl Default for NlgsParams {
@@ -94,6 +99,7 @@ impl Default for NlgsParams {
             tolerance: 1.666e-5,
             max_iterations: 400,
             max_correction: 0.0,
+            velocity_recovery: false,
         }
     }
 }
@@ -129,9 +135,16 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
     for c in points.iter_mut() {
         let k = dofs[c.a].compliance(&c.ra) + dofs[c.b].compliance(&c.rb);
         w_loc.push(c.frame * k * c.frame.transpose());
-        // An overlap is recovered by at most `max_correction` per step.
+        // An open contact may close by at most its predicted gap over h (LMGC90's IQS_CLB:
+        // the end gap g_p + hθu⁺ ≥ (1 − θ) g_p, so an approach slows and lands without the
+        // θ-scheme's overshoot); an overlap is only kept from growing (u⁺ ≥ 0): its recovery
+        // is a separate, position-only step ([`recover`]) that adds no kinetic energy.
         let predicted = c.gap + h * (1.0 - p.theta) * c.un_begin;
-        offset.push(predicted.max(-p.max_correction) / (h * p.theta));
+        offset.push(if p.velocity_recovery {
+            predicted.max(-p.max_correction) / (h * p.theta)
+        } else {
+            predicted.max(0.0) / h
+        });
         if !(c.r.iter().all(|x| x.is_finite()) && c.r.z >= 0.0) {
             c.r = Vector3::zeros();
         }
@@ -177,6 +190,80 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
         }
     }
     report
+}
+
+/// The overlap recovery of a step, by split impulses: the end-of-step overlaps
+/// g⁺ = g_p + hθu_n⁺ (at the velocities `dofs` that [`solve`] returned) are pushed apart by at
+/// most `max_correction` each, through pseudo-velocities that move the bodies (by hθ times
+/// them) but are never added to their velocities — so the recovery cannot inject kinetic
+/// energy (unlike a velocity push-out, GAP_SGR_CLB-like, which threw grains out of a sparse
+/// sample). A frictionless NLGS on the same Delassus blocks, starting from rest: points that
+/// are open stay free to close by at most their gap. Returns each body's pseudo (v, ω), all
+/// zero when nothing overlaps or `max_correction` is 0.
+pub fn recover(
+    dofs: &[Dof],
+    points: &[ContactPoint],
+    p: &NlgsParams,
+) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+    let h = p.dt;
+    let mut pseudo: Vec<Dof> = dofs
+        .iter()
+        .map(|d| Dof {
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+            ..*d
+        })
+        .collect();
+    let rest = || vec![(Vector3::zeros(), Vector3::zeros()); dofs.len()];
+    if p.max_correction <= 0.0 || p.velocity_recovery {
+        return rest();
+    }
+    let mut target = Vec::with_capacity(points.len());
+    let mut any = false;
+    for c in points {
+        let n = c.frame.row(2).transpose();
+        let un = n.dot(&(dofs[c.b].velocity_at(&c.rb) - dofs[c.a].velocity_at(&c.ra)));
+        let end = c.gap + h * (1.0 - p.theta) * c.un_begin + h * p.theta * un;
+        any |= end < 0.0;
+        // u_c ≥ −max(g⁺, −δ)/(hθ): push an overlap out by ≤ δ, let an open point close.
+        target.push(-end.max(-p.max_correction) / (h * p.theta));
+    }
+    if !any {
+        return rest();
+    }
+    let wnn: Vec<(Vector3<f64>, f64)> = points
+        .iter()
+        .map(|c| {
+            let n = c.frame.row(2).transpose();
+            let k = pseudo[c.a].compliance(&c.ra) + pseudo[c.b].compliance(&c.rb);
+            (n, n.dot(&(k * n)))
+        })
+        .collect();
+    let mut r = vec![0.0; points.len()];
+    for _ in 0..p.max_iterations.max(1) {
+        let (mut change, mut total) = (0.0, 0.0);
+        for (i, c) in points.iter().enumerate() {
+            let (n, w) = wnn[i];
+            if w <= 0.0 {
+                continue;
+            }
+            let u = n.dot(&(pseudo[c.b].velocity_at(&c.rb) - pseudo[c.a].velocity_at(&c.ra)));
+            let next = (r[i] + (target[i] - u) / w).max(0.0);
+            let dr = next - r[i];
+            if dr != 0.0 {
+                let imp = n * dr;
+                pseudo[c.b].push(&imp, &c.rb);
+                pseudo[c.a].push(&-imp, &c.ra);
+                r[i] = next;
+                change += dr.abs();
+            }
+            total += next;
+        }
+        if total == 0.0 || change <= p.tolerance * total {
+            break;
+        }
+    }
+    pseudo.iter().map(|d| (d.v, d.w)).collect()
 }
 
 /// The impulse of one contact point given q, its local velocity without its own impulse

@@ -253,6 +253,7 @@ impl From<&gk_dem_params> for SceneParams {
                 tolerance: p.tolerance,
                 max_iterations: p.max_iterations,
                 max_correction: p.max_correction,
+                velocity_recovery: false,
             },
             alert: p.alert,
             feature_tolerance: p.feature_tolerance,
@@ -387,6 +388,7 @@ pub extern "C" fn gk_dem_add_grain(
             pose: pose(pose_body, "pose")?,
             velocity: vec3(velocity, "velocity")?,
             spin: vec3(spin, "spin")?,
+            fixed: false,
         };
         let i = scene.add_grain(g)?;
         if !index.is_null() {

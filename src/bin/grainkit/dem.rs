@@ -178,21 +178,148 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
     Ok(())
 }
 
-/// The initial compression sample as an LMGC90 DATBOX (and gen_sample.py beside it).
+/// The initial compression sample as an LMGC90 DATBOX, with command.py and gen_sample.py
+/// beside it.
 pub fn export_lmgc90(
     g: Grains,
     options: CompressionOptions,
     out: &Path,
     files: &[PathBuf],
 ) -> Result<(), GkError> {
-    let density = g.density;
     let bodies = load(&g, files)?;
     let scene = deposit(bodies, &options)?;
-    grainkit::dem::lmgc90::write_datbox(&scene, density, out)?;
+    let settings = compression::command_settings(&scene, &options);
+    grainkit::dem::lmgc90::export_compression(&scene, &settings, out)?;
     eprintln!(
-        "{} grains + 2 walls -> {} (and gen_sample.py)",
+        "{} grains + 2 plates -> {} (and command.py, gen_sample.py beside it)",
         scene.grains.len(),
         out.display()
     );
+    Ok(())
+}
+
+/// `dem run`'s inputs.
+pub struct DeckRun {
+    pub datbox: PathBuf,
+    pub steps: u64,
+    pub settings: grainkit::dem::lmgc90::convert::RunSettings,
+    pub out: Option<PathBuf>,
+    pub json: bool,
+}
+
+/// Run an LMGC90 deck in grainkit's solver under the energy audit.
+pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
+    use grainkit::dem::lmgc90::convert::{scene_from_deck, Placement};
+    use grainkit::dem::scene::Entity;
+    let deck = grainkit::dem::lmgc90::read::read_datbox(&a.datbox)?;
+    let mut d = scene_from_deck(&deck, &a.settings)?;
+    let mut audit = grainkit::dem::energy::Audit::new(&d.scene);
+    let bar = indicatif::ProgressBar::new(a.steps);
+    let mut rows = vec![
+        "step,time,kinetic_energy,work,grain_grain_points,grain_wall_points,nlgs_iterations"
+            .to_string(),
+    ];
+    let (mut points, mut iterations) = (0usize, 0usize);
+    let start = std::time::Instant::now();
+    let count = |d: &grainkit::dem::lmgc90::convert::DeckScene, wall: bool| -> usize {
+        d.scene
+            .contacts()
+            .iter()
+            .filter(|c| matches!(c.a, Entity::Wall(_)) == wall)
+            .map(|c| c.points.len())
+            .sum()
+    };
+    for _ in 0..a.steps {
+        let r = d.scene.step()?;
+        audit.record(&d.scene)?;
+        points += r.points;
+        iterations += r.nlgs.iterations;
+        if d.scene.steps % 10 == 0 {
+            rows.push(format!(
+                "{},{:.6},{:.6e},{:.6e},{},{},{}",
+                d.scene.steps,
+                d.scene.time,
+                grainkit::dem::energy::kinetic_energy(&d.scene),
+                audit.work,
+                count(&d, false),
+                count(&d, true),
+                r.nlgs.iterations
+            ));
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    let steps = a.steps.max(1) as f64;
+    // Each deck body's centre now (plates: behind their contact plane by the half-thickness).
+    let centres: Vec<[f64; 3]> = d
+        .placement
+        .iter()
+        .map(|p| match *p {
+            Placement::Grain(i) => d.scene.grains[i].pose.position,
+            Placement::Wall(k) => {
+                let w = &d.scene.walls[k];
+                let t = d.plate_offsets[k];
+                [0, 1, 2].map(|j| w.origin[j] - w.normal[j] * t)
+            }
+        })
+        .collect();
+    let v = json!({
+        "datbox": a.datbox.display().to_string(),
+        "bodies": deck.bodies.len(),
+        "grains": d.scene.grains.len(),
+        "walls": d.scene.walls.len(),
+        "steps": d.scene.steps,
+        "time": d.scene.time,
+        "centres": centres,
+        "grain_grain_points": count(&d, false),
+        "grain_wall_points": count(&d, true),
+        "kinetic_energy": grainkit::dem::energy::kinetic_energy(&d.scene),
+        "external_work": audit.work,
+        "energy_excess_max": audit.max_excess,
+        "benchmark": {
+            "seconds_per_step": wall / steps,
+            "contact_points_per_step": points as f64 / steps,
+            "nlgs_iterations_per_step": iterations as f64 / steps,
+        },
+    });
+    let text = serde_json::to_string_pretty(&v).expect("json");
+    if let Some(out) = &a.out {
+        std::fs::create_dir_all(out).map_err(io(out))?;
+        write_atomic(&out.join("run.json"), |w| writeln!(w, "{text}"))?;
+        write_atomic(&out.join("timeseries.csv"), |w| {
+            for l in &rows {
+                writeln!(w, "{l}")?;
+            }
+            Ok(())
+        })?;
+    }
+    if a.json {
+        println!("{text}");
+    } else {
+        println!(
+            "{} bodies ({} grains, {} walls), {} steps to t = {:.4} s in {:.2} s: \
+             {} grain-grain and {} grain-wall contact points",
+            deck.bodies.len(),
+            d.scene.grains.len(),
+            d.scene.walls.len(),
+            d.scene.steps,
+            d.scene.time,
+            wall,
+            count(&d, false),
+            count(&d, true)
+        );
+        for (i, c) in centres.iter().enumerate() {
+            if matches!(d.placement[i], Placement::Wall(_)) {
+                println!(
+                    "body {}: plate centre at ({:.6}, {:.6}, {:.6})",
+                    i + 1,
+                    c[0],
+                    c[1],
+                    c[2]
+                );
+            }
+        }
+    }
     Ok(())
 }

@@ -344,6 +344,10 @@ impl GrainArgs {
 
 #[derive(Subcommand)]
 enum DemCommand {
+    /// Run an LMGC90 deck (a DATBOX folder: RBDY3 bodies with POLYR or PLANx contactors,
+    /// driven dofs, IQS_CLB laws and see tables) in grainkit's NSCD solver, under an energy
+    /// audit; prints the plates' centres, contact points and timings.
+    Run(DeckRunArgs),
     /// Seed 000's compression: grains on a lattice, upper wall pushed by --force until the
     /// kinetic energy ratio and the wall forces settle. Writes timeseries.csv, result.json and
     /// grains_*.vtk (ParaView) into --out.
@@ -379,6 +383,55 @@ enum DemCommand {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// How `dem run` integrates a deck (LMGC90 takes these from its computation script).
+#[derive(clap::Args)]
+struct DeckRunArgs {
+    /// The DATBOX folder (BODIES.DAT, BULK_BEHAV.DAT, TACT_BEHAV.DAT, DOF.INI, DRV_DOF.DAT).
+    datbox: PathBuf,
+    /// Steps to run.
+    #[arg(long, default_value_t = 2000)]
+    steps: u64,
+    /// Time step (s) and θ of the Moreau–Jean scheme.
+    #[arg(long, default_value_t = 1e-4)]
+    dt: f64,
+    #[arg(long, default_value_t = 0.5)]
+    theta: f64,
+    /// NLGS tolerance and iteration cap.
+    #[arg(long, default_value_t = 1.666e-5)]
+    tolerance: f64,
+    #[arg(long, default_value_t = 1000)]
+    iterations: usize,
+    /// Gravity "gx,gy,gz" (m/s²) instead of the deck's (BULK_BEHAV.DAT).
+    #[arg(long, value_parser = parse_vec3)]
+    gravity: Option<[f64; 3]>,
+    /// Periodic cell "lx,ly" (m), as chipy's SetPeriodicCondition.
+    #[arg(long, value_parser = parse_vec2)]
+    periodic: Option<[f64; 2]>,
+    /// Write run.json and timeseries.csv here.
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_floats(s: &str, n: usize) -> Result<Vec<f64>, String> {
+    let v: Result<Vec<f64>, _> = s.split(',').map(|x| x.trim().parse::<f64>()).collect();
+    match v {
+        Ok(v) if v.len() == n && v.iter().all(|x| x.is_finite()) => Ok(v),
+        _ => Err(format!(
+            "expected {n} comma-separated finite numbers, got {s:?}"
+        )),
+    }
+}
+
+fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
+    parse_floats(s, 3).map(|v| [v[0], v[1], v[2]])
+}
+
+fn parse_vec2(s: &str) -> Result<[f64; 2], String> {
+    parse_floats(s, 2).map(|v| [v[0], v[1]])
 }
 
 #[derive(Subcommand)]
@@ -798,6 +851,27 @@ fn run(cmd: Command) -> Result<(), GkError> {
                 &files,
             )?;
         }
+        Command::Dem(DemCommand::Run(a)) => dem::run_deck(dem::DeckRun {
+            datbox: a.datbox,
+            steps: a.steps,
+            settings: grainkit::dem::lmgc90::convert::RunSettings {
+                solver: grainkit::dem::solver::NlgsParams {
+                    dt: a.dt,
+                    theta: a.theta,
+                    tolerance: a.tolerance,
+                    max_iterations: a.iterations,
+                    max_correction: 0.0,
+                    velocity_recovery: false,
+                },
+                feature_tolerance: 1e-3,
+                gravity: a.gravity,
+                cell: a
+                    .periodic
+                    .map(|p| grainkit::dem::broad::PeriodicCell { lx: p[0], ly: p[1] }),
+            },
+            out: a.out,
+            json: a.json,
+        })?,
         Command::Export(ExportCommand::Lmgc90 { grains, out }) => {
             let files = mesh_files(&grains.grains_dir)?;
             let (g, o) = grains.split();

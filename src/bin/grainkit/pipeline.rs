@@ -312,7 +312,8 @@ pub fn run(a: Args) -> Result<(), GkError> {
     let o = dem_options(m_grains, r_max, a.friction, a.max_time);
     let mut scene = deposit(bodies, &o)?;
     let deck = mkdir(&out.join("lmgc90"))?;
-    grainkit::dem::lmgc90::write_datbox(&scene, o.density, &deck.join("DATBOX"))?;
+    let settings = compression::command_settings(&scene, &o);
+    grainkit::dem::lmgc90::export_compression(&scene, &settings, &deck.join("DATBOX"))?;
     let dem_dir = mkdir(&out.join("dem"))?;
     let vtk = |s: &grainkit::dem::scene::Scene| {
         write_atomic(&dem_dir.join(format!("grains_{:07}.vtk", s.steps)), |w| {
@@ -1030,7 +1031,10 @@ fn document(d: &ReportData) -> Result<Document, GkError> {
                 ("meshing/", "generated grain 0 at every meshing stage"),
                 ("dem_grains/", "the DEM polyhedra (convex hulls, mm)"),
                 ("dem/", "timeseries.csv and grains_*.vtk (ParaView)"),
-                ("lmgc90/", "DATBOX and gen_sample.py for LMGC90"),
+                (
+                    "lmgc90/",
+                    "DATBOX, command.py (chipy) and gen_sample.py for LMGC90",
+                ),
                 ("summary.json", "every number of this report"),
             ]
             .iter()

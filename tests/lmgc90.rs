@@ -1,0 +1,339 @@
+//! LMGC90 decks against a DATBOX that LMGC90's own pre-processor wrote
+//! (tests/data/lmgc90-datbox: pylmgc90.pre.writeDatbox on make_golden.py) and against what
+//! LMGC90 computed on it (run_golden.out).
+
+use grainkit::dem::lmgc90::convert::{scene_from_deck, Placement, RunSettings};
+use grainkit::dem::lmgc90::format::{parse_real, real, Exp};
+use grainkit::dem::lmgc90::read::read_datbox;
+use grainkit::dem::lmgc90::write::{write_datbox, FILES};
+use grainkit::dem::lmgc90::{
+    ContactLaw, Contactor, Deck, DeckBody, DrivenDof, DrivenKind, Material, SeeTable,
+};
+use grainkit::dem::scene::Entity;
+use grainkit::dem::solver::NlgsParams;
+use grainkit::mesh::TriMesh;
+use std::path::{Path, PathBuf};
+
+fn reference() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lmgc90-datbox/DATBOX")
+}
+
+/// Split a line into its fixed text and its numbers (a run of digits with an optional sign,
+/// point and exponent), keeping where each starts: the layout is the text and the positions.
+fn fields(line: &str) -> (String, Vec<(usize, f64)>) {
+    let re_num = |s: &str| -> Option<usize> {
+        // The longest prefix of s that parses as a Fortran real or an integer.
+        let b = s.as_bytes();
+        let mut end = 0;
+        for k in 1..=s.len().min(16) {
+            let t = &s[..k];
+            if (b[0] as char == '-' || b[0].is_ascii_digit()) && parse_real(t).is_some() {
+                end = k;
+            }
+        }
+        (end > 0).then_some(end)
+    };
+    let mut text = String::new();
+    let mut nums = Vec::new();
+    let mut i = 0;
+    while i < line.len() {
+        let rest = &line[i..];
+        let prev_alnum = i > 0 && line.as_bytes()[i - 1].is_ascii_alphanumeric();
+        match (!prev_alnum).then(|| re_num(rest)).flatten() {
+            Some(n) if !rest.starts_with("-E") => {
+                // A number is placed by where it ends (fields are right-aligned); the space that
+                // stands for a plus sign after a key belongs to it.
+                if text.ends_with("= ") {
+                    text.pop();
+                }
+                nums.push((i + n, parse_real(&rest[..n]).unwrap()));
+                text.push('#');
+                i += n;
+            }
+            _ => {
+                let c = rest.chars().next().unwrap();
+                text.push(c);
+                i += c.len_utf8();
+            }
+        }
+    }
+    (text, nums)
+}
+
+/// Every line of `ours` has the same fixed text, number positions and (to `tol` relative, 1e-12
+/// absolute) numbers as `theirs`.
+fn same_layout(file: &str, ours: &str, theirs: &str, tol: f64) {
+    let (a, b): (Vec<&str>, Vec<&str>) = (ours.lines().collect(), theirs.lines().collect());
+    assert_eq!(a.len(), b.len(), "{file}: line count\n{ours}");
+    for (n, (x, y)) in a.iter().zip(&b).enumerate() {
+        let ((tx, nx), (ty, ny)) = (fields(x), fields(y));
+        assert_eq!(tx, ty, "{file}:{}: text\n ours {x:?}\n lmgc {y:?}", n + 1);
+        assert_eq!(nx.len(), ny.len(), "{file}:{}", n + 1);
+        for ((px, vx), (py, vy)) in nx.iter().zip(&ny) {
+            assert_eq!(
+                px,
+                py,
+                "{file}:{}: a number one column off\n{x}\n{y}",
+                n + 1
+            );
+            assert!(
+                (vx - vy).abs() <= tol * vy.abs() + 1e-12,
+                "{file}:{}: {vx} vs {vy}",
+                n + 1
+            );
+        }
+    }
+    assert_eq!(
+        ours.ends_with('\n'),
+        theirs.ends_with('\n'),
+        "{file}: final newline"
+    );
+}
+
+#[test]
+fn the_reference_datbox_reads_back_and_writes_out_byte_for_byte() {
+    let deck = read_datbox(&reference()).unwrap();
+    assert_eq!(deck.bodies.len(), 4);
+    assert_eq!(deck.materials.len(), 2);
+    assert_eq!(deck.laws.len(), 2);
+    assert_eq!(deck.see.len(), 2);
+    let dir = tempfile::tempdir().unwrap();
+    write_datbox(&deck, dir.path()).unwrap();
+    for f in FILES {
+        let ours = std::fs::read_to_string(dir.path().join(f)).unwrap();
+        let theirs = std::fs::read_to_string(reference().join(f)).unwrap();
+        assert_eq!(ours, theirs, "{f} differs from LMGC90's");
+    }
+}
+
+/// make_golden.py's deck, built as grainkit builds one: masses and inertia from the meshes.
+fn golden_deck() -> Deck {
+    let h = 0.01;
+    let cube_v: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            let s = |b: usize| if i >> (2 - b) & 1 == 1 { h } else { -h };
+            [s(0), s(1), s(2)]
+        })
+        .collect();
+    let cube_f = vec![
+        [1, 2, 4],
+        [1, 4, 3],
+        [5, 7, 8],
+        [5, 8, 6],
+        [1, 5, 6],
+        [1, 6, 2],
+        [3, 4, 8],
+        [3, 8, 7],
+        [1, 3, 7],
+        [1, 7, 5],
+        [2, 6, 8],
+        [2, 8, 4],
+    ];
+    let tet_v = vec![
+        [0.012, 0.0, -0.006],
+        [-0.006, 0.0104, -0.006],
+        [-0.006, -0.0104, -0.006],
+        [0.0, 0.0, 0.012],
+    ];
+    let tet_f = vec![[1, 3, 2], [1, 2, 4], [2, 3, 4], [3, 1, 4]];
+    let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let polyr = |center: [f64; 3], v: Vec<[f64; 3]>, f: Vec<[usize; 3]>| {
+        let faces: Vec<[u32; 3]> = f.iter().map(|t| t.map(|i| i as u32 - 1)).collect();
+        let mp =
+            grainkit::geometry::mass::mass_properties(&TriMesh::new(v.clone(), faces).unwrap())
+                .unwrap();
+        let c = mp.centroid;
+        // Inertia about the centroid per unit density: these shapes' tensors are diagonal.
+        let axis_moment = |k: usize| {
+            mp.principal_axes
+                .iter()
+                .zip(mp.principal_moments)
+                .map(|(a, m)| a[k] * a[k] * m)
+                .sum::<f64>()
+        };
+        DeckBody {
+            material: "STONE".into(),
+            avrd: (0.75 * mp.volume / std::f64::consts::PI).cbrt(),
+            inertia: [axis_moment(0), axis_moment(1), axis_moment(2)],
+            node: [0, 1, 2].map(|k| center[k] + c[k]),
+            displacement: [0.0; 6],
+            velocity: [0.0; 6],
+            frame: identity,
+            contactor: Contactor::Polyr {
+                color: "BLUEx".into(),
+                vertices: v.iter().map(|p| [0, 1, 2].map(|k| p[k] - c[k])).collect(),
+                faces: f,
+            },
+            driven: Vec::new(),
+        }
+    };
+    let plan = |z: f64, driven: Vec<DrivenDof>| {
+        let (a, b, c) = (0.1_f64, 0.1_f64, 0.005_f64);
+        let v = 8.0 * a * b * c;
+        DeckBody {
+            material: "WALLx".into(),
+            avrd: (0.75 * v / std::f64::consts::PI).cbrt(),
+            inertia: [
+                v * (b * b + c * c) / 3.0,
+                v * (a * a + c * c) / 3.0,
+                v * (a * a + b * b) / 3.0,
+            ],
+            node: [0.05, 0.05, z],
+            displacement: [0.0; 6],
+            velocity: [0.0; 6],
+            frame: identity,
+            contactor: Contactor::Planx {
+                color: "WALLx".into(),
+                axes: [a, b, c],
+            },
+            driven,
+        }
+    };
+    let held = |free: Option<usize>| -> Vec<DrivenDof> {
+        (1..=6)
+            .filter(|d| Some(*d) != free)
+            .map(|d| DrivenDof::constant(DrivenKind::Velocity, d, 0.0))
+            .chain(free.map(|d| DrivenDof::constant(DrivenKind::Force, d, -500.0)))
+            .collect()
+    };
+    let see = |law: &str, an: &str, ancol: &str| SeeTable {
+        candidate: ["RBDY3".into(), "POLYR".into(), "BLUEx".into()],
+        law: law.into(),
+        antagonist: ["RBDY3".into(), an.into(), ancol.into()],
+        alert: 1e-3,
+    };
+    Deck {
+        bodies: vec![
+            polyr([0.03, 0.03, 0.012], cube_v, cube_f),
+            polyr([0.07, 0.05, 0.015], tet_v, tet_f),
+            plan(-0.005, held(None)),
+            plan(0.04, held(Some(3))),
+        ],
+        materials: vec![
+            Material {
+                name: "STONE".into(),
+                density: 2700.0,
+            },
+            Material {
+                name: "WALLx".into(),
+                density: 7800.0,
+            },
+        ],
+        laws: vec![
+            ContactLaw {
+                name: "iqsg0".into(),
+                law: "IQS_CLB".into(),
+                friction: 0.3,
+            },
+            ContactLaw {
+                name: "iqsw0".into(),
+                law: "IQS_CLB".into(),
+                friction: 0.0,
+            },
+        ],
+        see: vec![
+            see("iqsg0", "POLYR", "BLUEx"),
+            see("iqsw0", "PLANx", "WALLx"),
+        ],
+        gravity: [0.0; 3],
+    }
+}
+
+#[test]
+fn the_writer_lays_out_every_file_as_lmgc90s_preprocessor_field_by_field() {
+    let dir = tempfile::tempdir().unwrap();
+    write_datbox(&golden_deck(), dir.path()).unwrap();
+    for f in FILES {
+        let ours = std::fs::read_to_string(dir.path().join(f)).unwrap();
+        let theirs = std::fs::read_to_string(reference().join(f)).unwrap();
+        // Values computed here from the meshes agree with LMGC90's to its 8 digits.
+        same_layout(f, &ours, &theirs, 2e-7);
+    }
+}
+
+#[test]
+fn a_field_one_column_off_is_an_error_naming_the_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    for f in FILES {
+        std::fs::copy(reference().join(f), dir.path().join(f)).unwrap();
+    }
+    let bodies = std::fs::read_to_string(reference().join("BODIES.DAT")).unwrap();
+    // The first node line shifted right by one column.
+    let shifted = bodies.replacen(" NO6xx      1 ", " NO6xx       1 ", 1);
+    std::fs::write(dir.path().join("BODIES.DAT"), shifted).unwrap();
+    let e = read_datbox(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("BODIES.DAT") && e.contains(":7"), "{e}");
+    std::fs::copy(
+        reference().join("BODIES.DAT"),
+        dir.path().join("BODIES.DAT"),
+    )
+    .unwrap();
+    let tact = std::fs::read_to_string(reference().join("TACT_BEHAV.DAT")).unwrap();
+    // The old writer's law line: fric= inside the law name's columns.
+    std::fs::write(
+        dir.path().join("TACT_BEHAV.DAT"),
+        tact.replace(
+            " iqsg0  IQS_CLB                         fric=",
+            " iqsg0  IQS_CLB                fric=         ",
+        ),
+    )
+    .unwrap();
+    assert!(read_datbox(dir.path()).is_err());
+    assert_eq!(real(-5e2, Exp::Lower), "-5.0000000e+02");
+}
+
+#[test]
+fn the_reference_deck_runs_to_the_state_lmgc90_reached() {
+    // run_golden.py: dt 1e-4, θ 0.5, 2000 steps; LMGC90 printed the upper plate's centre at
+    // z = 0.024999940684864146 from step 500 on, 0 PRPRx and 11 PRPLx contacts: LMGC90 counts
+    // each contact point within the alert distance, loaded or not (cube–floor 4, cube–plate 4,
+    // tetrahedron–floor 3).
+    let deck = read_datbox(&reference()).unwrap();
+    let settings = RunSettings {
+        solver: NlgsParams {
+            dt: 1e-4,
+            theta: 0.5,
+            tolerance: 1.666e-5,
+            max_iterations: 1000,
+            max_correction: 0.0,
+            velocity_recovery: false,
+        },
+        feature_tolerance: 1e-3,
+        gravity: None,
+        cell: None,
+    };
+    let mut d = scene_from_deck(&deck, &settings).unwrap();
+    assert_eq!(
+        d.placement,
+        vec![
+            Placement::Grain(0),
+            Placement::Grain(1),
+            Placement::Wall(0),
+            Placement::Wall(1)
+        ]
+    );
+    let top_centre = |d: &grainkit::dem::lmgc90::convert::DeckScene| {
+        let w = &d.scene.walls[1];
+        w.origin[2] - w.normal[2] * d.plate_offsets[1]
+    };
+    assert!((top_centre(&d) - 0.04).abs() < 1e-12);
+    let mut energy = grainkit::dem::energy::Audit::new(&d.scene);
+    for step in 1..=2000 {
+        d.scene.step().unwrap();
+        energy.record(&d.scene).unwrap();
+        if step % 500 == 0 {
+            let z = top_centre(&d);
+            let points = |wall: bool| -> usize {
+                d.scene
+                    .contacts()
+                    .iter()
+                    .filter(|c| matches!(c.a, Entity::Wall(_)) == wall)
+                    .map(|c| c.points.len())
+                    .sum()
+            };
+            assert!((z - 0.025).abs() < 1e-5, "step {step}: top at {z}");
+            assert_eq!(points(true), 11, "step {step}: grain-wall points");
+            assert_eq!(points(false), 0, "step {step}: grain-grain points");
+        }
+    }
+}

@@ -1,0 +1,361 @@
+//! grainkit's NSCD against LMGC90 itself (issue 19 item 3): the same non-periodic scenes run
+//! in grainkit and in LMGC90's Fortran core (the `compas_lmgc90` wheel, driven by
+//! tests/python/compas_lmgc90_scene.py), both with θ = 0.5, IQS_CLB, the same dt, friction,
+//! alert and gravity (LMGC90's −9.81 m/s² along z).
+//!
+//! Tolerances: rest positions agree to 2e-5 m (both codes leave a contact at rest within
+//! about h·|u| of its gap; the grains here are 1–4 cm), summed normal forces through each
+//! interface to 1 % (both must equal the weight above it; NLGS stops at a tolerance of
+//! 1.666e-5 in both), contact-point counts exactly where a face rests on a face (4 corners of
+//! a box face, the polygon of a grain's face).
+//!
+//! The test needs python3 with compas_lmgc90 (tests/run-all.sh installs it); without it the
+//! test says so and passes, unless GRAINKIT_REQUIRE_LMGC90 is set (run-all.sh sets it).
+
+use grainkit::dem::body::{Polyhedron, Pose, Quaternion};
+use grainkit::dem::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
+use grainkit::dem::solver::NlgsParams;
+use grainkit::geometry::vector::{cross, dot, norm, normalize, sub};
+use grainkit::mesh::{Point3, TriMesh};
+use serde_json::{json, Value};
+use std::path::Path;
+use std::process::Command;
+
+const DT: f64 = 1e-3;
+const G: f64 = 9.81;
+const DENSITY: f64 = 2700.0;
+
+/// A block: world vertices, triangles, held or free (or pushed along z by a force).
+struct Block {
+    vertices: Vec<Point3>,
+    faces: Vec<[u32; 3]>,
+    support: bool,
+}
+
+fn cuboid(c: Point3, h: Point3) -> Block {
+    let vertices = (0..8)
+        .map(|i| {
+            let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
+            [c[0] + s(0) * h[0], c[1] + s(1) * h[1], c[2] + s(2) * h[2]]
+        })
+        .collect();
+    let faces = vec![
+        [0, 2, 3],
+        [0, 3, 1],
+        [4, 5, 7],
+        [4, 7, 6],
+        [0, 1, 5],
+        [0, 5, 4],
+        [2, 6, 7],
+        [2, 7, 3],
+        [0, 4, 6],
+        [0, 6, 2],
+        [1, 3, 7],
+        [1, 7, 5],
+    ];
+    Block {
+        vertices,
+        faces,
+        support: false,
+    }
+}
+
+fn available() -> bool {
+    let ok = Command::new("python3")
+        .args(["-c", "import compas_lmgc90.solver"])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !ok && std::env::var_os("GRAINKIT_REQUIRE_LMGC90").is_some() {
+        panic!("compas_lmgc90 is required (GRAINKIT_REQUIRE_LMGC90) but python3 cannot import it");
+    }
+    if !ok {
+        eprintln!("compas_lmgc90 not importable: LMGC90 cross-checks skipped");
+    }
+    ok
+}
+
+/// The scene in LMGC90: final centres and contact points (bodies, rn as a force, gap).
+fn lmgc90(blocks: &[Block], plate_force: Option<f64>, steps: usize, friction: f64) -> Value {
+    let mut bj: Vec<Value> = blocks
+        .iter()
+        .map(|b| json!({"vertices": b.vertices, "faces": b.faces, "support": b.support}))
+        .collect();
+    if let (Some(f), Some(last)) = (plate_force, bj.last_mut()) {
+        last["force"] = json!([0.0, 0.0, -f]);
+    }
+    let scene = json!({"dt": DT, "theta": 0.5, "steps": steps, "friction": friction,
+                       "alert": 1e-3, "density": DENSITY, "blocks": bj});
+    let dir = tempfile::tempdir().unwrap();
+    let (input, output) = (
+        dir.path().join("scene.json"),
+        dir.path().join("result.json"),
+    );
+    std::fs::write(&input, scene.to_string()).unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/compas_lmgc90_scene.py");
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(&input)
+        .arg(&output)
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(output).unwrap()).unwrap()
+}
+
+fn body(b: &Block) -> (Polyhedron, Pose) {
+    let p = Polyhedron::new(
+        &TriMesh::new(b.vertices.clone(), b.faces.clone()).unwrap(),
+        DENSITY,
+    )
+    .unwrap();
+    let pose = p.initial_pose;
+    (p, pose)
+}
+
+/// The scene in grainkit: blocks as grains (supports fixed); a pushed plate as a wall.
+fn grainkit_scene(blocks: &[Block], plate: Option<(f64, f64, f64)>, friction: f64) -> Scene {
+    let grains = blocks
+        .iter()
+        .map(|b| {
+            let (p, pose) = body(b);
+            if b.support {
+                Grain::fixed(p, pose)
+            } else {
+                Grain::at_rest(p, pose)
+            }
+        })
+        .collect();
+    let walls = plate
+        .map(|(z, mass, force)| {
+            vec![Wall {
+                origin: [0.0, 0.0, z],
+                normal: [0.0, 0.0, -1.0],
+                motion: WallMotion::Pushed { mass, force },
+                velocity: 0.0,
+                friction,
+            }]
+        })
+        .unwrap_or_default();
+    let params = SceneParams {
+        solver: NlgsParams {
+            dt: DT,
+            theta: 0.5,
+            tolerance: 1.666e-5,
+            max_iterations: 1000,
+            max_correction: 0.0,
+            velocity_recovery: false,
+        },
+        alert: 1e-3,
+        feature_tolerance: 1e-3,
+        friction,
+        gravity: [0.0, 0.0, -G],
+    };
+    Scene::new(grains, walls, None, params).unwrap()
+}
+
+fn run(mut s: Scene, steps: usize) -> Scene {
+    let mut audit = grainkit::dem::energy::Audit::new(&s);
+    for _ in 0..steps {
+        s.step().unwrap();
+        audit.record(&s).unwrap();
+    }
+    s
+}
+
+/// Summed normal force between bodies i and j (0-based; LMGC90 numbers them from 1).
+fn lmgc_force(r: &Value, i: usize, j: usize) -> (f64, usize) {
+    let mut f = 0.0;
+    let mut n = 0;
+    for c in r["contacts"].as_array().unwrap() {
+        let b: Vec<usize> = c["bodies"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap() as usize - 1)
+            .collect();
+        if (b[0] == i && b[1] == j) || (b[0] == j && b[1] == i) {
+            f += c["rn"].as_f64().unwrap();
+            n += 1;
+        }
+    }
+    (f, n)
+}
+
+/// Summed normal force between grains i and j in grainkit (impulse / dt), and its points.
+fn our_force(s: &Scene, i: usize, j: usize) -> (f64, usize) {
+    let mut f = 0.0;
+    let mut n = 0;
+    for c in s.contacts() {
+        if let (Entity::Grain(a), Entity::Grain(b)) = (c.a, c.b) {
+            if (a, b) == (i, j) || (a, b) == (j, i) {
+                f += c.normal_impulses().sum::<f64>() / DT;
+                n += c.points.len();
+            }
+        }
+    }
+    (f, n)
+}
+
+fn centre(r: &Value, i: usize) -> Point3 {
+    let c = r["centres"][i].as_array().unwrap();
+    [0, 1, 2].map(|k| c[k].as_f64().unwrap())
+}
+
+fn slab() -> Block {
+    Block {
+        support: true,
+        ..cuboid([0.0, 0.0, -0.02], [0.15, 0.15, 0.02])
+    }
+}
+
+#[test]
+#[ignore = "LMGC90 through compas_lmgc90 0.1.11 finds no contact between this 40-face grain and \
+            the block (it falls through in free fall) while grainkit rests it on its face; open \
+            in issue 19"]
+fn a_grain_resting_on_a_fixed_block_matches_lmgc90() {
+    if !available() {
+        return;
+    }
+    // A grainkit grain laid on its largest face, 0.5 mm above the block.
+    let so = grainkit::synth::SynthOptions {
+        resolution: 6,
+        points: 200,
+        ..Default::default()
+    };
+    let g = grainkit::synth::grain(4, 0, &so).unwrap();
+    let m = grainkit::dem::compression::prepare_grain(&g.mesh, 40).unwrap();
+    let v: Vec<Point3> = m.vertices().iter().map(|p| p.map(|x| x * 1e-3)).collect();
+    let (area, n) = m
+        .faces()
+        .iter()
+        .map(|f| {
+            let [a, b, c] = f.map(|i| v[i as usize]);
+            let x = cross(sub(b, a), sub(c, a));
+            (norm(x), normalize(x))
+        })
+        .fold((0.0, [0.0; 3]), |acc, x| if x.0 > acc.0 { x } else { acc });
+    assert!(area > 0.0);
+    let down = [0.0, 0.0, -1.0];
+    let axis = cross(n, down);
+    let q = if norm(axis) > 1e-12 {
+        Quaternion::from_axis_angle(axis, dot(n, down).clamp(-1.0, 1.0).acos())
+    } else {
+        Quaternion::from_axis_angle([1.0, 0.0, 0.0], 0.0)
+    };
+    let rotated: Vec<Point3> = v.iter().map(|&p| q.rotate(p)).collect();
+    let zmin = rotated.iter().map(|p| p[2]).fold(f64::MAX, f64::min);
+    let mean = |k: usize| rotated.iter().map(|p| p[k]).sum::<f64>() / rotated.len() as f64;
+    let (cx, cy) = (mean(0), mean(1));
+    let grain = Block {
+        vertices: rotated
+            .iter()
+            .map(|p| [p[0] - cx, p[1] - cy, p[2] - zmin + 1e-4])
+            .collect(),
+        faces: m.faces().to_vec(),
+        support: false,
+    };
+    // A block of the grain's size: LMGC90's PRPRx detection (compas_lmgc90's settings) lets a
+    // 1 cm polyhedron fall through a 30 cm slab.
+    let base = Block {
+        support: true,
+        ..cuboid([0.0, 0.0, -0.01], [0.02, 0.02, 0.01])
+    };
+    let blocks = vec![base, grain];
+    let steps = 600;
+    let r = lmgc90(&blocks, None, steps, 0.3);
+    let s = run(grainkit_scene(&blocks, None, 0.3), steps);
+    let weight = s.grains[1].body.mass * G;
+    let (fl, nl) = lmgc_force(&r, 0, 1);
+    let (fo, no) = our_force(&s, 0, 1);
+    let (zl, zo) = (centre(&r, 1)[2], s.grains[1].pose.position[2]);
+    eprintln!("rest: z {zo:.7} vs LMGC90 {zl:.7}; force {fo:.6} vs {fl:.6} (m g {weight:.6}); points {no} vs {nl}");
+    assert!((zo - zl).abs() < 2e-5);
+    assert!((fo - weight).abs() < 0.01 * weight && (fl - weight).abs() < 0.01 * weight);
+    assert_eq!(no, nl, "contact points");
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: run with cargo test --release"
+)]
+fn a_column_of_four_blocks_carries_the_same_forces_as_in_lmgc90() {
+    if !available() {
+        return;
+    }
+    let sizes = [0.02, 0.016, 0.012, 0.01];
+    let mut z = 0.0;
+    let mut blocks = vec![slab()];
+    for (k, h) in sizes.iter().enumerate() {
+        z += h + 2e-4;
+        let off = 0.002 * k as f64;
+        blocks.push(cuboid([off, -off, z], [*h, *h * 1.2, *h]));
+        z += h;
+    }
+    let steps = 800;
+    let r = lmgc90(&blocks, None, steps, 0.3);
+    let s = run(grainkit_scene(&blocks, None, 0.3), steps);
+    for i in 0..4 {
+        let above: f64 = s.grains[i + 1..].iter().map(|g| g.body.mass * G).sum();
+        let (fl, nl) = lmgc_force(&r, i, i + 1);
+        let (fo, no) = our_force(&s, i, i + 1);
+        let (zl, zo) = (centre(&r, i + 1)[2], s.grains[i + 1].pose.position[2]);
+        eprintln!("column {i}-{}: force {fo:.6} vs LMGC90 {fl:.6} (weight above {above:.6}), points {no} vs {nl}, z {zo:.6} vs {zl:.6}", i + 1);
+        assert!((fo - above).abs() < 0.01 * above && (fl - above).abs() < 0.01 * above);
+        assert!((fo - fl).abs() < 0.01 * above);
+        assert_eq!(no, nl);
+        assert!((zo - zl).abs() < 2e-5);
+    }
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: run with cargo test --release"
+)]
+fn blocks_pressed_by_a_force_driven_plate_match_lmgc90() {
+    if !available() {
+        return;
+    }
+    // Three blocks on the slab, a plate on top pushed down by 200 N (held in x, y, rotations).
+    let mut blocks = vec![slab()];
+    for (k, h) in [0.015, 0.014, 0.0145].iter().enumerate() {
+        blocks.push(cuboid(
+            [-0.05 + 0.05 * k as f64, 0.0, h + 1e-4],
+            [0.012, 0.012, *h],
+        ));
+    }
+    let top = 2.0 * 0.015 + 1e-3;
+    let plate = cuboid([0.0, 0.0, top + 0.005], [0.1, 0.05, 0.005]);
+    let plate_mass = DENSITY * 0.2 * 0.1 * 0.01;
+    blocks.push(plate);
+    let steps = 800;
+    let r = lmgc90(&blocks, Some(200.0), steps, 0.3);
+    // grainkit: the plate as a wall on rails (its lower face), the same mass, force and weight.
+    let mut gk: Vec<Block> = blocks.into_iter().collect();
+    gk.pop();
+    let s = run(
+        grainkit_scene(&gk, Some((top, plate_mass, 200.0 + plate_mass * G)), 0.3),
+        steps,
+    );
+    let plate_l = centre(&r, 4)[2] - 0.005;
+    let plate_o = s.walls[0].origin[2];
+    eprintln!("pressed: plate face {plate_o:.6} vs LMGC90 {plate_l:.6}");
+    assert!((plate_o - plate_l).abs() < 2e-5);
+    let load = 200.0 + plate_mass * G;
+    let floor_o: f64 = (1..4).map(|i| our_force(&s, 0, i).0).sum();
+    let floor_l: f64 = (1..4).map(|i| lmgc_force(&r, 0, i).0).sum();
+    let weights: f64 = s.grains[1..].iter().map(|g| g.body.mass * G).sum();
+    eprintln!(
+        "pressed: floor force {floor_o:.4} vs LMGC90 {floor_l:.4} (load {:.4})",
+        load + weights
+    );
+    assert!((floor_o - (load + weights)).abs() < 0.01 * load);
+    assert!((floor_l - (load + weights)).abs() < 0.01 * load);
+}
