@@ -28,6 +28,12 @@
 #define CONVEXITY_TOLERANCE 1e-9
 
 /**
+ * A contact point carries force when its normal impulse exceeds this fraction of F0·dt (the
+ * impulse of the wall force over a step): one threshold for every statistic.
+ */
+#define FORCE_THRESHOLD 1e-9
+
+/**
  * Hulls with at most this many edges get the exact edge–edge caliper search (O(E²·V)).
  */
 #define EDGE_PAIR_LIMIT 300
