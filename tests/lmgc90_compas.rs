@@ -9,6 +9,9 @@
 //! 1.666e-5 in both), contact-point counts exactly where a face rests on a face (4 corners of
 //! a box face, the polygon of a grain's face).
 //!
+//! LMGC90's own readers also read the DATBOX files grainkit writes
+//! (tests/python/lmgc90_read_datbox.py calls them through ctypes in chipy's ReadDatbox order).
+//!
 //! The test needs python3 with compas_lmgc90 (tests/run-all.sh installs it); without it the
 //! test says so and passes, unless GRAINKIT_REQUIRE_LMGC90 is set (run-all.sh sets it).
 
@@ -215,9 +218,9 @@ fn slab() -> Block {
 }
 
 #[test]
-#[ignore = "LMGC90 through compas_lmgc90 0.1.11 finds no contact between this 40-face grain and \
-            the block (it falls through in free fall) while grainkit rests it on its face; open \
-            in issue 19"]
+#[ignore = "LMGC90 through compas_lmgc90 0.1.11 (its PRPRx detection is the wrapper's fixed \
+            'STO' method) finds no contact between this 40-face grain and the block: it falls \
+            through in free fall, while grainkit rests it on its face; open in issue 19"]
 fn a_grain_resting_on_a_fixed_block_matches_lmgc90() {
     if !available() {
         return;
@@ -358,4 +361,108 @@ fn blocks_pressed_by_a_force_driven_plate_match_lmgc90() {
     );
     assert!((floor_o - (load + weights)).abs() < 0.01 * load);
     assert!((floor_l - (load + weights)).abs() < 0.01 * load);
+}
+
+/// What LMGC90's own readers make of the DATBOX in `dir` (tests/python/lmgc90_read_datbox.py),
+/// or the message with which LMGC90 stopped.
+fn lmgc90_reads(dir: &Path) -> Result<Value, String> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/lmgc90_read_datbox.py");
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(dir)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    if !out.status.success() {
+        return Err(format!("{text}{}", String::from_utf8_lossy(&out.stderr)));
+    }
+    serde_json::from_str(text.lines().last().unwrap_or("")).map_err(|e| format!("{e}: {text}"))
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: run with cargo test --release"
+)]
+fn lmgc90s_own_readers_read_the_decks_grainkit_writes() {
+    if !available() {
+        return;
+    }
+    use grainkit::dem::compression::{
+        command_settings, deposit, prepare_grain, CompressionOptions,
+    };
+    // The reference DATBOX (LMGC90's pre-processor): LMGC90 reads it, the cube weighs ρ·(2 cm)³
+    // (to the 8 digits of avrd).
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lmgc90-datbox");
+    let r = lmgc90_reads(&reference).unwrap();
+    assert_eq!(
+        (r["bodies"].as_u64(), r["polyr"].as_u64()),
+        (Some(4), Some(2))
+    );
+    assert!((r["mass"][0].as_f64().unwrap() - 2700.0 * 8e-6).abs() < 1e-6 * 2700.0 * 8e-6);
+    // A compression deck as `grainkit export lmgc90` writes it.
+    let so = grainkit::synth::SynthOptions {
+        resolution: 6,
+        points: 50,
+        ..Default::default()
+    };
+    let bodies: Vec<Polyhedron> = (0..6)
+        .map(|i| {
+            let g = grainkit::synth::grain(3, i, &so).unwrap();
+            let (v, f) = prepare_grain(&g.mesh, 60).unwrap().into_parts();
+            let v = v.iter().map(|p| p.map(|x| x * 1e-3)).collect();
+            Polyhedron::new(&TriMesh::new(v, f).unwrap(), DENSITY).unwrap()
+        })
+        .collect();
+    let o = CompressionOptions {
+        section: [0.2, 0.2],
+        ..Default::default()
+    };
+    let scene = deposit(bodies, &o).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let datbox = dir.path().join("DATBOX");
+    grainkit::dem::lmgc90::export_compression(&scene, &command_settings(&scene, &o), &datbox)
+        .unwrap();
+    let r = lmgc90_reads(dir.path()).unwrap();
+    let n = scene.grains.len();
+    assert_eq!(r["bodies"].as_u64(), Some(n as u64 + 2));
+    assert_eq!(r["polyr"].as_u64(), Some(n as u64));
+    // LMGC90's masses (Umas · 4π avrd³/3) are grainkit's, the upper plate's the wall's M.
+    for (g, m) in scene.grains.iter().zip(r["mass"].as_array().unwrap()) {
+        let m = m.as_f64().unwrap();
+        assert!(
+            (m - g.body.mass).abs() < 1e-6 * g.body.mass,
+            "{m} vs {}",
+            g.body.mass
+        );
+    }
+    let WallMotion::Pushed { mass, .. } = scene.walls[1].motion else {
+        panic!("the upper wall is pushed")
+    };
+    let plate = r["mass"][n + 1].as_f64().unwrap();
+    assert!(
+        (plate - mass).abs() < 1e-6 * mass,
+        "plate {plate} vs {mass}"
+    );
+    // The consumer does refuse a bad file: the law name and fric= one field off (the layout
+    // grainkit wrote before issue 19), and a node value one column off.
+    let tact = std::fs::read_to_string(datbox.join("TACT_BEHAV.DAT")).unwrap();
+    std::fs::write(
+        datbox.join("TACT_BEHAV.DAT"),
+        tact.replace(
+            "IQS_CLB                         fric=",
+            "IQS_CLB                fric=         ",
+        ),
+    )
+    .unwrap();
+    let e = lmgc90_reads(dir.path()).unwrap_err();
+    assert!(e.contains("unknown"), "{e}");
+    std::fs::write(datbox.join("TACT_BEHAV.DAT"), tact).unwrap();
+    let b = std::fs::read_to_string(datbox.join("BODIES.DAT")).unwrap();
+    std::fs::write(
+        datbox.join("BODIES.DAT"),
+        b.replacen(" NO6xx      1 ", " NO6xx       1 ", 1),
+    )
+    .unwrap();
+    assert!(lmgc90_reads(dir.path()).is_err());
 }
