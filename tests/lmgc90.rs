@@ -9,7 +9,6 @@ use grainkit::dem::lmgc90::write::{write_datbox, FILES};
 use grainkit::dem::lmgc90::{
     ContactLaw, Contactor, Deck, DeckBody, DrivenDof, DrivenKind, Material, SeeTable,
 };
-use grainkit::dem::scene::Entity;
 use grainkit::dem::solver::NlgsParams;
 use grainkit::mesh::TriMesh;
 use std::path::{Path, PathBuf};
@@ -40,7 +39,7 @@ fn fields(line: &str) -> (String, Vec<(usize, f64)>) {
         let rest = &line[i..];
         let prev_alnum = i > 0 && line.as_bytes()[i - 1].is_ascii_alphanumeric();
         match (!prev_alnum).then(|| re_num(rest)).flatten() {
-            Some(n) if !rest.starts_with("-E") => {
+            Some(n) => {
                 // A number is placed by where it ends (fields are right-aligned); the space that
                 // stands for a plus sign after a key belongs to it.
                 if text.ends_with("= ") {
@@ -323,17 +322,10 @@ fn the_reference_deck_runs_to_the_state_lmgc90_reached() {
         energy.record(&d.scene).unwrap();
         if step % 500 == 0 {
             let z = top_centre(&d);
-            let points = |wall: bool| -> usize {
-                d.scene
-                    .contacts()
-                    .iter()
-                    .filter(|c| matches!(c.a, Entity::Wall(_)) == wall)
-                    .map(|c| c.points.len())
-                    .sum()
-            };
+            let (grain_grain, grain_wall) = d.scene.contact_points();
             assert!((z - 0.025).abs() < 1e-5, "step {step}: top at {z}");
-            assert_eq!(points(true), 11, "step {step}: grain-wall points");
-            assert_eq!(points(false), 0, "step {step}: grain-grain points");
+            assert_eq!(grain_wall, 11, "step {step}: grain-wall points");
+            assert_eq!(grain_grain, 0, "step {step}: grain-grain points");
         }
     }
 }

@@ -51,7 +51,7 @@ impl Audit {
             max_excess: f64::NEG_INFINITY,
             worst_step: 0,
             tolerance: 1e-6,
-            positions: unwrapped(scene),
+            positions: positions(scene),
             walls: scene
                 .walls
                 .iter()
@@ -63,7 +63,7 @@ impl Audit {
     /// Account for the step just taken; an error when the kinetic energy exceeds the bound.
     pub fn record(&mut self, scene: &Scene) -> Result<f64> {
         let g = scene.params.gravity;
-        let now = unwrapped(scene);
+        let now = positions(scene);
         let cell = scene.cell;
         for (i, gr) in scene.grains.iter().enumerate() {
             if gr.fixed {
@@ -104,6 +104,6 @@ impl Audit {
     }
 }
 
-fn unwrapped(scene: &Scene) -> Vec<Point3> {
+fn positions(scene: &Scene) -> Vec<Point3> {
     scene.grains.iter().map(|g| g.pose.position).collect()
 }

@@ -237,6 +237,19 @@ impl Scene {
         &self.contacts
     }
 
+    /// Contact points of the last step between grains and between grains and walls, each
+    /// within the alert distance, loaded or not (LMGC90's PRPRx and PRPLx interaction counts).
+    pub fn contact_points(&self) -> (usize, usize) {
+        let mut n = (0, 0);
+        for c in &self.contacts {
+            match c.a {
+                Entity::Wall(_) => n.1 += c.points.len(),
+                Entity::Grain(_) => n.0 += c.points.len(),
+            }
+        }
+        n
+    }
+
     /// Total kinetic energy of the grains.
     pub fn kinetic_energy(&self) -> f64 {
         self.grains.iter().map(Grain::kinetic_energy).sum()
@@ -534,8 +547,9 @@ impl Scene {
             }
             let (v0, w0) = (begin[i].v, begin[i].w);
             let (v1, w1) = (dofs[i].v, dofs[i].w);
-            let vt = (v1 + pseudo[i].0) * theta + v0 * (1.0 - theta);
-            let wt = (w1 + pseudo[i].1) * theta + w0 * (1.0 - theta);
+            let (vc, wc) = pseudo.as_ref().map_or(Default::default(), |p| p[i]);
+            let vt = (v1 + vc) * theta + v0 * (1.0 - theta);
+            let wt = (w1 + wc) * theta + w0 * (1.0 - theta);
             gr.pose.position = add(gr.pose.position, [h * vt.x, h * vt.y, h * vt.z]);
             let angle = wt.norm() * h;
             if angle > 0.0 {
@@ -549,7 +563,7 @@ impl Scene {
         for (k, w) in self.walls.iter_mut().enumerate() {
             let nrm = Vector3::from(w.normal);
             let u1 = dofs[n + k].v.dot(&nrm);
-            let uc = pseudo[n + k].0.dot(&nrm);
+            let uc = pseudo.as_ref().map_or(0.0, |p| p[n + k].0.dot(&nrm));
             let s = h * (theta * (u1 + uc) + (1.0 - theta) * w.velocity);
             w.origin = add(w.origin, scale(w.normal, s));
             w.velocity = u1;

@@ -199,24 +199,15 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
 /// energy (unlike a velocity push-out, GAP_SGR_CLB-like, which threw grains out of a sparse
 /// sample). A frictionless NLGS on the same Delassus blocks, starting from rest: points that
 /// are open stay free to close by at most their gap. Returns each body's pseudo (v, ω), all
-/// zero when nothing overlaps or `max_correction` is 0.
+/// `None` when nothing overlaps, `max_correction` is 0 or the velocity push-out is chosen.
 pub fn recover(
     dofs: &[Dof],
     points: &[ContactPoint],
     p: &NlgsParams,
-) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+) -> Option<Vec<(Vector3<f64>, Vector3<f64>)>> {
     let h = p.dt;
-    let mut pseudo: Vec<Dof> = dofs
-        .iter()
-        .map(|d| Dof {
-            v: Vector3::zeros(),
-            w: Vector3::zeros(),
-            ..*d
-        })
-        .collect();
-    let rest = || vec![(Vector3::zeros(), Vector3::zeros()); dofs.len()];
     if p.max_correction <= 0.0 || p.velocity_recovery {
-        return rest();
+        return None;
     }
     let mut target = Vec::with_capacity(points.len());
     let mut any = false;
@@ -229,13 +220,21 @@ pub fn recover(
         target.push(-end.max(-p.max_correction) / (h * p.theta));
     }
     if !any {
-        return rest();
+        return None;
     }
+    let mut pseudo: Vec<Dof> = dofs
+        .iter()
+        .map(|d| Dof {
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+            ..*d
+        })
+        .collect();
     let wnn: Vec<(Vector3<f64>, f64)> = points
         .iter()
         .map(|c| {
             let n = c.frame.row(2).transpose();
-            let k = pseudo[c.a].compliance(&c.ra) + pseudo[c.b].compliance(&c.rb);
+            let k = dofs[c.a].compliance(&c.ra) + dofs[c.b].compliance(&c.rb);
             (n, n.dot(&(k * n)))
         })
         .collect();
@@ -263,7 +262,7 @@ pub fn recover(
             break;
         }
     }
-    pseudo.iter().map(|d| (d.v, d.w)).collect()
+    Some(pseudo.iter().map(|d| (d.v, d.w)).collect())
 }
 
 /// The impulse of one contact point given q, its local velocity without its own impulse
@@ -360,6 +359,27 @@ mod tests {
         assert!((r.z - 0.5).abs() < 1e-12);
         assert!((r.x.hypot(r.y) - 0.1).abs() < 1e-12);
         assert!((r.x / r.y - 0.75).abs() < 1e-9 && r.x < 0.0);
+    }
+
+    #[test]
+    fn the_overlap_recovery_moves_by_at_most_delta_and_never_changes_velocities() {
+        let p = NlgsParams {
+            max_correction: 1e-4,
+            ..Default::default()
+        };
+        let at_rest = vec![fixed(), ball(3.0, Vector3::zeros())];
+        // 1 mm deep: pushed out by δ = 0.1 mm over the step (hθ · v_c = δ).
+        let deep = recover(&at_rest, &[point(0, 1, -1e-3, 0.0, 0.3)], &p).unwrap();
+        let moved = p.dt * p.theta * deep[1].0.z;
+        assert!((moved - 1e-4).abs() < 1e-12, "{moved}");
+        assert_eq!(deep[0].0, Vector3::zeros());
+        // 0.03 mm: out by exactly that.
+        let shallow = recover(&at_rest, &[point(0, 1, -3e-5, 0.0, 0.3)], &p).unwrap();
+        assert!((p.dt * p.theta * shallow[1].0.z - 3e-5).abs() < 1e-12);
+        // Open, or recovery off: nothing to do.
+        assert!(recover(&at_rest, &[point(0, 1, 1e-5, 0.0, 0.3)], &p).is_none());
+        let off = NlgsParams::default();
+        assert!(recover(&at_rest, &[point(0, 1, -1e-3, 0.0, 0.3)], &off).is_none());
     }
 
     #[test]

@@ -210,7 +210,6 @@ pub struct DeckRun {
 /// Run an LMGC90 deck in grainkit's solver under the energy audit.
 pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
     use grainkit::dem::lmgc90::convert::{scene_from_deck, Placement};
-    use grainkit::dem::scene::Entity;
     let deck = grainkit::dem::lmgc90::read::read_datbox(&a.datbox)?;
     let mut d = scene_from_deck(&deck, &a.settings)?;
     let mut audit = grainkit::dem::energy::Audit::new(&d.scene);
@@ -221,14 +220,6 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
     ];
     let (mut points, mut iterations) = (0usize, 0usize);
     let start = std::time::Instant::now();
-    let count = |d: &grainkit::dem::lmgc90::convert::DeckScene, wall: bool| -> usize {
-        d.scene
-            .contacts()
-            .iter()
-            .filter(|c| matches!(c.a, Entity::Wall(_)) == wall)
-            .map(|c| c.points.len())
-            .sum()
-    };
     for _ in 0..a.steps {
         let r = d.scene.step()?;
         audit.record(&d.scene)?;
@@ -241,8 +232,8 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
                 d.scene.time,
                 grainkit::dem::energy::kinetic_energy(&d.scene),
                 audit.work,
-                count(&d, false),
-                count(&d, true),
+                d.scene.contact_points().0,
+                d.scene.contact_points().1,
                 r.nlgs.iterations
             ));
         }
@@ -272,8 +263,8 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
         "steps": d.scene.steps,
         "time": d.scene.time,
         "centres": centres,
-        "grain_grain_points": count(&d, false),
-        "grain_wall_points": count(&d, true),
+        "grain_grain_points": d.scene.contact_points().0,
+        "grain_wall_points": d.scene.contact_points().1,
         "kinetic_energy": grainkit::dem::energy::kinetic_energy(&d.scene),
         "external_work": audit.work,
         "energy_excess_max": audit.max_excess,
@@ -306,8 +297,8 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
             d.scene.steps,
             d.scene.time,
             wall,
-            count(&d, false),
-            count(&d, true)
+            d.scene.contact_points().0,
+            d.scene.contact_points().1
         );
         for (i, c) in centres.iter().enumerate() {
             if matches!(d.placement[i], Placement::Wall(_)) {

@@ -67,8 +67,26 @@ fn name_at(line: &str, from: usize) -> Option<String> {
     columns(line, from, from + 5).map(|s| s.trim().to_string())
 }
 
-fn number_after_keyword(line: &str) -> Option<usize> {
-    columns(line, 6, 15)?.trim().parse().ok()
+/// The 1-based number of an existing body on line `at` (0-based), read from column `from`
+/// to 15 as LMGC90 reads it.
+fn body_number(
+    lines: &[&str],
+    at: usize,
+    from: usize,
+    bodies: usize,
+) -> std::result::Result<usize, Failure> {
+    let n: usize = lines
+        .get(at)
+        .and_then(|l| columns(l, from, 15))
+        .and_then(|s| s.trim().parse().ok())
+        .ok_or((
+            at + 1,
+            format!("body number not at columns {}-15", from + 1),
+        ))?;
+    if n == 0 || n > bodies {
+        return fail(at, format!("body {n} is not in BODIES.DAT"));
+    }
+    Ok(n)
 }
 
 /// BODIES.DAT: every `$bdyty` block.
@@ -308,13 +326,8 @@ pub fn parse_dof(text: &str, bodies: &mut [DeckBody]) -> std::result::Result<(),
             i += 1;
             continue;
         }
-        let head = lines.get(i + 1).copied().unwrap_or("");
-        let n: usize = columns(head, 8, 15)
-            .and_then(|s| s.trim().parse().ok())
-            .ok_or((i + 2, "body number not at columns 9-15".to_string()))?;
-        if n == 0 || n > bodies.len() {
-            return fail(i + 1, format!("body {n} is not in BODIES.DAT"));
-        }
+        // LMGC90 reads the number at columns 9-15 here (read_in_dof).
+        let n = body_number(&lines, i + 1, 8, bodies.len())?;
         let at = |k: usize| lines.get(i + 3 + k).copied().unwrap_or("");
         let keys = |c: char, from: usize| [0, 1, 2].map(|k| format!("{c}({})=", from + k));
         let triple = |k: usize, c: char, from: usize| {
@@ -344,13 +357,8 @@ pub fn parse_driven(text: &str, bodies: &mut [DeckBody]) -> std::result::Result<
             i += 1;
             continue;
         }
-        let n = lines
-            .get(i + 1)
-            .and_then(|l| number_after_keyword(l))
-            .ok_or((i + 2, "body number not at columns 7-15".to_string()))?;
-        if n == 0 || n > bodies.len() {
-            return fail(i + 1, format!("body {n} is not in BODIES.DAT"));
-        }
+        // ... and at columns 7-15 here (read_driven_dof).
+        let n = body_number(&lines, i + 1, 6, bodies.len())?;
         i += 2;
         while i < lines.len() && !lines[i].starts_with("$$$$$$") {
             let l = lines[i];
