@@ -329,3 +329,41 @@ fn the_reference_deck_runs_to_the_state_lmgc90_reached() {
         }
     }
 }
+
+#[test]
+fn a_deck_grainkit_cannot_represent_is_refused_not_approximated() {
+    let deck = read_datbox(&reference()).unwrap();
+    let settings = RunSettings {
+        solver: NlgsParams::default(),
+        feature_tolerance: 1e-3,
+        gravity: None,
+        cell: None,
+    };
+    // Two grain colours under laws of different friction: a scene has one grain friction.
+    let mut two = deck.clone();
+    two.laws.push(ContactLaw {
+        name: "iqsg1".into(),
+        law: "IQS_CLB".into(),
+        friction: 0.5,
+    });
+    let mut s = two.see[0].clone();
+    s.law = "iqsg1".into();
+    s.antagonist[2] = "REDxx".into();
+    two.see.push(s);
+    let e = scene_from_deck(&two, &settings).unwrap_err().to_string();
+    assert!(e.contains("friction 0.3 and 0.5"), "{e}");
+    // A POLYR driven at a velocity other than rest.
+    let mut moving = deck.clone();
+    moving.bodies[0].driven = vec![DrivenDof::constant(DrivenKind::Velocity, 3, -0.1)];
+    assert!(scene_from_deck(&moving, &settings).is_err());
+    // The upper plate driven by a force along x, not its normal.
+    let mut sideways = deck;
+    for d in &mut sideways.bodies[3].driven {
+        d.kind = if d.dof == 1 {
+            DrivenKind::Force
+        } else {
+            DrivenKind::Velocity
+        };
+    }
+    assert!(scene_from_deck(&sideways, &settings).is_err());
+}

@@ -444,6 +444,17 @@ fn lmgc90s_own_readers_read_the_decks_grainkit_writes() {
         (plate - mass).abs() < 1e-6 * mass,
         "plate {plate} vs {mass}"
     );
+    // The scripts beside it are valid Python (pylmgc90 itself is not installable here).
+    let compiled = Command::new("python3")
+        .args(["-m", "py_compile", "command.py", "gen_sample.py"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        compiled.status.success(),
+        "{}",
+        String::from_utf8_lossy(&compiled.stderr)
+    );
     // The consumer does refuse a bad file: the law name and fric= one field off (the layout
     // grainkit wrote before issue 19), and a node value one column off.
     let tact = std::fs::read_to_string(datbox.join("TACT_BEHAV.DAT")).unwrap();

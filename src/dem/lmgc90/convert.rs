@@ -11,8 +11,9 @@
 //! dofs are grains, POLYR bodies with all six dofs held at zero velocity are fixed blocks, and a
 //! `PLANx` is a wall on the side of its plate where the grains are, fixed when all its dofs are
 //! held, or on rails along its normal when the normal dof is driven by a constant force and the
-//! others are held. Grain–grain friction comes from the POLYR–POLYR law, the wall friction
-//! from the POLYR–PLANx law, the alert from the POLYR–POLYR see table.
+//! others are held. Grain–grain friction comes from the POLYR–POLYR laws, the wall friction
+//! from the POLYR–PLANx laws (each must be one friction), the alert from the largest
+//! POLYR–POLYR alert.
 
 use super::{ContactLaw, Contactor, Deck, DeckBody, DrivenDof, DrivenKind, Material, SeeTable};
 use crate::dem::body::{Polyhedron, Pose, Quaternion};
@@ -261,10 +262,6 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
             .map(|m| m.density)
             .ok_or_else(|| GkError::InvalidArgument(format!("unknown material {}", b.material)))
     };
-    let law_between = |a: (&str, &str), b: (&str, &str)| -> Option<(&SeeTable, &ContactLaw)> {
-        let see = deck.see_between(a, b)?;
-        Some((see, deck.law(&see.law)?))
-    };
     let mut grains = Vec::new();
     let mut placement = Vec::new();
     let mut planes = Vec::new();
@@ -310,21 +307,9 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
             }
         }
     }
-    let grain_law = law_between(("POLYR", GRAIN_COLOR), ("POLYR", GRAIN_COLOR)).or_else(|| {
-        deck.see
-            .iter()
-            .find(|t| t.candidate[1] == "POLYR" && t.antagonist[1] == "POLYR")
-            .and_then(|t| Some((t, deck.law(&t.law)?)))
-    });
-    let wall_law = deck
-        .see
-        .iter()
-        .find(|t| t.antagonist[1] == "PLANx" || t.candidate[1] == "PLANx")
-        .and_then(|t| Some((t, deck.law(&t.law)?)));
-    let alert = grain_law
-        .map(|(t, _)| t.alert)
-        .or(wall_law.map(|(t, _)| t.alert))
-        .unwrap_or(0.0);
+    let grain_law = contact_rule(deck, "POLYR", "POLYR")?;
+    let wall_law = contact_rule(deck, "POLYR", "PLANx")?;
+    let alert = grain_law.or(wall_law).map_or(0.0, |(alert, _)| alert);
     let centroid = {
         let n = grains.iter().filter(|g: &&Grain| !g.fixed).count().max(1) as f64;
         let mut c = [0.0; 3];
@@ -359,7 +344,7 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
             normal,
             motion,
             velocity: dot(normal, [b.velocity[0], b.velocity[1], b.velocity[2]]),
-            friction: wall_law.map(|(_, l)| l.friction).unwrap_or(0.0),
+            friction: wall_law.map_or(0.0, |(_, f)| f),
         });
         plate_offsets.push(axes[2]);
     }
@@ -367,7 +352,7 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
         solver: s.solver,
         alert,
         feature_tolerance: s.feature_tolerance,
-        friction: grain_law.map(|(_, l)| l.friction).unwrap_or(0.0),
+        friction: grain_law.map_or(0.0, |(_, f)| f),
         gravity: s.gravity.unwrap_or(deck.gravity),
     };
     Ok(DeckScene {
@@ -375,6 +360,33 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
         placement,
         plate_offsets,
     })
+}
+
+/// The alert distance (the largest) and friction of the see tables between two contactor
+/// types, either way round; an error when they name laws of different friction (a scene has
+/// one grain–grain and one grain–wall friction).
+fn contact_rule(deck: &Deck, a: &str, b: &str) -> Result<Option<(f64, f64)>> {
+    let mut rule: Option<(f64, f64)> = None;
+    for t in &deck.see {
+        let (c, n) = (t.candidate[1].as_str(), t.antagonist[1].as_str());
+        if !((c, n) == (a, b) || (c, n) == (b, a)) {
+            continue;
+        }
+        let law = deck.law(&t.law).ok_or_else(|| {
+            GkError::InvalidArgument(format!("see table names an unknown law {}", t.law))
+        })?;
+        rule = match rule {
+            Some((_, f)) if f != law.friction => {
+                return unsupported(format!(
+                    "{a}–{b} contacts under laws of friction {f} and {}",
+                    law.friction
+                ))
+            }
+            Some((alert, f)) => Some((alert.max(t.alert), f)),
+            None => Some((t.alert, law.friction)),
+        };
+    }
+    Ok(rule)
 }
 
 /// A plate held but for its normal dof, driven there by a constant force: a wall on rails.

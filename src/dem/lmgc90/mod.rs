@@ -194,16 +194,6 @@ pub struct SeeTable {
 }
 
 impl Deck {
-    /// The see table for a candidate and antagonist contactor type and colour, either way
-    /// round.
-    pub fn see_between(&self, a: (&str, &str), b: (&str, &str)) -> Option<&SeeTable> {
-        let is = |s: &[String; 3], x: (&str, &str)| s[1] == x.0 && s[2] == x.1;
-        self.see.iter().find(|s| {
-            (is(&s.candidate, a) && is(&s.antagonist, b))
-                || (is(&s.candidate, b) && is(&s.antagonist, a))
-        })
-    }
-
     pub fn law(&self, name: &str) -> Option<&ContactLaw> {
         self.laws.iter().find(|l| l.name == name)
     }
