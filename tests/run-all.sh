@@ -55,6 +55,7 @@ section "cargo build --release (libgrainkit.so, grainkit CLI); the library alone
 cargo build --release --locked 2>&1
 # The library without the command line's crates (clap, serde_json, indicatif).
 cargo check --locked --lib --no-default-features 2>&1
+cargo check --locked --lib --no-default-features --features serde 2>&1
 
 section "built-in crushed-rock grains against crushed aggregate's descriptors (release)"
 cargo test --release --locked --test synth -- --nocapture 2>&1 | grep -E 'crushed defaults|test result'

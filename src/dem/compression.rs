@@ -591,3 +591,59 @@ pub fn write_vtk(scene: &Scene, w: &mut dyn std::io::Write) -> std::io::Result<(
     }
     Ok(())
 }
+
+/// The documents' form of the results (`dem compress`'s result.json, the pipeline's
+/// summary): z as the papers' z1, z2, z3, the energy audit as one object, the time series
+/// left to its CSV file.
+#[cfg(feature = "serde")]
+mod serialize {
+    use super::{CompressionResult, Packing};
+    use serde::ser::{Serialize, SerializeMap, Serializer};
+
+    fn packing_entries<M: SerializeMap>(p: &Packing, m: &mut M) -> Result<(), M::Error> {
+        m.serialize_entry("solid_fraction", &p.solid_fraction)?;
+        for (i, z) in p.z.iter().enumerate() {
+            m.serialize_entry(&format!("z{}", i + 1), z)?;
+        }
+        m.serialize_entry("z_lmgc90", &p.z_lmgc90)?;
+        m.serialize_entry("z_loaded", &p.z_loaded)?;
+        m.serialize_entry("rattler_fraction", &p.rattler_fraction)?;
+        m.serialize_entry("rattler_fraction_below_two", &p.rattler_fraction_below_two)?;
+        m.serialize_entry("connectivity", &p.connectivity)
+    }
+
+    impl Serialize for Packing {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut m = s.serialize_map(None)?;
+            packing_entries(self, &mut m)?;
+            m.end()
+        }
+    }
+
+    #[derive(serde::Serialize)]
+    struct Audit {
+        max_excess: f64,
+        budget: f64,
+    }
+
+    impl Serialize for CompressionResult {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut m = s.serialize_map(None)?;
+            m.serialize_entry("grains", &self.grains)?;
+            m.serialize_entry("equilibrium", &self.equilibrium)?;
+            m.serialize_entry("time", &self.time)?;
+            m.serialize_entry("steps", &self.steps)?;
+            packing_entries(&self.packing, &mut m)?;
+            m.serialize_entry("wall_forces", &self.wall_forces)?;
+            m.serialize_entry(
+                "energy_audit",
+                &Audit {
+                    max_excess: self.energy_excess,
+                    budget: self.energy_budget,
+                },
+            )?;
+            m.serialize_entry("mean_diameter", &self.mean_diameter)?;
+            m.end()
+        }
+    }
+}

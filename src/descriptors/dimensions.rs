@@ -186,10 +186,13 @@ fn unique_edges(hull: &TriMesh) -> Vec<Point3> {
 
 /// L, I, S by all three methods.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Dimensions {
     pub pca: [f64; 3],
     pub obb: [f64; 3],
     pub caliper: [f64; 3],
+    /// The box itself (not serialized: its dimensions are `obb`).
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub obb_box: OrientedBox,
 }
 

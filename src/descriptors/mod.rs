@@ -4,7 +4,8 @@
 //! - [`dimensions`]: L ≥ I ≥ S by `pca`, `obb` and `caliper`, with flatness, elongation,
 //!   aspect ratio and seed 001's OBB ratios;
 //! - [`local`]: k-NN PCA normals and surface variation; [`faces`]: DBSCAN faces and edges;
-//! - [`stats`]: two-sample Kolmogorov–Smirnov tests and histograms.
+//! - [`stats`]: two-sample Kolmogorov–Smirnov tests and histograms; [`population`]: the
+//!   descriptors of many files and the KS comparison of two populations.
 //!
 //! [`describe`] computes them all for a closed mesh; the shape ratios use the OBB dimensions.
 
@@ -12,6 +13,7 @@ pub mod dimensions;
 pub mod faces;
 pub mod global;
 pub mod local;
+pub mod population;
 pub mod stats;
 
 use crate::error::Result;
@@ -42,6 +44,7 @@ impl Default for DescribeOptions {
 
 /// Every descriptor of one grain.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Descriptors {
     pub volume: f64,
     pub area: f64,

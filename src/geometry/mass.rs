@@ -23,6 +23,7 @@ const CHUNK: usize = 8192;
 
 /// Mass properties of a closed mesh at unit density.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MassProperties {
     pub volume: f64,
     pub area: f64,

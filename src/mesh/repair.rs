@@ -36,6 +36,7 @@ impl Default for RepairOptions {
 
 /// What [`repair`] changed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RepairSummary {
     pub welded_vertices: usize,
     pub dropped_repeated_index_faces: usize,

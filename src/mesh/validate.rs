@@ -14,6 +14,7 @@ use crate::kernel::vector::{cross, dot};
 
 /// What [`report`] finds in a mesh. Counts are of faces, edges or vertices as named.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MeshReport {
     pub vertices: usize,
     pub faces: usize,
@@ -51,7 +52,9 @@ pub struct MeshReport {
     pub orientable: bool,
     /// Total genus Σ g_i of a closed orientable manifold, from χ = 2C − 2g.
     pub genus: Option<u64>,
-    /// Σ of signed tetrahedron volumes from the origin (the volume when closed and oriented).
+    /// Σ of signed tetrahedron volumes from the origin (the volume when closed and oriented;
+    /// not serialized: the mass properties carry the volume).
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub signed_volume: f64,
     /// Components with negative signed volume (meaningful when closed and oriented).
     pub inverted_components: usize,

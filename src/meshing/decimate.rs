@@ -100,9 +100,13 @@ impl DecimateOptions {
 
 /// The decimated mesh and what happened.
 #[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Decimation {
+    /// The mesh (not serialized: write it as a file).
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub mesh: TriMesh,
     /// The face count aimed at.
+    #[cfg_attr(feature = "serde", serde(rename = "target"))]
     pub target_faces: usize,
     /// Whether the output has exactly `target_faces` faces. A closed mesh loses two faces
     /// per collapse, so an odd target ends one below it; a target below what the topology

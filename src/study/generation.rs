@@ -17,41 +17,20 @@ use crate::pod::PodModel;
 use rayon::prelude::*;
 
 /// The twelve descriptors compared, in the order of [`descriptor_row`].
-pub const DESCRIPTORS: [&str; 12] = [
-    "volume",
-    "area",
-    "mean_radius",
-    "sphericity",
-    "convexity",
-    "flatness",
-    "elongation",
-    "aspect_ratio",
-    "obb_ac",
-    "obb_bc",
-    "large_faces",
-    "zeta_lf",
-];
+pub use crate::descriptors::population::SCALARS as DESCRIPTORS;
 
 /// The twelve descriptors of one grain.
 pub fn descriptor_row(d: &Descriptors) -> [f64; 12] {
-    [
-        d.volume,
-        d.area,
-        d.mean_radius,
-        d.sphericity,
-        d.convexity,
-        d.flatness,
-        d.elongation,
-        d.aspect_ratio,
-        d.obb_ac,
-        d.obb_bc,
-        d.large_faces.unwrap_or(0) as f64,
-        d.zeta_lf.unwrap_or(0.0),
-    ]
+    d.scalars().map(|x| x.unwrap_or(0.0))
 }
 
 /// A generator of the study: Soize's KDE, the Gaussian baseline or PLoM.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum Method {
     Kde,
     Gaussian,
@@ -70,12 +49,15 @@ impl Method {
 
 /// One descriptor's comparison.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Comparison {
     pub descriptor: &'static str,
     /// KS D and p, generated vs scanned at k modes.
+    #[cfg_attr(feature = "serde", serde(rename = "D_k"))]
     pub d_k: f64,
     pub p_k: f64,
     /// KS D and p, generated vs scanned (all modes).
+    #[cfg_attr(feature = "serde", serde(rename = "D_all"))]
     pub d_all: f64,
     pub p_all: f64,
     /// Generated / scanned-at-k means and standard deviations.
@@ -85,11 +67,13 @@ pub struct Comparison {
 
 /// One cell of the study: a population, k and a method.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Cell {
     pub grains: usize,
     pub modes: usize,
     pub method: Method,
     pub generated: usize,
+    #[cfg_attr(feature = "serde", serde(rename = "descriptors"))]
     pub rows: Vec<Comparison>,
     pub distinctness: Distinctness,
 }
@@ -99,6 +83,7 @@ pub struct Cell {
 /// functions, mm): a generator that copies its training grains has generated-to-scanned
 /// nearest neighbours much closer than the scanned grains are to one another.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Distinctness {
     /// The median over scanned grains of the distance to the nearest other scanned grain.
     pub scanned_median: f64,
@@ -351,6 +336,7 @@ pub fn study_model(
 /// half the scanned grains' median nearest-neighbour distance from every scanned grain, in
 /// every seed). This is the verdict on one group.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Bar {
     /// Descriptors whose median p_k exceeds 0.05.
     pub passing: usize,
@@ -368,6 +354,7 @@ const SD_FACTOR: f64 = 1.25;
 
 /// The medians over seeds of one (population, n, k, method) group of cells.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Summary {
     pub population: String,
     pub grains: usize,
@@ -375,6 +362,7 @@ pub struct Summary {
     pub method: Method,
     pub seeds: usize,
     /// Per descriptor, the medians of each statistic.
+    #[cfg_attr(feature = "serde", serde(rename = "descriptors"))]
     pub rows: Vec<Comparison>,
     /// Medians of the distances; `copies` is the largest share over the seeds.
     pub distinctness: Distinctness,

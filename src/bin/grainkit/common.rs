@@ -5,8 +5,6 @@ use grainkit::GkError;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// Mesh files (by extension) directly in a directory, sorted.
-/// A progress bar (hidden when stderr is not a terminal, as indicatif does by default).
 /// Creates a directory and its parents (an existing one is fine), as an IO error naming it.
 pub fn create_dir(p: &Path) -> Result<PathBuf, GkError> {
     std::fs::create_dir_all(p).map_err(|e| GkError::Io {
@@ -14,6 +12,21 @@ pub fn create_dir(p: &Path) -> Result<PathBuf, GkError> {
         source: e,
     })?;
     Ok(p.to_path_buf())
+}
+
+/// The JSON of a library result (its keys sorted, as every document of the CLI has them).
+pub fn value<T: serde::Serialize>(x: &T) -> Value {
+    serde_json::to_value(x).expect("JSON of a result type")
+}
+
+/// The JSON object of a library result with the command's own fields (input, output,
+/// timings) added.
+pub fn with_fields<T: serde::Serialize>(x: &T, fields: Value) -> Value {
+    let mut v = value(x);
+    if let (Some(o), Value::Object(extra)) = (v.as_object_mut(), fields) {
+        o.extend(extra);
+    }
+    v
 }
 
 /// The one output rule of the commands: `v` as pretty JSON under `--json`, else `text()`.

@@ -115,34 +115,23 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
     })?;
     let p = &r.packing;
     let steps = r.steps.max(1) as f64;
-    let v = json!({
-        "grains": r.grains,
-        "faces": a.grains.faces,
-        "friction": o.friction,
-        "force": o.force,
-        "section": o.section,
-        "dt": o.dt,
-        "equilibrium": r.equilibrium,
-        "time": r.time,
-        "steps": r.steps,
-        "solid_fraction": p.solid_fraction,
-        "z1": p.z[0], "z2": p.z[1], "z3": p.z[2],
-        "z_lmgc90": p.z_lmgc90,
-        "z_loaded": p.z_loaded,
-        "rattler_fraction": p.rattler_fraction,
-        "rattler_fraction_below_two": p.rattler_fraction_below_two,
-        "connectivity": p.connectivity,
-        "wall_forces": r.wall_forces,
-        "energy_audit": {"max_excess": r.energy_excess, "budget": r.energy_budget},
-        "mean_diameter": r.mean_diameter,
-        "benchmark": {
-            "wall_seconds": wall,
-            "steps_per_second": steps / wall,
-            "contact_points_per_step": points as f64 / steps,
-            "nlgs_iterations_per_step": iterations as f64 / steps,
-        },
-        "timeseries": csv.display().to_string(),
-    });
+    let v = with_fields(
+        &r,
+        json!({
+            "faces": a.grains.faces,
+            "friction": o.friction,
+            "force": o.force,
+            "section": o.section,
+            "dt": o.dt,
+            "benchmark": {
+                "wall_seconds": wall,
+                "steps_per_second": steps / wall,
+                "contact_points_per_step": points as f64 / steps,
+                "nlgs_iterations_per_step": iterations as f64 / steps,
+            },
+            "timeseries": csv.display().to_string(),
+        }),
+    );
     let text = serde_json::to_string_pretty(&v).expect("json");
     write_atomic(&a.out.join("result.json"), |w| writeln!(w, "{text}"))?;
     if a.json {

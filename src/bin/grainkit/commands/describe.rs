@@ -2,8 +2,8 @@
 
 use crate::cli::*;
 use crate::common::*;
-use grainkit::descriptors::{describe, DescribeOptions};
-use grainkit::mesh::io::read_mesh;
+use grainkit::descriptors::population::{describe_files, ks_table, DescribedFile, KsRow, SCALARS};
+use grainkit::descriptors::DescribeOptions;
 use grainkit::GkError;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -30,13 +30,13 @@ pub fn describe_command(a: DescribeArgs) -> Result<(), GkError> {
         ));
     }
     let rows = describe_all(&meshes, &opts);
-    let failed = rows.iter().filter(|r| r.get("error").is_some()).count();
+    let failed = rows.iter().filter(|r| r.error().is_some()).count();
     if csv {
         print_csv(&rows);
     } else {
         println!(
             "{}",
-            serde_json::to_string_pretty(&json!(rows)).expect("json")
+            serde_json::to_string_pretty(&value(&rows)).expect("json")
         );
     }
     if failed > 0 {
@@ -61,103 +61,82 @@ pub fn compare_dirs(a: &Path, b: &Path, as_json: bool) -> Result<(), GkError> {
     let ra = describe_all(&mesh_files(a)?, &opts);
     let rb = describe_all(&mesh_files(b)?, &opts);
     let out = ks_table(&ra, &rb)?;
-    let v = json!({"a": a.display().to_string(), "b": b.display().to_string(), "ks": out});
+    let v =
+        json!({"a": a.display().to_string(), "b": b.display().to_string(), "ks": ks_json(&out)});
     emit(as_json, &v, || {
         println!("{:<14} {:>8} {:>10}", "descriptor", "KS D", "p-value");
-        for (k, r) in &out {
+        let mut sorted = out.clone();
+        sorted.sort_by_key(|r| r.descriptor);
+        for r in &sorted {
             println!(
-                "{k:<14} {:>8.4} {:>10.4}",
-                r["D"].as_f64().unwrap_or(f64::NAN),
-                r["p"].as_f64().unwrap_or(f64::NAN)
+                "{:<14} {:>8.4} {:>10.4}",
+                r.descriptor, r.statistic, r.pvalue
             );
         }
     });
     Ok(())
 }
 
-/// Descriptors of many meshes in parallel (order kept), with a progress bar on a terminal.
-pub fn describe_all(files: &[PathBuf], opts: &DescribeOptions) -> Vec<Value> {
-    use rayon::prelude::*;
+/// [`describe_files`] with the command line's progress bar.
+pub fn describe_all(files: &[PathBuf], opts: &DescribeOptions) -> Vec<DescribedFile> {
     let bar = progress(files.len(), "meshes");
-    let rows: Vec<Value> = files
-        .par_iter()
-        .map(|f| {
-            let r = read_mesh(f).and_then(|m| describe(&m, opts));
-            bar.inc(1);
-            let file = f.display().to_string();
-            match r {
-                Ok(d) => json!({
-                    "file": file,
-                    "volume": d.volume, "area": d.area, "mean_radius": d.mean_radius,
-                    "sphericity": d.sphericity, "convexity": d.convexity,
-                    "equivalent_diameter": d.equivalent_diameter,
-                    "dims": {"pca": d.dims.pca, "obb": d.dims.obb, "caliper": d.dims.caliper},
-                    "flatness": d.flatness, "elongation": d.elongation, "aspect_ratio": d.aspect_ratio,
-                    "obb_ac": d.obb_ac, "obb_bc": d.obb_bc,
-                    "large_faces": d.large_faces, "zeta_lf": d.zeta_lf,
-                }),
-                Err(e) => json!({"file": file, "error": e.to_string()}),
-            }
-        })
-        .collect();
+    let rows = describe_files(files, opts, &|| bar.inc(1));
     bar.finish_and_clear();
     rows
 }
 
-/// Two-sample KS test of every scalar descriptor two sets of `describe_all` rows share.
-pub fn ks_table(ra: &[Value], rb: &[Value]) -> Result<serde_json::Map<String, Value>, GkError> {
-    use grainkit::descriptors::stats::ks_2samp;
-    let column = |rows: &[Value], k: &str| -> Vec<f64> {
-        rows.iter().filter_map(|r| r[k].as_f64()).collect()
-    };
-    let mut out = serde_json::Map::new();
-    for k in SCALARS {
-        let (x, y) = (column(ra, k), column(rb, k));
-        if x.is_empty() || y.is_empty() {
-            continue;
-        }
-        let r = ks_2samp(&x, &y)?;
-        out.insert(
-            k.into(),
-            json!({"D": r.statistic, "p": r.pvalue, "n_a": x.len(), "n_b": y.len()}),
-        );
-    }
-    Ok(out)
+/// A KS table as the documents write it: descriptor → {D, p, n_a, n_b}.
+pub fn ks_json(rows: &[KsRow]) -> serde_json::Map<String, Value> {
+    rows.iter()
+        .map(|r| (r.descriptor.to_string(), value(r)))
+        .collect()
 }
 
-/// The scalar descriptors compared between populations.
-pub const SCALARS: [&str; 12] = grainkit::study::generation::DESCRIPTORS;
-
-pub fn print_csv(rows: &[Value]) {
-    let dims = ["pca", "obb", "caliper"];
+pub fn print_csv(rows: &[DescribedFile]) {
     let mut header = vec!["file".to_string()];
     header.extend(SCALARS.iter().map(|s| s.to_string()));
-    for d in dims {
+    for d in ["pca", "obb", "caliper"] {
         header.extend(["L", "I", "S"].map(|x| format!("{d}_{x}")));
     }
     header.push("error".into());
     println!("{}", header.join(","));
+    // The scalars as JSON writes them (2.0, not 2; nothing for a non-finite value), the
+    // dimensions as Rust does.
+    let number = |x: Option<f64>| {
+        x.filter(|x| x.is_finite())
+            .map_or(String::new(), |x| Value::from(x).to_string())
+    };
     for r in rows {
-        let mut cells = vec![csv_text(r["file"].as_str().unwrap_or(""))];
-        cells.extend(SCALARS.iter().map(|k| {
-            r.get(*k)
-                .filter(|v| !v.is_null())
-                .map_or(String::new(), |v| v.to_string())
-        }));
-        for d in dims {
-            for i in 0..3 {
-                cells.push(
-                    r["dims"][d][i]
-                        .as_f64()
-                        .map_or(String::new(), |x| x.to_string()),
+        let mut cells = vec![csv_text(&r.file)];
+        match r.descriptors() {
+            Some(d) => {
+                let [volume, area, mean_radius, sphericity, convexity, flatness, elongation, aspect_ratio, obb_ac, obb_bc, _, zeta_lf] =
+                    d.scalars();
+                cells.extend(
+                    [
+                        volume,
+                        area,
+                        mean_radius,
+                        sphericity,
+                        convexity,
+                        flatness,
+                        elongation,
+                        aspect_ratio,
+                        obb_ac,
+                        obb_bc,
+                    ]
+                    .map(number),
                 );
+                // JSON writes the count as an integer.
+                cells.push(d.large_faces.map_or(String::new(), |n| n.to_string()));
+                cells.push(number(zeta_lf));
+                for dims in [d.dims.pca, d.dims.obb, d.dims.caliper] {
+                    cells.extend(dims.map(|x| x.to_string()));
+                }
             }
+            None => cells.extend(std::iter::repeat_n(String::new(), SCALARS.len() + 9)),
         }
-        cells.push(
-            r.get("error")
-                .and_then(Value::as_str)
-                .map_or(String::new(), csv_text),
-        );
+        cells.push(r.error().map_or(String::new(), csv_text));
         println!("{}", cells.join(","));
     }
 }

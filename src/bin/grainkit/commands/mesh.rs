@@ -73,18 +73,10 @@ pub fn repair_command(a: RepairArgs) -> Result<(), GkError> {
     };
     let (fixed, s) = repair(&m, &opts);
     write_mesh(&out, &fixed, &WriteOptions { ascii })?;
-    let r = report(&fixed);
-    let v = json!({
-        "welded_vertices": s.welded_vertices,
-        "dropped_repeated_index_faces": s.dropped_repeated_index_faces,
-        "dropped_zero_area_faces": s.dropped_zero_area_faces,
-        "dropped_duplicate_faces": s.dropped_duplicate_faces,
-        "removed_unreferenced_vertices": s.removed_unreferenced_vertices,
-        "reoriented_faces": s.reoriented_faces,
-        "flipped_components": s.flipped_components,
-        "non_orientable": s.non_orientable,
-        "closed_oriented_manifold": r.is_closed_oriented_manifold(),
-    });
+    let v = with_fields(
+        &s,
+        json!({"closed_oriented_manifold": report(&fixed).is_closed_oriented_manifold()}),
+    );
     emit(json, &v, || print_text(&out, &v));
 
     Ok(())
@@ -93,38 +85,13 @@ pub fn repair_command(a: RepairArgs) -> Result<(), GkError> {
 /// The `info` document: report and mass properties (null with `mass_error` when the mesh is
 /// not a closed oriented manifold).
 pub fn info_json(m: &TriMesh) -> Value {
-    let r = report(m);
-    let mut v = json!({
-        "vertices": r.vertices,
-        "faces": r.faces,
-        "edges": r.edges,
-        "closed": r.closed,
-        "manifold": r.manifold,
-        "oriented": r.oriented,
-        "orientable": r.orientable,
-        "components": r.components,
-        "euler_characteristic": r.euler_characteristic,
-        "genus": r.genus,
-        "boundary_edges": r.boundary_edges,
-        "non_manifold_edges": r.non_manifold_edges,
-        "non_manifold_vertices": r.non_manifold_vertices,
-        "inconsistent_edges": r.inconsistent_edges,
-        "duplicate_vertices": r.duplicate_vertices,
-        "unreferenced_vertices": r.unreferenced_vertices,
-        "repeated_index_faces": r.repeated_index_faces,
-        "zero_area_faces": r.zero_area_faces,
-        "duplicate_faces": r.duplicate_faces,
-        "inverted_components": r.inverted_components,
-    });
+    let mut v = value(&report(m));
     let obj = v.as_object_mut().expect("object");
     match mass_properties(m) {
         Ok(mp) => {
-            obj.insert("volume".into(), json!(mp.volume));
-            obj.insert("area".into(), json!(mp.area));
-            obj.insert("centroid".into(), json!(mp.centroid));
-            obj.insert("inertia".into(), json!(mp.inertia));
-            obj.insert("principal_moments".into(), json!(mp.principal_moments));
-            obj.insert("principal_axes".into(), json!(mp.principal_axes));
+            if let Value::Object(mass) = value(&mp) {
+                obj.extend(mass);
+            }
         }
         Err(e) => {
             for k in [

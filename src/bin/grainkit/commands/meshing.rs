@@ -77,13 +77,12 @@ pub fn decimate(a: DecimateArgs) -> Result<(), GkError> {
             }
         );
     }
-    let v = json!({"input": input.display().to_string(), "faces_in": m.face_count(),
-        "target": d.target_faces, "faces": d.mesh.face_count(),
-        "vertices": d.mesh.vertex_count(), "reached": d.reached,
-        "collapses": d.collapses, "topology_checked": d.topology_checked,
-        "refused_geometry": d.refused_geometry, "refused_topology": d.refused_topology,
-        "hausdorff_before_fit": d.hausdorff_before_fit, "hausdorff": d.hausdorff,
-        "seconds": seconds, "out": out.display().to_string()});
+    let v = with_fields(
+        &d,
+        json!({"input": input.display().to_string(), "faces_in": m.face_count(),
+            "faces": d.mesh.face_count(), "vertices": d.mesh.vertex_count(),
+            "seconds": seconds, "out": out.display().to_string()}),
+    );
     emit(json, &v, || print_text(&out, &v));
 
     Ok(())

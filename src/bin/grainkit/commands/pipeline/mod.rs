@@ -3,7 +3,7 @@
 //! quadric decimation → hull) → DEM compression → LMGC90 deck, and a self-contained
 //! `report.html` with the papers' plots.
 
-use crate::commands::describe::{describe_all, ks_table};
+use crate::commands::describe::{describe_all, ks_json};
 use crate::commands::scan::grain_surface;
 use crate::common::{mesh_files, progress as bar};
 use crate::report::mesh_view::{mesh_svg, View};
@@ -11,6 +11,7 @@ use crate::report::svg::{Chart, Series, SeriesKind};
 use crate::report::{Document, Figure, Section, Table};
 use grainkit::dem::body::Polyhedron;
 use grainkit::dem::compression::{self, deposit, CompressionOptions, Sample};
+use grainkit::descriptors::population::{ks_table, DescribedFile, KsRow};
 use grainkit::descriptors::stats::density_histogram;
 use grainkit::descriptors::DescribeOptions;
 use grainkit::generate::{GenerateOptions, Generator};
@@ -218,14 +219,13 @@ pub fn run(a: Args) -> Result<(), GkError> {
     // 7. Report.
     st.begin("report");
     let p = &r.packing;
-    let dem = json!({
-        "grains": r.grains, "friction": o.friction, "force": o.force, "section": o.section,
-        "equilibrium": r.equilibrium, "time": r.time, "steps": r.steps,
-        "solid_fraction": p.solid_fraction, "z1": p.z[0], "z2": p.z[1], "z3": p.z[2],
-        "rattler_fraction": p.rattler_fraction, "wall_forces": r.wall_forces,
-        "seconds": dem_seconds,
-    });
-    let faces_mean = |rows: &[Value]| mean(&column(rows, "large_faces"));
+    // The compression's result as `dem compress` writes it, with the run's settings.
+    let dem = crate::common::with_fields(
+        &r,
+        json!({"friction": o.friction, "force": o.force, "section": o.section,
+               "seconds": dem_seconds}),
+    );
+    let faces_mean = |rows: &[DescribedFile]| mean(&column(rows, "large_faces"));
     let mut summary = json!({
         "out": out.display().to_string(),
         "grains": n,
@@ -240,8 +240,8 @@ pub fn run(a: Args) -> Result<(), GkError> {
         "modes_for_error": {"0.1": model.modes_for_error(0.1), "0.05": model.modes_for_error(0.05),
                              "0.01": model.modes_for_error(0.01)},
         "generation": {"multiplier": g.multiplier()},
-        "ks": Value::Object(ks.clone()),
-        "ks_all_modes": Value::Object(ks_all.clone()),
+        "ks": Value::Object(ks_json(&ks)),
+        "ks_all_modes": Value::Object(ks_json(&ks_all)),
         "generators": generators.iter().map(|g| json!({
             "method": g.method.name(),
             "p_k": g.rows.iter().map(|r| (r.descriptor.to_string(), json!(r.p_k))).collect::<serde_json::Map<_, _>>(),

@@ -13,9 +13,7 @@ pub(super) fn descriptor_sets(d: &ReportData, key: &str) -> Vec<(&'static str, V
     ]
 }
 
-pub(super) fn column(rows: &[Value], k: &str) -> Vec<f64> {
-    rows.iter().filter_map(|r| r[k].as_f64()).collect()
-}
+pub(super) use grainkit::descriptors::population::column;
 
 pub(super) fn mean(v: &[f64]) -> f64 {
     if v.is_empty() {
@@ -35,13 +33,13 @@ pub(super) struct ReportData<'a> {
     /// Inputs left out (their reasons are in summary.json).
     pub(super) skipped: usize,
     /// Descriptors of the scanned grains with all modes, with k modes, and of the generated.
-    pub(super) rows_s: &'a [Value],
-    pub(super) rows_k: &'a [Value],
-    pub(super) rows_g: &'a [Value],
+    pub(super) rows_s: &'a [DescribedFile],
+    pub(super) rows_k: &'a [DescribedFile],
+    pub(super) rows_g: &'a [DescribedFile],
     /// KS generated vs scanned with k modes (the population the kernel estimate models), and
     /// vs all modes (truncation included).
-    pub(super) ks: &'a serde_json::Map<String, Value>,
-    pub(super) ks_all: &'a serde_json::Map<String, Value>,
+    pub(super) ks: &'a [KsRow],
+    pub(super) ks_all: &'a [KsRow],
     /// The study's three generators on this model and k.
     pub(super) generators: &'a [Summary],
     pub(super) chains: &'a [Chain],
@@ -105,14 +103,12 @@ pub(super) fn pdf_chart(
     c.to_svg()
 }
 
-pub(super) fn ks_text(ks: &serde_json::Map<String, Value>, key: &str) -> String {
-    ks.get(key).map_or("KS: not computed".into(), |r| {
-        format!(
-            "KS D = {:.3}, p = {:.3}",
-            r["D"].as_f64().unwrap_or(f64::NAN),
-            r["p"].as_f64().unwrap_or(f64::NAN)
-        )
-    })
+pub(super) fn ks_text(ks: &[KsRow], key: &str) -> String {
+    ks.iter()
+        .find(|r| r.descriptor == key)
+        .map_or("KS: not computed".into(), |r| {
+            format!("KS D = {:.3}, p = {:.3}", r.statistic, r.pvalue)
+        })
 }
 
 pub(super) fn document(d: &ReportData) -> Result<Document, GkError> {
@@ -264,19 +260,22 @@ pub(super) fn generation_section(d: &ReportData, bins: usize) -> Result<Section,
         ..Default::default()
     };
     let mut rows = Vec::new();
-    let f = |v: Option<&Value>, k: &str| {
-        format!("{:.3}", v.and_then(|v| v[k].as_f64()).unwrap_or(f64::NAN))
-    };
-    for (key, v) in d.ks {
+    let f = |x: Option<f64>| format!("{:.3}", x.unwrap_or(f64::NAN));
+    // Descriptors in alphabetical order, as the table always listed them.
+    let mut ks = d.ks.to_vec();
+    ks.sort_by_key(|r| r.descriptor);
+    for v in &ks {
+        let key = v.descriptor;
+        let all = d.ks_all.iter().find(|r| r.descriptor == key);
         rows.push(vec![
-            key.clone(),
+            key.to_string(),
             format!("{:.4}", mean(&column(d.rows_s, key))),
             format!("{:.4}", mean(&column(d.rows_k, key))),
             format!("{:.4}", mean(&column(d.rows_g, key))),
-            f(Some(v), "D"),
-            f(Some(v), "p"),
-            f(d.ks_all.get(key), "D"),
-            f(d.ks_all.get(key), "p"),
+            f(Some(v.statistic)),
+            f(Some(v.pvalue)),
+            f(all.map(|r| r.statistic)),
+            f(all.map(|r| r.pvalue)),
         ]);
     }
     gen.tables.push(Table {

@@ -1,5 +1,6 @@
 //! `grainkit study generation`: issue 20's study of the generators.
 
+use crate::common::{value, with_fields};
 use grainkit::mesh::TriMesh;
 use grainkit::sh::{anm, eval::ShSurface, mesh::dense_mesh};
 use grainkit::GkError;
@@ -78,25 +79,9 @@ pub fn generation(a: GenerationArgs) -> Result<(), GkError> {
     if a.json {
         let all: Vec<serde_json::Value> = cells
             .iter()
-            .map(|(pop, seed, c)| {
-                json!({"population": pop, "seed": seed, "grains": c.grains, "modes": c.modes,
-                       "method": c.method.name(), "generated": c.generated,
-                       "distinctness": distinctness_json(&c.distinctness),
-                       "descriptors": rows_json(&c.rows)})
-            })
+            .map(|(pop, seed, c)| with_fields(c, json!({"population": pop, "seed": seed})))
             .collect();
-        let medians: Vec<serde_json::Value> = summary
-            .iter()
-            .map(|s| {
-                json!({"population": s.population, "grains": s.grains, "modes": s.modes,
-                       "method": s.method.name(), "seeds": s.seeds,
-                       "distinctness": distinctness_json(&s.distinctness),
-                       "bar": {"passing": s.bar.passing, "convexity_sd": s.bar.convexity_sd,
-                               "large_faces_sd": s.bar.large_faces_sd, "copies": s.bar.copies,
-                               "holds": s.bar.holds},
-                       "descriptors": rows_json(&s.rows)})
-            })
-            .collect();
+        let medians = value(&summary);
         println!(
             "{}",
             serde_json::to_string_pretty(&json!({"cells": all, "medians": medians})).expect("JSON")
@@ -133,18 +118,4 @@ pub fn generation(a: GenerationArgs) -> Result<(), GkError> {
         }
     }
     Ok(())
-}
-
-fn rows_json(rows: &[grainkit::study::generation::Comparison]) -> Vec<serde_json::Value> {
-    rows.iter()
-        .map(|r| {
-            json!({"descriptor": r.descriptor, "D_k": r.d_k, "p_k": r.p_k, "D_all": r.d_all,
-                   "p_all": r.p_all, "mean_ratio": r.mean_ratio, "sd_ratio": r.sd_ratio})
-        })
-        .collect()
-}
-
-fn distinctness_json(d: &grainkit::study::generation::Distinctness) -> serde_json::Value {
-    json!({"scanned_median": d.scanned_median, "generated_min": d.generated_min,
-           "generated_median": d.generated_median, "copies": d.copies})
 }
