@@ -1,5 +1,7 @@
 //! Quadric edge-collapse decimation (Garland & Heckbert 1997) with MeshLab's options
 //! (vcglib's `TriEdgeCollapseQuadric`, DESIGN.md §4), plus guarantees MeshLab does not give.
+//! [`Decimator`] is the algorithm alone; [`decimate`] (from [`super::simplify`]) is the
+//! default path, which adds the fit to the input surface.
 //!
 //! Every vertex carries the sum of the plane quadrics of its faces (the plane of a face
 //! weighted by its squared double area, as vcglib's `UseArea`), of planes orthogonal to the
@@ -23,7 +25,7 @@
 //!   2000), so nearly singular quadrics place the vertex on the edge, not at a spike.
 
 use super::quadric::Quadric;
-use super::refit::{refit, RefitOptions};
+use super::refit::RefitOptions;
 use crate::error::{GkError, Result};
 use crate::kernel::vector::{add, cross, dot, norm, normalize, scale, sub};
 use crate::mesh::topology::EdgeTable;
@@ -125,101 +127,111 @@ pub struct Decimation {
     pub hausdorff: Option<f64>,
 }
 
-/// Decimates `mesh` to the target of `options`.
-pub fn decimate(mesh: &TriMesh, options: &DecimateOptions) -> Result<Decimation> {
-    decimate_weighted(mesh, options, None)
+pub use super::simplify::{decimate, decimate_weighted};
+
+/// A decimator prepared for one mesh and one set of options: the options and the mesh
+/// checked, the quadrics and the first queue built once for every pass.
+#[derive(Clone)]
+pub struct Decimator {
+    start: State,
+    target: usize,
+    topology: bool,
 }
 
-/// [`decimate`] with a per-vertex quality for `quality_weight` (MeshLab's vertex quality:
-/// higher quality → the vertex is kept longer).
-pub fn decimate_weighted(
-    mesh: &TriMesh,
-    options: &DecimateOptions,
-    vertex_quality: Option<&[f64]>,
-) -> Result<Decimation> {
-    let target = target_faces(mesh, options)?;
-    check_options(options)?;
-    if let Some(q) = vertex_quality {
-        if q.len() != mesh.vertex_count() {
-            return Err(GkError::InvalidArgument(format!(
-                "{} vertex qualities for {} vertices",
-                q.len(),
-                mesh.vertex_count()
-            )));
-        }
-        if q.iter().any(|x| !x.is_finite()) {
+/// One greedy pass: the decimation (no fit) and which of its vertices were frozen
+/// (`preserve_boundary`).
+#[derive(Clone, Debug)]
+pub struct Pass {
+    pub decimation: Decimation,
+    pub frozen: Vec<bool>,
+}
+
+impl Decimator {
+    /// Checks `options` and `mesh` (no repeated vertex in a face; `vertex_quality`, one
+    /// finite value per vertex, needed by and only read with `quality_weight`) and builds the
+    /// quadrics and the queue.
+    pub fn new(
+        mesh: &TriMesh,
+        options: &DecimateOptions,
+        vertex_quality: Option<&[f64]>,
+    ) -> Result<Decimator> {
+        let target = target_faces(mesh, options)?;
+        check_options(options)?;
+        if let Some(q) = vertex_quality {
+            if q.len() != mesh.vertex_count() {
+                return Err(GkError::InvalidArgument(format!(
+                    "{} vertex qualities for {} vertices",
+                    q.len(),
+                    mesh.vertex_count()
+                )));
+            }
+            if q.iter().any(|x| !x.is_finite()) {
+                return Err(GkError::InvalidArgument(
+                    "vertex qualities must be finite".into(),
+                ));
+            }
+        } else if options.quality_weight {
             return Err(GkError::InvalidArgument(
-                "vertex qualities must be finite".into(),
+                "quality_weight needs a per-vertex quality".into(),
             ));
         }
-    } else if options.quality_weight {
-        return Err(GkError::InvalidArgument(
-            "quality_weight needs a per-vertex quality".into(),
-        ));
+        if let Some(f) = mesh
+            .faces()
+            .iter()
+            .position(|t| t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
+        {
+            return Err(GkError::InvalidMesh(format!(
+                "face {f} repeats a vertex: repair the mesh before decimating"
+            )));
+        }
+        let t = validate::topology(mesh);
+        let closed_manifold = t.boundary_edges == 0
+            && t.non_manifold_edges == 0
+            && t.inconsistent_edges == 0
+            && t.non_manifold_vertices == 0;
+        let topology = options.preserve_topology || closed_manifold;
+        Ok(Decimator {
+            start: State::new(mesh, &t.edges, options, topology, vertex_quality),
+            target,
+            topology,
+        })
     }
-    if let Some(f) = mesh
-        .faces()
-        .iter()
-        .position(|t| t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
-    {
-        return Err(GkError::InvalidMesh(format!(
-            "face {f} repeats a vertex: repair the mesh before decimating"
-        )));
+
+    /// The face count aimed at.
+    pub fn target(&self) -> usize {
+        self.target
     }
-    let t = validate::topology(mesh);
-    let closed_manifold = t.boundary_edges == 0
-        && t.non_manifold_edges == 0
-        && t.inconsistent_edges == 0
-        && t.non_manifold_vertices == 0;
-    let edges = t.edges;
-    let topology = options.preserve_topology || closed_manifold;
-    // Quadrics, normals and the first queue are the same for every pass.
-    let start = State::new(mesh, &edges, options, topology, vertex_quality);
-    let pass = |update: Update| -> Result<Decimation> {
-        let mut s = start.clone();
+
+    /// Collapses edges cheapest first down to the target, recomputing the costs `update`
+    /// names after each collapse: MeshLab's algorithm under [`Update::StarAndLink`].
+    pub fn pass(&self, update: Update) -> Result<Pass> {
+        let mut s = self.start.clone();
         s.update = update;
-        s.run(target);
-        let reached = s.alive_faces == target;
+        s.run(self.target);
+        let reached = s.alive_faces == self.target;
         let (collapses, refused_geometry, refused_topology) =
             (s.collapses, s.refused_geometry, s.refused_topology);
-        let (out, frozen) = s.into_mesh()?;
-        let mut d = Decimation {
-            target_faces: target,
-            reached,
-            collapses,
-            topology_checked: topology,
-            refused_geometry,
-            refused_topology,
-            hausdorff_before_fit: None,
-            hausdorff: None,
-            mesh: out,
-        };
-        if options.fit_iterations > 0 && d.collapses > 0 && d.mesh.face_count() > 0 {
-            let o = RefitOptions {
-                iterations: options.fit_iterations,
-                ..Default::default()
-            };
-            let fixed = options.preserve_boundary.then_some(frozen.as_slice());
-            let r = refit(&d.mesh, mesh, fixed, &o)?;
-            d.mesh = r.mesh;
-            d.hausdorff_before_fit = Some(r.hausdorff_before);
-            d.hausdorff = Some(r.hausdorff_after);
-        }
-        Ok(d)
-    };
-    if options.fit_iterations == 0 {
-        return pass(Update::StarAndLink);
+        let (mesh, frozen) = s.into_mesh()?;
+        Ok(Pass {
+            decimation: Decimation {
+                target_faces: self.target,
+                reached,
+                collapses,
+                topology_checked: self.topology,
+                refused_geometry,
+                refused_topology,
+                hausdorff_before_fit: None,
+                hausdorff: None,
+                mesh,
+            },
+            frozen,
+        })
     }
-    // Two queue-update rules give different greedy sequences; with the fit's measured
-    // distance at hand, keep the better (the first on a tie: deterministic).
-    let (a, b) = rayon::join(|| pass(Update::StarAndLink), || pass(Update::Star));
-    let (a, b) = (a?, b?);
-    Ok(if b.hausdorff < a.hausdorff { b } else { a })
 }
 
 /// Which queued collapses are recomputed after a collapse into vertex v.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Update {
+pub enum Update {
     /// The edges of v and the edges opposite v in its faces (vcglib's rule).
     StarAndLink,
     /// The edges of v only; other stale costs are caught when popped.

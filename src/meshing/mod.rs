@@ -5,6 +5,7 @@
 //! - [`cell_boundary`]: the boundary of a set of its cells as a closed manifold mesh;
 //! - [`quadric`]: Garland–Heckbert error quadrics;
 //! - [`decimate`]: quadric edge-collapse decimation with MeshLab's options;
+//! - [`simplify`]: the default decimation, MeshLab's collapse then a fit to the input;
 //! - [`refit`]: fitting a coarse mesh's vertices to the dense surface it approximates;
 //! - [`subdivide`]: Loop subdivision of triangle meshes;
 //! - [`hausdorff`]: sampled Hausdorff distance between surfaces (MeshLab's semantics).
@@ -16,4 +17,5 @@ pub mod delaunay;
 pub mod hausdorff;
 pub mod quadric;
 pub mod refit;
+pub mod simplify;
 pub mod subdivide;
