@@ -150,11 +150,6 @@
  */
 #define MAX_ARRAY_ELEMENTS 2147483648
 
-/**
- * The infinite vertex.
- */
-#define INFINITE UINT32_MAX
-
 #define VERSION 1
 
 /**

@@ -76,7 +76,7 @@ fn user_alpha_boundaries_are_closed_manifolds_of_the_interior_volume() {
             .zip(&inside)
             .filter(|(_, &i)| i)
             .map(|(t, _)| {
-                let p = t.v.map(|v| dt.points()[v as usize]);
+                let p = t.v.map(|v| dt.points()[v.index()]);
                 dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0]))) / 6.0
             })
             .sum();

@@ -83,7 +83,7 @@ impl<'a> AlphaShape<'a> {
                 if !a || t.is_infinite() {
                     f64::INFINITY
                 } else {
-                    let q = t.v.map(|v| p[v as usize]);
+                    let q = t.v.map(|v| p[v.index()]);
                     let r2 = squared_circumradius(q[0], q[1], q[2], q[3]);
                     // A sliver so flat that its radius overflows is still a finite cell.
                     if r2.is_finite() {
@@ -122,7 +122,7 @@ impl<'a> AlphaShape<'a> {
         for (t, &a) in tets.iter().zip(&self.alpha) {
             if a.is_finite() {
                 for &v in &t.v {
-                    best[v as usize] = best[v as usize].min(a);
+                    best[v.index()] = best[v.index()].min(a);
                 }
             }
         }
@@ -136,8 +136,8 @@ impl<'a> AlphaShape<'a> {
         for (i, t) in tets.iter().enumerate() {
             if self.alpha[i] <= alpha {
                 for &u in &t.n {
-                    if (u as usize) < i && self.alpha[u as usize] <= alpha {
-                        uf.union(i as u32, u);
+                    if u.index() < i && self.alpha[u.index()] <= alpha {
+                        uf.union(i as u32, u.0);
                     }
                 }
             }
@@ -177,8 +177,8 @@ impl<'a> AlphaShape<'a> {
                 added[i] = true;
                 count += 1;
                 for &u in &tets[i].n {
-                    if added[u as usize] && uf.find(i as u32) != uf.find(u) {
-                        uf.union(i as u32, u);
+                    if added[u.index()] && uf.find(i as u32) != uf.find(u.0) {
+                        uf.union(i as u32, u.0);
                         count -= 1;
                     }
                 }
@@ -252,7 +252,7 @@ impl<'a> AlphaShape<'a> {
         }
         while let Some(i) = stack.pop() {
             for &u in &tets[i].n {
-                let u = u as usize;
+                let u = u.index();
                 if !outside[u] && self.alpha[u] > alpha {
                     outside[u] = true;
                     stack.push(u);

@@ -49,7 +49,7 @@ fn facet_slots(tets: &[Tet], inside: &[bool]) -> Vec<(u32, u8)> {
     for (i, t) in tets.iter().enumerate() {
         if inside[i] {
             for k in 0..4 {
-                if !inside[t.n[k] as usize] {
+                if !inside[t.n[k].index()] {
                     out.push((i as u32, k as u8));
                 }
             }
@@ -59,7 +59,7 @@ fn facet_slots(tets: &[Tet], inside: &[bool]) -> Vec<(u32, u8)> {
 }
 
 fn triple(t: &Tet, k: u8) -> [u32; 3] {
-    FACE[k as usize].map(|j| t.v[j])
+    FACE[k as usize].map(|j| t.v[j].0)
 }
 
 /// Outward boundary facets (Delaunay vertex triples) of the cells marked `inside`.
@@ -74,7 +74,7 @@ pub fn boundary_facets(dt: &Delaunay, inside: &[bool]) -> Vec<[u32; 3]> {
 /// Position of vertex `v` in tetrahedron `t`.
 fn pos(t: &Tet, v: u32) -> usize {
     t.v.iter()
-        .position(|&x| x == v)
+        .position(|&x| x.0 == v)
         .expect("vertex of the cell")
 }
 
@@ -87,13 +87,14 @@ fn twin_slot(tets: &[Tet], inside: &[bool], cell: u32, a: u32, b: u32, c: u32) -
     for _ in 0..tets.len() {
         let t = &tets[cur as usize];
         let po = pos(t, o);
-        let next = t.n[po];
+        let next = t.n[po].0;
         if !inside[next as usize] {
             return (cur, po as u8);
         }
         // The shared facet is {a, b, w}; in `next` the facet on a–b after it is opposite w.
         let w =
             t.v.into_iter()
+                .map(|x| x.0)
                 .find(|&x| x != a && x != b && x != o)
                 .unwrap();
         cur = next;
@@ -367,7 +368,7 @@ mod tests {
     use crate::mesh::validate::report;
 
     fn cell_volume(dt: &Delaunay, t: &Tet) -> f64 {
-        let p = t.v.map(|v| dt.points()[v as usize]);
+        let p = t.v.map(|v| dt.points()[v.index()]);
         let (u, v, w) = (sub(p[1], p[0]), sub(p[2], p[0]), sub(p[3], p[0]));
         dot(u, cross(v, w)) / 6.0
     }
@@ -382,7 +383,7 @@ mod tests {
                 }
                 let c =
                     t.v.iter()
-                        .fold([0.0; 3], |s, &v| add(s, dt.points()[v as usize]));
+                        .fold([0.0; 3], |s, &v| add(s, dt.points()[v.index()]));
                 let c = scale(c, 0.25);
                 boxes
                     .iter()

@@ -23,24 +23,60 @@ use crate::kernel::predicates::{insphere, orient3d};
 use crate::mesh::Point3;
 use crate::random::xorshift64;
 
-/// The infinite vertex.
-pub const INFINITE: u32 = u32::MAX;
-const NONE: u32 = u32::MAX;
+/// A vertex of the triangulation: an index into [`Delaunay::points`], or the infinite vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct VertexId(pub u32);
+
+impl VertexId {
+    /// The vertex at infinity that the hull facets' tetrahedra share.
+    pub const INFINITE: VertexId = VertexId(u32::MAX);
+
+    pub fn is_infinite(self) -> bool {
+        self == Self::INFINITE
+    }
+
+    /// The index into [`Delaunay::points`] (not meaningful for the infinite vertex).
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A tetrahedron: an index into the slots of [`Delaunay::slots`], or no tetrahedron (a
+/// neighbour not linked yet, only while a cavity is being filled).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct TetId(pub u32);
+
+impl TetId {
+    pub const NONE: TetId = TetId(u32::MAX);
+
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
 
 /// A tetrahedron: vertices positively oriented (`orient3d(v0, v1, v2, v3) > 0`, with the
 /// infinite vertex standing for a point far beyond the hull facet), and `n[i]` the neighbour
-/// across the facet opposite `v[i]`.
+/// across the facet opposite `v[i]`. Vertices and tetrahedra are two index spaces, so they
+/// have two types.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Tet {
-    pub v: [u32; 4],
-    pub n: [u32; 4],
+    pub v: [VertexId; 4],
+    pub n: [TetId; 4],
 }
 
 impl Tet {
     pub fn is_infinite(&self) -> bool {
-        self.v.contains(&INFINITE)
+        self.v.contains(&VertexId::INFINITE)
+    }
+
+    /// The position of the infinite vertex in `v`, if any.
+    pub fn infinite_slot(&self) -> Option<usize> {
+        self.v.iter().position(|v| v.is_infinite())
     }
 }
+
+const INFINITE: VertexId = VertexId::INFINITE;
+const NONE: TetId = TetId::NONE;
 
 /// A Delaunay tetrahedralisation of a point set.
 #[derive(Clone, Debug)]
@@ -246,18 +282,26 @@ impl Delaunay {
     pub fn finite_tets(&self) -> Vec<[u32; 4]> {
         self.tets()
             .filter(|t| !t.is_infinite())
-            .map(|t| t.v)
+            .map(|t| t.v.map(|v| v.0))
             .collect()
     }
 
-    fn point(&self, v: u32) -> Point3 {
-        self.points[v as usize]
+    fn point(&self, v: VertexId) -> Point3 {
+        self.points[v.index()]
+    }
+
+    fn tet(&self, t: TetId) -> &Tet {
+        &self.tets[t.index()]
+    }
+
+    fn tet_mut(&mut self, t: TetId) -> &mut Tet {
+        &mut self.tets[t.index()]
     }
 
     /// Does `p` conflict with tetrahedron `t`?
-    fn in_conflict(&self, t: u32, p: Point3) -> bool {
-        let tet = &self.tets[t as usize];
-        if let Some(k) = tet.v.iter().position(|&v| v == INFINITE) {
+    fn in_conflict(&self, t: TetId, p: Point3) -> bool {
+        let tet = self.tet(t);
+        if let Some(k) = tet.infinite_slot() {
             let mut q = [[0.0; 3]; 4];
             for i in 0..4 {
                 q[i] = if i == k { p } else { self.point(tet.v[i]) };
@@ -269,7 +313,7 @@ impl Delaunay {
             // On the hull facet's plane: as the finite tetrahedron behind the facet decides
             // (never infinite in a consistent triangulation; checked, not recursed into).
             let behind = tet.n[k];
-            if self.tets[behind as usize].v.contains(&INFINITE) {
+            if self.tet(behind).is_infinite() {
                 return false;
             }
             return self.in_conflict(behind, p);
@@ -278,16 +322,16 @@ impl Delaunay {
         in_sphere_perturbed(q, p)
     }
 
-    fn add_tet(&mut self, v: [u32; 4], free: &mut Vec<u32>) -> u32 {
+    fn add_tet(&mut self, v: [VertexId; 4], free: &mut Vec<TetId>) -> TetId {
         let t = Tet { v, n: [NONE; 4] };
         if let Some(i) = free.pop() {
-            self.tets[i as usize] = t;
-            self.alive[i as usize] = true;
+            self.tets[i.index()] = t;
+            self.alive[i.index()] = true;
             i
         } else {
             self.tets.push(t);
             self.alive.push(true);
-            (self.tets.len() - 1) as u32
+            TetId((self.tets.len() - 1) as u32)
         }
     }
 
@@ -297,21 +341,12 @@ impl Delaunay {
         // a fourth off their plane (exact tests).
         let p0 = 0u32;
         let p1 = 1u32;
+        let at = |i: u32| self.points[i as usize];
         let p2 = (2..n)
-            .find(|&i| {
-                !crate::kernel::predicates::collinear(self.point(p0), self.point(p1), self.point(i))
-            })
+            .find(|&i| !crate::kernel::predicates::collinear(at(p0), at(p1), at(i)))
             .ok_or_else(|| GkError::Degenerate("Delaunay: all points are collinear".into()))?;
         let p3 = (2..n)
-            .find(|&i| {
-                i != p2
-                    && orient3d(
-                        self.point(p0),
-                        self.point(p1),
-                        self.point(p2),
-                        self.point(i),
-                    ) != 0.0
-            })
+            .find(|&i| i != p2 && orient3d(at(p0), at(p1), at(p2), at(i)) != 0.0)
             .ok_or_else(|| GkError::Degenerate("Delaunay: all points are coplanar".into()))?;
         // Renumber the vertices in insertion order (the first tetrahedron, then BRIO), so
         // that consecutive insertions touch nearby memory.
@@ -337,7 +372,7 @@ impl Delaunay {
         for d in &mut self.duplicates {
             d.1 = new_id[d.1 as usize];
         }
-        let mut v = [0u32, 1, 2, 3];
+        let mut v = [0, 1, 2, 3].map(VertexId);
         if orient3d(
             self.point(v[0]),
             self.point(v[1]),
@@ -362,24 +397,24 @@ impl Delaunay {
             };
             w.swap(a, b);
             let ti = self.add_tet(w, &mut free);
-            self.tets[t0 as usize].n[i] = ti;
-            self.tets[ti as usize].n[i] = t0;
+            self.tet_mut(t0).n[i] = ti;
+            self.tet_mut(ti).n[i] = t0;
         }
         // Link the infinite tetrahedra to one another: each pair shares the face made of
         // INFINITE and the two finite vertices they share.
-        for a in 1..5u32 {
-            for b in 1..5u32 {
+        for a in (1..5).map(TetId) {
+            for b in (1..5).map(TetId) {
                 if a == b {
                     continue;
                 }
-                let (ta, tb) = (self.tets[a as usize], self.tets[b as usize]);
+                let (ta, tb) = (*self.tet(a), *self.tet(b));
                 for i in 0..4 {
                     if ta.v[i] == INFINITE {
                         continue;
                     }
                     if !tb.v.contains(&ta.v[i]) {
                         // ta.v[i] is ta's vertex absent from tb: the facet opposite it is shared.
-                        self.tets[a as usize].n[i] = b;
+                        self.tet_mut(a).n[i] = b;
                     }
                 }
             }
@@ -389,19 +424,20 @@ impl Delaunay {
         let mut conflict = Vec::new();
         let mut mark: Vec<u32> = Vec::new();
         let mut gen = 0u32;
-        let mut created: Vec<(u32, [u32; 4])> = Vec::new();
-        let mut boundary: Vec<(u32, usize, u32, usize)> = Vec::new();
-        let mut old_v: Vec<[u32; 4]> = Vec::new();
-        let mut edges: Vec<((u32, u32), u32, usize)> = Vec::new();
+        let mut created: Vec<(TetId, [VertexId; 4])> = Vec::new();
+        let mut boundary: Vec<(TetId, usize, TetId, usize)> = Vec::new();
+        let mut old_v: Vec<[VertexId; 4]> = Vec::new();
+        let mut edges: Vec<((VertexId, VertexId), TetId, usize)> = Vec::new();
         // (edge key, generation stamp, tet << 2 | facet) slots, cleared by bumping the stamp.
         let mut table: Vec<(u64, u32, u64)> = Vec::new();
         let mut stamp = 0u32;
-        for pi in 4..n {
+        for pi in (4..n).map(VertexId) {
             let p = self.point(pi);
             let start = self.locate(p, hint, &mut rng);
             if !self.in_conflict(start, p) {
                 return Err(GkError::Numerical(format!(
-                    "Delaunay: point {pi} located in a tetrahedron it does not conflict with"
+                    "Delaunay: point {} located in a tetrahedron it does not conflict with",
+                    pi.0
                 )));
             }
             // Conflict zone by breadth-first search; `mark` says, for this insertion, which
@@ -421,26 +457,27 @@ impl Delaunay {
             boundary.clear();
             created.clear();
             conflict.push(start);
-            mark[start as usize] = gen;
+            mark[start.index()] = gen;
             let mut head = 0;
             while head < conflict.len() {
                 let t = conflict[head];
                 head += 1;
                 for k in 0..4 {
-                    let u = self.tets[t as usize].n[k];
-                    let m = mark[u as usize];
+                    let u = self.tet(t).n[k];
+                    let m = mark[u.index()];
                     if m == gen {
                         continue;
                     }
                     if m != gen + 1 {
                         if self.in_conflict(u, p) {
-                            mark[u as usize] = gen;
+                            mark[u.index()] = gen;
                             conflict.push(u);
                             continue;
                         }
-                        mark[u as usize] = gen + 1;
+                        mark[u.index()] = gen + 1;
                     }
-                    let back = self.tets[u as usize]
+                    let back = self
+                        .tet(u)
                         .n
                         .iter()
                         .position(|&x| x == t)
@@ -449,17 +486,17 @@ impl Delaunay {
                 }
             }
             for &t in &conflict {
-                self.alive[t as usize] = false;
+                self.alive[t.index()] = false;
             }
             free.extend(conflict.iter().copied());
             old_v.clear();
-            old_v.extend(boundary.iter().map(|b| self.tets[b.0 as usize].v));
+            old_v.extend(boundary.iter().map(|b| self.tet(b.0).v));
             for (&(_, k, u, back), &v0) in boundary.iter().zip(&old_v) {
                 let mut w = v0;
                 w[k] = pi;
                 let nt = self.add_tet(w, &mut free);
-                self.tets[nt as usize].n[k] = u;
-                self.tets[u as usize].n[back] = nt;
+                self.tet_mut(nt).n[k] = u;
+                self.tet_mut(u).n[back] = nt;
                 created.push((nt, w));
             }
             // Link new tetrahedra around p: two share a facet when they share p and an edge
@@ -490,18 +527,18 @@ impl Delaunay {
             let mask = cap - 1;
             stamp = stamp.wrapping_add(1);
             for &((a, b), nt, j) in &edges {
-                let key = ((a as u64) << 32) | b as u64;
+                let key = ((a.0 as u64) << 32) | b.0 as u64;
                 let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40) as usize & mask;
                 loop {
                     let (k, st, packed) = table[h];
                     if st != stamp {
-                        table[h] = (key, stamp, ((nt as u64) << 2) | j as u64);
+                        table[h] = (key, stamp, ((nt.0 as u64) << 2) | j as u64);
                         break;
                     }
                     if k == key {
-                        let (ot, oj) = ((packed >> 2) as u32, (packed & 3) as usize);
-                        self.tets[nt as usize].n[j] = ot;
-                        self.tets[ot as usize].n[oj] = nt;
+                        let (ot, oj) = (TetId((packed >> 2) as u32), (packed & 3) as usize);
+                        self.tet_mut(nt).n[j] = ot;
+                        self.tet_mut(ot).n[oj] = nt;
                         // Matched: a key no edge has, so later probes pass over the slot.
                         table[h].0 = u64::MAX;
                         break;
@@ -509,10 +546,7 @@ impl Delaunay {
                     h = (h + 1) & mask;
                 }
             }
-            if created
-                .iter()
-                .any(|(t, _)| self.tets[*t as usize].n.contains(&NONE))
-            {
+            if created.iter().any(|(t, _)| self.tet(*t).n.contains(&NONE)) {
                 return Err(GkError::Numerical(
                     "Delaunay: the conflict zone is not a ball (predicate inconsistency)".into(),
                 ));
@@ -526,21 +560,16 @@ impl Delaunay {
     }
 
     /// A tetrahedron that conflicts with `p`, by a visibility walk from `hint`.
-    fn locate(&self, p: Point3, hint: u32, rng: &mut u64) -> u32 {
+    fn locate(&self, p: Point3, hint: TetId, rng: &mut u64) -> TetId {
         let mut t = hint;
-        if self.tets[t as usize].is_infinite() {
-            let k = self.tets[t as usize]
-                .v
-                .iter()
-                .position(|&v| v == INFINITE)
-                .expect("infinite");
-            t = self.tets[t as usize].n[k];
+        if let Some(k) = self.tet(t).infinite_slot() {
+            t = self.tet(t).n[k];
         }
         let mut prev = NONE;
         let mut steps = 0usize;
         'walk: loop {
             steps += 1;
-            let tet = self.tets[t as usize];
+            let tet = *self.tet(t);
             if tet.is_infinite() || steps > 4 * self.tets.len() + 16 {
                 return t;
             }
@@ -577,20 +606,21 @@ impl Delaunay {
             }
             for k in 0..4 {
                 let u = t.n[k];
-                if u == NONE || !self.alive[u as usize] {
+                if u == NONE || !self.alive[u.index()] {
                     return bad(format!("tet {ti} has a dead or missing neighbour"));
                 }
-                let un = &self.tets[u as usize];
-                let Some(back) = un.n.iter().position(|&x| x == ti as u32) else {
-                    return bad(format!("tet {ti} and {u} are not mutual neighbours"));
+                let un = self.tet(u);
+                let Some(back) = un.n.iter().position(|&x| x == TetId(ti as u32)) else {
+                    return bad(format!("tet {ti} and {} are not mutual neighbours", u.0));
                 };
                 // The shared facet: the same three vertices.
-                let mut fa: Vec<u32> = (0..4).filter(|&m| m != k).map(|m| t.v[m]).collect();
-                let mut fb: Vec<u32> = (0..4).filter(|&m| m != back).map(|m| un.v[m]).collect();
+                let mut fa: Vec<VertexId> = (0..4).filter(|&m| m != k).map(|m| t.v[m]).collect();
+                let mut fb: Vec<VertexId> =
+                    (0..4).filter(|&m| m != back).map(|m| un.v[m]).collect();
                 fa.sort_unstable();
                 fb.sort_unstable();
                 if fa != fb {
-                    return bad(format!("tets {ti} and {u} do not share their facet"));
+                    return bad(format!("tets {ti} and {} do not share their facet", u.0));
                 }
                 let opposite = un.v[back];
                 if opposite == INFINITE {
@@ -598,7 +628,7 @@ impl Delaunay {
                 }
                 if t.is_infinite() {
                     // Local convexity: the neighbour's apex is not beyond this hull facet.
-                    let ki = t.v.iter().position(|&v| v == INFINITE).expect("infinite");
+                    let ki = t.infinite_slot().expect("infinite");
                     if ki != k {
                         let mut q = t.v.map(|v| {
                             if v == INFINITE {
@@ -609,19 +639,23 @@ impl Delaunay {
                         });
                         q[ki] = self.point(opposite);
                         if orient3d(q[0], q[1], q[2], q[3]) > 0.0 {
-                            return bad(format!("vertex {opposite} lies beyond hull facet {ti}"));
+                            return bad(format!(
+                                "vertex {} lies beyond hull facet {ti}",
+                                opposite.0
+                            ));
                         }
                     }
                     continue;
                 }
-                if self.in_conflict(ti as u32, self.point(opposite)) {
+                if self.in_conflict(TetId(ti as u32), self.point(opposite)) {
                     return bad(format!(
-                        "vertex {opposite} lies in the circumsphere of tet {ti}"
+                        "vertex {} lies in the circumsphere of tet {ti}",
+                        opposite.0
                     ));
                 }
             }
             if t.is_infinite() {
-                if t.v.iter().filter(|&&v| v == INFINITE).count() != 1 {
+                if t.v.iter().filter(|v| v.is_infinite()).count() != 1 {
                     return bad(format!("tet {ti} has two infinite vertices"));
                 }
             } else {
@@ -632,7 +666,7 @@ impl Delaunay {
             }
             for &v in &t.v {
                 if v != INFINITE {
-                    used[v as usize] = true;
+                    used[v.index()] = true;
                 }
             }
         }
@@ -641,8 +675,8 @@ impl Delaunay {
             if !self.alive[ti] || !t.is_infinite() {
                 continue;
             }
-            let k = t.v.iter().position(|&v| v == INFINITE).expect("infinite");
-            let behind = &self.tets[t.n[k] as usize];
+            let k = t.infinite_slot().expect("infinite");
+            let behind = self.tet(t.n[k]);
             let apex = behind
                 .v
                 .iter()
