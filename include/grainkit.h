@@ -85,6 +85,14 @@
 #define GK_KERNEL_PLOM 2
 
 /**
+ * `gk_sampler_options.kernel`: Soize's kernel with each draw's parent's planar regions made
+ * planar again and the grain projected back onto the k modes (keeps the flat faces of
+ * crushed rock; use `bandwidth` 1.7, the multiplier at which the generation study finds no
+ * copies of the training grains).
+ */
+#define GK_KERNEL_SOIZE_FACES 3
+
+/**
  * `gk_mesh_write` flag: write PLY and STL as ASCII instead of binary.
  */
 #define GK_WRITE_ASCII 1
@@ -113,6 +121,11 @@
  * ABI version of this header; bumped on any incompatible change of the C interface.
  */
 #define GK_ABI_VERSION 1
+
+/**
+ * The smallest cluster of directions that is kept planar.
+ */
+#define MIN_REGION 10
 
 /**
  * Vertices of a mesh and points of a cloud (4.8 GB of coordinates).
@@ -469,7 +482,7 @@ typedef struct {
    */
   size_t modes;
   /**
-   * `GK_KERNEL_SOIZE`, `GK_KERNEL_GAUSSIAN` or `GK_KERNEL_PLOM`.
+   * `GK_KERNEL_SOIZE`, `GK_KERNEL_GAUSSIAN`, `GK_KERNEL_PLOM` or `GK_KERNEL_SOIZE_FACES`.
    */
   uint32_t kernel;
   /**

@@ -19,7 +19,8 @@
 //!    descriptors and KS statistics), [`synth`] (built-in grains and scans), [`meshing`]
 //!    (Delaunay, α-shapes, Loop, quadric decimation, Hausdorff).
 //! 7. [`dem`] (convex polyhedra, contacts, NSCD, compression, LMGC90 decks), [`scan`] (scan
-//!    cleaning and surfaces), [`generate`] (KDE, Gaussian, PLoM generators).
+//!    cleaning and surfaces), [`generate`] (KDE, face-preserving KDE, Gaussian, PLoM
+//!    generators).
 //! 8. [`study`] (the simplification and generation studies), [`ffi`] (the C ABI, thin
 //!    wrappers that hold no algorithms).
 //! 9. `fuzzing` (feature `fuzzing`): the fuzz targets' bodies.

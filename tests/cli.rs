@@ -1219,7 +1219,7 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
         let p = v["ks"][key]["p"].as_f64().unwrap();
         assert!((0.0..=1.0).contains(&p), "{key}");
     }
-    // The three generators compared on the run's model (PLoM needs k + 2 <= 12 grains).
+    // The four generators compared on the run's model (PLoM needs k + 2 <= 12 grains).
     let gens = v["generators"].as_array().unwrap();
     assert!(gens.len() >= 2 && gens[0]["method"] == "kde", "{gens:?}");
     for g in gens {
@@ -1227,7 +1227,7 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
         assert!(g["passing"].as_u64().unwrap() <= 12);
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.contains("The three generators on this model"));
+    assert!(html.contains("The four generators on this model"));
     let figures = v["figures"].as_u64().unwrap() as usize;
     assert_eq!(html.matches("<figure id=").count(), figures);
     assert!(html.contains(&format!("data-figures=\"{figures}\"")));
@@ -1320,13 +1320,14 @@ fn study_generation_reports_every_descriptor_per_cell_and_median() {
         "--no-nist",
         "--json",
     ]);
-    // k = 50 exceeds 20 grains' modes: 2 seeds x 1 k x 3 methods (KDE, Gaussian, PLoM)
-    // cells, 3 medians.
+    // k = 50 exceeds 20 grains' modes: 2 seeds x 1 k x 4 methods (KDE, KDE with faces,
+    // Gaussian, PLoM) cells, 4 medians.
     let cells = v["cells"].as_array().unwrap();
-    assert_eq!(cells.len(), 6);
+    assert_eq!(cells.len(), 8);
     let medians = v["medians"].as_array().unwrap();
-    assert_eq!(medians.len(), 3);
+    assert_eq!(medians.len(), 4);
     assert!(medians.iter().any(|m| m["method"] == "plom"));
+    assert!(medians.iter().any(|m| m["method"] == "kde-faces"));
     for m in medians {
         assert_eq!(m["seeds"], 2);
         let passing = m["bar"]["passing"].as_u64().unwrap();
@@ -1342,6 +1343,32 @@ fn study_generation_reports_every_descriptor_per_cell_and_median() {
             assert!((0.0..=1.0).contains(&p), "{x}");
         }
     }
+    // --methods picks the generators.
+    let two = grainkit_json(&[
+        "study",
+        "generation",
+        "--sizes",
+        "20",
+        "--modes",
+        "3",
+        "--seeds",
+        "1",
+        "--generated",
+        "20",
+        "--directions",
+        "200",
+        "--no-nist",
+        "--methods",
+        "kde-faces,gaussian",
+        "--json",
+    ]);
+    let methods: Vec<&str> = two["medians"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(methods, ["kde-faces", "gaussian"]);
     let bad = grainkit(&["study", "generation", "--sizes", "2", "--json"]);
     assert!(!bad.status.success());
 }

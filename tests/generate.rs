@@ -361,3 +361,71 @@ fn kde_beats_the_gaussian_on_two_grain_families() {
         assert!(kde[c].0 > 0.05, "{}: KDE p = {}", NAMES[c], kde[c].0);
     }
 }
+
+/// `Kernel::SoizeFaces` (issue 20): draws are grains of the k-mode model (their radii are
+/// their coefficients' reconstruction), the same whatever the thread count, and they keep the
+/// flat faces of crushed rock that Soize's kernel alone blurs (its own study, at full size, is
+/// `the_bar_case_as_measured` in tests/study_generation.rs).
+#[test]
+fn kde_faces_draws_are_k_mode_grains_that_keep_faces() {
+    use grainkit::study::generation::{describe_radii, model_of_meshes};
+    let o = SynthOptions {
+        points: 0,
+        ..SynthOptions::default()
+    };
+    let meshes: Vec<_> = grainkit::synth::population(60, 4, &o)
+        .unwrap()
+        .into_iter()
+        .map(|g| g.mesh)
+        .collect();
+    let (m, q) = model_of_meshes(&meshes, 400).unwrap();
+    let k = 20;
+    let gen = |kernel| {
+        Generator::new(
+            &m,
+            &GenerateOptions {
+                modes: k,
+                kernel,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (faces, plain) = (gen(Kernel::SoizeFaces), gen(Kernel::Soize));
+    assert_eq!(faces.multiplier(), 1.7);
+    assert_eq!(plain.multiplier(), 1.0);
+    let two = faces.draw_many(7, 0, 60).unwrap();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| faces.draw_many(7, 0, 60).unwrap());
+    assert_eq!(one, two);
+    assert_eq!(faces.draw(7, 33).unwrap(), two[33]);
+    for g in &two {
+        assert_eq!(g.coefficients.len(), k);
+        let r = m.reconstruct(&g.coefficients, k);
+        let err = r
+            .iter()
+            .zip(&g.radii)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-9, "{err}");
+    }
+    let zeta = |radii: Vec<Vec<f64>>| {
+        let rows = describe_radii(&m, &q.triangles, &radii).unwrap();
+        rows.iter().map(|r| r[11]).sum::<f64>() / rows.len() as f64
+    };
+    let scanned = zeta((0..60).map(|i| m.reconstruct_grain(i, k)).collect());
+    let with_faces = zeta(two.into_iter().map(|g| g.radii).collect());
+    let blurred = zeta(
+        plain
+            .draw_many(7, 0, 60)
+            .unwrap()
+            .into_iter()
+            .map(|g| g.radii)
+            .collect(),
+    );
+    println!("ζ_LF at k = {k}: scanned {scanned:.3}, kde {blurred:.3}, kde-faces {with_faces:.3}");
+    assert!((with_faces / scanned - 1.0).abs() < (blurred / scanned - 1.0).abs());
+}

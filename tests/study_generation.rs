@@ -113,12 +113,13 @@ fn the_bar_needs_every_descriptor_the_spreads_and_no_copies() {
 }
 
 /// Issue 20's bar case itself: 200 built-in crushed grains, k = 50, 400 generated, five
-/// seeds. Measured (README): no generator clears the bar. Soize's KDE keeps every global
-/// and dimensional descriptor (9 of 12, median p ≥ 0.15) and its grains distinct (0.75 %
-/// within half the scanned nearest-neighbour distance), and blurs the faces (convexity,
-/// large faces, ζ_LF); PLoM (m = ν + 1) smooths them instead and concentrates on the data
-/// (six in ten of its grains are copies by the bar's measure). This test keeps those
-/// facts; the verdicts are printed.
+/// seeds. Measured (README): the face-preserving KDE (`kde-faces`) clears the bar: every
+/// descriptor's median KS p above 0.05 against the scanned grains at k modes, the convexity
+/// and large-face spreads within a factor 1.25, and no generated grain within half the
+/// scanned grains' median nearest-neighbour distance of a scanned grain. Soize's KDE alone
+/// keeps every global and dimensional descriptor (9 of 12) and its grains nearly distinct
+/// (0.75 % copies) and blurs the faces (convexity, large faces, ζ_LF); PLoM (m = ν + 1)
+/// smooths them instead and concentrates on the data (six in ten of its grains are copies).
 #[test]
 #[cfg_attr(
     debug_assertions,
@@ -127,7 +128,7 @@ fn the_bar_needs_every_descriptor_the_spreads_and_no_copies() {
 fn the_bar_case_as_measured() {
     let o = StudyOptions {
         modes: vec![50],
-        methods: vec![Method::Kde, Method::Plom],
+        methods: vec![Method::Kde, Method::KdeFaces, Method::Plom],
         generated: 400,
         directions: 800,
         plom: Default::default(),
@@ -139,13 +140,19 @@ fn the_bar_case_as_measured() {
         }
     }
     let s = summarize(&cells);
-    assert_eq!(s.len(), 2);
+    assert_eq!(s.len(), 3);
     for x in &s {
+        let p: Vec<String> = x
+            .rows
+            .iter()
+            .map(|r| format!("{} {:.3}", r.descriptor, r.p_k))
+            .collect();
         eprintln!(
-            "{}: {}/12 p > 0.05, sd× convexity {:.2}, large faces {:.2}, copies {:.2} %, \
+            "{}: {}/12 p > 0.05 ({}), sd× convexity {:.2}, large faces {:.2}, copies {:.2} %, \
              nearest scanned {:.1} (scanned-scanned {:.1}): bar {}",
             x.method.name(),
             x.bar.passing,
+            p.join(", "),
             x.bar.convexity_sd,
             x.bar.large_faces_sd,
             100.0 * x.bar.copies,
@@ -155,15 +162,28 @@ fn the_bar_case_as_measured() {
         );
         assert_eq!(x.seeds, 5);
     }
-    let (kde, plom) = (&s[0], &s[1]);
-    assert_eq!(kde.method, Method::Kde);
+    let (kde, faces, plom) = (&s[0], &s[1], &s[2]);
+    assert_eq!((kde.method, faces.method), (Method::Kde, Method::KdeFaces));
+    // The bar, for the face-preserving kernel.
+    assert!(faces.bar.holds, "{:?}", faces.bar);
+    assert_eq!(faces.bar.passing, 12);
+    assert_eq!(faces.bar.copies, 0.0);
+    // Soize's kernel alone: the global and dimensional descriptors, not the faces.
     for r in &kde.rows {
         if !["convexity", "large_faces", "zeta_lf"].contains(&r.descriptor) {
             assert!(r.p_k > 0.05, "{}: {}", r.descriptor, r.p_k);
         }
     }
-    assert!(kde.bar.passing >= 9);
+    assert!(kde.bar.passing >= 9 && !kde.bar.holds);
     assert!(kde.bar.copies < 0.02, "{}", kde.bar.copies);
+    let zeta = |x: &grainkit::study::generation::Summary| {
+        x.rows
+            .iter()
+            .find(|r| r.descriptor == "zeta_lf")
+            .unwrap()
+            .p_k
+    };
+    assert!(zeta(kde) < 0.01 && zeta(faces) > 0.05);
     assert!(kde.distinctness.generated_median > 0.7 * kde.distinctness.scanned_median);
     // PLoM's samples stay nearer the data than the KDE's.
     assert!(plom.distinctness.generated_median < 0.7 * kde.distinctness.generated_median);

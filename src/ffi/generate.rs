@@ -16,6 +16,11 @@ pub const GK_KERNEL_GAUSSIAN: u32 = 1;
 /// (f0 1.5, Δr = 2πŝ/20, 300 Störmer–Verlet steps per chain). A chain draws N grains at once
 /// (N the model's grains): grain i is column i mod N of chain i / N.
 pub const GK_KERNEL_PLOM: u32 = 2;
+/// `gk_sampler_options.kernel`: Soize's kernel with each draw's parent's planar regions made
+/// planar again and the grain projected back onto the k modes (keeps the flat faces of
+/// crushed rock; use `bandwidth` 1.7, the multiplier at which the generation study finds no
+/// copies of the training grains).
+pub const GK_KERNEL_SOIZE_FACES: u32 = 3;
 
 /// Sampler options (`gk_sampler_options_default` fills the defaults).
 #[allow(non_camel_case_types)]
@@ -24,7 +29,7 @@ pub const GK_KERNEL_PLOM: u32 = 2;
 pub struct gk_sampler_options {
     /// k, the retained modes (1..=the model's modes).
     pub modes: usize,
-    /// `GK_KERNEL_SOIZE`, `GK_KERNEL_GAUSSIAN` or `GK_KERNEL_PLOM`.
+    /// `GK_KERNEL_SOIZE`, `GK_KERNEL_GAUSSIAN`, `GK_KERNEL_PLOM` or `GK_KERNEL_SOIZE_FACES`.
     pub kernel: u32,
     /// Multiplier of Silverman's width (> 0), or 0 to choose it by leave-one-out likelihood.
     pub bandwidth: f64,
@@ -88,6 +93,7 @@ pub unsafe extern "C" fn gk_sampler_new(
                     GK_KERNEL_SOIZE => Kernel::Soize,
                     GK_KERNEL_GAUSSIAN => Kernel::Gaussian,
                     GK_KERNEL_PLOM => Kernel::Plom,
+                    GK_KERNEL_SOIZE_FACES => Kernel::SoizeFaces,
                     k => return Err(invalid(format!("unknown kernel {k}"))),
                 },
                 bandwidth: if o.bandwidth == 0.0 {

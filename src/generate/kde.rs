@@ -29,6 +29,21 @@ pub enum Kernel {
     /// Soize's kernel restricted to the data's manifold by PLoM ([`super::plom`]): drawn by
     /// the generator's chains; [`sample`] draws the unrestricted kernel for it.
     Plom,
+    /// Soize's kernel with the parent's planar regions made planar again
+    /// ([`super::faces`]); [`sample`] draws the kernel for it.
+    SoizeFaces,
+}
+
+impl Kernel {
+    /// The bandwidth multiplier used when none is given: 1 (the paper's) for Soize's kernel,
+    /// the Gaussian and PLoM; 1.7 for [`Kernel::SoizeFaces`], the smallest of the generation
+    /// study's grid (1.0, 1.3, 1.5, 1.7) at which no grain of issue 20's case is a copy.
+    pub fn default_multiplier(self) -> f64 {
+        match self {
+            Kernel::SoizeFaces => 1.7,
+            _ => 1.0,
+        }
+    }
 }
 
 /// Widths of Soize's kernel.
@@ -64,15 +79,26 @@ pub fn sample(
     w: &KernelWidths,
     rng: &mut ChaCha8Rng,
 ) -> Vec<f64> {
+    sample_with_parent(eta, kernel, w, rng).1
+}
+
+/// One draw η and the sample j whose kernel it came from (None for the Gaussian).
+pub fn sample_with_parent(
+    eta: &[Vec<f64>],
+    kernel: Kernel,
+    w: &KernelWidths,
+    rng: &mut ChaCha8Rng,
+) -> (Option<usize>, Vec<f64>) {
     let nu = eta[0].len();
     match kernel {
-        Kernel::Gaussian => (0..nu).map(|_| rng.sample(StandardNormal)).collect(),
-        Kernel::Soize | Kernel::Plom => {
+        Kernel::Gaussian => (None, (0..nu).map(|_| rng.sample(StandardNormal)).collect()),
+        Kernel::Soize | Kernel::Plom | Kernel::SoizeFaces => {
             let j = rng.gen_range(0..eta.len());
-            eta[j]
+            let e = eta[j]
                 .iter()
                 .map(|&x| w.centre_scale * x + w.s_hat * rng.sample::<f64, _>(StandardNormal))
-                .collect()
+                .collect();
+            (Some(j), e)
         }
     }
 }

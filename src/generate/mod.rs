@@ -1,7 +1,9 @@
 //! New grains from a POD model (seed 000 §3): the k retained coefficients of the training
 //! grains are whitened ([`whiten`]), new whitened coefficients are drawn from Soize's
-//! covariance-preserving kernel density estimate or from the Gaussian baseline ([`kde`]), and
-//! mapped back to radii r = r̄ + Σ_l c_l S_l.
+//! covariance-preserving kernel density estimate or from the Gaussian baseline ([`kde`]), or
+//! by PLoM ([`plom`]), and mapped back to radii r = r̄ + Σ_l c_l S_l; with
+//! [`Kernel::SoizeFaces`] the parent's planar regions are then made planar again and the
+//! grain projected back onto the k modes ([`faces`]).
 //!
 //! Physical constraint: a draw is kept only if every radius exceeds `min_radius_fraction` of
 //! the mean grain's mean radius (and is positive); otherwise the grain's stream draws again.
@@ -13,6 +15,7 @@
 //! Grain i of seed s always comes from the stream (s, i) ([`crate::random::stream`]): a
 //! population does not depend on the thread count or on which range is drawn.
 
+pub mod faces;
 pub mod kde;
 pub mod plom;
 pub mod whiten;
@@ -27,6 +30,9 @@ use whiten::Whitening;
 /// How the kernel's bandwidth multiplier is set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Bandwidth {
+    /// The kernel's own default ([`Kernel::default_multiplier`]: 1, the paper's choice, but
+    /// for [`Kernel::SoizeFaces`]).
+    KernelDefault,
     /// A fixed multiplier of Silverman's width (1 is the paper's choice).
     Fixed(f64),
     /// The multiplier of [`kde::MULTIPLIER_GRID`] with the best leave-one-out likelihood.
@@ -53,7 +59,7 @@ impl Default for GenerateOptions {
         GenerateOptions {
             modes: 100,
             kernel: Kernel::Soize,
-            bandwidth: Bandwidth::Fixed(1.0),
+            bandwidth: Bandwidth::KernelDefault,
             min_radius_fraction: 0.0,
             max_attempts: 1000,
             plom: plom::PlomOptions::default(),
@@ -89,6 +95,17 @@ pub struct Generator {
     max_attempts: usize,
     /// The manifold sampler under [`Kernel::Plom`].
     plom: Option<plom::Plom>,
+    /// What [`Kernel::SoizeFaces`] needs.
+    faces: Option<Faces>,
+}
+
+/// The training grains' planar regions and the k modes to project onto.
+#[derive(Clone, Debug)]
+struct Faces {
+    regions: Vec<Vec<Vec<u32>>>,
+    directions: Vec<crate::mesh::Point3>,
+    mean: Vec<f64>,
+    modes: Vec<Vec<f64>>,
 }
 
 impl Generator {
@@ -118,6 +135,7 @@ impl Generator {
         let eta: Vec<Vec<f64>> = coefs.iter().map(|c| whitening.apply(c)).collect();
         let (n, nu) = (eta.len(), whitening.dim());
         let multiplier = match o.bandwidth {
+            Bandwidth::KernelDefault => o.kernel.default_multiplier(),
             Bandwidth::Fixed(m) if m.is_finite() && m > 0.0 => m,
             Bandwidth::Fixed(m) => {
                 return Err(GkError::InvalidArgument(format!(
@@ -153,6 +171,12 @@ impl Generator {
             Kernel::Plom => Some(plom::Plom::new(&eta, &o.plom)?),
             _ => None,
         };
+        let faces = (o.kernel == Kernel::SoizeFaces).then(|| Faces {
+            regions: faces::training_regions(model),
+            directions: model.directions.clone(),
+            mean: model.mean.clone(),
+            modes: model.modes[..k].to_vec(),
+        });
         Ok(Generator {
             modes: k,
             kernel: o.kernel,
@@ -165,6 +189,7 @@ impl Generator {
             min_radius: o.min_radius_fraction * mean_radius,
             max_attempts: o.max_attempts,
             plom,
+            faces,
         })
     }
 
@@ -239,12 +264,67 @@ impl Generator {
         ))
     }
 
+    /// The grain of whitened coefficients `eta` drawn from training grain `parent`'s kernel,
+    /// its parent's planar regions made planar and projected onto the k modes, or None if a
+    /// radius is too small.
+    fn faceted(
+        &self,
+        f: &Faces,
+        parent: usize,
+        eta: &[f64],
+        attempt: usize,
+    ) -> Option<GeneratedGrain> {
+        let mut r = self.base.clone();
+        for (e, w) in eta.iter().zip(&self.map) {
+            for (x, m) in r.iter_mut().zip(w) {
+                *x += e * m;
+            }
+        }
+        faces::flatten(&f.directions, &mut r, &f.regions[parent]);
+        let coefficients: Vec<f64> = f
+            .modes
+            .iter()
+            .map(|m| {
+                m.iter()
+                    .zip(&r)
+                    .zip(&f.mean)
+                    .map(|((v, x), rb)| v * (x - rb))
+                    .sum()
+            })
+            .collect();
+        let mut radii = f.mean.clone();
+        for (c, m) in coefficients.iter().zip(&f.modes) {
+            for (x, v) in radii.iter_mut().zip(m) {
+                *x += c * v;
+            }
+        }
+        radii
+            .iter()
+            .all(|&x| x > self.min_radius && x > 0.0)
+            .then_some(GeneratedGrain {
+                radii,
+                coefficients,
+                attempts: attempt,
+            })
+    }
+
     /// Grain `index` of population `seed` (at most `max_attempts` draws).
     pub fn draw(&self, seed: u64, index: u64) -> Result<GeneratedGrain> {
         if let Some(p) = &self.plom {
             return self.plom_grain(p, seed, index, None);
         }
         let mut rng = stream(seed, index);
+        if let Some(f) = &self.faces {
+            for attempt in 1..=self.max_attempts {
+                let (parent, eta) =
+                    kde::sample_with_parent(&self.eta, self.kernel, &self.widths, &mut rng);
+                let parent = parent.expect("a kernel draw has a parent");
+                if let Some(g) = self.faceted(f, parent, &eta, attempt) {
+                    return Ok(g);
+                }
+            }
+            return Err(self.no_draw(index));
+        }
         for attempt in 1..=self.max_attempts {
             let eta = kde::sample(&self.eta, self.kernel, &self.widths, &mut rng);
             if let Some(g) = self.accept(&eta, attempt) {

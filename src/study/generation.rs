@@ -4,7 +4,8 @@
 //! compared by two-sample Kolmogorov–Smirnov tests with those of the scanned grains
 //! reconstructed with the same k modes (so truncation is not what is tested) and with the
 //! scanned grains themselves (all modes), with the ratios of the means and standard
-//! deviations (generated / scanned at k). Generators: Soize's KDE, the Gaussian baseline and
+//! deviations (generated / scanned at k). Generators: Soize's KDE, the face-preserving KDE
+//! ([`crate::generate::faces`]), the Gaussian baseline and
 //! PLoM ([`crate::generate::plom`], which needs k < N − 1). Every grain, scanned or generated, is described as
 //! the same kind of mesh: its radii over the directions' spherical triangulation.
 
@@ -24,17 +25,20 @@ pub fn descriptor_row(d: &Descriptors) -> [f64; 12] {
     d.scalars().map(|x| x.unwrap_or(0.0))
 }
 
-/// A generator of the study: Soize's KDE, the Gaussian baseline or PLoM.
+/// A generator of the study: Soize's KDE, the face-preserving KDE, the Gaussian baseline or
+/// PLoM.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize),
-    serde(rename_all = "lowercase")
+    serde(rename_all = "kebab-case")
 )]
 pub enum Method {
     Kde,
     Gaussian,
     Plom,
+    /// Soize's KDE with the parent's faces kept planar ([`crate::generate::faces`]).
+    KdeFaces,
 }
 
 impl Method {
@@ -43,6 +47,7 @@ impl Method {
             Method::Kde => "kde",
             Method::Gaussian => "gaussian",
             Method::Plom => "plom",
+            Method::KdeFaces => "kde-faces",
         }
     }
 }
@@ -243,8 +248,9 @@ pub fn study_population(
                         Method::Kde => Kernel::Soize,
                         Method::Gaussian => Kernel::Gaussian,
                         Method::Plom => Kernel::Plom,
+                        Method::KdeFaces => Kernel::SoizeFaces,
                     },
-                    bandwidth: Bandwidth::Fixed(1.0),
+                    bandwidth: Bandwidth::KernelDefault,
                     plom: o.plom,
                     ..Default::default()
                 },

@@ -362,17 +362,23 @@ class PodModel:
 class Sampler:
     """New grains from a kernel density estimate of the first `modes` POD coefficients
     (kernel 'soize' or 'kde' keeps the data's covariance; 'gaussian' is the baseline; 'plom'
-    restricts Soize's kernel to the data's manifold, Soize & Ghanem 2016)."""
+    restricts Soize's kernel to the data's manifold, Soize & Ghanem 2016; 'kde-faces' makes
+    each draw's parent's planar regions planar again, keeping crushed rock's flat faces).
+    `bandwidth` multiplies Silverman's width ('loo': leave-one-out choice; None: 1, or 1.7
+    for 'kde-faces')."""
 
-    def __init__(self, model, seed, modes=100, kernel="soize", bandwidth=1.0, min_radius_fraction=0.0):
+    def __init__(self, model, seed, modes=100, kernel="soize", bandwidth=None, min_radius_fraction=0.0):
         o = ffi.new("gk_sampler_options *")
         _check(lib.gk_sampler_options_default(o))
         o.modes = min(modes, model.info()["modes"])
         kernels = {"soize": "GK_KERNEL_SOIZE", "kde": "GK_KERNEL_SOIZE",
-                   "gaussian": "GK_KERNEL_GAUSSIAN", "plom": "GK_KERNEL_PLOM"}
+                   "gaussian": "GK_KERNEL_GAUSSIAN", "plom": "GK_KERNEL_PLOM",
+                   "kde-faces": "GK_KERNEL_SOIZE_FACES"}
         if kernel not in kernels:
             raise ValueError(f"kernel must be one of {sorted(kernels)} (got {kernel!r})")
         o.kernel = CONSTANTS[kernels[kernel]]
+        if bandwidth is None:
+            bandwidth = 1.7 if kernel == "kde-faces" else 1.0
         o.bandwidth = 0.0 if bandwidth == "loo" else float(bandwidth)
         o.min_radius_fraction = min_radius_fraction
         out = ffi.new("gk_sampler **")

@@ -167,6 +167,12 @@ def test_sampler_is_deterministic_and_centred_on_the_data():
     assert p.shape == (50, 150) and (p > 0).all()
     assert np.array_equal(plom.draw(6, first=37), p[37:43])
     assert p.mean(0) == pytest.approx(radii.mean(0), rel=0.05)
+    # The face-preserving kernel: its own default width, the same grains in any range.
+    faces = gk.Sampler(model, seed=11, modes=10, kernel="kde-faces")
+    f = faces.draw(30)
+    assert f.shape == (30, 150) and (f > 0).all()
+    assert np.array_equal(faces.draw(4, first=20), f[20:24])
+    assert f.mean(0) == pytest.approx(radii.mean(0), rel=0.05)
     with pytest.raises(ValueError):
         gk.Sampler(model, seed=11, modes=10, kernel="nope")
 

@@ -31,7 +31,7 @@ pub enum StudyCommand {
     /// Seed 000's Table 2 extended to generation: KS D and p of the twelve descriptors of
     /// generated grains against the scanned grains at k modes and at all modes, with the
     /// ratios of means and standard deviations, for each k, population size, seed and
-    /// generator (KDE, Gaussian, PLoM), on built-in crushed-rock grains and the 16 NIST
+    /// generator (KDE, KDE with faces kept planar, Gaussian, PLoM), on built-in crushed-rock grains and the 16 NIST
     /// particles.
     Generation(StudyGenerationArgs),
 }
@@ -431,6 +431,10 @@ pub enum KernelArg {
     Gaussian,
     /// Soize's kernel restricted to the data's manifold (PLoM, Soize & Ghanem 2016).
     Plom,
+    /// Soize's kernel with each draw's parent's planar regions made planar again, projected
+    /// back onto the k modes: keeps the flat faces of crushed rock (default bandwidth 1.7).
+    #[value(name = "kde-faces")]
+    KdeFaces,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -621,8 +625,9 @@ pub struct GenerateArgs {
     /// The generator (`--kernel` is an alias; `soize` of `kde`).
     #[arg(long, alias = "kernel", value_enum, default_value = "kde")]
     pub method: KernelArg,
-    /// Multiplier of Silverman's width, or `loo` for the leave-one-out likelihood choice.
-    #[arg(long, default_value = "1")]
+    /// Multiplier of Silverman's width, `loo` for the leave-one-out likelihood choice, or
+    /// `auto`: 1 (the paper's), 1.7 for kde-faces.
+    #[arg(long, default_value = "auto")]
     pub bandwidth: String,
     /// Reject grains with a radius at or below this fraction of the mean radius.
     #[arg(long, default_value_t = 0.0)]
@@ -748,6 +753,9 @@ pub struct StudyGenerationArgs {
     /// PLoM's diffusion-maps vectors (default k + 1).
     #[arg(long)]
     pub plom_basis: Option<usize>,
+    /// Generators compared.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = vec![KernelArg::Soize, KernelArg::KdeFaces, KernelArg::Gaussian, KernelArg::Plom])]
+    pub methods: Vec<KernelArg>,
     /// Skip the NIST particles.
     #[arg(long)]
     pub no_nist: bool,

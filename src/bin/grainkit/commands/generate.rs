@@ -37,8 +37,10 @@ pub fn generate_command(a: GenerateArgs) -> Result<(), GkError> {
                 KernelArg::Soize => grainkit::generate::kde::Kernel::Soize,
                 KernelArg::Gaussian => grainkit::generate::kde::Kernel::Gaussian,
                 KernelArg::Plom => grainkit::generate::kde::Kernel::Plom,
+                KernelArg::KdeFaces => grainkit::generate::kde::Kernel::SoizeFaces,
             },
             bandwidth: match bandwidth.as_str() {
+                "auto" => grainkit::generate::Bandwidth::KernelDefault,
                 "loo" => grainkit::generate::Bandwidth::LeaveOneOut,
                 b => grainkit::generate::Bandwidth::Fixed(b.parse().map_err(|_| {
                     GkError::InvalidArgument(format!(

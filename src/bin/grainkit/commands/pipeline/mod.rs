@@ -156,12 +156,13 @@ pub fn run(a: Args) -> Result<(), GkError> {
     st.end();
 
     // 3. Generation.
-    st.begin("generation (covariance-preserving kernel density estimate)");
+    st.begin("generation (covariance-preserving kernel density estimate, faces kept planar)");
     let gen_dir = mkdir(&out.join("generated"))?;
     let g = Generator::new(
         &model,
         &GenerateOptions {
             modes: k,
+            kernel: grainkit::generate::kde::Kernel::SoizeFaces,
             ..Default::default()
         },
     )?;
@@ -193,8 +194,8 @@ pub fn run(a: Args) -> Result<(), GkError> {
     let ks_all = ks_table(&rows_s, &rows_g)?;
     st.end();
 
-    // 4b. The three generators side by side (issue 20's study on this model and k).
-    st.begin("generators compared (KDE, Gaussian, PLoM)");
+    // 4b. The four generators side by side (issue 20's study on this model and k).
+    st.begin("generators compared (KDE, KDE with faces, Gaussian, PLoM)");
     let generators = generators_compared(&model, &q.triangles, k, n, a.seed)?;
     st.end();
 

@@ -40,7 +40,7 @@ pub(super) struct ReportData<'a> {
     /// vs all modes (truncation included).
     pub(super) ks: &'a [KsRow],
     pub(super) ks_all: &'a [KsRow],
-    /// The study's three generators on this model and k.
+    /// The study's four generators on this model and k.
     pub(super) generators: &'a [Summary],
     pub(super) chains: &'a [Chain],
     pub(super) samples: &'a [Sample],
@@ -250,7 +250,9 @@ pub(super) fn generation_section(d: &ReportData, bins: usize) -> Result<Section,
         title: "Generation and descriptors".into(),
         paragraphs: vec![format!(
             "{n} new grains drawn from the kernel density estimate of the first {k} POD \
-             coefficients (Soize's kernel, which keeps the data's covariance; ε({k}) = {:.3}), \
+             coefficients (Soize's kernel, which keeps the data's covariance, at 1.7 times \
+             Silverman's width; each draw's parent's planar regions made planar again and the \
+             grain projected back onto the {k} modes, so flat faces survive; ε({k}) = {:.3}), \
              compared with the scanned grains reconstructed with {k} modes (the population the \
              estimate models) and with all modes (truncation included), all as star-shaped \
              meshes over the same directions. Two-sample Kolmogorov–Smirnov statistics \

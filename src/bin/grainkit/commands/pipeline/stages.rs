@@ -204,8 +204,8 @@ pub(super) fn dem_options(
     }
 }
 
-/// Issue 20's study on the pipeline's model: `n` grains from each generator (KDE, Gaussian,
-/// PLoM) at k modes, compared with the scanned grains at k modes.
+/// Issue 20's study on the pipeline's model: `n` grains from each generator (KDE, KDE with
+/// faces, Gaussian, PLoM) at k modes, compared with the scanned grains at k modes.
 pub(super) fn generators_compared(
     model: &PodModel,
     triangles: &[[u32; 3]],
@@ -216,7 +216,12 @@ pub(super) fn generators_compared(
     use grainkit::study::generation::{study_model, summarize, Method, StudyOptions};
     let o = StudyOptions {
         modes: vec![k],
-        methods: vec![Method::Kde, Method::Gaussian, Method::Plom],
+        methods: vec![
+            Method::Kde,
+            Method::KdeFaces,
+            Method::Gaussian,
+            Method::Plom,
+        ],
         generated: n.max(2),
         directions: model.dimension(),
         plom: Default::default(),
@@ -263,7 +268,7 @@ pub(super) fn generators_table(g: &[Summary], k: usize, n: usize) -> Table {
     header.extend(g.iter().map(|s| s.method.name().to_string()));
     Table {
         caption: format!(
-            "The three generators on this model ({n} grains each, k = {k}, one seed;              `grainkit study generation` runs the full study): two-sample KS p of each              descriptor against the scanned grains at {k} modes, the spreads of convexity and              of the large-face count (generated / scanned), and the share of generated              grains nearer a scanned grain (POD coefficients) than half the scanned grains'              median nearest-neighbour distance"
+            "The four generators on this model ({n} grains each, k = {k}, one seed;              `grainkit study generation` runs the full study): two-sample KS p of each              descriptor against the scanned grains at {k} modes, the spreads of convexity and              of the large-face count (generated / scanned), and the share of generated              grains nearer a scanned grain (POD coefficients) than half the scanned grains'              median nearest-neighbour distance"
         ),
         header,
         rows,

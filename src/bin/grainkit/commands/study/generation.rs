@@ -16,16 +16,18 @@ pub struct GenerationArgs {
     pub generated: usize,
     pub directions: usize,
     pub plom_basis: Option<usize>,
+    pub methods: Vec<grainkit::study::generation::Method>,
     pub nist: bool,
     pub json: bool,
 }
 
 /// `grainkit study generation`: every cell, then the medians over seeds.
 pub fn generation(a: GenerationArgs) -> Result<(), GkError> {
-    use grainkit::study::generation::{study_builtin, study_meshes, Cell, Method, StudyOptions};
+    use grainkit::study::generation::{study_builtin, study_meshes, Cell, StudyOptions};
     if a.sizes.iter().any(|&n| n < 3)
         || a.seeds.is_empty()
         || a.modes.is_empty()
+        || a.methods.is_empty()
         || (a.sizes.is_empty() && !a.nist)
     {
         return Err(GkError::InvalidArgument(
@@ -34,7 +36,7 @@ pub fn generation(a: GenerationArgs) -> Result<(), GkError> {
     }
     let mut o = StudyOptions {
         modes: a.modes.clone(),
-        methods: vec![Method::Kde, Method::Gaussian, Method::Plom],
+        methods: a.methods.clone(),
         generated: a.generated,
         directions: a.directions,
         plom: grainkit::generate::plom::PlomOptions {

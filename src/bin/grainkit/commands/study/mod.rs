@@ -50,10 +50,12 @@ pub fn generation_command(a: StudyGenerationArgs) -> Result<(), GkError> {
         generated,
         directions,
         plom_basis,
+        methods,
         no_nist,
         nist_only,
         json,
     } = a;
+    use grainkit::study::generation::Method;
     generation(GenerationArgs {
         sizes: if nist_only { Vec::new() } else { sizes },
         modes,
@@ -61,6 +63,15 @@ pub fn generation_command(a: StudyGenerationArgs) -> Result<(), GkError> {
         generated,
         directions,
         plom_basis,
+        methods: methods
+            .into_iter()
+            .map(|m| match m {
+                KernelArg::Soize => Method::Kde,
+                KernelArg::KdeFaces => Method::KdeFaces,
+                KernelArg::Gaussian => Method::Gaussian,
+                KernelArg::Plom => Method::Plom,
+            })
+            .collect(),
         nist: !no_nist,
         json,
     })?;

@@ -1,0 +1,169 @@
+//! Face-preserving kernel density sampling (grainkit's addition to seed 000 §3). Soize's
+//! kernel draws a grain as a shrunk training grain j plus Gaussian noise in all k whitened
+//! directions; on crushed rock that noise bends the flat faces, so the generated grains have
+//! fewer large faces and a smaller ζ_LF than the scanned ones, and no bandwidth fixes it (a
+//! narrow kernel copies the training grains, a wide one blurs more). Here the draw is made
+//! the same way, and then the planar regions of its parent j are made planar again:
+//! 1. each training grain's faces are found as the descriptors find them
+//!    ([`crate::descriptors::faces`]: DBSCAN on k-NN normals of its surface points over the
+//!    d directions), and every cluster of at least [`MIN_REGION`] directions is a region;
+//! 2. over each region of the parent, the drawn grain's surface points are replaced by the
+//!    plane that fits them best (least squares; each ray meets the plane), except where that
+//!    would move a point by more than a fifth of its radius;
+//! 3. the grain is projected back onto the k modes, so a generated grain is represented
+//!    exactly as the scanned grains at k modes are (truncation is not what is compared).
+//!
+//! The plane is fitted to the drawn points, so the face keeps the draw's position and tilt
+//! (the grain stays as new as the draw); only the noise across the face is removed. Measured
+//! on issue 20's case (200 built-in crushed grains, k = 50, 400 generated, five seeds; README,
+//! `tests/study_generation.rs`): every descriptor's median KS p above 0.05 against the scanned
+//! grains at k modes (the smallest 0.08, S/L), convexity and large-face spreads ×1.08 and
+//! ×0.86, and with the multiplier [`Kernel::default_multiplier`] = 1.7 no generated grain
+//! within half the scanned grains' median nearest-neighbour distance of a scanned grain.
+
+use crate::descriptors::faces::{detect_faces, FaceOptions};
+use crate::descriptors::local::local_features;
+use crate::kernel::vector::dot;
+use crate::mesh::Point3;
+use crate::pod::PodModel;
+use rayon::prelude::*;
+
+#[allow(unused_imports)] // for the doc link
+use super::kde::Kernel;
+
+/// The smallest cluster of directions that is kept planar.
+pub const MIN_REGION: usize = 10;
+
+/// Neighbours of the local features (as [`crate::descriptors::DescribeOptions`]'s default).
+const NEIGHBOURS: usize = 9;
+
+/// A point keeps its radius when the fitted plane is farther than this fraction of it.
+const MAX_MOVE: f64 = 0.2;
+
+/// The planar regions (direction indices) of the star surface `radii` over `directions`.
+pub fn planar_regions(directions: &[Point3], radii: &[f64]) -> Vec<Vec<u32>> {
+    let points: Vec<Point3> = directions
+        .iter()
+        .zip(radii)
+        .map(|(u, &r)| u.map(|x| x * r))
+        .collect();
+    let features = local_features(&points, NEIGHBOURS, [0.0; 3]);
+    let faces = detect_faces(&features, &FaceOptions::default());
+    let mut regions = vec![Vec::new(); faces.clusters];
+    for (i, &l) in faces.labels.iter().enumerate() {
+        if l >= 0 {
+            regions[l as usize].push(i as u32);
+        }
+    }
+    regions.retain(|r| r.len() >= MIN_REGION);
+    regions
+}
+
+/// The planar regions of every training grain of `model` (its own radii, all modes).
+pub fn training_regions(model: &PodModel) -> Vec<Vec<Vec<u32>>> {
+    let all = model.singular_values.len();
+    (0..model.grains())
+        .into_par_iter()
+        .map(|i| planar_regions(&model.directions, &model.reconstruct_grain(i, all)))
+        .collect()
+}
+
+/// Replaces the surface points of `radii` over each region by their least-squares plane,
+/// along the rays (a point whose ray meets the plane more than a fifth of its radius away, or
+/// not at all, keeps its radius).
+pub fn flatten(directions: &[Point3], radii: &mut [f64], regions: &[Vec<u32>]) {
+    for region in regions {
+        let points: Vec<Point3> = region
+            .iter()
+            .map(|&l| directions[l as usize].map(|x| x * radii[l as usize]))
+            .collect();
+        let Some((normal, offset)) = plane_fit(&points) else {
+            continue;
+        };
+        for &l in region {
+            let l = l as usize;
+            let c = dot(normal, directions[l]);
+            if c.abs() < 1e-3 {
+                continue;
+            }
+            let t = offset / c;
+            if t > 0.0 && (t / radii[l] - 1.0).abs() < MAX_MOVE {
+                radii[l] = t;
+            }
+        }
+    }
+}
+
+/// The least-squares plane n·x = h of `points` (n the covariance's smallest eigenvector),
+/// None for fewer than three points.
+fn plane_fit(points: &[Point3]) -> Option<(Point3, f64)> {
+    if points.len() < 3 {
+        return None;
+    }
+    let m = points.len() as f64;
+    let c = [0, 1, 2].map(|k| points.iter().map(|p| p[k]).sum::<f64>() / m);
+    let mut cov = nalgebra::Matrix3::<f64>::zeros();
+    for p in points {
+        let d = nalgebra::Vector3::new(p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+        cov += d * d.transpose();
+    }
+    let e = nalgebra::SymmetricEigen::new(cov);
+    let i = e.eigenvalues.imin();
+    let n = [0, 1, 2].map(|k| e.eigenvectors[(k, i)]);
+    Some((n, dot(n, c)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_noisy_plane_is_made_flat_and_keeps_its_place() {
+        // Directions in a cap about +z; a plane z = 2 seen along them, with noise.
+        let dirs: Vec<Point3> = (0..200)
+            .map(|i| {
+                let (a, r) = (i as f64 * 2.399963, 0.3 * ((i as f64 + 0.5) / 200.0).sqrt());
+                crate::kernel::vector::normalize([r * a.cos(), r * a.sin(), 1.0])
+            })
+            .collect();
+        let mut s = 5u64;
+        let mut radii: Vec<f64> = dirs
+            .iter()
+            .map(|u| 2.0 / u[2] * (1.0 + 0.02 * (crate::random::lcg(&mut s) - 0.5)))
+            .collect();
+        let all: Vec<u32> = (0..200).collect();
+        flatten(&dirs, &mut radii, &[all]);
+        for (u, r) in dirs.iter().zip(&radii) {
+            assert!((r * u[2] - 2.0).abs() < 0.01, "{}", r * u[2]);
+        }
+        // Spread of the heights after: a plane (to rounding), tilted at most by the noise.
+        let z: Vec<f64> = dirs.iter().zip(&radii).map(|(u, r)| r * u[2]).collect();
+        let (lo, hi) = z
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        assert!(hi - lo < 0.02, "{lo} {hi}");
+    }
+
+    #[test]
+    fn far_points_and_tiny_regions_are_left_alone() {
+        let dirs: Vec<Point3> = vec![
+            [0.0, 0.0, 1.0],
+            [0.1, 0.0, 1.0],
+            [0.0, 0.1, 1.0],
+            [0.1, 0.1, 1.0],
+        ]
+        .into_iter()
+        .map(crate::kernel::vector::normalize)
+        .collect();
+        let mut r = vec![1.0, 1.1, 0.9, 3.0];
+        let before = r.clone();
+        // Two points make no plane.
+        flatten(&dirs, &mut r, &[vec![0, 1]]);
+        assert_eq!(r, before);
+        // A plane fitted to three points through them moves none of them.
+        flatten(&dirs, &mut r, &[vec![0, 1, 2]]);
+        for (a, b) in r.iter().zip(&before) {
+            assert!((a - b).abs() < 1e-12);
+        }
+    }
+}
