@@ -1372,3 +1372,35 @@ fn study_generation_reports_every_descriptor_per_cell_and_median() {
     let bad = grainkit(&["study", "generation", "--sizes", "2", "--json"]);
     assert!(!bad.status.success());
 }
+
+/// `dem compress` prepares each input mesh once (a population cycled to reach --count) on
+/// every thread: one thread and two give the same time series.
+#[test]
+fn dem_compress_is_the_same_on_one_thread_and_two() {
+    let dir = tempfile::tempdir().unwrap();
+    let pop = synth(dir.path(), 3, 5, 100, 8);
+    let run = |threads: &str| {
+        let out = dir.path().join(format!("run{threads}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_grainkit"))
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "dem",
+                "compress",
+                pop.to_str().unwrap(),
+                "--count",
+                "7",
+                "--faces",
+                "40",
+                "--max-time",
+                "0.004",
+                "--out",
+                out.to_str().unwrap(),
+                "--json",
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out.join("timeseries.csv")).unwrap()
+    };
+    assert_eq!(run("1"), run("2"));
+}

@@ -24,7 +24,8 @@ pub struct Grains {
 }
 
 /// The first `count` meshes of the directory (cycled when there are fewer), hulled,
-/// decimated to `faces` and convexified, in metres.
+/// decimated to `faces` and convexified, in metres. Each file is prepared once, in parallel,
+/// and copied where the cycle repeats it.
 pub fn load(g: &Grains, files: &[PathBuf]) -> Result<Vec<Polyhedron>, GkError> {
     if files.is_empty() {
         return Err(GkError::InvalidArgument(format!(
@@ -37,21 +38,24 @@ pub fn load(g: &Grains, files: &[PathBuf]) -> Result<Vec<Polyhedron>, GkError> {
             "--count must be ≥ 1 and --unit > 0".into(),
         ));
     }
-    let bar = progress(g.count, "grains");
+    let used = &files[..files.len().min(g.count)];
+    let bar = progress(used.len(), "grains");
     bar.set_message("preparing");
-    let out = (0..g.count)
-        .into_par_iter()
-        .map(|i| -> Result<Polyhedron, GkError> {
-            let path = &files[i % files.len()];
+    let prepared = used
+        .par_iter()
+        .map(|path| -> Result<Polyhedron, GkError> {
             let m = read_mesh(path)?;
             let b = dem_body(&prepare_grain(&m, g.faces)?, g.unit, g.density)
                 .map_err(|e| GkError::InvalidMesh(format!("{}: {e}", path.display())));
             bar.inc(1);
             b
         })
-        .collect();
+        .collect::<Result<Vec<_>, _>>();
     bar.finish_and_clear();
-    out
+    let prepared = prepared?;
+    Ok((0..g.count)
+        .map(|i| prepared[i % prepared.len()].clone())
+        .collect())
 }
 
 pub struct CompressArgs {
