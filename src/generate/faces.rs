@@ -17,9 +17,12 @@
 //! (the grain stays as new as the draw); only the noise across the face is removed. Measured
 //! on issue 20's case (200 built-in crushed grains, k = 50, 400 generated, five seeds; README,
 //! `tests/study_generation.rs`): every descriptor's median KS p above 0.05 against the scanned
-//! grains at k modes (the smallest 0.08, S/L), convexity and large-face spreads ×1.08 and
-//! ×0.86, and with the multiplier [`Kernel::default_multiplier`] = 1.7 no generated grain
-//! within half the scanned grains' median nearest-neighbour distance of a scanned grain.
+//! grains at k modes (the smallest 0.057, convexity), convexity and large-face spreads ×1.12
+//! and ×0.91, and with the multiplier
+//! [`Kernel::default_multiplier`](super::kde::Kernel::default_multiplier) = 1.7 no generated
+//! grain within half the scanned grains' median nearest-neighbour distance of a scanned grain.
+//! With 1000 training grains the KS test sees what the flattening costs: S/I and S/L about
+//! 2 % low (README, the generation study).
 
 use crate::descriptors::faces::{detect_faces, FaceOptions};
 use crate::descriptors::local::local_features;
@@ -27,9 +30,6 @@ use crate::kernel::vector::dot;
 use crate::mesh::Point3;
 use crate::pod::PodModel;
 use rayon::prelude::*;
-
-#[allow(unused_imports)] // for the doc link
-use super::kde::Kernel;
 
 /// The smallest cluster of directions that is kept planar.
 pub const MIN_REGION: usize = 10;
@@ -117,35 +117,75 @@ fn plane_fit(points: &[Point3]) -> Option<(Point3, f64)> {
 mod tests {
     use super::*;
 
+    /// `n` directions in a cap about +z (a Fibonacci spiral out to tan θ = `width`).
+    fn cap(n: usize, width: f64) -> Vec<Point3> {
+        (0..n)
+            .map(|i| {
+                let (a, r) = (
+                    i as f64 * 2.399963,
+                    width * ((i as f64 + 0.5) / n as f64).sqrt(),
+                );
+                crate::kernel::vector::normalize([r * a.cos(), r * a.sin(), 1.0])
+            })
+            .collect()
+    }
+
     #[test]
     fn a_noisy_plane_is_made_flat_and_keeps_its_place() {
         // Directions in a cap about +z; a plane z = 2 seen along them, with noise.
-        let dirs: Vec<Point3> = (0..200)
-            .map(|i| {
-                let (a, r) = (i as f64 * 2.399963, 0.3 * ((i as f64 + 0.5) / 200.0).sqrt());
-                crate::kernel::vector::normalize([r * a.cos(), r * a.sin(), 1.0])
-            })
-            .collect();
+        let dirs = cap(200, 0.3);
         let mut s = 5u64;
         let mut radii: Vec<f64> = dirs
             .iter()
             .map(|u| 2.0 / u[2] * (1.0 + 0.02 * (crate::random::lcg(&mut s) - 0.5)))
             .collect();
         let all: Vec<u32> = (0..200).collect();
+        let noisy_spread = spread(&dirs, &radii);
         flatten(&dirs, &mut radii, &[all]);
-        for (u, r) in dirs.iter().zip(&radii) {
-            assert!((r * u[2] - 2.0).abs() < 0.01, "{}", r * u[2]);
-        }
-        // Spread of the heights after: a plane (to rounding), tilted at most by the noise.
-        let z: Vec<f64> = dirs.iter().zip(&radii).map(|(u, r)| r * u[2]).collect();
-        let (lo, hi) = z
+        // Every point on one plane (to rounding), near z = 2 (tilted at most by the noise).
+        let points: Vec<Point3> = dirs
             .iter()
-            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-        assert!(hi - lo < 0.02, "{lo} {hi}");
+            .zip(&radii)
+            .map(|(u, &r)| u.map(|x| x * r))
+            .collect();
+        let (n, h) = plane_fit(&points).unwrap();
+        for p in &points {
+            assert!((dot(n, *p) - h).abs() < 1e-12, "{}", dot(n, *p) - h);
+            assert!((p[2] - 2.0).abs() < 0.01, "{}", p[2]);
+        }
+        assert!(
+            noisy_spread > 0.01 && n[2].abs() > 0.999,
+            "{noisy_spread} {n:?}"
+        );
+    }
+
+    /// Max − min of the heights z of the surface points.
+    fn spread(dirs: &[Point3], radii: &[f64]) -> f64 {
+        let z = dirs.iter().zip(radii).map(|(u, r)| r * u[2]);
+        z.clone().fold(f64::MIN, f64::max) - z.fold(f64::MAX, f64::min)
     }
 
     #[test]
-    fn far_points_and_tiny_regions_are_left_alone() {
+    fn a_point_far_off_the_plane_keeps_its_radius() {
+        // 60 points on the plane z = 1 and one 50 % beyond it along its ray.
+        let dirs = cap(61, 0.4);
+        let mut radii: Vec<f64> = dirs.iter().map(|u| 1.0 / u[2]).collect();
+        radii[30] *= 1.5;
+        let far = radii[30];
+        flatten(&dirs, &mut radii, &[(0..61).collect()]);
+        assert_eq!(radii[30], far);
+        // The others are moved onto one plane (tilted a little by the outlier's pull).
+        let others: Vec<Point3> = (0..61)
+            .filter(|&i| i != 30)
+            .map(|i| dirs[i].map(|x| x * radii[i]))
+            .collect();
+        let (n, h) = plane_fit(&others).unwrap();
+        assert!(others.iter().all(|p| (dot(n, *p) - h).abs() < 1e-12));
+        assert!(others.iter().all(|p| (p[2] - 1.0).abs() < 0.05));
+    }
+
+    #[test]
+    fn tiny_regions_and_exact_planes_are_left_alone() {
         let dirs: Vec<Point3> = vec![
             [0.0, 0.0, 1.0],
             [0.1, 0.0, 1.0],

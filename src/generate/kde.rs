@@ -36,8 +36,9 @@ pub enum Kernel {
 
 impl Kernel {
     /// The bandwidth multiplier used when none is given: 1 (the paper's) for Soize's kernel,
-    /// the Gaussian and PLoM; 1.7 for [`Kernel::SoizeFaces`], the smallest of the generation
-    /// study's grid (1.0, 1.3, 1.5, 1.7) at which no grain of issue 20's case is a copy.
+    /// the Gaussian and PLoM; 1.7 for [`Kernel::SoizeFaces`], the smallest of the multipliers
+    /// tried (1.0, 1.3, 1.5, 1.7) at which no grain of issue 20's case (200 crushed grains,
+    /// k = 50, 400 generated, five seeds) was a copy.
     pub fn default_multiplier(self) -> f64 {
         match self {
             Kernel::SoizeFaces => 1.7,

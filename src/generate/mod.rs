@@ -99,13 +99,11 @@ pub struct Generator {
     faces: Option<Faces>,
 }
 
-/// The training grains' planar regions and the k modes to project onto.
+/// The training grains' planar regions and the k-mode model to project onto.
 #[derive(Clone, Debug)]
 struct Faces {
     regions: Vec<Vec<Vec<u32>>>,
-    directions: Vec<crate::mesh::Point3>,
-    mean: Vec<f64>,
-    modes: Vec<Vec<f64>>,
+    model: PodModel,
 }
 
 impl Generator {
@@ -173,9 +171,7 @@ impl Generator {
         };
         let faces = (o.kernel == Kernel::SoizeFaces).then(|| Faces {
             regions: faces::training_regions(model),
-            directions: model.directions.clone(),
-            mean: model.mean.clone(),
-            modes: model.modes[..k].to_vec(),
+            model: model.truncated(k),
         });
         Ok(Generator {
             modes: k,
@@ -218,15 +214,24 @@ impl Generator {
 
     /// The radii of whitened coefficients `eta`, or None if a radius is too small.
     fn radii(&self, eta: &[f64]) -> Option<Vec<f64>> {
+        let r = self.unchecked_radii(eta);
+        self.admissible(&r).then_some(r)
+    }
+
+    /// r = r̄ + Σ_l c_l S_l for whitened coefficients `eta`.
+    fn unchecked_radii(&self, eta: &[f64]) -> Vec<f64> {
         let mut r = self.base.clone();
         for (e, w) in eta.iter().zip(&self.map) {
             for (x, m) in r.iter_mut().zip(w) {
                 *x += e * m;
             }
         }
-        r.iter()
-            .all(|&x| x > self.min_radius && x > 0.0)
-            .then_some(r)
+        r
+    }
+
+    /// Every radius positive and above the floor.
+    fn admissible(&self, r: &[f64]) -> bool {
+        r.iter().all(|&x| x > self.min_radius && x > 0.0)
     }
 
     /// PLoM: grain `index` is column index mod N of chain index / N; a rejected grain takes
@@ -274,38 +279,15 @@ impl Generator {
         eta: &[f64],
         attempt: usize,
     ) -> Option<GeneratedGrain> {
-        let mut r = self.base.clone();
-        for (e, w) in eta.iter().zip(&self.map) {
-            for (x, m) in r.iter_mut().zip(w) {
-                *x += e * m;
-            }
-        }
-        faces::flatten(&f.directions, &mut r, &f.regions[parent]);
-        let coefficients: Vec<f64> = f
-            .modes
-            .iter()
-            .map(|m| {
-                m.iter()
-                    .zip(&r)
-                    .zip(&f.mean)
-                    .map(|((v, x), rb)| v * (x - rb))
-                    .sum()
-            })
-            .collect();
-        let mut radii = f.mean.clone();
-        for (c, m) in coefficients.iter().zip(&f.modes) {
-            for (x, v) in radii.iter_mut().zip(m) {
-                *x += c * v;
-            }
-        }
-        radii
-            .iter()
-            .all(|&x| x > self.min_radius && x > 0.0)
-            .then_some(GeneratedGrain {
-                radii,
-                coefficients,
-                attempts: attempt,
-            })
+        let mut r = self.unchecked_radii(eta);
+        faces::flatten(&f.model.directions, &mut r, &f.regions[parent]);
+        let coefficients = f.model.project(&r).expect("d radii");
+        let radii = f.model.reconstruct(&coefficients, self.modes);
+        self.admissible(&radii).then_some(GeneratedGrain {
+            radii,
+            coefficients,
+            attempts: attempt,
+        })
     }
 
     /// Grain `index` of population `seed` (at most `max_attempts` draws).

@@ -22,7 +22,7 @@ use rayon::prelude::*;
 const CHUNK: usize = 8192;
 
 /// Mass properties of a closed mesh at unit density.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MassProperties {
     pub volume: f64,

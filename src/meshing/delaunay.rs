@@ -75,9 +75,6 @@ impl Tet {
     }
 }
 
-const INFINITE: VertexId = VertexId::INFINITE;
-const NONE: TetId = TetId::NONE;
-
 /// A Delaunay tetrahedralisation of a point set.
 #[derive(Clone, Debug)]
 pub struct Delaunay {
@@ -323,7 +320,10 @@ impl Delaunay {
     }
 
     fn add_tet(&mut self, v: [VertexId; 4], free: &mut Vec<TetId>) -> TetId {
-        let t = Tet { v, n: [NONE; 4] };
+        let t = Tet {
+            v,
+            n: [TetId::NONE; 4],
+        };
         if let Some(i) = free.pop() {
             self.tets[i.index()] = t;
             self.alive[i.index()] = true;
@@ -389,7 +389,7 @@ impl Delaunay {
         // opposite v[i].
         for i in 0..4 {
             let mut w = v;
-            w[i] = INFINITE;
+            w[i] = VertexId::INFINITE;
             let (a, b) = match i {
                 0 => (1, 2),
                 1 => (0, 2),
@@ -401,7 +401,7 @@ impl Delaunay {
             self.tet_mut(ti).n[i] = t0;
         }
         // Link the infinite tetrahedra to one another: each pair shares the face made of
-        // INFINITE and the two finite vertices they share.
+        // the infinite vertex and the two finite vertices they share.
         for a in (1..5).map(TetId) {
             for b in (1..5).map(TetId) {
                 if a == b {
@@ -409,7 +409,7 @@ impl Delaunay {
                 }
                 let (ta, tb) = (*self.tet(a), *self.tet(b));
                 for i in 0..4 {
-                    if ta.v[i] == INFINITE {
+                    if ta.v[i] == VertexId::INFINITE {
                         continue;
                     }
                     if !tb.v.contains(&ta.v[i]) {
@@ -546,14 +546,17 @@ impl Delaunay {
                     h = (h + 1) & mask;
                 }
             }
-            if created.iter().any(|(t, _)| self.tet(*t).n.contains(&NONE)) {
+            if created
+                .iter()
+                .any(|(t, _)| self.tet(*t).n.contains(&TetId::NONE))
+            {
                 return Err(GkError::Numerical(
                     "Delaunay: the conflict zone is not a ball (predicate inconsistency)".into(),
                 ));
             }
             hint = created
                 .iter()
-                .find(|(_, w)| !w.contains(&INFINITE))
+                .find(|(_, w)| !w.contains(&VertexId::INFINITE))
                 .map_or(created[0].0, |c| c.0);
         }
         Ok(())
@@ -565,7 +568,7 @@ impl Delaunay {
         if let Some(k) = self.tet(t).infinite_slot() {
             t = self.tet(t).n[k];
         }
-        let mut prev = NONE;
+        let mut prev = TetId::NONE;
         let mut steps = 0usize;
         'walk: loop {
             steps += 1;
@@ -606,7 +609,7 @@ impl Delaunay {
             }
             for k in 0..4 {
                 let u = t.n[k];
-                if u == NONE || !self.alive[u.index()] {
+                if u == TetId::NONE || !self.alive[u.index()] {
                     return bad(format!("tet {ti} has a dead or missing neighbour"));
                 }
                 let un = self.tet(u);
@@ -623,7 +626,7 @@ impl Delaunay {
                     return bad(format!("tets {ti} and {} do not share their facet", u.0));
                 }
                 let opposite = un.v[back];
-                if opposite == INFINITE {
+                if opposite == VertexId::INFINITE {
                     continue;
                 }
                 if t.is_infinite() {
@@ -631,7 +634,7 @@ impl Delaunay {
                     let ki = t.infinite_slot().expect("infinite");
                     if ki != k {
                         let mut q = t.v.map(|v| {
-                            if v == INFINITE {
+                            if v == VertexId::INFINITE {
                                 [0.0; 3]
                             } else {
                                 self.point(v)
@@ -665,7 +668,7 @@ impl Delaunay {
                 }
             }
             for &v in &t.v {
-                if v != INFINITE {
+                if v != VertexId::INFINITE {
                     used[v.index()] = true;
                 }
             }
@@ -684,7 +687,7 @@ impl Delaunay {
                 .find(|v| !t.v.contains(v))
                 .expect("apex");
             let mut q = t.v.map(|v| {
-                if v == INFINITE {
+                if v == VertexId::INFINITE {
                     [0.0; 3]
                 } else {
                     self.point(v)

@@ -146,6 +146,19 @@ impl PodModel {
         r
     }
 
+    /// The model with its first `k` modes only (project and reconstruct in that space).
+    pub fn truncated(&self, k: usize) -> PodModel {
+        let k = k.min(self.modes.len());
+        PodModel {
+            directions: self.directions.clone(),
+            weights: self.weights.clone(),
+            mean: self.mean.clone(),
+            singular_values: self.singular_values[..k].to_vec(),
+            modes: self.modes[..k].to_vec(),
+            coefficients: self.coefficients.iter().map(|c| c[..k].to_vec()).collect(),
+        }
+    }
+
     /// Training grain `i` reconstructed with `k` modes.
     pub fn reconstruct_grain(&self, i: usize, k: usize) -> Vec<f64> {
         self.reconstruct(&self.coefficients[i], k)

@@ -236,40 +236,64 @@ pub fn study_population(
         }
         let rec: Vec<Vec<f64>> = (0..n).map(|i| model.reconstruct_grain(i, k)).collect();
         let at_k = describe_radii(model, triangles, &rec)?;
-        for &method in &o.methods {
-            if method == Method::Plom && k + 2 > n {
-                continue;
-            }
-            let g = Generator::new(
-                model,
-                &GenerateOptions {
-                    modes: k,
-                    kernel: match method {
-                        Method::Kde => Kernel::Soize,
-                        Method::Gaussian => Kernel::Gaussian,
-                        Method::Plom => Kernel::Plom,
-                        Method::KdeFaces => Kernel::SoizeFaces,
-                    },
-                    bandwidth: Bandwidth::KernelDefault,
-                    plom: o.plom,
-                    ..Default::default()
-                },
-            )?;
-            let drawn = g.draw_many(seed, 0, generated)?;
-            let coefficients: Vec<Vec<f64>> =
-                drawn.iter().map(|x| x.coefficients.clone()).collect();
-            let radii: Vec<Vec<f64>> = drawn.into_iter().map(|x| x.radii).collect();
-            let rows = describe_radii(model, triangles, &radii)?;
-            let own: Vec<Vec<f64>> = model.coefficients.iter().map(|c| c[..k].to_vec()).collect();
-            cells.push(Cell {
-                grains: n,
-                modes: k,
-                method,
-                generated,
-                rows: compare(&rows, &at_k, scanned)?,
-                distinctness: distinctness(&coefficients, &own)?,
-            });
+        cells.extend(study_at(model, triangles, scanned, &at_k, k, o, seed)?);
+    }
+    Ok(cells)
+}
+
+/// The cells of one k: each method of `o` against the scanned grains' rows at all modes
+/// (`scanned`) and at k modes (`at_k`, training grain order).
+pub fn study_at(
+    model: &PodModel,
+    triangles: &[[u32; 3]],
+    scanned: &[[f64; 12]],
+    at_k: &[[f64; 12]],
+    k: usize,
+    o: &StudyOptions,
+    seed: u64,
+) -> Result<Vec<Cell>> {
+    let (n, generated) = (model.grains(), o.generated);
+    if generated < 2 || at_k.len() != n || scanned.len() != n {
+        return Err(GkError::InvalidArgument(format!(
+            "the generation study needs at least 2 generated grains and one row per training \
+             grain ({n}; got {} and {})",
+            scanned.len(),
+            at_k.len()
+        )));
+    }
+    let own: Vec<Vec<f64>> = model.coefficients.iter().map(|c| c[..k].to_vec()).collect();
+    let mut cells = Vec::new();
+    for &method in &o.methods {
+        if method == Method::Plom && k + 2 > n {
+            continue;
         }
+        let g = Generator::new(
+            model,
+            &GenerateOptions {
+                modes: k,
+                kernel: match method {
+                    Method::Kde => Kernel::Soize,
+                    Method::Gaussian => Kernel::Gaussian,
+                    Method::Plom => Kernel::Plom,
+                    Method::KdeFaces => Kernel::SoizeFaces,
+                },
+                bandwidth: Bandwidth::KernelDefault,
+                plom: o.plom,
+                ..Default::default()
+            },
+        )?;
+        let drawn = g.draw_many(seed, 0, generated)?;
+        let coefficients: Vec<Vec<f64>> = drawn.iter().map(|x| x.coefficients.clone()).collect();
+        let radii: Vec<Vec<f64>> = drawn.into_iter().map(|x| x.radii).collect();
+        let rows = describe_radii(model, triangles, &radii)?;
+        cells.push(Cell {
+            grains: n,
+            modes: k,
+            method,
+            generated,
+            rows: compare(&rows, at_k, scanned)?,
+            distinctness: distinctness(&coefficients, &own)?,
+        });
     }
     Ok(cells)
 }

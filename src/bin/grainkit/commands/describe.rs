@@ -110,26 +110,16 @@ pub fn print_csv(rows: &[DescribedFile]) {
         let mut cells = vec![csv_text(&r.file)];
         match r.descriptors() {
             Some(d) => {
-                let [volume, area, mean_radius, sphericity, convexity, flatness, elongation, aspect_ratio, obb_ac, obb_bc, _, zeta_lf] =
-                    d.scalars();
+                // JSON writes the large-face count as an integer.
                 cells.extend(
-                    [
-                        volume,
-                        area,
-                        mean_radius,
-                        sphericity,
-                        convexity,
-                        flatness,
-                        elongation,
-                        aspect_ratio,
-                        obb_ac,
-                        obb_bc,
-                    ]
-                    .map(number),
+                    d.scalars()
+                        .iter()
+                        .zip(SCALARS)
+                        .map(|(&x, name)| match name {
+                            "large_faces" => d.large_faces.map_or(String::new(), |n| n.to_string()),
+                            _ => number(x),
+                        }),
                 );
-                // JSON writes the count as an integer.
-                cells.push(d.large_faces.map_or(String::new(), |n| n.to_string()));
-                cells.push(number(zeta_lf));
                 for dims in [d.dims.pca, d.dims.obb, d.dims.caliper] {
                     cells.extend(dims.map(|x| x.to_string()));
                 }

@@ -94,15 +94,10 @@ pub fn info_json(m: &TriMesh) -> Value {
             }
         }
         Err(e) => {
-            for k in [
-                "volume",
-                "area",
-                "centroid",
-                "inertia",
-                "principal_moments",
-                "principal_axes",
-            ] {
-                obj.insert(k.into(), Value::Null);
+            // The same keys as a success, null.
+            if let Value::Object(mass) = value(&grainkit::geometry::mass::MassProperties::default())
+            {
+                obj.extend(mass.into_iter().map(|(k, _)| (k, Value::Null)));
             }
             obj.insert("mass_error".into(), json!(e.to_string()));
         }

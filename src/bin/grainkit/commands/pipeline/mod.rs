@@ -196,7 +196,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
 
     // 4b. The four generators side by side (issue 20's study on this model and k).
     st.begin("generators compared (KDE, KDE with faces, Gaussian, PLoM)");
-    let generators = generators_compared(&model, &q.triangles, k, n, a.seed)?;
+    let generators = generators_compared(&model, &q.triangles, (&rows_s, &rows_k), k, n, a.seed)?;
     st.end();
 
     // 5. Meshing chain on the generated point clouds.

@@ -205,15 +205,30 @@ pub(super) fn dem_options(
 }
 
 /// Issue 20's study on the pipeline's model: `n` grains from each generator (KDE, KDE with
-/// faces, Gaussian, PLoM) at k modes, compared with the scanned grains at k modes.
+/// faces, Gaussian, PLoM) at k modes, compared with the scanned grains at all modes and at k
+/// modes, whose descriptors stage 4 has computed (`described`).
 pub(super) fn generators_compared(
     model: &PodModel,
     triangles: &[[u32; 3]],
+    described: (&[DescribedFile], &[DescribedFile]),
     k: usize,
     n: usize,
     seed: u64,
 ) -> Result<Vec<Summary>, GkError> {
-    use grainkit::study::generation::{study_model, summarize, Method, StudyOptions};
+    use grainkit::study::generation::{descriptor_row, study_at, summarize, Method, StudyOptions};
+    let rows = |d: &[DescribedFile]| -> Result<Vec<[f64; 12]>, GkError> {
+        d.iter()
+            .map(|r| {
+                r.descriptors().map(descriptor_row).ok_or_else(|| {
+                    GkError::Numerical(format!(
+                        "{}: {}",
+                        r.file,
+                        r.error().unwrap_or("not described")
+                    ))
+                })
+            })
+            .collect()
+    };
     let o = StudyOptions {
         modes: vec![k],
         methods: vec![
@@ -226,7 +241,15 @@ pub(super) fn generators_compared(
         directions: model.dimension(),
         plom: Default::default(),
     };
-    let cells = study_model(model, triangles, &o, seed)?;
+    let cells = study_at(
+        model,
+        triangles,
+        &rows(described.0)?,
+        &rows(described.1)?,
+        k,
+        &o,
+        seed,
+    )?;
     Ok(summarize(
         &cells
             .into_iter()
