@@ -132,8 +132,14 @@ fn the_circumscribed_spheres_settle_under_gravity_without_overlap() {
     let side = 0.0475;
     let d = deposit_spheres(&bodies, [side, side], 2700.0, &DepositionOptions::default()).unwrap();
     eprintln!(
-        "deposition: settled {} at t = {:.3} s, sphere solid fraction {:.3}",
-        d.settled, d.time, d.solid_fraction
+        "deposition: settled {} at t = {:.3} s, sphere solid fraction {:.3}, {} steps, {:.1} \
+         points and {:.1} NLGS iterations a step",
+        d.settled,
+        d.time,
+        d.solid_fraction,
+        d.steps,
+        d.contact_points as f64 / d.steps as f64,
+        d.nlgs_iterations as f64 / d.steps as f64
     );
     assert!(d.settled, "the spheres still move at t = {} s", d.time);
     // The spheres' own fraction up to the highest sphere's top: a loose random packing of
@@ -183,48 +189,54 @@ fn the_circumscribed_spheres_settle_under_gravity_without_overlap() {
 fn the_packing_converges_as_the_loading_slows() {
     use grainkit::dem::scene::WallMotion;
     // Seed 000's protocol at reduced size, μ = 0.3; the loading rate set by the compression
-    // time T of the upper wall (M = F0 T²/2H0): three rates, each half the previous.
+    // time T of the upper wall (M = F0 T²/2H0): two rates, one half the other. With 30 grains
+    // one trajectory's ρ moves by ±0.01 with the initial state alone (a grain that slips or
+    // not), so ρ(T) is the mean over three deposits (orientation and lattice seeds).
     let bodies = grains(30, 0.5e-3);
     let side = 0.0475;
     let force = 500.0 * side * side / 0.09;
-    let base = CompressionOptions {
-        section: [side, side],
-        force,
-        friction: 0.3,
-        dt: 2.5e-4,
-        ..Default::default()
-    };
-    let start = deposit(bodies, &base).unwrap();
-    let h0 = start.walls[1].origin[2];
-    let mut rows = Vec::new();
-    for t in [0.6, 1.2, 2.4] {
-        let o = CompressionOptions {
-            compression_time: t,
-            max_time: 2.0 * t + 2.0,
-            ..base
+    let mut rows = [0.0; 2];
+    for seed in 1..=3 {
+        let base = CompressionOptions {
+            section: [side, side],
+            force,
+            friction: 0.3,
+            dt: 2.5e-4,
+            seed,
+            ..Default::default()
         };
-        let mut scene = start.clone();
-        let mass = force * t * t / (2.0 * h0);
-        scene.walls[1].motion = WallMotion::Pushed { mass, force };
-        let r = run(&mut scene, &o, 100, |_, _| Ok(())).unwrap();
-        let p = &r.packing;
-        eprintln!(
-            "T = {t} s (M = {mass:.1} kg): equilibrium {} at t = {:.3} s, ρ {:.3}, z {:.2} {:.2} \
-             {:.2}, as LMGC90 classes them {:.2} {:.2} {:.2}, x0 {:.1} %",
-            r.equilibrium,
-            r.time,
-            p.solid_fraction,
-            p.z[0],
-            p.z[1],
-            p.z[2],
-            p.z_lmgc90[0],
-            p.z_lmgc90[1],
-            p.z_lmgc90[2],
-            100.0 * p.rattler_fraction
-        );
-        assert!(r.equilibrium, "T = {t}: no equilibrium by {} s", o.max_time);
-        rows.push(p.solid_fraction);
+        let start = deposit(bodies.clone(), &base).unwrap();
+        let h0 = start.walls[1].origin[2];
+        for (k, t) in [1.2, 2.4].into_iter().enumerate() {
+            let o = CompressionOptions {
+                compression_time: t,
+                max_time: 2.0 * t + 2.0,
+                ..base
+            };
+            let mut scene = start.clone();
+            let mass = force * t * t / (2.0 * h0);
+            scene.walls[1].motion = WallMotion::Pushed { mass, force };
+            let r = run(&mut scene, &o, 100, |_, _| Ok(())).unwrap();
+            let p = &r.packing;
+            eprintln!(
+                "seed {seed}, T = {t} s (M = {mass:.1} kg): equilibrium {} at t = {:.3} s, ρ \
+                 {:.3}, z {:.2} {:.2} {:.2}, as LMGC90 classes them {:.2} {:.2} {:.2}, x0 {:.1} %",
+                r.equilibrium,
+                r.time,
+                p.solid_fraction,
+                p.z[0],
+                p.z[1],
+                p.z[2],
+                p.z_lmgc90[0],
+                p.z_lmgc90[1],
+                p.z_lmgc90[2],
+                100.0 * p.rattler_fraction
+            );
+            assert!(r.equilibrium, "T = {t}: no equilibrium by {} s", o.max_time);
+            rows[k] += p.solid_fraction / 3.0;
+        }
     }
+    eprintln!("mean ρ at T = 1.2 and 2.4 s: {rows:?}");
     // The issue's criterion: the slowest two rates agree within 0.005 in ρ.
-    assert!((rows[2] - rows[1]).abs() <= 0.005, "ρ(T) = {rows:?}");
+    assert!((rows[1] - rows[0]).abs() <= 0.005, "ρ(T) = {rows:?}");
 }

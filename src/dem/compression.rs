@@ -236,6 +236,15 @@ pub(crate) const TOP: usize = 1;
 /// `o.initial` puts them (seed 000's deposited spheres by default), the bottom wall fixed at
 /// z = 0 and the pushed top wall just above the highest grain's circumscribed sphere.
 pub fn deposit(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<Scene> {
+    initial_state(bodies, o).map(|(scene, _)| scene)
+}
+
+/// [`deposit`], with the deposition's own report (how long the spheres fell, whether they
+/// settled) when the initial state is the deposited spheres.
+pub fn initial_state(
+    bodies: Vec<Polyhedron>,
+    o: &CompressionOptions,
+) -> Result<(Scene, Option<super::deposition::Deposit>)> {
     if bodies.is_empty() {
         return Err(GkError::InvalidArgument("no grains to compress".into()));
     }
@@ -258,9 +267,15 @@ pub fn deposit(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<Scene>
             "compression time {ct} must be > 0"
         )));
     }
-    let (grains, top) = match o.initial {
-        InitialState::Lattice => lattice(bodies, o)?,
-        InitialState::DepositedSpheres => deposited(bodies, o)?,
+    let (grains, top, deposit) = match o.initial {
+        InitialState::Lattice => {
+            let (grains, top) = lattice(bodies, o)?;
+            (grains, top, None)
+        }
+        InitialState::DepositedSpheres => {
+            let (grains, top, d) = deposited(bodies, o)?;
+            (grains, top, Some(d))
+        }
     };
     let walls = vec![
         Wall::floor(0.0),
@@ -290,7 +305,7 @@ pub fn deposit(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<Scene>
         friction: o.friction,
         gravity: [0.0; 3],
     };
-    Scene::new(
+    let scene = Scene::new(
         grains,
         walls,
         Some(PeriodicCell {
@@ -298,7 +313,8 @@ pub fn deposit(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<Scene>
             ly: o.section[1],
         }),
         params,
-    )
+    )?;
+    Ok((scene, deposit))
 }
 
 /// The grains on a square lattice of their circumscribed spheres, layer after layer from the
@@ -344,7 +360,10 @@ fn lattice(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<(Vec<Grain
 
 /// Seed 000's start: the circumscribed spheres deposited under gravity with the grains'
 /// friction and time step, each replaced by its grain; the top just above the highest sphere.
-fn deposited(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<(Vec<Grain>, f64)> {
+fn deposited(
+    bodies: Vec<Polyhedron>,
+    o: &CompressionOptions,
+) -> Result<(Vec<Grain>, f64, super::deposition::Deposit)> {
     let d = super::deposition::deposit_spheres(
         &bodies,
         o.section,
@@ -367,6 +386,7 @@ fn deposited(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<(Vec<Gra
     Ok((
         super::deposition::grains_in_spheres(bodies, &d, o.seed),
         top,
+        d,
     ))
 }
 

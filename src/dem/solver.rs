@@ -131,10 +131,14 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
     let h = p.dt;
     // Delassus blocks and the gap terms.
     let mut w_loc = Vec::with_capacity(points.len());
+    // W⁻¹ for the stick trial, once per point (W does not change during the sweeps).
+    let mut w_inv = Vec::with_capacity(points.len());
     let mut offset = Vec::with_capacity(points.len());
     for c in points.iter_mut() {
         let k = dofs[c.a].compliance(&c.ra) + dofs[c.b].compliance(&c.rb);
-        w_loc.push(c.frame * k * c.frame.transpose());
+        let w = c.frame * k * c.frame.transpose();
+        w_inv.push(w.try_inverse());
+        w_loc.push(w);
         // An open contact may close by at most its predicted gap over h (LMGC90's IQS_CLB:
         // the end gap g_p + hθu⁺ ≥ (1 − θ) g_p, so an approach slows and lands without the
         // θ-scheme's overshoot); an overlap is only kept from growing (u⁺ ≥ 0): its recovery
@@ -169,7 +173,7 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
             let w = &w_loc[i];
             let mut q = u - w * c.r;
             q.z += offset[i];
-            let r = local_solve(w, &q, c.friction, &c.r);
+            let r = local_solve(w, w_inv[i].as_ref(), &q, c.friction, &c.r);
             let dr = r - c.r;
             if dr != Vector3::zeros() {
                 let imp = c.frame.transpose() * dr;
@@ -269,16 +273,22 @@ pub fn recover(
 /// (the gap term added to q_n), so that u = q + W r: separation (r = 0 when q_n ≥ 0), stick
 /// (r = −W⁻¹ q inside the cone) or slip (r_t = −μ r_n û_t, solved by a fixed point with the
 /// tangential block split at its mean diagonal).
-fn local_solve(w: &Matrix3<f64>, q: &Vector3<f64>, mu: f64, start: &Vector3<f64>) -> Vector3<f64> {
+fn local_solve(
+    w: &Matrix3<f64>,
+    w_inv: Option<&Matrix3<f64>>,
+    q: &Vector3<f64>,
+    mu: f64,
+    start: &Vector3<f64>,
+) -> Vector3<f64> {
     if q.z >= 0.0 {
         return Vector3::zeros();
     }
     if mu <= 0.0 {
         return Vector3::new(0.0, 0.0, -q.z / w[(2, 2)]);
     }
-    if let Some(inv) = w.try_inverse() {
+    if let Some(inv) = w_inv {
         let r = -(inv * q);
-        if r.z > 0.0 && r.x.hypot(r.y) <= mu * r.z {
+        if r.z > 0.0 && r.x * r.x + r.y * r.y <= (mu * r.z) * (mu * r.z) {
             return r;
         }
     }
@@ -290,7 +300,8 @@ fn local_solve(w: &Matrix3<f64>, q: &Vector3<f64>, mu: f64, start: &Vector3<f64>
         let ut_x = q.x + w[(0, 2)] * rn + (w[(0, 0)] - wt) * r.x + w[(0, 1)] * r.y;
         let ut_y = q.y + w[(1, 2)] * rn + w[(1, 0)] * r.x + (w[(1, 1)] - wt) * r.y;
         let (mut tx, mut ty) = (-ut_x / wt, -ut_y / wt);
-        let len = tx.hypot(ty);
+        // Not hypot: glibc's is a fifth of the solver's time, and no overflow is possible here.
+        let len = (tx * tx + ty * ty).sqrt();
         if len > mu * rn {
             let f = mu * rn / len;
             tx *= f;
@@ -348,14 +359,32 @@ mod tests {
         let w = Matrix3::identity() * 2.0;
         // Separating.
         assert_eq!(
-            local_solve(&w, &Vector3::new(1.0, 0.0, 0.5), 0.5, &Vector3::zeros()),
+            local_solve(
+                &w,
+                w.try_inverse().as_ref(),
+                &Vector3::new(1.0, 0.0, 0.5),
+                0.5,
+                &Vector3::zeros()
+            ),
             Vector3::zeros()
         );
         // Sticking: r = −q / 2 inside the cone.
-        let r = local_solve(&w, &Vector3::new(0.1, 0.0, -1.0), 0.5, &Vector3::zeros());
+        let r = local_solve(
+            &w,
+            w.try_inverse().as_ref(),
+            &Vector3::new(0.1, 0.0, -1.0),
+            0.5,
+            &Vector3::zeros(),
+        );
         assert!((r - Vector3::new(-0.05, 0.0, 0.5)).norm() < 1e-14);
         // Slipping: r_n = 0.5, |r_t| = μ r_n against the slip.
-        let r = local_solve(&w, &Vector3::new(3.0, 4.0, -1.0), 0.2, &Vector3::zeros());
+        let r = local_solve(
+            &w,
+            w.try_inverse().as_ref(),
+            &Vector3::new(3.0, 4.0, -1.0),
+            0.2,
+            &Vector3::zeros(),
+        );
         assert!((r.z - 0.5).abs() < 1e-12);
         assert!((r.x.hypot(r.y) - 0.1).abs() < 1e-12);
         assert!((r.x / r.y - 0.75).abs() < 1e-9 && r.x < 0.0);

@@ -70,7 +70,16 @@ pub struct CompressArgs {
 pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
     let bodies = load(&a.grains, files)?;
     let o = a.options;
-    let mut scene = deposit(bodies, &o)?;
+    let start = std::time::Instant::now();
+    let (mut scene, deposition) = compression::initial_state(bodies, &o)?;
+    let deposition_seconds = start.elapsed().as_secs_f64();
+    if let Some(d) = deposition.as_ref().filter(|d| !d.settled) {
+        eprintln!(
+            "warning: the circumscribed spheres had not settled after {:.2} s of deposition \
+             ({} steps); the grains start from where they were",
+            d.time, d.steps
+        );
+    }
     create_dir(&a.out)?;
     let start = std::time::Instant::now();
     let bar = progress((o.max_time / o.dt).ceil() as usize, "steps");
@@ -134,6 +143,14 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
                 "nlgs_iterations_per_step": iterations as f64 / steps,
             },
             "timeseries": csv.display().to_string(),
+            "deposition": deposition.map(|d| {
+                let steps = d.steps.max(1) as f64;
+                with_fields(&d, json!({
+                    "wall_seconds": deposition_seconds,
+                    "contact_points_per_step": d.contact_points as f64 / steps,
+                    "nlgs_iterations_per_step": d.nlgs_iterations as f64 / steps,
+                }))
+            }),
         }),
     );
     let text = serde_json::to_string_pretty(&v).expect("json");
