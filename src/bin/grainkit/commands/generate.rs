@@ -71,8 +71,8 @@ pub fn write_generated(
     o: &grainkit::generate::GenerateOptions,
 ) -> Result<(), GkError> {
     use grainkit::generate::{rejection_rate, Generator};
-    use rayon::prelude::*;
-    let fmt = Format::from_path(Path::new(&format!("x.{format}")))?;
+    // The format checked before any work.
+    Format::from_path(Path::new(&format!("x.{format}")))?;
     if count > 10_000_000 {
         return Err(GkError::InvalidArgument(
             "--count is at most 10,000,000".into(),
@@ -83,27 +83,7 @@ pub fn write_generated(
     let g = Generator::new(&m, o)?;
     let tri = grainkit::sphere::quadrature::voronoi_quadrature(&m.directions)?.triangles;
     create_dir(out)?;
-    let bar = progress(count, "grains");
-    let grains: Vec<grainkit::generate::GeneratedGrain> = (0..count as u64)
-        .into_par_iter()
-        .map(|i| {
-            let gr = g.draw(seed, i)?;
-            let mesh = m.mesh(&gr.radii, &tri)?;
-            let path = out.join(format!("grain_{i:05}.{format}"));
-            if fmt == Format::Xyz {
-                grainkit::mesh::io::write_cloud(
-                    &path,
-                    &grainkit::PointCloud::new(mesh.vertices().to_vec())?,
-                    &WriteOptions::default(),
-                )?;
-            } else {
-                write_mesh(&path, &mesh, &WriteOptions::default())?;
-            }
-            bar.inc(1);
-            Ok(gr)
-        })
-        .collect::<Result<_, GkError>>()?;
-    bar.finish_and_clear();
+    let grains = write_drawn(&g, &m, &tri, seed, count, out, format, |gr, _| gr)?;
     if write_radii {
         grainkit::mesh::io::write_atomic(&out.join("radii.csv"), |w| {
             for gr in &grains {
@@ -119,4 +99,45 @@ pub fn write_generated(
                     "out": out.display().to_string(), "seconds": t.elapsed().as_secs_f64()});
     emit(as_json, &v, || print_text(out, &v));
     Ok(())
+}
+
+/// Grains 0..`count` of `g` (random stream `seed`) meshed over the model's `triangles` and
+/// written as `out/grain_{i:05}.<fmt>` (the vertices alone for `.xyz`), in parallel with a
+/// progress bar; `keep` chooses what each grain gives back, in order. `generate` and the
+/// pipeline's generation stage.
+#[allow(clippy::too_many_arguments)]
+pub fn write_drawn<T: Send>(
+    g: &grainkit::generate::Generator,
+    model: &grainkit::pod::PodModel,
+    triangles: &[[u32; 3]],
+    seed: u64,
+    count: usize,
+    out: &Path,
+    ext: &str,
+    keep: impl Fn(grainkit::generate::GeneratedGrain, grainkit::TriMesh) -> T + Sync,
+) -> Result<Vec<T>, GkError> {
+    use rayon::prelude::*;
+    let fmt = Format::from_path(Path::new(&format!("x.{ext}")))?;
+    let bar = progress(count, "generated grains");
+    let kept = (0..count as u64)
+        .into_par_iter()
+        .map(|i| {
+            let gr = g.draw(seed, i)?;
+            let mesh = model.mesh(&gr.radii, triangles)?;
+            let path = out.join(format!("grain_{i:05}.{ext}"));
+            if fmt == Format::Xyz {
+                grainkit::mesh::io::write_cloud(
+                    &path,
+                    &grainkit::PointCloud::new(mesh.vertices().to_vec())?,
+                    &WriteOptions::default(),
+                )?;
+            } else {
+                write_mesh(&path, &mesh, &WriteOptions::default())?;
+            }
+            bar.inc(1);
+            Ok(keep(gr, mesh))
+        })
+        .collect::<Result<_, GkError>>()?;
+    bar.finish_and_clear();
+    Ok(kept)
 }

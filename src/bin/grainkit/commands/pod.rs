@@ -99,14 +99,7 @@ pub fn run(cmd: PodCommand) -> Result<(), GkError> {
             let m = file::load(&model)?;
             let q = voronoi_quadrature(&m.directions)?;
             create_dir(&out)?;
-            for i in 0..m.grains() {
-                let mesh = m.mesh(&m.reconstruct_grain(i, modes), &q.triangles)?;
-                write_mesh(
-                    out.join(format!("grain_{i:05}.{format}")),
-                    &mesh,
-                    &WriteOptions::default(),
-                )?;
-            }
+            write_reconstructed(&m, modes, &q.triangles, &out, &format)?;
             eprintln!(
                 "{} grains with {modes} modes -> {}",
                 m.grains(),
@@ -115,4 +108,25 @@ pub fn run(cmd: PodCommand) -> Result<(), GkError> {
         }
     }
     Ok(())
+}
+
+/// The model's training grains reconstructed with `modes` modes, meshed over `triangles` and
+/// written as `out/grain_{i:05}.<ext>`, in parallel: `pod reconstruct` and the pipeline's POD
+/// stage.
+pub fn write_reconstructed(
+    model: &grainkit::pod::PodModel,
+    modes: usize,
+    triangles: &[[u32; 3]],
+    out: &std::path::Path,
+    ext: &str,
+) -> Result<(), GkError> {
+    use rayon::prelude::*;
+    (0..model.grains()).into_par_iter().try_for_each(|i| {
+        let mesh = model.mesh(&model.reconstruct_grain(i, modes), triangles)?;
+        write_mesh(
+            out.join(format!("grain_{i:05}.{ext}")),
+            &mesh,
+            &WriteOptions::default(),
+        )
+    })
 }

@@ -144,15 +144,9 @@ pub fn run(a: Args) -> Result<(), GkError> {
     let k = model.modes_for_error(a.error_level).clamp(1, n - 1);
     let scanned_dir = mkdir(&out.join("scanned_star"))?;
     let truncated_dir = mkdir(&out.join("scanned_k"))?;
-    (0..n)
-        .into_par_iter()
-        .try_for_each(|i| -> Result<(), GkError> {
-            for (dir, modes) in [(&scanned_dir, n), (&truncated_dir, k)] {
-                let m = model.mesh(&model.reconstruct_grain(i, modes), &q.triangles)?;
-                write_mesh(grain_path(dir, i, "ply"), &m, &WriteOptions::default())?;
-            }
-            Ok(())
-        })?;
+    for (dir, modes) in [(&scanned_dir, n), (&truncated_dir, k)] {
+        crate::commands::pod::write_reconstructed(&model, modes, &q.triangles, dir, "ply")?;
+    }
     st.end();
 
     // 3. Generation.
@@ -166,22 +160,16 @@ pub fn run(a: Args) -> Result<(), GkError> {
             ..Default::default()
         },
     )?;
-    let b = bar(n, "generated grains");
-    let generated: Vec<TriMesh> = (0..n as u64)
-        .into_par_iter()
-        .map(|i| {
-            let gr = g.draw(a.seed, i)?;
-            let m = model.mesh(&gr.radii, &q.triangles)?;
-            write_mesh(
-                grain_path(&gen_dir, i as usize, "ply"),
-                &m,
-                &WriteOptions::default(),
-            )?;
-            b.inc(1);
-            Ok(m)
-        })
-        .collect::<Result<_, GkError>>()?;
-    b.finish_and_clear();
+    let generated: Vec<TriMesh> = crate::commands::generate::write_drawn(
+        &g,
+        &model,
+        &q.triangles,
+        a.seed,
+        n,
+        &gen_dir,
+        "ply",
+        |_, mesh| mesh,
+    )?;
     st.end();
 
     // 4. Descriptors and KS.
