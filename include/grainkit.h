@@ -574,7 +574,7 @@ typedef struct {
    */
   double principal_moments[3];
   /**
-   * Row i is the unit axis of principal_moments[i]; the rows form a rotation matrix.
+   * Row i is the unit axis of `principal_moments[i]`; the rows form a rotation matrix.
    */
   double principal_axes[9];
 } gk_mass_properties;

@@ -38,7 +38,7 @@ def main(out):
             label = f"{n} (all)" if key[0] == "all" else str(n)
             r = runs.get((n, mu))
             if r is None:
-                print(f"| {label} | {mu} | not run |" + " |" * 10 + f" {PAPER.get(key, '–')} |")
+                print(f"| {label} | {mu} | not run |" + " |" * 9 + f" {PAPER.get(key, '–')} |")
                 continue
             zl = ", ".join(f"{x:.2f}" for x in r["z_lmgc90"])
             eq = "" if r["equilibrium"] else " (not at equilibrium)"

@@ -4,6 +4,49 @@
 //! grains statistically equivalent to the scanned ones. A Rust library with a C ABI
 //! (`include/grainkit.h`) for DEM codes written in C, C++ and Fortran.
 //!
+//! ## The chain in one example
+//!
+//! Scans of a few built-in crushed-rock grains become closed surfaces, their radii along
+//! isotropic directions a POD shape model, the model new grains, and a new grain a decimated
+//! convex polyhedron ready for the DEM:
+//!
+//! ```
+//! use grainkit::{convex_hull, dem, generate, meshing, pod, scan, sphere, synth};
+//!
+//! # fn main() -> grainkit::Result<()> {
+//! // Scans → surfaces (outliers removed, α-shape) → radii along 200 directions.
+//! let synth_options = synth::SynthOptions { points: 10_000, ..Default::default() };
+//! let directions = sphere::directions::repulsion(200, 50);
+//! let q = sphere::quadrature::voronoi_quadrature(&directions)?;
+//! let mut radii = Vec::new();
+//! for i in 0..6 {
+//!     let g = synth::grain(1, i, &synth_options)?;
+//!     let surface = scan::preprocess(&g.scan, &scan::ScanOptions::default())?.mesh;
+//!     radii.push(pod::radii::principal_radii(&surface, &q.directions)?.radii);
+//! }
+//! // The POD shape model (SVD of the radii, seed 000 §2).
+//! let model = pod::PodModel::fit(&radii, q.directions.clone(), q.weights.clone())?;
+//! assert!(model.delta1() > 0.0 && model.delta1() < 1.0);
+//! // A new grain from the kernel density estimate of 3 modes' coefficients.
+//! let g = generate::Generator::new(
+//!     &model,
+//!     &generate::GenerateOptions { modes: 3, ..Default::default() },
+//! )?;
+//! let grain = model.mesh(&g.draw(7, 0)?.radii, &q.triangles)?;
+//! // Its convex hull decimated to 50 faces (MeshLab's quadric edge collapse and a fit)…
+//! let hull = convex_hull(grain.vertices())?.mesh;
+//! let coarse = meshing::decimate::decimate(
+//!     &hull,
+//!     &meshing::decimate::DecimateOptions::to_faces(50),
+//! )?;
+//! assert_eq!(coarse.mesh.face_count(), 50);
+//! // …and a DEM body in SI units (mm → m, granite's 2700 kg/m³).
+//! let body = dem::compression::dem_body(&convex_hull(coarse.mesh.vertices())?.mesh, 1e-3, 2700.0)?;
+//! assert!(body.mass > 0.0 && body.radius > 0.0);
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! Module map, by layer: a module uses only modules of lower layers (`tests/layers.rs`
 //! checks every `crate::` path in `src/` against this list).
 //! 0. [`error`] (status and error types), [`random`] (per-object seeded streams).

@@ -6,7 +6,8 @@
 #   3. the Python interop tests (pymeshlab, trimesh) and the pipeline report in headless
 #      Chromium, with pytest
 #   4. the Python binding (bindings/python, pip-installed) and its MeshLab bridge
-#   5. linking a C program through the installed pkg-config file
+#   5. the installed library (SONAME, no debug info) through pkg-config and through CMake's
+#      find_package, as a downstream project links it
 # The C/C++ suite includes the C++ examples (bindings/cpp/examples) and the Fortran binding's
 # test program (bindings/fortran, gfortran).
 set -euo pipefail
@@ -57,6 +58,11 @@ cargo build --release --locked 2>&1
 cargo check --locked --lib --no-default-features 2>&1
 cargo check --locked --lib --no-default-features --features serde 2>&1
 
+section "Rust users: cargo doc with warnings as errors, cargo package"
+RUSTDOCFLAGS="-D warnings" cargo doc --locked --no-deps 2>&1 | tail -2
+# Builds the packaged crate alone (the include list leaves the test data out).
+cargo package --locked --allow-dirty 2>&1 | grep -E '^ *(Packaged|Verifying|Finished)|error'
+
 section "built-in crushed-rock grains against crushed aggregate's descriptors (release)"
 cargo test --release --locked --test synth -- --nocapture 2>&1 | grep -E 'crushed defaults|test result'
 cargo test --release --locked --test study_generation -- --nocapture 2>&1 | grep -E 'k=4|: bar |test result'
@@ -99,13 +105,28 @@ section "Python binding (pip install ./bindings/python) and the MeshLab bridge"
 python3 -m pip install -q --no-deps --force-reinstall ./bindings/python
 (cd "$(mktemp -d)" && python3 -m pytest -q "$root/bindings/python/tests")
 
-section "pkg-config link check"
+section "installed: SONAME, pkg-config and CMake find_package consumers"
+soname=$(readelf -d target/release/libgrainkit.so | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
+abi=$(sed -n 's/^pub const GK_ABI_VERSION: u32 = \([0-9]*\);/\1/p' src/ffi/version.rs)
+[ "$soname" = "libgrainkit.so.$abi" ] || { echo "SONAME is '$soname', not libgrainkit.so.$abi"; exit 1; }
+if readelf -S target/release/libgrainkit.so | grep -q '\.debug_info'; then
+  echo "the release libgrainkit.so carries debug info"; exit 1
+fi
+echo "SONAME $soname; $(du -h target/release/libgrainkit.so | cut -f1) without debug info"
 prefix=$(mktemp -d)
-scripts/install.sh "$prefix" >/dev/null
+scripts/install.sh "$prefix"
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 # shellcheck disable=SC2046
-cc -std=c11 -Wall -Werror tests/cpp/c_smoke.c $(pkg-config --cflags --libs grainkit) -lm -o "$prefix/c_smoke"
+cc -std=c11 -Wall -Werror -Itests/cpp tests/cpp/c_smoke.c $(pkg-config --cflags --libs grainkit) -lm -o "$prefix/c_smoke"
+# The program records the SONAME, and runs through the installed symlink.
+readelf -d "$prefix/c_smoke" | grep -q "NEEDED.*\[libgrainkit.so.$abi\]"
 LD_LIBRARY_PATH="$prefix/lib" "$prefix/c_smoke" "$root/tests/data"
+cmake -S tests/cpp/consumer -B "$prefix/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$prefix/consumer" -j 2 >/dev/null
+"$prefix/consumer/consumer_c" "$root/tests/data"
+mkdir -p "$prefix/generated"
+"$prefix/consumer/consumer_cpp" "$prefix/generated" 3
+ls "$prefix/generated" | head -3
 rm -rf "$prefix"
 
 section "all grainkit tests passed"

@@ -509,7 +509,7 @@ pub fn command_settings(
 }
 
 /// The time over which wall forces are averaged for the equilibrium test (s).
-pub(crate) const FORCE_WINDOW: f64 = 0.02;
+pub const FORCE_WINDOW: f64 = 0.02;
 
 /// Run the compression to equilibrium (or `max_time`), calling `each` after every step (for
 /// progress, CSV rows and snapshots), under the energy audit (an error, naming the step, if

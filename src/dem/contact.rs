@@ -267,7 +267,7 @@ pub fn points_by(a: &Placed, b: &Placed, d: Point3, gap: f64, rule: PointRule) -
 
 /// Relative feature tolerance of [`contact`] and [`contact_plane`]: vertices within
 /// 1e-7 × the larger bounding radius of a support plane belong to the touching feature.
-pub(crate) const FEATURE_TOLERANCE: f64 = 1e-7;
+pub const FEATURE_TOLERANCE: f64 = 1e-7;
 
 /// Whether the Gauss-map arcs of edge A (face normals a, b) and of edge B (face normals of
 /// the Minkowski difference c = −n₀, d = −n₁) cross, i.e. the pair spans a face of A ⊖ B and

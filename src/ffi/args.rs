@@ -1,7 +1,7 @@
-//! Argument helpers: the only place (with the `_free` functions' [`super::boundary::free_handle`])
+//! Argument helpers: the only place (with the `_free` functions' `boundary::free_handle`)
 //! where the C ABI dereferences a pointer. Each is an `unsafe fn` whose obligations are the C
 //! caller's, as the header documents them for each argument; each checks what it can (NULL,
-//! lengths against [`crate::limits`]) and is called inside [`super::boundary::boundary`].
+//! lengths against [`crate::limits`]) and is called inside `boundary::boundary`.
 
 use super::status::{invalid, FfiError};
 use std::ffi::{c_char, CStr};

@@ -90,7 +90,7 @@ pub struct gk_mass_properties {
     pub inertia: [f64; 9],
     /// Principal moments, ascending.
     pub principal_moments: [f64; 3],
-    /// Row i is the unit axis of principal_moments[i]; the rows form a rotation matrix.
+    /// Row i is the unit axis of `principal_moments[i]`; the rows form a rotation matrix.
     pub principal_axes: [f64; 9],
 }
 

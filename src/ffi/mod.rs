@@ -2,7 +2,7 @@
 //!
 //! - Every function returns a [`status::gk_status`]; on failure `gk_last_error()` gives the
 //!   thread-local message of the failure. Output handles are set to NULL on failure.
-//! - No panic crosses the boundary: each entry point runs inside [`boundary::boundary`] and
+//! - No panic crosses the boundary: each entry point runs inside `boundary::boundary` and
 //!   a panic becomes `GK_ERR_PANIC`.
 //! - Every entry point is an `unsafe extern "C" fn`: its pointer arguments must satisfy the
 //!   contract its header documentation states (NULL where allowed, else valid for the stated

@@ -4,10 +4,10 @@
 //!
 //! - Diffusion maps: K_ij = exp(−|η_i − η_j|²/(4ε)), b_i = Σ_j K_ij; the eigenvectors ψ_α of
 //!   the transition matrix B⁻¹K (from the symmetric B^-½ K B^-½) with the m largest
-//!   eigenvalues span the reduced basis [g] (N × m), and [a] = [g]([g]ᵀ[g])⁻¹ projects on it.
+//!   eigenvalues span the reduced basis \[g\] (N × m), and \[a\] = \[g\](\[g\]ᵀ\[g\])⁻¹ projects on it.
 //!   m = ν + 1 by default (Soize & Ghanem's m_opt; [`PlomOptions::basis`] sets another), and
 //!   ε the smallest of a log-spaced grid whose spectrum jumps after λ_m (λ_{m+1}/λ_2 ≤ 0.1).
-//! - The reduced-order Itô equation on [Z] (ν × m): dZ = Y dr,
+//! - The reduced-order Itô equation on \[Z\] (ν × m): dZ = Y dr,
 //!   dY = L(Z gᵀ) a dr − ½ f0 Y dr + √f0 dW a, with L(u) = ∇ log ρ(u) for the KDE
 //!   ρ(u) ∝ Σ_j exp(−|(ŝ/s)η_j − u|²/(2ŝ²)) applied to each of the N columns of Z gᵀ, started
 //!   from Z = H a (H the training samples, ν × N) and Y = N a (N a standard Gaussian matrix).
@@ -16,7 +16,7 @@
 //!   After the burn-in, Z gᵀ holds N new samples; each chain draws its own.
 //!
 //! Measured: the N samples of a chain are tied to one another (U's rows lie in the
-//! m-dimensional span of [g]), so their spread is smaller than the data's: 0.68 of the unit
+//! m-dimensional span of \[g\]), so their spread is smaller than the data's: 0.68 of the unit
 //! variance for 200 isotropic Gaussian samples in 50 dimensions (m = 51), whatever the
 //! burn-in from 50 to 1,500 steps; on a curve the samples stay near the data (the test). On
 //! 200 crushed-rock grains at k = 50 the concentration shows as smoothed grains (convexity

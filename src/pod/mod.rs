@@ -6,7 +6,7 @@
 //!
 //! - [`radii`]: radii of a closed mesh along directions (BVH ray casting from the centroid,
 //!   in the principal frame, outermost hit, multi-hit rays counted);
-//! - [`model`]: the model; [`file`]: its versioned binary file.
+//! - [`model`]: the model; [`file`](mod@file): its versioned binary file.
 
 pub mod file;
 pub mod model;

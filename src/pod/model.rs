@@ -17,7 +17,7 @@ pub struct PodModel {
     pub singular_values: Vec<f64>,
     /// `modes[l]` = column l of V (d values, unit norm).
     pub modes: Vec<Vec<f64>>,
-    /// `coefficients[i]` = row i of UΣ: grain i = r̄ + Σ_l coefficients[i][l] · modes[l].
+    /// `coefficients[i]` = row i of UΣ: grain i = r̄ + Σ_l `coefficients[i][l] · modes[l]`.
     pub coefficients: Vec<Vec<f64>>,
 }
 

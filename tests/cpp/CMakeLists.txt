@@ -18,10 +18,20 @@ if(NOT EXISTS "${GRAINKIT_LIBRARY}")
   message(FATAL_ERROR "${GRAINKIT_LIBRARY} not found: run `cargo build --release` first")
 endif()
 
+# The library's SONAME is libgrainkit.so.<ABI> (build.rs): the programs record that name, so
+# it is linked here, in the build tree, to the library under test, and put on their run path
+# (an installed prefix has the same link from scripts/install.sh).
+file(STRINGS "${GRAINKIT_ROOT}/src/ffi/version.rs" _abi REGEX "GK_ABI_VERSION: u32 = [0-9]+")
+string(REGEX REPLACE ".*= *([0-9]+).*" "\\1" GRAINKIT_ABI "${_abi}")
+file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/soname")
+file(CREATE_LINK "${GRAINKIT_LIBRARY}" "${CMAKE_BINARY_DIR}/soname/libgrainkit.so.${GRAINKIT_ABI}" SYMBOLIC)
+set(CMAKE_BUILD_RPATH "${CMAKE_BINARY_DIR}/soname")
+
 # The way a user links grainkit: an imported shared library plus the two headers.
 add_library(grainkit SHARED IMPORTED)
 set_target_properties(grainkit PROPERTIES
   IMPORTED_LOCATION "${GRAINKIT_LIBRARY}"
+  IMPORTED_SONAME "libgrainkit.so.${GRAINKIT_ABI}"
   INTERFACE_INCLUDE_DIRECTORIES "${GRAINKIT_ROOT}/include;${GRAINKIT_ROOT}/bindings/cpp")
 
 find_package(CGAL REQUIRED)

@@ -1,8 +1,8 @@
 //! LMGC90 input decks (DESIGN.md §5, issue 19): the DATBOX folder that LMGC90's `ReadDatbox`
 //! reads, as plain data ([`Deck`]), written and read in LMGC90's fixed-column layout.
 //!
-//! - [`format`]: the fixed-column fields (`1PE14.7` reals, keyed values at fixed columns);
-//! - [`write`]: a deck to `BODIES.DAT`, `DOF.INI`, `DRV_DOF.DAT`, `BULK_BEHAV.DAT`,
+//! - [`format`](mod@format): the fixed-column fields (`1PE14.7` reals, keyed values at fixed columns);
+//! - [`write`](mod@write): a deck to `BODIES.DAT`, `DOF.INI`, `DRV_DOF.DAT`, `BULK_BEHAV.DAT`,
 //!   `TACT_BEHAV.DAT`, `Vloc_Rloc.INI` and `POSTPRO.DAT`, the layout of LMGC90's own
 //!   pre-processor (`pylmgc90.pre.writeDatbox`) field for field;
 //! - [`read`]: a DATBOX back to a deck, reading each field at the columns LMGC90 reads it;
