@@ -1142,9 +1142,18 @@ fn dem_compress_and_lmgc90_export_write_their_files() {
     let csv = std::fs::read_to_string(run.join("timeseries.csv")).unwrap();
     assert!(csv.starts_with("step,time,solid_fraction,z1,z2,z3"));
     assert_eq!(csv.lines().count(), 1 + 2);
-    let vtk = std::fs::read_to_string(run.join("grains_0000010.vtk")).unwrap();
-    assert!(vtk.starts_with("# vtk DataFile Version 3.0") && vtk.contains("POLYGONS"));
-    assert!(run.join("result.json").is_file() && run.join("grains_0000000.vtk").is_file());
+    // ParaView's files: three parts per snapshot (steps 0, 10 and 20) in one collection.
+    let pvd = std::fs::read_to_string(run.join("grains.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet ").count(), 9, "{pvd}");
+    for part in ["grains", "walls", "contacts"] {
+        for step in ["0000000", "0000010", "0000020"] {
+            let f = run.join(format!("{part}_{step}.vtp"));
+            assert!(std::fs::read_to_string(&f)
+                .unwrap()
+                .contains("<VTKFile type=\"PolyData\""));
+        }
+    }
+    assert!(run.join("result.json").is_file() && run.join("contacts.csv").is_file());
     let deck = dir.path().join("deck").join("DATBOX");
     let out = grainkit(&[
         "export",

@@ -34,9 +34,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
-if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy, cffi" 2>/dev/null; then
-  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy cffi"
-  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy cffi
+if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy, cffi, vtk" 2>/dev/null; then
+  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy cffi vtk"
+  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy cffi vtk
 fi
 # Pinned: tests/python/compas_lmgc90_scene.py switches 0.1.11's detection method by address.
 if [ "$(python3 -c "import importlib.metadata as m; print(m.version('compas_lmgc90'))" 2>/dev/null)" != "0.1.11" ]; then

@@ -573,45 +573,6 @@ pub fn run(
     })
 }
 
-/// The grains of a scene as one legacy VTK polydata file (ParaView), each grain's triangles
-/// with a `grain` cell field, in world coordinates.
-pub fn write_vtk(scene: &Scene, w: &mut dyn std::io::Write) -> std::io::Result<()> {
-    let nv: usize = scene.grains.iter().map(|g| g.body.vertices.len()).sum();
-    let nf: usize = scene.grains.iter().map(|g| g.body.faces.len()).sum();
-    writeln!(w, "# vtk DataFile Version 3.0")?;
-    writeln!(w, "grainkit DEM t = {}", scene.time)?;
-    writeln!(w, "ASCII\nDATASET POLYDATA\nPOINTS {nv} double")?;
-    for g in &scene.grains {
-        for p in g.body.world_vertices(&g.pose) {
-            writeln!(w, "{} {} {}", p[0], p[1], p[2])?;
-        }
-    }
-    writeln!(w, "POLYGONS {nf} {}", 4 * nf)?;
-    let mut base = 0;
-    for g in &scene.grains {
-        for f in &g.body.faces {
-            writeln!(
-                w,
-                "3 {} {} {}",
-                base + f[0] as usize,
-                base + f[1] as usize,
-                base + f[2] as usize
-            )?;
-        }
-        base += g.body.vertices.len();
-    }
-    writeln!(
-        w,
-        "CELL_DATA {nf}\nSCALARS grain int 1\nLOOKUP_TABLE default"
-    )?;
-    for (i, g) in scene.grains.iter().enumerate() {
-        for _ in &g.body.faces {
-            writeln!(w, "{i}")?;
-        }
-    }
-    Ok(())
-}
-
 /// The documents' form of the results (`dem compress`'s result.json, the pipeline's
 /// summary): z as the papers' z1, z2, z3, the energy audit as one object, the time series
 /// left to its CSV file.

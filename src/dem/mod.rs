@@ -10,6 +10,8 @@
 //! - [`deposition`]: seed 000's initial state, the grains' circumscribed spheres deposited
 //!   under gravity;
 //! - [`energy`]: the energy audit (kinetic energy against the work of external forces);
+//! - [`paraview`]: snapshots for ParaView (grains, walls and the contact network as VTK XML
+//!   PolyData, a `.pvd` time series);
 //! - [`lmgc90`]: LMGC90 decks (DATBOX written and read in its fixed columns, scenes from
 //!   decks, chipy and pylmgc90 scripts).
 
@@ -20,5 +22,6 @@ pub mod contact;
 pub mod deposition;
 pub mod energy;
 pub mod lmgc90;
+pub mod paraview;
 pub mod scene;
 pub mod solver;

@@ -177,8 +177,9 @@ pub enum DemCommand {
     Run(DeckRunArgs),
     /// Seed 000's compression: the grains' circumscribed spheres deposited under gravity (or a
     /// lattice, --initial), each replaced by its grain, then the upper wall pushed by --force
-    /// without gravity until the kinetic energy ratio and the wall forces settle. Writes timeseries.csv, result.json and
-    /// grains_*.vtk (ParaView) into --out.
+    /// without gravity until the kinetic energy ratio and the wall forces settle. Writes
+    /// timeseries.csv, result.json, contacts.csv (the last step's contact network) and
+    /// grains.pvd (ParaView: grains, walls and contact network over time) into --out.
     Compress(DemCompressArgs),
 }
 
@@ -696,7 +697,8 @@ pub struct DemCompressArgs {
     pub tolerance: f64,
     #[arg(long, default_value_t = 400)]
     pub iterations: usize,
-    /// Write a VTK snapshot every N steps (0: first and last only).
+    /// Write a ParaView snapshot (grains, walls, contacts .vtp in grains.pvd) every N steps
+    /// (0: first and last only).
     #[arg(long, default_value_t = 500)]
     pub vtk_every: u64,
     /// Time-series row every N steps.

@@ -86,11 +86,8 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
     let mut rows = vec![Sample::CSV_HEADER.to_string()];
     let mut iterations = 0usize;
     let mut points = 0usize;
-    let vtk = |scene: &grainkit::dem::scene::Scene| {
-        let p = a.out.join(format!("grains_{:07}.vtk", scene.steps));
-        write_atomic(&p, |w| compression::write_vtk(scene, w))
-    };
-    vtk(&scene)?;
+    let mut series = grainkit::dem::paraview::Series::new(&a.out, "grains");
+    series.write(&scene)?;
     let r = compression::run(&mut scene, &o, a.csv_every, |s, x| {
         iterations += x.iterations;
         points += x.points;
@@ -98,7 +95,7 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
             rows.push(x.csv_row());
         }
         if a.vtk_every > 0 && s.steps % a.vtk_every == 0 {
-            vtk(s)?;
+            series.write(s)?;
         }
         bar.set_position(s.steps);
         bar.set_message(format!(
@@ -118,7 +115,10 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
             rows.push(last.csv_row());
         }
     }
-    vtk(&scene)?;
+    series.write(&scene)?;
+    write_atomic(&a.out.join("contacts.csv"), |w| {
+        grainkit::dem::paraview::write_contacts_csv(&scene, w)
+    })?;
     let csv = a.out.join("timeseries.csv");
     write_atomic(&csv, |w| {
         for l in &rows {
@@ -143,6 +143,7 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
                 "nlgs_iterations_per_step": iterations as f64 / steps,
             },
             "timeseries": csv.display().to_string(),
+            "paraview": series.pvd().display().to_string(),
             "deposition": deposition.map(|d| {
                 let steps = d.steps.max(1) as f64;
                 with_fields(&d, json!({

@@ -346,7 +346,7 @@ pub(super) fn files_section() -> Section {
                 ("generated/", "generated grains (.ply)"),
                 ("meshing/", "generated grain 0 at every meshing stage"),
                 ("dem_grains/", "the DEM polyhedra (convex hulls, mm)"),
-                ("dem/", "timeseries.csv and grains_*.vtk (ParaView)"),
+                ("dem/", "timeseries.csv and grains.pvd (ParaView: grains, walls and the contact network over time)"),
                 (
                     "lmgc90/",
                     "DATBOX, command.py (chipy) and gen_sample.py for LMGC90",

@@ -155,12 +155,8 @@ pub(super) fn dem_stage(
     let settings = compression::command_settings(&scene, &o);
     grainkit::dem::lmgc90::export_compression(&scene, &settings, &deck.join("DATBOX"))?;
     let dem_dir = mkdir(&out.join("dem"))?;
-    let vtk = |s: &grainkit::dem::scene::Scene| {
-        write_atomic(&dem_dir.join(format!("grains_{:07}.vtk", s.steps)), |w| {
-            compression::write_vtk(s, w)
-        })
-    };
-    vtk(&scene)?;
+    let mut series = grainkit::dem::paraview::Series::new(&dem_dir, "grains");
+    series.write(&scene)?;
     let steps = (o.max_time / o.dt).ceil() as usize;
     let b = bar(steps, "DEM steps");
     let dem_start = Instant::now();
@@ -170,7 +166,7 @@ pub(super) fn dem_stage(
     })?;
     b.finish_and_clear();
     let dem_seconds = dem_start.elapsed().as_secs_f64();
-    vtk(&scene)?;
+    series.write(&scene)?;
     write_atomic(&dem_dir.join("timeseries.csv"), |w| {
         writeln!(w, "{}", Sample::CSV_HEADER)?;
         for s in &r.samples {
