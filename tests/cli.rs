@@ -1216,6 +1216,23 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
     ]);
     assert_eq!(v["grains"], 12);
     assert_eq!(v["skipped"].as_array().unwrap().len(), 1);
+    // The bad scan and the DEM's time limit are warnings, in the summary and the report.
+    let warnings: Vec<&str> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        warnings[0].starts_with("1 of 13 input grains were left out"),
+        "{warnings:?}"
+    );
+    assert_eq!(
+        warnings
+            .iter()
+            .any(|w| w.starts_with("DEM: no equilibrium")),
+        v["dem"]["equilibrium"] == false
+    );
     assert!(v["skipped"][0]["file"]
         .as_str()
         .unwrap()
@@ -1237,6 +1254,7 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("The four generators on this model"));
+    assert!(html.contains("<li>1 of 13 input grains were left out"));
     let figures = v["figures"].as_u64().unwrap() as usize;
     assert_eq!(html.matches("<figure id=").count(), figures);
     assert!(html.contains(&format!("data-figures=\"{figures}\"")));

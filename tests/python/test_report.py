@@ -4,6 +4,7 @@ renders (the page's own check writes data-rendered = data-figures on <body>); th
 screenshot step writes a PNG.
 
 Run by tests/run-all.sh after `cargo build --release`; GRAINKIT_BIN overrides the binary."""
+import html
 import json
 import os
 import pathlib
@@ -41,6 +42,17 @@ def test_the_report_loads_without_console_messages_and_renders_every_plot(report
     assert int(attrs["figures"]) == summary["figures"] >= 25
     assert attrs["rendered"] == attrs["figures"], attrs
     assert attrs["errors"] == "0"
+    # What did not converge is listed first, as summary.json lists it (this short run ends at
+    # its time limit, so the DEM's warning is there).
+    assert any(w.startswith("DEM: no equilibrium") for w in summary["warnings"]) == (
+        not summary["dem"]["equilibrium"])
+    if summary["warnings"]:
+        box = re.search(r'<div class="warnings"[^>]*>(.*?)</div>', r.stdout, re.S)
+        items = [html.unescape(i) for i in re.findall(r"<li>(.*?)</li>", box.group(1))]
+        assert items == summary["warnings"]
+        assert box.start() < r.stdout.index("<section")
+    else:
+        assert 'class="warnings"' not in r.stdout
     # Every figure the report promises is in the rendered DOM.
     for fig in ["fig-epsilon", "fig-mode1", "fig-mode2", "fig-mode3", "fig-pdf-volume",
                 "fig-pdf-sphericity", "fig-large-faces", "fig-zeta", "fig-mesh-alpha", "fig-mesh-loop",

@@ -40,6 +40,8 @@ pub struct Section {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Document {
     pub title: String,
+    /// What did not converge or was left out: shown first, in a box that cannot be missed.
+    pub warnings: Vec<String>,
     pub intro: Vec<String>,
     pub sections: Vec<Section>,
 }
@@ -72,6 +74,15 @@ impl Document {
             );
         }
         h.push_str("</ol></nav>\n");
+        if !self.warnings.is_empty() {
+            h.push_str(
+                "<div class=\"warnings\" id=\"warnings\" role=\"alert\"><h2>Warnings</h2><ul>",
+            );
+            for w in &self.warnings {
+                let _ = write!(h, "<li>{}</li>", escape(w));
+            }
+            h.push_str("</ul></div>\n");
+        }
         for p in &self.intro {
             let _ = writeln!(h, "<p>{}</p>", escape(p));
         }
@@ -120,7 +131,8 @@ impl Document {
     }
 }
 
-const STYLE: &str = "body{font-family:sans-serif;max-width:1500px;margin:1em auto;padding:0 1em;\
+const STYLE: &str = ".warnings{border:3px solid #c00;background:#fee;padding:0 1em;margin:1em 0}\
+body{font-family:sans-serif;max-width:1500px;margin:1em auto;padding:0 1em;\
 color:#222}h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;margin-top:1.6em}\
 .figures{display:flex;flex-wrap:wrap;gap:12px}figure{margin:0;border:1px solid #ddd;\
 padding:4px;background:#fff}figcaption{font-size:.85em;max-width:460px;color:#444}\
@@ -145,6 +157,7 @@ mod tests {
     fn a_document_lists_its_sections_and_escapes_text() {
         let d = Document {
             title: "R & D".into(),
+            warnings: vec![],
             intro: vec!["a < b".into()],
             sections: vec![Section {
                 id: "s1".into(),
@@ -167,6 +180,15 @@ mod tests {
         assert!(h.contains("<title>R &amp; D</title>") && h.contains("a &lt; b"));
         assert!(h.contains("<td>&lt;1&gt;</td>") && h.contains("href=\"#s1\""));
         assert!(h.contains("data-figures=\"1\"") && h.contains("<figure id=\"f1\""));
+        assert!(!h.contains("class=\"warnings\""));
+        let w = Document {
+            warnings: vec!["DEM: no equilibrium".into()],
+            ..d
+        }
+        .to_html();
+        // The warnings come first, before the intro and the sections.
+        let at = w.find("<li>DEM: no equilibrium</li>").unwrap();
+        assert!(w.contains("role=\"alert\"") && at < w.find("a &lt; b").unwrap());
         // Nothing is fetched from anywhere.
         assert!(!h.contains(" src=") && !h.contains("href=\"http") && !h.contains("url("));
     }

@@ -10,7 +10,7 @@ use crate::report::mesh_view::{mesh_svg, View};
 use crate::report::svg::{Chart, Series, SeriesKind};
 use crate::report::{Document, Figure, Section, Table};
 use grainkit::dem::body::Polyhedron;
-use grainkit::dem::compression::{self, deposit, CompressionOptions, Sample};
+use grainkit::dem::compression::{self, CompressionOptions, Sample};
 use grainkit::descriptors::population::{ks_table, DescribedFile, KsRow};
 use grainkit::descriptors::stats::density_histogram;
 use grainkit::descriptors::DescribeOptions;
@@ -201,9 +201,24 @@ pub fn run(a: Args) -> Result<(), GkError> {
         options: o,
         result: r,
         seconds: dem_seconds,
+        deposition,
     } = dem_stage(&chains, a.friction, a.max_time, &out)?;
     let samples = &r.samples;
     st.end();
+
+    // What did not converge or was left out: at the top of the report, in summary.json and
+    // on stderr.
+    let warnings = run_warnings(
+        skipped.len(),
+        n + skipped.len(),
+        &chains,
+        deposition.as_ref(),
+        &r,
+        o.force,
+    );
+    for w in &warnings {
+        eprintln!("grainkit: warning: {w}");
+    }
 
     // 7. Report.
     st.begin("report");
@@ -242,6 +257,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
         "meshing": {"grains": m_grains, "faces": shown.stages().iter().map(|(n, m)| json!({"stage": n, "faces": m.face_count()})).collect::<Vec<_>>(),
                     "hausdorff_100_mean": mean(&chain_error)},
         "dem": dem,
+        "warnings": warnings,
     });
     let report = out.join("report.html");
     let doc = document(&ReportData {
@@ -262,6 +278,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
         samples,
         result: &r,
         options: &o,
+        warnings: &warnings,
     })?;
     write_atomic(&report, |w| w.write_all(doc.to_html().as_bytes()))?;
     st.end();
@@ -296,4 +313,60 @@ pub fn run(a: Args) -> Result<(), GkError> {
         );
     }
     Ok(())
+}
+
+/// The run's warnings, one sentence each: inputs left out, decimations that missed their
+/// target, a deposition that did not settle, a compression that ended at its time limit.
+fn run_warnings(
+    skipped: usize,
+    inputs: usize,
+    chains: &[Chain],
+    deposition: Option<&grainkit::dem::deposition::Deposit>,
+    r: &compression::CompressionResult,
+    force: f64,
+) -> Vec<String> {
+    let mut w = Vec::new();
+    if skipped > 0 {
+        w.push(format!(
+            "{skipped} of {inputs} input grains were left out (reasons in summary.json, skipped)"
+        ));
+    }
+    let missed: Vec<String> = chains
+        .iter()
+        .enumerate()
+        .flat_map(|(i, c)| {
+            c.missed
+                .iter()
+                .map(move |(t, got)| format!("grain {i}: {got} faces for {t}"))
+        })
+        .collect();
+    if !missed.is_empty() {
+        w.push(format!(
+            "decimation missed its target on {} meshes ({})",
+            missed.len(),
+            missed.join("; ")
+        ));
+    }
+    if let Some(d) = deposition.filter(|d| !d.settled) {
+        w.push(format!(
+            "DEM: the circumscribed spheres had not settled after {:.2} s of deposition ({} \
+             steps); the grains started from where they were",
+            d.time, d.steps
+        ));
+    }
+    if !r.equilibrium {
+        let last = r.samples.last();
+        w.push(format!(
+            "DEM: no equilibrium by the time limit t = {:.3} s ({} steps): kinetic energy ratio \
+             {:.2e}, wall forces {:.1} and {:.1} N against {:.1} N; its ρ, z and x0 are not \
+             seed 000's quasi-static values",
+            r.time,
+            r.steps,
+            last.map_or(f64::NAN, |s| s.kinetic_ratio),
+            r.wall_forces[0],
+            r.wall_forces[1],
+            force
+        ));
+    }
+    w
 }

@@ -46,6 +46,8 @@ pub(super) struct ReportData<'a> {
     pub(super) samples: &'a [Sample],
     pub(super) result: &'a compression::CompressionResult,
     pub(super) options: &'a CompressionOptions,
+    /// The run's warnings (stages that did not converge, inputs left out).
+    pub(super) warnings: &'a [String],
 }
 
 /// Meshes side by side in one SVG (each `size` px square).
@@ -123,6 +125,7 @@ pub(super) fn document(d: &ReportData) -> Result<Document, GkError> {
     sections.push(files_section());
     Ok(Document {
         title: "grainkit pipeline report".into(),
+        warnings: d.warnings.to_vec(),
         intro: vec![format!(
             "Seed 000's chain run end to end by grainkit {} (seed {}): {} grains, {} \
              directions, {} modes, {} DEM grains.",

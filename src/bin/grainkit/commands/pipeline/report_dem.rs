@@ -110,7 +110,11 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
             .to_vec(),
         rows: vec![
             vec![
-                "this run".into(),
+                if r.equilibrium {
+                    "this run".into()
+                } else {
+                    "this run (NOT at equilibrium: time limit)".into()
+                },
                 r.grains.to_string(),
                 o.friction.to_string(),
                 format!("{:.3}", p.solid_fraction),

@@ -133,6 +133,7 @@ pub(super) struct Dem {
     pub(super) options: CompressionOptions,
     pub(super) result: compression::CompressionResult,
     pub(super) seconds: f64,
+    pub(super) deposition: Option<grainkit::dem::deposition::Deposit>,
 }
 
 /// Stage 6: the meshed grains' hulls (mm) as DEM bodies, deposited, exported as an LMGC90
@@ -150,7 +151,7 @@ pub(super) fn dem_stage(
         .collect::<Result<_, _>>()?;
     let r_max = bodies.iter().map(|b| b.radius).fold(0.0, f64::max);
     let o = dem_options(chains.len(), r_max, friction, max_time);
-    let mut scene = deposit(bodies, &o)?;
+    let (mut scene, deposition) = compression::initial_state(bodies, &o)?;
     let deck = mkdir(&out.join("lmgc90"))?;
     let settings = compression::command_settings(&scene, &o);
     grainkit::dem::lmgc90::export_compression(&scene, &settings, &deck.join("DATBOX"))?;
@@ -178,6 +179,7 @@ pub(super) fn dem_stage(
         options: o,
         result: r,
         seconds: dem_seconds,
+        deposition,
     })
 }
 
@@ -303,6 +305,8 @@ pub(super) struct Chain {
     /// Symmetric Hausdorff distance of the 100-face mesh to the subdivided one, relative to
     /// the bounding-box diagonal.
     pub(super) hausdorff_100: f64,
+    /// Decimation targets not reached exactly: (target, faces reached).
+    pub(super) missed: Vec<(usize, usize)>,
 }
 
 impl Chain {
@@ -327,6 +331,7 @@ pub(super) fn mesh_chain(generated: &TriMesh) -> Result<Chain, GkError> {
     let alpha = b.mesh;
     let subdivided = loop_subdivide(&alpha, 1)?;
     let mut decimated = Vec::new();
+    let mut missed = Vec::new();
     for &f in &DECIMATION_TARGETS {
         let d = decimate(
             &subdivided,
@@ -336,6 +341,9 @@ pub(super) fn mesh_chain(generated: &TriMesh) -> Result<Chain, GkError> {
                 ..Default::default()
             },
         )?;
+        if !d.reached {
+            missed.push((f, d.mesh.face_count()));
+        }
         decimated.push((f, d.mesh));
     }
     let last = &decimated[decimated.len() - 1].1;
@@ -347,5 +355,6 @@ pub(super) fn mesh_chain(generated: &TriMesh) -> Result<Chain, GkError> {
         decimated,
         hull,
         hausdorff_100: h.symmetric / h.diagonal,
+        missed,
     })
 }
