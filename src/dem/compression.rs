@@ -412,27 +412,7 @@ pub fn packing_with(scene: &Scene, rattlers: Rattlers) -> Packing {
     let height = scene.walls[TOP].origin[2] - scene.walls[BOTTOM].origin[2];
     let volume: f64 = scene.grains.iter().map(|g| g.body.volume).sum();
     let section = scene.cell.map_or(1.0, |c| c.lx * c.ly);
-    let threshold = scene.force_threshold();
-    let mut contacts = vec![0usize; n];
-    let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for c in scene.contacts() {
-        let k = c.loaded_points(threshold);
-        if k == 0 {
-            continue;
-        }
-        match (c.a, c.b) {
-            (Entity::Grain(a), Entity::Grain(b)) => {
-                contacts[a] += 1;
-                contacts[b] += 1;
-                if !neighbours[a].contains(&b) {
-                    neighbours[a].push(b);
-                    neighbours[b].push(a);
-                }
-            }
-            (Entity::Wall(_), Entity::Grain(b)) => contacts[b] += 1,
-            _ => {}
-        }
-    }
+    let (contacts, neighbours) = force_carrying(scene);
     let unloaded = contacts.iter().filter(|&&c| c == 0).count();
     let below_two = contacts.iter().filter(|&&c| c < 2).count();
     let excluded = match rattlers {
@@ -456,6 +436,35 @@ pub fn packing_with(scene: &Scene, rattlers: Rattlers) -> Packing {
         rattler_fraction_below_two: below_two as f64 / n.max(1) as f64,
         connectivity,
     }
+}
+
+/// Force-carrying contacts of each grain (walls included) and its force-carrying grain
+/// neighbours: a contact carries force when a point's normal impulse passes
+/// [`Scene::force_threshold`]. The one count behind x0, z1–z3's normalisation, the
+/// connectivity and ParaView's coordination field.
+pub fn force_carrying(scene: &Scene) -> (Vec<usize>, Vec<Vec<usize>>) {
+    let n = scene.grains.len();
+    let threshold = scene.force_threshold();
+    let mut contacts = vec![0usize; n];
+    let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for c in scene.contacts() {
+        if c.loaded_points(threshold) == 0 {
+            continue;
+        }
+        match (c.a, c.b) {
+            (Entity::Grain(a), Entity::Grain(b)) => {
+                contacts[a] += 1;
+                contacts[b] += 1;
+                if !neighbours[a].contains(&b) {
+                    neighbours[a].push(b);
+                    neighbours[b].push(a);
+                }
+            }
+            (Entity::Wall(_), Entity::Grain(b)) => contacts[b] += 1,
+            _ => {}
+        }
+    }
+    (contacts, neighbours)
 }
 
 /// The state of the run as a time-series row.

@@ -76,6 +76,19 @@ pub struct Deposit {
     pub nlgs_iterations: u64,
 }
 
+impl Deposit {
+    /// The warning a run gives when the spheres had not come to rest, `None` when they had.
+    pub fn unsettled_warning(&self) -> Option<String> {
+        (!self.settled).then(|| {
+            format!(
+                "the circumscribed spheres had not settled after {:.2} s of deposition ({} \
+                 steps); the grains started from where they were",
+                self.time, self.steps
+            )
+        })
+    }
+}
+
 /// Falling spheres: centre, velocity and spin of each (the orientation of a sphere does not
 /// matter), with the mass and the inverse moment of inertia of a solid ball.
 struct Spheres {
@@ -210,8 +223,7 @@ impl Spheres {
                 add(n, i, (usize::MAX, i, [0, 0]), normal, gap, ra, rb, 0.0);
             }
         }
-        let begin: Vec<(Vector3<f64>, Vector3<f64>)> =
-            (0..n).map(|i| (self.v[i], self.w[i])).collect();
+        let v_begin = self.v.clone();
         for d in dofs.iter_mut().take(n) {
             d.v.z -= h * gravity;
         }
@@ -227,7 +239,7 @@ impl Spheres {
         }
         for i in 0..n {
             let (vc, _) = pseudo.as_ref().map_or(Default::default(), |q| q[i]);
-            let vt = (dofs[i].v + vc) * theta + begin[i].0 * (1.0 - theta);
+            let vt = (dofs[i].v + vc) * theta + v_begin[i] * (1.0 - theta);
             let x = &mut self.x[i];
             *x = [
                 (x[0] + h * vt.x).rem_euclid(cell.lx),
@@ -439,5 +451,13 @@ mod tests {
             b.radius
         );
         assert!(d.energy_excess <= 1e-14, "{}", d.energy_excess);
+        assert_eq!(d.unsettled_warning(), None);
+        // Cut short while it falls: not settled, and the warning says so.
+        let o = DepositionOptions {
+            max_time: 0.01,
+            ..Default::default()
+        };
+        let cut = deposit_spheres(std::slice::from_ref(&b), [0.1, 0.1], 2700.0, &o).unwrap();
+        assert!(!cut.settled && cut.unsettled_warning().unwrap().contains("had not settled"));
     }
 }

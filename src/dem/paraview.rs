@@ -93,20 +93,6 @@ pub fn contact_network(scene: &Scene) -> Vec<NetworkLine> {
         .collect()
 }
 
-/// Force-carrying contacts of each grain (walls included), as the statistics count them.
-pub fn coordination(scene: &Scene) -> Vec<usize> {
-    let mut z = vec![0; scene.grains.len()];
-    for l in contact_network(scene) {
-        if l.loaded {
-            z[l.b] += 1;
-            if !l.wall {
-                z[l.a] += 1;
-            }
-        }
-    }
-    z
-}
-
 fn header(w: &mut dyn Write, points: usize, verts_lines: (&str, usize)) -> std::io::Result<()> {
     writeln!(w, "<?xml version=\"1.0\"?>")?;
     writeln!(
@@ -183,7 +169,7 @@ fn field(
 
 /// The grains' faces with their fields.
 pub fn write_grains(scene: &Scene, w: &mut dyn Write) -> std::io::Result<()> {
-    let z = coordination(scene);
+    let (z, _) = super::compression::force_carrying(scene);
     let mut pts = Vec::new();
     let mut faces = Vec::new();
     let mut owner = Vec::new();
@@ -292,7 +278,7 @@ pub fn write_contacts(scene: &Scene, w: &mut dyn Write) -> std::io::Result<()> {
     points(w, &pts)?;
     cells(w, "Lines", &lines)?;
     writeln!(w, "<CellData Scalars=\"normal_force\">")?;
-    let num = |f: fn(&NetworkLine) -> String| net.iter().map(f).collect::<Vec<_>>().into_iter();
+    let num = |f: fn(&NetworkLine) -> String| net.iter().map(f);
     field(
         w,
         "normal_force",

@@ -73,12 +73,8 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
     let start = std::time::Instant::now();
     let (mut scene, deposition) = compression::initial_state(bodies, &o)?;
     let deposition_seconds = start.elapsed().as_secs_f64();
-    if let Some(d) = deposition.as_ref().filter(|d| !d.settled) {
-        eprintln!(
-            "warning: the circumscribed spheres had not settled after {:.2} s of deposition \
-             ({} steps); the grains start from where they were",
-            d.time, d.steps
-        );
+    if let Some(w) = deposition.as_ref().and_then(|d| d.unsettled_warning()) {
+        eprintln!("grainkit: warning: {w}");
     }
     create_dir(&a.out)?;
     let start = std::time::Instant::now();

@@ -347,12 +347,8 @@ fn run_warnings(
             missed.join("; ")
         ));
     }
-    if let Some(d) = deposition.filter(|d| !d.settled) {
-        w.push(format!(
-            "DEM: the circumscribed spheres had not settled after {:.2} s of deposition ({} \
-             steps); the grains started from where they were",
-            d.time, d.steps
-        ));
+    if let Some(u) = deposition.and_then(|d| d.unsettled_warning()) {
+        w.push(format!("DEM: {u}"));
     }
     if !r.equilibrium {
         let last = r.samples.last();
