@@ -534,10 +534,10 @@ fn synth_then_pod_fit() {
 #[test]
 fn scan_clean_and_pod_fit_from_scans() {
     let dir = tempfile::tempdir().unwrap();
-    // The ellipsoid model: on crushed rock the grain α over-fills the hollows (alpha_solid,
-    // the smallest α holding every point, is already 28-60 mm² there; volume +2-6 %), open in
-    // issue 20.
-    let pop = synth_model(dir.path(), "ellipsoid", 6, 4, 8000, 16);
+    // Crushed rock (the default model): flat fracture faces and hollows. With a cell-only
+    // void fill the grain α had to reach the faces' own size (28-60 mm²) and filled the
+    // hollows: volume +2-6 %, convexity +0.04-0.08.
+    let pop = synth_model(dir.path(), "crushed", 6, 4, 8000, 16);
     let p = pop.to_str().unwrap();
     let clean = dir.path().join("clean");
     let rows = grainkit_json(&[
@@ -570,6 +570,19 @@ fn scan_clean_and_pod_fit_from_scans() {
         let truth = grainkit::mesh::io::read_mesh(pop.join(format!("grain_{i:05}.ply"))).unwrap();
         let tv = grainkit::mass_properties(&truth).unwrap().volume;
         assert!((mp.volume / tv - 1.0).abs() < 0.01, "{} vs {tv}", mp.volume);
+        // The hollows stay hollow: convexity within 0.03 of the grain's (measured 0.009-0.023,
+        // the scan's sampling rounds the hollows' edges).
+        let o = grainkit::descriptors::DescribeOptions {
+            skip_faces: true,
+            ..Default::default()
+        };
+        let (c, ct) = (
+            grainkit::descriptors::describe(&m, &o).unwrap().convexity,
+            grainkit::descriptors::describe(&truth, &o)
+                .unwrap()
+                .convexity,
+        );
+        assert!((c - ct).abs() < 0.03, "convexity {c} vs {ct}");
     }
     // Radial binning on request: a fixed geodesic resolution.
     let radial = grainkit_json(&[

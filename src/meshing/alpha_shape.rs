@@ -11,12 +11,18 @@
 //! available for comparison with CGAL.
 //!
 //! For scans of grains (surface samples only) [`AlphaShape::grain_alpha`] fills enclosed
-//! voids and picks the smallest α whose solid is one closed, manifold, genus-0 surface.
+//! voids and picks the smallest α whose solid is one closed, manifold, genus-0 surface. The
+//! void is the part of space the outside cannot reach without crossing a simplex of the
+//! α-complex: a facet is in the complex at α when its smallest circumsphere is empty and of
+//! squared radius ≤ α (Gabriel), or when a cell it bounds is (Edelsbrunner & Mücke 1994,
+//! §2). Counting facets, not only cells, matters on flat faces: a planar patch of samples has
+//! small Gabriel triangles but only flat tetrahedra of huge circumradius, so a cell-only
+//! rule needs an α of the face's own size to close it, and that α also fills the hollows.
 
 use super::cell_boundary::{boundary_facets, boundary_topology, cell_boundary, CellBoundary};
 use super::delaunay::Delaunay;
 use crate::error::{GkError, Result};
-use crate::kernel::vector::{cross, dot, norm, sub};
+use crate::kernel::vector::{cross, dot, norm, scale, sub};
 use crate::mesh::topology::UnionFind;
 use crate::mesh::Point3;
 
@@ -70,6 +76,24 @@ pub fn squared_circumradius(a: Point3, b: Point3, c: Point3, d: Point3) -> f64 {
     let o = [0, 1, 2].map(|k| (uu * vw[k] + vv * wu[k] + ww * uv[k]) / det);
     let r = norm(o);
     r * r
+}
+
+/// Centre and squared radius of the smallest sphere through a, b and c (their circumcircle);
+/// a radius of +∞ for collinear points.
+pub fn circumcircle(a: Point3, b: Point3, c: Point3) -> (Point3, f64) {
+    let (u, v) = (sub(b, a), sub(c, a));
+    let n = cross(u, v);
+    let nn = dot(n, n);
+    if nn == 0.0 {
+        return (a, f64::INFINITY);
+    }
+    let w = sub(scale(v, dot(u, u)), scale(u, dot(v, v)));
+    let o = scale(cross(w, n), 0.5 / nn);
+    let r2 = dot(o, o);
+    if !r2.is_finite() {
+        return (a, f64::INFINITY);
+    }
+    ([a[0] + o[0], a[1] + o[1], a[2] + o[2]], r2)
 }
 
 impl<'a> AlphaShape<'a> {
@@ -264,8 +288,94 @@ impl<'a> AlphaShape<'a> {
             .collect()
     }
 
-    /// The grain-aware α: the smallest α on a geometric ladder from `alpha_solid` (steps of
-    /// 2^¼) whose void-filled solid is one closed, manifold, genus-0 surface; the smallest
+    /// The α at which each facet enters the α-complex, per tetrahedron slot and facet
+    /// (opposite `v[i]`): the facet's squared circumradius when its smallest circumsphere
+    /// holds neither opposite vertex (Gabriel), else the smaller α of its two cells; +∞ for
+    /// facets through the infinite vertex. Both sides of a facet get the same number (the
+    /// computation sees the same points in the same order).
+    pub fn facet_alpha(&self) -> Vec<[f64; 4]> {
+        let (tets, alive) = self.dt.slots();
+        let p = self.dt.points();
+        let mut out = vec![[f64::INFINITY; 4]; tets.len()];
+        for (ti, t) in tets.iter().enumerate() {
+            if !alive[ti] {
+                continue;
+            }
+            for j in 0..4 {
+                let mut f = [t.v[(j + 1) % 4], t.v[(j + 2) % 4], t.v[(j + 3) % 4]];
+                if f.iter().any(|v| v.is_infinite()) {
+                    continue;
+                }
+                f.sort_unstable_by_key(|v| v.0);
+                let u = t.n[j].index();
+                let back = tets[u].n.iter().position(|n| n.index() == ti);
+                let mut opposite = [t.v[j], back.map_or(t.v[j], |k| tets[u].v[k])];
+                opposite.sort_unstable_by_key(|v| v.0);
+                let (cc, r2) = circumcircle(p[f[0].index()], p[f[1].index()], p[f[2].index()]);
+                let gabriel = r2.is_finite()
+                    && opposite.iter().all(|v| {
+                        v.is_infinite() || {
+                            let d = sub(p[v.index()], cc);
+                            dot(d, d) >= r2
+                        }
+                    });
+                out[ti][j] = if gabriel {
+                    r2
+                } else {
+                    self.alpha[ti].min(self.alpha[u])
+                };
+            }
+        }
+        out
+    }
+
+    /// The solid at `alpha` with its voids filled, by facets: a finite cell is inside unless
+    /// it can be reached from the infinite cells without crossing a facet of the α-complex
+    /// (`facets` from [`AlphaShape::facet_alpha`]). Every interior cell is inside (its facets
+    /// are in the complex), and so is every cell a closed sheet of small facets encloses.
+    pub fn wrapped_interior(&self, facets: &[[f64; 4]], alpha: f64) -> Vec<bool> {
+        let (tets, alive) = self.dt.slots();
+        let mut outside = vec![false; tets.len()];
+        let mut stack: Vec<usize> = (0..tets.len())
+            .filter(|&i| alive[i] && tets[i].is_infinite())
+            .collect();
+        for &i in &stack {
+            outside[i] = true;
+        }
+        while let Some(i) = stack.pop() {
+            for (j, &u) in tets[i].n.iter().enumerate() {
+                let u = u.index();
+                if !outside[u] && facets[i][j] > alpha {
+                    outside[u] = true;
+                    stack.push(u);
+                }
+            }
+        }
+        (0..tets.len())
+            .map(|i| alive[i] && !tets[i].is_infinite() && !outside[i])
+            .collect()
+    }
+
+    /// The smallest α at which every point is a vertex of a facet of the α-complex.
+    pub fn alpha_surface(&self, facets: &[[f64; 4]]) -> f64 {
+        let mut best = vec![f64::INFINITY; self.dt.points().len()];
+        let (tets, _) = self.dt.slots();
+        for (t, fa) in tets.iter().zip(facets) {
+            for j in 0..4 {
+                if fa[j].is_finite() {
+                    for k in 1..4 {
+                        let v = t.v[(j + k) % 4];
+                        best[v.index()] = best[v.index()].min(fa[j]);
+                    }
+                }
+            }
+        }
+        best.into_iter().fold(0.0, f64::max)
+    }
+
+    /// The grain-aware α: the smallest α on a geometric ladder from
+    /// [`AlphaShape::alpha_surface`] (steps of 2^¼) whose solid, its voids filled by facets
+    /// ([`AlphaShape::wrapped_interior`]), is one closed, manifold, genus-0 surface; the smallest
     /// such α keeps the most detail, i.e. the least shape error against the points (seed
     /// 000's criterion). The ladder is searched by doubling, then bisection, which finds the
     /// smallest such α when the property, once reached, holds for larger α (the usual case;
@@ -284,7 +394,8 @@ impl<'a> AlphaShape<'a> {
             .copied()
             .find(|a| a.is_finite())
             .unwrap_or(0.0);
-        let mut base = self.alpha_solid();
+        let facets = self.facet_alpha();
+        let mut base = self.alpha_surface(&facets);
         if base <= 0.0 {
             base = spectrum.iter().copied().find(|&a| a > 0.0).unwrap_or(0.0);
         }
@@ -305,7 +416,7 @@ impl<'a> AlphaShape<'a> {
         let last = rungs as i32;
         let at = |k: i32| base * step.powi(k);
         let sphere = |k: i32| -> Result<bool> {
-            let inside = self.filled_interior(at(k));
+            let inside = self.wrapped_interior(&facets, at(k));
             if !inside.iter().any(|&i| i) {
                 return Ok(false);
             }
@@ -333,7 +444,7 @@ impl<'a> AlphaShape<'a> {
         }
         Ok((
             at(hi),
-            cell_boundary(self.dt, &self.filled_interior(at(hi)))?,
+            cell_boundary(self.dt, &self.wrapped_interior(&facets, at(hi)))?,
         ))
     }
 }
@@ -352,6 +463,15 @@ mod tests {
             [-1.0, -1.0, 1.0],
         );
         assert!((r2 - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn circumcircle_of_a_right_triangle_is_on_its_hypotenuse() {
+        // Thales: the centre is the hypotenuse's midpoint, the radius half its length.
+        let (c, r2) = circumcircle([1.0, 0.0, 2.0], [4.0, 0.0, 2.0], [1.0, 4.0, 2.0]);
+        assert!((c[0] - 2.5).abs() < 1e-12 && (c[1] - 2.0).abs() < 1e-12 && c[2] == 2.0);
+        assert!((r2 - 6.25).abs() < 1e-12);
+        assert_eq!(circumcircle([0.0; 3], [1.0; 3], [2.0; 3]).1, f64::INFINITY);
     }
 
     #[test]
