@@ -3,6 +3,8 @@
 # face-preserving KDE) from a POD of 300 built-in crushed-rock grains for N = 1, 11 and all
 # modes, each compressed at μ = 0, 0.3 and 0.8 (100 faces, deposited spheres, F = 500 N,
 # T = 1.2 s). Two runs at a time, one thread each; finished runs are kept (resumable).
+# The cell is sized to the grains (seed 000's grains per D² and stress); CELL="--section 0.3
+# --force 500" runs seed 000's literal cell (the protocol of the grid's first rows).
 # Usage: scripts/dem-grid.sh OUT [GRAINKIT], then scripts/dem-grid-table.py OUT.
 set -uo pipefail
 out=${1:?usage: dem-grid.sh OUT [GRAINKIT]}
@@ -18,11 +20,11 @@ run() {
   local N=$1 mu=$2 o=run_N$1_mu$2
   [ -f $o/result.json ] && return
   local start=$(date +%s)
-  RAYON_NUM_THREADS=1 $G dem compress gen$N --count 300 --faces 100 --friction $mu --force 500 \
+  RAYON_NUM_THREADS=1 $G dem compress gen$N --count 300 --faces 100 --friction $mu ${CELL:-} \
     --compression-time 1.2 --max-time 8 --vtk-every 0 --out $o --json > $o.json 2> $o.err
   echo "$o rc=$? $(( $(date +%s) - start )) s" >> times.log
 }
-export -f run; export G
+export -f run; export G CELL
 printf '%s\n' "1 0" "11 0" "$modes_all 0" "1 0.3" "11 0.3" "$modes_all 0.3" "1 0.8" "11 0.8" \
   "$modes_all 0.8" | xargs -P 2 -L 1 bash -c 'run $0 $1'
 echo done >> times.log

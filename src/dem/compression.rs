@@ -204,6 +204,109 @@ pub struct CompressionResult {
     pub energy_budget: f64,
 }
 
+/// Seed 000's cell in units of its own grains: 300 grains in a 0.3 × 0.3 m section pressed
+/// by F₀ = 500 N. The paper gives the grains' mean dimensions (L̄, Ī, S̄ = 29.6, 25.7, 21.6
+/// mm), not their diameter; D₀ = (L̄ Ī S̄)^(1/3) = 25.4 mm, the volume-equivalent diameter of
+/// an ellipsoid with those axes.
+const SEED000_GRAINS: f64 = 300.0;
+const SEED000_SECTION: f64 = 0.09;
+const SEED000_FORCE: f64 = 500.0;
+const SEED000_DIMENSIONS: [f64; 3] = [0.0296, 0.0257, 0.0216];
+
+/// A periodic side must exceed twice the largest reach 2 r_max + alert; this much more.
+const PERIOD_MARGIN: f64 = 1.1;
+
+/// A compression cell sized to its grains (issue 24): seed 000's grains per D² of section
+/// (n D₀²/S₀ = 2.15: the same number of grain layers) and its stress σ₀ = F₀/S₀ = 5.56 kPa,
+/// so that K = E_c/(σD³) and ρ mean what they mean in seed 000 whatever the grains' size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Cell {
+    /// Side of the square section (m).
+    pub side: f64,
+    /// Force on the upper wall (N): σ₀ × side².
+    pub force: f64,
+    /// The grains' mean volume-equivalent diameter D (m).
+    pub diameter: f64,
+    /// Grains per D² of section (2.15 unless the periodic minimum is larger).
+    pub grains_per_d2: f64,
+    /// The side is the smallest periodic cell the largest grain allows (2.2 × its reach
+    /// 2 r_max + alert), not the scaled one: fewer layers than seed 000's.
+    pub periodic_minimum: bool,
+}
+
+/// Seed 000's stress on the upper wall, σ₀ = F₀/S₀ (Pa).
+pub fn seed000_stress() -> f64 {
+    SEED000_FORCE / SEED000_SECTION
+}
+
+/// Seed 000's grains per D² of section, n D₀²/S₀.
+pub fn seed000_grains_per_d2() -> f64 {
+    let d0 = SEED000_DIMENSIONS.iter().product::<f64>().cbrt();
+    SEED000_GRAINS * d0 * d0 / SEED000_SECTION
+}
+
+/// The cell for `bodies` (SI units) with an alert distance of `alert` × D: the section
+/// holds seed 000's grains per D², the force gives seed 000's stress; a section too small
+/// for the periodic images of the largest grain is widened to the smallest that works.
+pub fn cell_for(bodies: &[Polyhedron], alert: f64) -> Result<Cell> {
+    if bodies.is_empty() || !(alert.is_finite() && alert >= 0.0) {
+        return Err(GkError::InvalidArgument(
+            "a cell needs grains and an alert distance ≥ 0".into(),
+        ));
+    }
+    let n = bodies.len() as f64;
+    let d = bodies
+        .iter()
+        .map(|b| (6.0 * b.volume / std::f64::consts::PI).cbrt())
+        .sum::<f64>()
+        / n;
+    let r_max = bodies.iter().map(|b| b.radius).fold(0.0, f64::max);
+    let scaled = d * (n / seed000_grains_per_d2()).sqrt();
+    let minimum = PERIOD_MARGIN * 2.0 * (2.0 * r_max + alert * d);
+    let side = scaled.max(minimum);
+    if !(side.is_finite() && side > 0.0) {
+        return Err(GkError::InvalidArgument(format!(
+            "grains of mean diameter {d} m give no cell"
+        )));
+    }
+    Ok(Cell {
+        side,
+        force: seed000_stress() * side * side,
+        diameter: d,
+        grains_per_d2: n * d * d / (side * side),
+        periodic_minimum: minimum > scaled,
+    })
+}
+
+/// `o` with the section and force set for `bodies`: the scaled cell ([`cell_for`], at `o`'s
+/// alert) unless `side` is given; a given side gets seed 000's stress unless `force` is given
+/// too. Returns the options and the cell they describe.
+pub fn sized(
+    mut o: CompressionOptions,
+    bodies: &[Polyhedron],
+    side: Option<f64>,
+    force: Option<f64>,
+) -> Result<(CompressionOptions, Cell)> {
+    let scaled = cell_for(bodies, o.alert)?;
+    let mut cell = match side {
+        None => scaled,
+        Some(side) => Cell {
+            side,
+            force: seed000_stress() * side * side,
+            grains_per_d2: bodies.len() as f64 * scaled.diameter * scaled.diameter / (side * side),
+            periodic_minimum: false,
+            ..scaled
+        },
+    };
+    if let Some(f) = force {
+        cell.force = f;
+    }
+    o.section = [cell.side, cell.side];
+    o.force = cell.force;
+    Ok((o, cell))
+}
+
 /// A grain ready for the test: its convex hull decimated to `faces` (when it has more) and
 /// made convex again (decimation can dent a convex surface slightly).
 pub fn prepare_grain(mesh: &TriMesh, faces: usize) -> Result<TriMesh> {
@@ -635,5 +738,52 @@ mod serialize {
             m.serialize_entry("mean_diameter", &self.mean_diameter)?;
             m.end()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::primitives::cuboid;
+
+    /// Cubes of volume-equivalent diameter `d` (m).
+    fn cubes(n: usize, d: f64) -> Vec<Polyhedron> {
+        let a = d * (std::f64::consts::PI / 6.0).cbrt();
+        let b = Polyhedron::new(&cuboid(a, a, a), 2700.0).unwrap();
+        vec![b; n]
+    }
+
+    #[test]
+    fn seed_000s_grains_get_seed_000s_cell() {
+        // 300 grains of D0 = (29.6 · 25.7 · 21.6)^(1/3) mm: the 0.3 m section and 500 N.
+        let d0 = (0.0296f64 * 0.0257 * 0.0216).cbrt();
+        let c = cell_for(&cubes(300, d0), 0.02).unwrap();
+        assert!((c.side - 0.3).abs() < 1e-12, "{c:?}");
+        assert!((c.force - 500.0).abs() < 1e-9, "{c:?}");
+        assert!((c.diameter - d0).abs() < 1e-12 && !c.periodic_minimum);
+        assert!((seed000_grains_per_d2() - 2.1544).abs() < 1e-4);
+    }
+
+    #[test]
+    fn the_cell_scales_with_the_grains_and_keeps_the_stress() {
+        // Grains half the size, four times as many per area: the same layers, the same σ.
+        let c = cell_for(&cubes(300, 0.0127), 0.02).unwrap();
+        assert!((c.grains_per_d2 - seed000_grains_per_d2()).abs() < 1e-9);
+        assert!((c.force / (c.side * c.side) - seed000_stress()).abs() < 1e-9);
+        assert!((c.side - 0.3 * 0.0127 / 0.025423).abs() < 1e-3, "{c:?}");
+        // A few grains: the smallest periodic cell (2.2 × the reach), fewer layers, flagged.
+        let few = cubes(4, 0.02);
+        let c = cell_for(&few, 0.02).unwrap();
+        let reach = 2.0 * few[0].radius + 0.02 * c.diameter;
+        assert!(c.periodic_minimum && (c.side - 2.2 * reach).abs() < 1e-12);
+        assert!(c.grains_per_d2 < seed000_grains_per_d2());
+        // Overrides: a given side takes σ0, a given force is kept.
+        let o = CompressionOptions::default();
+        let (o1, c1) = sized(o, &few, Some(0.1), None).unwrap();
+        assert_eq!(o1.section, [0.1, 0.1]);
+        assert!((o1.force - seed000_stress() * 0.01).abs() < 1e-9 && !c1.periodic_minimum);
+        let (o2, _) = sized(o, &few, None, Some(7.0)).unwrap();
+        assert_eq!(o2.force, 7.0);
+        assert!(cell_for(&[], 0.02).is_err() && cell_for(&few, f64::NAN).is_err());
     }
 }

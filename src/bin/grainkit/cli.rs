@@ -115,12 +115,15 @@ pub struct GrainArgs {
     /// Grain–grain friction coefficient (walls are frictionless).
     #[arg(long, default_value_t = 0.3)]
     pub friction: f64,
-    /// Force on the upper wall (N).
-    #[arg(long, default_value_t = 500.0)]
-    pub force: f64,
-    /// Cell section side (m), periodic in x and y.
-    #[arg(long, default_value_t = 0.3)]
-    pub section: f64,
+    /// Force on the upper wall (N) [default: seed 000's stress, 500 N over 0.3 × 0.3 m, on
+    /// the section].
+    #[arg(long)]
+    pub force: Option<f64>,
+    /// Cell section side (m), periodic in x and y [default: sized to the grains: seed 000's
+    /// 2.15 grains per D² of section, D their mean volume-equivalent diameter; at least the
+    /// smallest periodic cell the largest grain allows].
+    #[arg(long)]
+    pub section: Option<f64>,
     /// Orientation seed of the initial state (and its deposition's jitter).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -150,10 +153,10 @@ impl GrainArgs {
                 faces: self.faces,
                 unit: self.unit,
                 density: self.density,
+                section: self.section,
+                force: self.force,
             },
             grainkit::dem::compression::CompressionOptions {
-                section: [self.section, self.section],
-                force: self.force,
                 friction: self.friction,
                 density: self.density,
                 seed: self.seed,

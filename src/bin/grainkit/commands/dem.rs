@@ -21,6 +21,9 @@ pub struct Grains {
     /// Metres per mesh unit (1e-3: meshes in mm).
     pub unit: f64,
     pub density: f64,
+    /// The cell's side and force when given (else sized to the grains: `compression::sized`).
+    pub section: Option<f64>,
+    pub force: Option<f64>,
 }
 
 /// The first `count` meshes of the directory (cycled when there are fewer), hulled,
@@ -58,6 +61,18 @@ pub fn load(g: &Grains, files: &[PathBuf]) -> Result<Vec<Polyhedron>, GkError> {
         .collect())
 }
 
+/// What a user is told when the grains are too few for seed 000's layers.
+pub fn periodic_minimum_warning(c: &compression::Cell) -> String {
+    format!(
+        "the cell is the smallest periodic one the largest grain allows ({:.4} m), so it holds \
+         {:.2} grains per D² of section, not seed 000's {:.2}: use more grains for seed 000's \
+         number of layers",
+        c.side,
+        c.grains_per_d2,
+        compression::seed000_grains_per_d2()
+    )
+}
+
 pub struct CompressArgs {
     pub grains: Grains,
     pub options: CompressionOptions,
@@ -69,7 +84,10 @@ pub struct CompressArgs {
 
 pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
     let bodies = load(&a.grains, files)?;
-    let o = a.options;
+    let (o, cell) = compression::sized(a.options, &bodies, a.grains.section, a.grains.force)?;
+    if cell.periodic_minimum {
+        eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
+    }
     let start = std::time::Instant::now();
     let (mut scene, deposition) = compression::initial_state(bodies, &o)?;
     let deposition_seconds = start.elapsed().as_secs_f64();
@@ -131,6 +149,7 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
             "friction": o.friction,
             "force": o.force,
             "section": o.section,
+            "cell": cell,
             "dt": o.dt,
             "benchmark": {
                 "wall_seconds": wall,
@@ -193,6 +212,10 @@ pub fn export_lmgc90(
     files: &[PathBuf],
 ) -> Result<(), GkError> {
     let bodies = load(&g, files)?;
+    let (options, cell) = compression::sized(options, &bodies, g.section, g.force)?;
+    if cell.periodic_minimum {
+        eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
+    }
     let scene = deposit(bodies, &options)?;
     let settings = compression::command_settings(&scene, &options);
     grainkit::dem::lmgc90::export_compression(&scene, &settings, out)?;

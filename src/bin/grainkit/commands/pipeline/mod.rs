@@ -202,13 +202,14 @@ pub fn run(a: Args) -> Result<(), GkError> {
         result: r,
         seconds: dem_seconds,
         deposition,
+        cell,
     } = dem_stage(&chains, a.friction, a.max_time, &out)?;
     let samples = &r.samples;
     st.end();
 
     // What did not converge or was left out: at the top of the report, in summary.json and
     // on stderr.
-    let warnings = run_warnings(
+    let mut warnings = run_warnings(
         skipped.len(),
         n + skipped.len(),
         &chains,
@@ -216,6 +217,9 @@ pub fn run(a: Args) -> Result<(), GkError> {
         &r,
         o.force,
     );
+    if cell.periodic_minimum {
+        warnings.push(crate::commands::dem::periodic_minimum_warning(&cell));
+    }
     for w in &warnings {
         eprintln!("grainkit: warning: {w}");
     }
@@ -227,7 +231,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
     let dem = crate::common::with_fields(
         &r,
         json!({"friction": o.friction, "force": o.force, "section": o.section,
-               "seconds": dem_seconds}),
+               "cell": cell, "seconds": dem_seconds}),
     );
     let faces_mean = |rows: &[DescribedFile]| mean(&column(rows, "large_faces"));
     let mut summary = json!({

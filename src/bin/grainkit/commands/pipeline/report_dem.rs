@@ -84,7 +84,8 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
             "{} grains (the convex hulls above, in metres): their circumscribed spheres deposited \
              under gravity, each replaced by its grain at a random orientation, in a periodic \
              {:.3} × {:.3} m cell between two frictionless walls; the upper wall pushed by {:.1} N \
-             (seed 000's 500 N per 30 × 30 cm); non-smooth contact dynamics (Moreau–Jean θ = 0.5, \
+             (the cell sized to the grains: seed 000's grains per D² of section and its stress, \
+             500 N per 30 × 30 cm); non-smooth contact dynamics (Moreau–Jean θ = 0.5, \
              NLGS), grain friction μ = {}, dt = {} s. {} at t = {:.3} s after {} steps.",
             r.grains,
             o.section[0],

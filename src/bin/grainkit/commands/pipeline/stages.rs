@@ -134,6 +134,7 @@ pub(super) struct Dem {
     pub(super) result: compression::CompressionResult,
     pub(super) seconds: f64,
     pub(super) deposition: Option<grainkit::dem::deposition::Deposit>,
+    pub(super) cell: compression::Cell,
 }
 
 /// Stage 6: the meshed grains' hulls (mm) as DEM bodies, deposited, exported as an LMGC90
@@ -149,8 +150,16 @@ pub(super) fn dem_stage(
         .iter()
         .map(|c| compression::dem_body(&c.hull, 1e-3, density))
         .collect::<Result<_, _>>()?;
-    let r_max = bodies.iter().map(|b| b.radius).fold(0.0, f64::max);
-    let o = dem_options(chains.len(), r_max, friction, max_time);
+    let (o, cell) = compression::sized(
+        CompressionOptions {
+            friction,
+            max_time,
+            ..Default::default()
+        },
+        &bodies,
+        None,
+        None,
+    )?;
     let (mut scene, deposition) = compression::initial_state(bodies, &o)?;
     let deck = mkdir(&out.join("lmgc90"))?;
     let settings = compression::command_settings(&scene, &o);
@@ -180,26 +189,8 @@ pub(super) fn dem_stage(
         result: r,
         seconds: dem_seconds,
         deposition,
+        cell,
     })
-}
-
-/// The compression at reduced size: seed 000's grains per area (300 per 30 × 30 cm) and
-/// wall pressure (500 N over the section) kept; a few grains get the smallest periodic cell
-/// their size allows (twice the reach 2·r_max + alert, with a margin).
-pub(super) fn dem_options(
-    grains: usize,
-    r_max: f64,
-    friction: f64,
-    max_time: f64,
-) -> CompressionOptions {
-    let side = (0.3 * (grains as f64 / 300.0).sqrt()).max(2.2 * 2.1 * r_max);
-    CompressionOptions {
-        section: [side, side],
-        force: 500.0 * side * side / 0.09,
-        friction,
-        max_time,
-        ..Default::default()
-    }
 }
 
 /// Issue 20's study on the pipeline's model: `n` grains from each generator (KDE, KDE with
