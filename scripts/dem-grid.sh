@@ -25,6 +25,7 @@ run() {
   echo "$o rc=$? $(( $(date +%s) - start )) s" >> times.log
 }
 export -f run; export G CELL
-printf '%s\n' "1 0" "11 0" "$modes_all 0" "1 0.3" "11 0.3" "$modes_all 0.3" "1 0.8" "11 0.8" \
-  "$modes_all 0.8" | xargs -P 2 -L 1 bash -c 'run $0 $1'
+# μ = 0.3 first (seed 000's reference friction), the slow frictionless runs last.
+printf '%s\n' "1 0.3" "11 0.3" "$modes_all 0.3" "1 0.8" "11 0.8" "$modes_all 0.8" "1 0" "11 0" \
+  "$modes_all 0" | xargs -P 2 -L 1 bash -c 'run $0 $1'
 echo done >> times.log

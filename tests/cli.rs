@@ -1444,3 +1444,56 @@ fn dem_compress_is_the_same_on_one_thread_and_two() {
     };
     assert_eq!(run("1"), run("2"));
 }
+
+/// Issue 24: `pipeline --input` takes a folder of spherical-harmonic grains (NIST's
+/// `*-anm-*.dat`), meshes them densely and runs the chain; NIST's geometry table beside them
+/// is not a grain and is not read.
+#[test]
+fn pipeline_takes_nist_anm_files_as_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("nist");
+    std::fs::create_dir(&input).unwrap();
+    for f in [
+        "IN-coarse-anm-00005.dat",
+        "IN-coarse-anm-00013.dat",
+        "IN-coarse-anm-00025.dat",
+        "IN-coarse-anm-00032.dat",
+        "IN-coarse-geom.dat",
+    ] {
+        std::fs::copy(common::data(&format!("nist-anm/{f}")), input.join(f)).unwrap();
+    }
+    let out = dir.path().join("run");
+    let v = grainkit_json(&[
+        "pipeline",
+        "--input",
+        input.to_str().unwrap(),
+        "--directions",
+        "120",
+        "--dem-grains",
+        "4",
+        "--max-time",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["grains"], 4);
+    assert_eq!(
+        v["skipped"].as_array().unwrap().len(),
+        0,
+        "{}",
+        v["skipped"]
+    );
+    // The surfaces are the dense SH meshes (20·40² triangles), centred in their frames, of
+    // the particles' own size (about 12-13 mm across).
+    let m = grainkit::mesh::io::read_mesh(out.join("clean/grain_00000.ply")).unwrap();
+    assert_eq!(m.face_count(), 32_000);
+    let d = v["dem"]["cell"]["diameter"].as_f64().unwrap();
+    assert!((0.008..0.016).contains(&d), "{d}");
+    // Four grains cannot fill seed 000's layers: the cell is the periodic minimum, said so.
+    assert_eq!(v["dem"]["cell"]["periodic_minimum"], true);
+    assert!(v["warnings"].as_array().unwrap().iter().any(|w| w
+        .as_str()
+        .unwrap()
+        .starts_with("the cell is the smallest periodic one")));
+}

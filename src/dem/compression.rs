@@ -235,6 +235,14 @@ pub struct Cell {
     pub periodic_minimum: bool,
 }
 
+impl Cell {
+    /// Fewer than 90 % of seed 000's grains per D² (the periodic minimum won by a margin
+    /// that changes the sample: fewer layers of grains between the walls).
+    pub fn fewer_layers(&self) -> bool {
+        self.grains_per_d2 < 0.9 * seed000_grains_per_d2()
+    }
+}
+
 /// Seed 000's stress on the upper wall, σ₀ = F₀/S₀ (Pa).
 pub fn seed000_stress() -> f64 {
     SEED000_FORCE / SEED000_SECTION
@@ -776,7 +784,7 @@ mod tests {
         let c = cell_for(&few, 0.02).unwrap();
         let reach = 2.0 * few[0].radius + 0.02 * c.diameter;
         assert!(c.periodic_minimum && (c.side - 2.2 * reach).abs() < 1e-12);
-        assert!(c.grains_per_d2 < seed000_grains_per_d2());
+        assert!(c.grains_per_d2 < seed000_grains_per_d2() && c.fewer_layers());
         // Overrides: a given side takes σ0, a given force is kept.
         let o = CompressionOptions::default();
         let (o1, c1) = sized(o, &few, Some(0.1), None).unwrap();

@@ -19,13 +19,52 @@ BIN = os.environ.get("GRAINKIT_BIN", str(ROOT / "target" / "release" / "grainkit
 BROWSER = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-@pytest.fixture(scope="module")
-def report(tmp_path_factory):
+RUNS = {
+    # The built-in crushed grains, reduced.
+    "built-in": ["--grains", "30", "--dem-grains", "12", "--max-time", "0.6"],
+    # Real gravel end to end: the 16 NIST particles bundled with grainkit, 64 DEM grains.
+    "nist-gravel": ["--example", "nist-gravel"],
+}
+
+
+_runs = {}
+
+
+def pipeline(name, tmp_path_factory):
+    """The run `name` of RUNS (once per module): its folder and summary."""
+    if name not in _runs:
+        out = tmp_path_factory.mktemp(name)
+        run = subprocess.run([BIN, "pipeline", *RUNS[name], "--out", str(out), "--json"],
+                             check=True, capture_output=True, text=True)
+        _runs[name] = (out, json.loads(run.stdout))
+    return _runs[name]
+
+
+@pytest.fixture(scope="module", params=list(RUNS))
+def report(request, tmp_path_factory):
     assert BROWSER, "chromium is not installed (tests/run-all.sh installs it with apt)"
-    out = tmp_path_factory.mktemp("pipeline")
-    run = subprocess.run([BIN, "pipeline", "--grains", "30", "--dem-grains", "12", "--max-time", "0.6",
-                          "--out", str(out), "--json"], check=True, capture_output=True, text=True)
-    return out, json.loads(run.stdout)
+    return pipeline(request.param, tmp_path_factory)
+
+
+def test_the_nist_example_converges_at_every_stage(tmp_path_factory):
+    """Issue 24: POD, generation, descriptors, meshing and DEM on real gravel, every stage
+    converged (no warning), the DEM at equilibrium with a plausible solid fraction, in a cell
+    sized to the grains (seed 000's grains per D² of section and stress)."""
+    out, s = pipeline("nist-gravel", tmp_path_factory)
+    assert s["grains"] == 16 and s["skipped"] == [], s["skipped"]
+    inputs = sorted(p.name for p in (out / "input").iterdir())
+    assert inputs[-1] == "LICENSE" and len(inputs) == 17
+    assert s["warnings"] == [], s["warnings"]
+    d = s["dem"]
+    assert d["grains"] == 64 and d["equilibrium"], d
+    assert 0.45 <= d["solid_fraction"] <= 0.70, d["solid_fraction"]
+    cell = d["cell"]
+    assert not cell["periodic_minimum"] and abs(cell["grains_per_d2"] - 2.1544) < 1e-3, cell
+    assert abs(d["force"] / cell["side"] ** 2 - 500 / 0.09) < 1e-6
+    # The walls carry the force at the end (equilibrium's own criterion, 2 %).
+    assert all(abs(f / d["force"] - 1) < 0.02 for f in d["wall_forces"]), d["wall_forces"]
+    # NIST gravel is about 12.8 mm across (mean volume-equivalent diameter).
+    assert 0.011 < cell["diameter"] < 0.014, cell
 
 
 def test_the_report_loads_without_console_messages_and_renders_every_plot(report):
@@ -42,8 +81,8 @@ def test_the_report_loads_without_console_messages_and_renders_every_plot(report
     assert int(attrs["figures"]) == summary["figures"] >= 25
     assert attrs["rendered"] == attrs["figures"], attrs
     assert attrs["errors"] == "0"
-    # What did not converge is listed first, as summary.json lists it (this short run ends at
-    # its time limit, so the DEM's warning is there).
+    # What did not converge is listed first, as summary.json lists it (the short built-in run
+    # ends at its time limit, so the DEM's warning is there).
     assert any(w.startswith("DEM: no equilibrium") for w in summary["warnings"]) == (
         not summary["dem"]["equilibrium"])
     if summary["warnings"]:

@@ -83,6 +83,36 @@ pub fn mesh_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
     dir_files(dir, |f| f != Format::Xyz, "mesh files")
 }
 
+/// Is this a spherical-harmonic grain file: `.anm`, or a `.dat` named as NIST's are
+/// (`IN-coarse-anm-00005.dat`)?
+pub fn is_anm(path: &Path) -> bool {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    name.ends_with(".anm") || (name.ends_with(".dat") && name.contains("anm"))
+}
+
+/// The spherical-harmonic grain files of a directory ([`is_anm`]), sorted.
+pub fn anm_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
+    let rd = std::fs::read_dir(dir).map_err(|e| GkError::Io {
+        path: dir.to_path_buf(),
+        source: e,
+    })?;
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file() && is_anm(p))
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        return Err(GkError::InvalidArgument(format!(
+            "{}: no .anm files",
+            dir.display()
+        )));
+    }
+    Ok(v)
+}
+
 /// The .xyz scans of a directory, sorted.
 pub fn scan_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
     dir_files(dir, |f| f == Format::Xyz, ".xyz scans")

@@ -85,7 +85,7 @@ pub struct CompressArgs {
 pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
     let bodies = load(&a.grains, files)?;
     let (o, cell) = compression::sized(a.options, &bodies, a.grains.section, a.grains.force)?;
-    if cell.periodic_minimum {
+    if cell.fewer_layers() {
         eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
     }
     let start = std::time::Instant::now();
@@ -213,7 +213,7 @@ pub fn export_lmgc90(
 ) -> Result<(), GkError> {
     let bodies = load(&g, files)?;
     let (options, cell) = compression::sized(options, &bodies, g.section, g.force)?;
-    if cell.periodic_minimum {
+    if cell.fewer_layers() {
         eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
     }
     let scene = deposit(bodies, &options)?;

@@ -132,14 +132,24 @@ pub fn run(cmd: ScanCommand) -> Result<(), GkError> {
     Ok(())
 }
 
-/// The closed surface of a grain file: a mesh as read, or a scan preprocessed.
+/// The closed surface of a grain file: a mesh as read, a scan preprocessed, or a
+/// spherical-harmonic grain meshed densely ([`ANM_RESOLUTION`]).
 pub fn grain_surface(path: &Path, o: &grainkit::scan::ScanOptions) -> Result<TriMesh, GkError> {
+    if crate::common::is_anm(path) {
+        let s = grainkit::sh::eval::ShSurface::new(grainkit::sh::anm::read(path)?);
+        return grainkit::sh::mesh::dense_mesh(&s, ANM_RESOLUTION);
+    }
     if is_cloud_file(path)? {
         Ok(grainkit::scan::preprocess(&read_cloud(path)?, o)?.mesh)
     } else {
         read_mesh(path)
     }
 }
+
+/// The dense SH mesh of an `.anm` grain: K = 40, 20·K² = 32,000 triangles. On the 16 NIST
+/// particles volume, area, convexity and sphericity are within 0.4 % of K = 90's (162,000
+/// triangles); the large-face count depends on the mesh density at any K.
+pub const ANM_RESOLUTION: usize = 40;
 
 /// Is this file a point cloud (XYZ, or a PLY without faces)?
 pub fn is_cloud_file(path: &Path) -> Result<bool, GkError> {

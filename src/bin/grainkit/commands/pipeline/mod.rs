@@ -50,19 +50,28 @@ pub struct Args {
     pub grains: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Directory of the user's scans (.xyz) or closed grain meshes instead of the
+    /// Directory of the user's scans (.xyz), spherical-harmonic grains (NIST .anm, or .dat
+    /// named *anm*; meshed with 20·40² triangles) or closed grain meshes instead of the
     /// built-in synthetic scans.
     #[arg(long)]
     pub input: Option<PathBuf>,
+    /// A built-in real example instead of --input: nist-gravel, the 16 NIST gravel particles
+    /// bundled with grainkit (tests/data/nist-anm, MIT licence).
+    #[arg(long, value_enum, conflicts_with = "input")]
+    pub example: Option<Example>,
+    /// Grains generated [default: as many as scanned, and at least the DEM's grains].
+    #[arg(long)]
+    pub generate: Option<usize>,
     /// Isotropic directions of the radii (seed 000: d ≈ 800).
     #[arg(long, default_value_t = 800)]
     pub directions: usize,
     /// Generate from the fewest modes with ε(k) at most this.
     #[arg(long, default_value_t = 0.05)]
     pub error_level: f64,
-    /// Generated grains meshed for and compressed in the DEM.
-    #[arg(long, default_value_t = 40)]
-    pub dem_grains: usize,
+    /// Generated grains meshed for and compressed in the DEM [default: 40; 64 for --example
+    /// nist-gravel, enough for seed 000's grains per D² in the smallest periodic cell].
+    #[arg(long)]
+    pub dem_grains: Option<usize>,
     /// Grain–grain friction coefficient of the compression.
     #[arg(long, default_value_t = 0.3)]
     pub friction: f64,
@@ -74,6 +83,31 @@ pub struct Args {
 }
 
 use crate::common::create_dir as mkdir;
+
+/// The built-in examples of real grains.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Example {
+    /// NIST's 16 IN-coarse gravel particles (spherical-harmonic .anm files).
+    NistGravel,
+}
+
+/// Writes the example's files into `out/input` (with their licence) and returns that folder.
+fn example_input(e: Example, out: &Path) -> Result<PathBuf, GkError> {
+    let dir = mkdir(&out.join("input"))?;
+    match e {
+        Example::NistGravel => {
+            for (name, text) in crate::commands::study::NIST {
+                write_atomic(&dir.join(format!("{name}.dat")), |w| {
+                    w.write_all(text.as_bytes())
+                })?;
+            }
+            write_atomic(&dir.join("LICENSE"), |w| {
+                w.write_all(include_str!("../../../../../tests/data/nist-anm/LICENSE").as_bytes())
+            })?;
+        }
+    }
+    Ok(dir)
+}
 
 struct Stages {
     start: Instant,
@@ -100,14 +134,17 @@ fn grain_path(dir: &Path, i: usize, ext: &str) -> PathBuf {
     dir.join(format!("grain_{i:05}.{ext}"))
 }
 
-pub fn run(a: Args) -> Result<(), GkError> {
+pub fn run(mut a: Args) -> Result<(), GkError> {
     if a.grains < 3 || a.grains > 100_000 {
         return Err(GkError::InvalidArgument(
             "--grains must be in 3..=100000".into(),
         ));
     }
     let positive = |x: f64| x.is_finite() && x > 0.0;
-    if a.dem_grains < 2 || !positive(a.max_time) || !(a.friction.is_finite() && a.friction >= 0.0) {
+    if a.dem_grains.is_some_and(|g| g < 2)
+        || !positive(a.max_time)
+        || !(a.friction.is_finite() && a.friction >= 0.0)
+    {
         return Err(GkError::InvalidArgument(
             "--dem-grains must be ≥ 2, --max-time > 0 and --friction ≥ 0".into(),
         ));
@@ -117,7 +154,17 @@ pub fn run(a: Args) -> Result<(), GkError> {
             "--error-level must be in (0, 1)".into(),
         ));
     }
+    if a.generate.is_some_and(|g| g < 2 || g > 100_000) {
+        return Err(GkError::InvalidArgument(
+            "--generate must be in 2..=100000".into(),
+        ));
+    }
     let out = mkdir(&a.out)?;
+    if let Some(e) = a.example {
+        a.input = Some(example_input(e, &out)?);
+        a.dem_grains = a.dem_grains.or(Some(64));
+    }
+    let dem_grains = a.dem_grains.unwrap_or(40);
     let mut st = Stages {
         start: Instant::now(),
         last: Instant::now(),
@@ -138,6 +185,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
     // 2. POD.
     st.begin("POD shape model (SVD of the radii)");
     let n = surfaces.len();
+    let n_gen = a.generate.unwrap_or(n.max(dem_grains));
     let radii: Vec<Vec<f64>> = surfaces.iter().map(|s| s.1.clone()).collect();
     let model = PodModel::fit(&radii, q.directions.clone(), q.weights.clone())?;
     file::save(out.join("model.gkpod"), &model)?;
@@ -165,7 +213,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
         &model,
         &q.triangles,
         a.seed,
-        n,
+        n_gen,
         &gen_dir,
         "ply",
         |_, mesh| mesh,
@@ -189,7 +237,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
 
     // 5. Meshing chain on the generated point clouds.
     st.begin("meshing: α-shape → Loop → decimation to 100 faces → convex hull");
-    let m_grains = a.dem_grains.min(n);
+    let m_grains = dem_grains.min(n_gen);
     let chains = meshing_stage(&generated[..m_grains], &out)?;
     let shown = &chains[0];
     let chain_error: Vec<f64> = chains.iter().map(|c| c.hausdorff_100).collect();
@@ -217,7 +265,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
         &r,
         o.force,
     );
-    if cell.periodic_minimum {
+    if cell.fewer_layers() {
         warnings.push(crate::commands::dem::periodic_minimum_warning(&cell));
     }
     for w in &warnings {
@@ -237,6 +285,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
     let mut summary = json!({
         "out": out.display().to_string(),
         "grains": n,
+        "generated": n_gen,
         "input": scans_dir.display().to_string(),
         "skipped": skipped,
         "seed": a.seed,
@@ -267,6 +316,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
     let doc = document(&ReportData {
         a: &a,
         n,
+        generated: n_gen,
         k,
         model: &model,
         triangles: &q.triangles,
@@ -300,7 +350,7 @@ pub fn run(a: Args) -> Result<(), GkError> {
         println!("{text}");
     } else {
         println!(
-            "{n} grains → POD (δ1 {:.3}, k = {k} for ε ≤ {}) → {n} generated → {m_grains} DEM \
+            "{n} grains → POD (δ1 {:.3}, k = {k} for ε ≤ {}) → {n_gen} generated → {m_grains} DEM \
              grains: ρ = {:.3}, z1 = {:.2} ({}, t = {:.2} s)\nreport: {} ({:.0} s)",
             model.delta1(),
             a.error_level,

@@ -26,6 +26,8 @@ pub(super) fn mean(v: &[f64]) -> f64 {
 pub(super) struct ReportData<'a> {
     pub(super) a: &'a Args,
     pub(super) n: usize,
+    /// Grains generated (`--generate`, else n).
+    pub(super) generated: usize,
     pub(super) k: usize,
     pub(super) model: &'a PodModel,
     pub(super) triangles: &'a [[u32; 3]],
@@ -245,7 +247,7 @@ pub(super) fn pod_section(d: &ReportData) -> Result<Section, GkError> {
 
 /// The report's generation and descriptors section.
 pub(super) fn generation_section(d: &ReportData, bins: usize) -> Result<Section, GkError> {
-    let n = d.n;
+    let n = d.generated;
     let k = d.k;
     let model = d.model;
     let mut gen = Section {

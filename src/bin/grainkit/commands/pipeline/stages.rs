@@ -19,8 +19,11 @@ pub(super) fn scanned_surfaces(a: &Args, out: &Path) -> Result<Surfaces, GkError
     let so = grainkit::scan::ScanOptions::default();
     let (sources, scans_dir): (Vec<PathBuf>, PathBuf) = match &a.input {
         Some(dir) => {
-            // Scans when there are any (a `grainkit synth` folder holds both), else meshes.
-            let mut v = crate::common::scan_files(dir).or_else(|_| mesh_files(dir))?;
+            // Scans when there are any (a `grainkit synth` folder holds both), else
+            // spherical-harmonic grains (NIST .anm), else meshes.
+            let mut v = crate::common::scan_files(dir)
+                .or_else(|_| crate::common::anm_files(dir))
+                .or_else(|_| mesh_files(dir))?;
             v.truncate(a.grains);
             (v, dir.clone())
         }
