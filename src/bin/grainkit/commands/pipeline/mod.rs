@@ -154,7 +154,7 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
             "--error-level must be in (0, 1)".into(),
         ));
     }
-    if a.generate.is_some_and(|g| g < 2 || g > 100_000) {
+    if a.generate.is_some_and(|g| !(2..=100_000).contains(&g)) {
         return Err(GkError::InvalidArgument(
             "--generate must be in 2..=100000".into(),
         ));
