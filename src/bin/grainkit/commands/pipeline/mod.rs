@@ -238,7 +238,7 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
     // 5. Meshing chain on the generated point clouds.
     st.begin("meshing: α-shape → Loop → decimation to 100 faces → convex hull");
     let m_grains = dem_grains.min(n_gen);
-    let chains = meshing_stage(&generated[..m_grains], &out)?;
+    let (chains, unmeshed) = meshing_stage(&generated[..m_grains], &out)?;
     let shown = &chains[0];
     let chain_error: Vec<f64> = chains.iter().map(|c| c.hausdorff_100).collect();
     st.end();
@@ -265,6 +265,13 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
         &r,
         o.force,
     );
+    if !unmeshed.is_empty() {
+        warnings.push(format!(
+            "meshing: {} of {m_grains} generated grains left out of the DEM ({})",
+            unmeshed.len(),
+            unmeshed.join("; ")
+        ));
+    }
     if cell.fewer_layers() {
         warnings.push(crate::commands::dem::periodic_minimum_warning(&cell));
     }

@@ -99,19 +99,39 @@ pub(super) fn scanned_surfaces(a: &Args, out: &Path) -> Result<Surfaces, GkError
 }
 
 /// Stage 5: each generated grain through the meshing chain; grain 0's stages and every DEM
-/// hull written.
-pub(super) fn meshing_stage(generated: &[TriMesh], out: &Path) -> Result<Vec<Chain>, GkError> {
+/// hull written. A grain the chain fails on (no α gives one closed genus-0 surface, say) is
+/// left out and returned with its error; fewer than two meshed grains is an error.
+pub(super) fn meshing_stage(
+    generated: &[TriMesh],
+    out: &Path,
+) -> Result<(Vec<Chain>, Vec<String>), GkError> {
     let mesh_dir = mkdir(&out.join("meshing"))?;
     let b = bar(generated.len(), "meshes");
-    let chains: Vec<Chain> = generated
+    let results: Vec<Result<Chain, GkError>> = generated
         .par_iter()
         .map(|m| {
             let c = mesh_chain(m);
             b.inc(1);
             c
         })
-        .collect::<Result<_, _>>()?;
+        .collect();
     b.finish_and_clear();
+    let mut chains = Vec::with_capacity(results.len());
+    let mut failed = Vec::new();
+    for (i, r) in results.into_iter().enumerate() {
+        match r {
+            Ok(c) => chains.push(c),
+            Err(e) => failed.push(format!("generated grain {i}: {e}")),
+        }
+    }
+    if chains.len() < 2 {
+        return Err(GkError::Degenerate(format!(
+            "the meshing chain failed on {} of {} generated grains ({})",
+            failed.len(),
+            generated.len(),
+            failed.join("; ")
+        )));
+    }
     let shown = &chains[0];
     for (name, m) in shown.stages() {
         write_mesh(
@@ -128,7 +148,7 @@ pub(super) fn meshing_stage(generated: &[TriMesh], out: &Path) -> Result<Vec<Cha
             &WriteOptions::default(),
         )?;
     }
-    Ok(chains)
+    Ok((chains, failed))
 }
 
 /// Stage 6's results: the compression's options and result, and its wall time.
@@ -351,4 +371,36 @@ pub(super) fn mesh_chain(generated: &TriMesh) -> Result<Chain, GkError> {
         hausdorff_100: h.symmetric / h.diagonal,
         missed,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grain_the_meshing_chain_fails_on_is_left_out_and_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let ball = grainkit::mesh::primitives::icosphere(3, 10.0);
+        // Coplanar points: no tetrahedron, so no α-shape.
+        let flat = TriMesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [1.0, 1.0, 0.0],
+            ],
+            vec![[0, 1, 2], [1, 3, 2]],
+        )
+        .unwrap();
+        let (chains, failed) =
+            meshing_stage(&[ball.clone(), flat.clone(), ball.clone()], dir.path()).unwrap();
+        assert_eq!(chains.len(), 2);
+        assert_eq!(failed.len(), 1);
+        assert!(failed[0].starts_with("generated grain 1: "), "{failed:?}");
+        // Fewer than two meshed grains: an error that says why.
+        let Err(e) = meshing_stage(&[ball, flat], dir.path()) else {
+            panic!("one meshed grain is not a DEM sample");
+        };
+        assert!(e.to_string().contains("failed on 1 of 2"), "{e}");
+    }
 }
