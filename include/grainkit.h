@@ -14,7 +14,11 @@
  *  - Input arrays are copied; the caller keeps ownership. Array outputs use the two-call
  *    pattern: pass NULL to learn the element count, then a buffer that holds it.
  *  - Coordinates are double, xyz-interleaved; triangles are uint32 index triples, 0-based,
- *    counter-clockwise seen from outside.
+ *    counter-clockwise seen from outside. Coordinate magnitudes must lie in [1e-50, 1e50]
+ *    (or be 0): beyond them the exact predicates overflow or underflow (GK_ERR_INVALID_ARGUMENT).
+ *  - Every macro is GK_-prefixed and integer (cffi and other header parsers read them);
+ *    real-valued settings are documented where they apply (the DEM's force threshold,
+ *    1e-9 of the impulse scale, is reported by gk_dem_stats).
  */
 
 #ifndef GRAINKIT_H
@@ -23,28 +27,6 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
-
-/**
- * Relative volume defect (1 − V/V_hull) above which a mesh is not convex.
- */
-#define CONVEXITY_TOLERANCE 1e-9
-
-/**
- * A contact point carries force when its normal impulse exceeds this fraction of the
- * scene's impulse scale (F0·dt in the compression test; `Scene::impulse_scale`): one
- * threshold for every statistic (compression, `gk_dem_stats`, `command.py`).
- */
-#define FORCE_THRESHOLD 1e-9
-
-/**
- * Hulls with at most this many edges get the exact edge–edge caliper search (O(E²·V)).
- */
-#define EDGE_PAIR_LIMIT 300
-
-/**
- * Above this sample size the asymptotic p-value is used (scipy's MAX_AUTO_N).
- */
-#define MAX_EXACT_N 10000
 
 /**
  * No contact within the alert distance.
@@ -123,52 +105,25 @@
 #define GK_ABI_VERSION 1
 
 /**
- * The smallest cluster of directions that is kept planar.
- */
-#define MIN_REGION 10
-
-/**
  * Vertices of a mesh and points of a cloud (4.8 GB of coordinates).
  */
-#define MAX_VERTICES 200000000
+#define GK_MAX_VERTICES 200000000
 
 /**
  * Faces of a mesh, read or produced (subdivision included).
  */
-#define MAX_FACES 200000000
+#define GK_MAX_FACES 200000000
 
 /**
  * Isotropic directions of a POD model or a radii query.
  */
-#define MAX_DIRECTIONS 100000
-
-/**
- * Largest coordinate magnitude of a vertex or point: the exact insphere predicate takes
- * fifth powers of coordinate differences and volumes third powers, which overflow f64 near
- * 1e61 and 1e102; 1e50 leaves the predicates exact and every derived quantity finite.
- */
-#define MAX_COORDINATE 1e50
-
-/**
- * Smallest non-zero coordinate magnitude: below it products of coordinate differences in
- * the exact predicates underflow, the predicates lose exactness and the triangulations built
- * on them lose consistency (found by fuzzing: offsets of 1e-275 sent the Delaunay insertion
- * into unbounded recursion).
- */
-#define MIN_COORDINATE 1e-50
+#define GK_MAX_DIRECTIONS 100000
 
 /**
  * Elements of any one array passed to the C ABI (2³¹, 16 GiB of doubles): a length above
  * it is refused before the pointer is read.
  */
-#define MAX_ARRAY_ELEMENTS 2147483648
-
-#define VERSION 1
-
-/**
- * Minimum θ step of Algorithm 1.
- */
-#define MIN_THETA_STEP 1e-3
+#define GK_MAX_ARRAY_ELEMENTS 2147483648
 
 /**
  * Result of every grainkit C function. `GK_OK` is 0; every failure is non-zero and leaves a

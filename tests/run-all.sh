@@ -5,7 +5,9 @@
 #      valgrind memory checks) against target/release/libgrainkit.so
 #   3. the Python interop tests (pymeshlab, trimesh) and the pipeline report in headless
 #      Chromium, with pytest
-#   4. the Python binding (bindings/python, pip-installed) and its MeshLab bridge
+#   4. the Python binding (bindings/python: a maturin wheel installed in a fresh venv, tested
+#      with no Rust toolchain on the path; its typed example under mypy --strict) and its
+#      MeshLab bridge
 #   5. the installed library (SONAME, no debug info) through pkg-config and through CMake's
 #      find_package, as a downstream project links it
 # The C/C++ suite includes the C++ examples (bindings/cpp/examples) and the Fortran binding's
@@ -27,6 +29,7 @@ command -v pkg-config >/dev/null || missing+=(pkg-config)
 [ -d /usr/include/OpenMesh ] || missing+=(libopenmesh-dev)
 command -v chromium >/dev/null || missing+=(chromium)
 command -v gfortran >/dev/null || missing+=(gfortran)
+python3 -c "import ensurepip, venv" 2>/dev/null || missing+=(python3-venv)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "installing: ${missing[*]}"
   sudo=""
@@ -34,9 +37,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
-if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy, cffi, vtk" 2>/dev/null; then
-  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy cffi vtk"
-  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy cffi vtk
+if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy, cffi, vtk, maturin, mypy" 2>/dev/null; then
+  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy cffi vtk maturin mypy"
+  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy cffi vtk maturin mypy
 fi
 # Pinned: tests/python/compas_lmgc90_scene.py switches 0.1.11's detection method by address.
 if [ "$(python3 -c "import importlib.metadata as m; print(m.version('compas_lmgc90'))" 2>/dev/null)" != "0.1.11" ]; then
@@ -101,9 +104,25 @@ grep -E 'Built target' "$build/build.log"
 section "Python interop (pymeshlab, trimesh) and the report in headless Chromium"
 python3 -m pytest -q tests/python
 
-section "Python binding (pip install ./bindings/python) and the MeshLab bridge"
-python3 -m pip install -q --no-deps --force-reinstall ./bindings/python
-(cd "$(mktemp -d)" && python3 -m pytest -q "$root/bindings/python/tests")
+section "Python binding (a maturin wheel in a fresh venv, no Rust on the path) and the MeshLab bridge"
+wheels=$(mktemp -d)
+(cd bindings/python && maturin build --release --locked -o "$wheels" 2>&1 | tail -1)
+wheel=$(ls "$wheels"/grainkit-*.whl)
+case "$(basename "$wheel")" in *-py3-none-any.whl) echo "not a platform wheel: $wheel"; exit 1;; esac
+python3 -c "import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); \
+  w = [n for n in z.namelist() if n.endswith('.dist-info/WHEEL')][0]; \
+  assert 'Root-Is-Purelib: false' in z.read(w).decode().splitlines(), 'purelib wheel'" "$wheel"
+
+# numpy, cffi, pytest and pymeshlab come from the system site; grainkit only from the wheel.
+venv=$(mktemp -d)/venv
+python3 -m venv --system-site-packages "$venv"
+"$venv/bin/pip" install -q --no-deps --force-reinstall "$wheel"
+norust="$venv/bin:/usr/local/bin:/usr/bin:/bin"
+(cd "$(mktemp -d)" && env PATH="$norust" "$venv/bin/python" -c "import grainkit, sys; \
+  assert grainkit.__file__.startswith(sys.prefix), grainkit.__file__; print('wheel:', grainkit.__file__)")
+(cd "$(mktemp -d)" && env PATH="$norust" "$venv/bin/python" -m pytest -q "$root/bindings/python/tests")
+env PATH="$norust" "$venv/bin/python" bindings/python/examples/chain.py
+python3 -m mypy --strict --python-executable "$venv/bin/python" bindings/python/examples/chain.py
 
 section "installed: SONAME, pkg-config and CMake find_package consumers"
 soname=$(readelf -d target/release/libgrainkit.so | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')

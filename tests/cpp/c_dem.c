@@ -78,8 +78,9 @@ int main(void) {
   CHECK(gk_dem_step(dem, 200, &st) == GK_OK);
   CHECK(st.steps == 200 && fabs(st.time - 0.2) < 1e-12 && st.converged);
   CHECK(st.contacts == 1 && st.points == 4 && st.active[2] == 1 && st.active_lmgc90[2] == 1);
-  /* One threshold: FORCE_THRESHOLD times the weight's impulse over a step (no pushed wall). */
-  CHECK(fabs(st.force_threshold - FORCE_THRESHOLD * 2000.0 * 9.81 * 1e-3) < 1e-15);
+  /* One threshold: 1e-9 (the header's conventions) times the weight's impulse over a step
+     (no pushed wall). */
+  CHECK(fabs(st.force_threshold - 1e-9 * 2000.0 * 9.81 * 1e-3) < 1e-15);
   double force = 0, vel = 1;
   CHECK(gk_dem_wall_state(dem, 0, NULL, &vel, &force) == GK_OK);
   CHECK(fabs(force - 2000.0 * 9.81) < 1e-6 * 2000.0 * 9.81 && vel == 0.0);

@@ -1,7 +1,7 @@
 """grainkit: real grains from 3D scans to DEM-ready polyhedra (Python binding of the C ABI).
 
 Arrays are numpy: points and vertices (n, 3) float64, faces (m, 3) uint32, radii (n, d)
-float64. Every failure raises `grainkit.Error` with the library's message and status name.
+float64; lengths are in the mesh's own units throughout (the built-in grains are in mm). Every failure raises `grainkit.Error` with the library's message and status name.
 Handles (`Mesh`, `PodModel`, `Sampler`, `Polyhedron`) free their C object when collected."""
 import os
 
@@ -108,6 +108,15 @@ class Mesh:
         n = ffi.new("size_t *")
         _check(lib.gk_mesh_face_count(self._h, n))
         return n[0]
+
+    def __repr__(self):
+        n = ffi.new("size_t *")
+        _check(lib.gk_mesh_vertex_count(self._h, n))
+        vertices, faces = n[0], len(self)
+        if self.report()["closed"]:
+            return (f"<grainkit.Mesh: {vertices} vertices, {faces} faces, "
+                    f"volume {self.mass_properties()['volume']:.6g}>")
+        return f"<grainkit.Mesh: {vertices} vertices, {faces} faces, open>"
 
     def report(self):
         """Topology: closed, manifold, oriented, components, genus, defects (a dict)."""
@@ -319,10 +328,16 @@ class PodModel:
         _check(lib.gk_pod_save(self._h, _path(path)))
 
     def info(self):
+        """grains, directions, modes and δ1 (the first mode's share of the variance)."""
         g, d, m, delta = (ffi.new("size_t *"), ffi.new("size_t *"), ffi.new("size_t *"),
                           ffi.new("double *"))
         _check(lib.gk_pod_info(self._h, g, d, m, delta))
         return {"grains": g[0], "directions": d[0], "modes": m[0], "delta1": delta[0]}
+
+    def __repr__(self):
+        i = self.info()
+        return (f"<grainkit.PodModel: {i['grains']} grains, {i['directions']} directions, "
+                f"{i['modes']} modes, δ1 {i['delta1']:.3f}>")
 
     @property
     def singular_values(self):
@@ -386,6 +401,11 @@ class Sampler:
         self._h = ffi.gc(out[0], lib.gk_sampler_free)
         self._d = model.info()["directions"]
         self.model = model
+        self.kernel, self.modes, self.seed = kernel, int(o.modes), seed
+
+    def __repr__(self):
+        return (f"<grainkit.Sampler: kernel {self.kernel!r}, {self.modes} modes, seed {self.seed}, "
+                f"{self._d} directions>")
 
     def draw(self, count, first=0):
         """Radii (count, d) of grains first .. first+count (independent of threads and ranges)."""
@@ -395,7 +415,9 @@ class Sampler:
 
 
 class Polyhedron:
-    """A rigid convex polyhedron for the DEM (its mesh's convex hull), in its principal frame."""
+    """A rigid convex polyhedron for the DEM (its mesh's convex hull), in its principal frame.
+    Units are the mesh's: density in kg/m³ with a mesh in metres gives a mass in kg (with a
+    mesh in mm, convert the mesh first, as `grainkit dem compress --unit 1e-3` does)."""
 
     def __init__(self, mesh, density=2700.0):
         out = ffi.new("gk_polyhedron **")
@@ -403,9 +425,16 @@ class Polyhedron:
         self._h = ffi.gc(out[0], lib.gk_polyhedron_free)
 
     def info(self):
+        """volume (mesh units³), mass (density × volume), principal inertia (ascending),
+        bounding radius, and the pose that puts the body back on its mesh."""
         i = ffi.new("gk_polyhedron_info *")
         _check(lib.gk_polyhedron_get_info(self._h, i))
         return _struct(i[0])
+
+    def __repr__(self):
+        i = self.info()
+        return (f"<grainkit.Polyhedron: volume {i['volume']:.6g}, mass {i['mass']:.6g}, "
+                f"radius {i['radius']:.6g}>")
 
 
 def _pose(position=(0.0, 0.0, 0.0), orientation=(1.0, 0.0, 0.0, 0.0)):

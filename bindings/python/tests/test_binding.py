@@ -218,3 +218,30 @@ def test_distinct_handles_from_many_threads_give_the_sequential_results():
     with ThreadPoolExecutor(4) as ex:  # cffi releases the GIL during each call
         par = list(ex.map(lambda m: m.descriptors()["volume"], meshes))
     assert par == seq
+
+
+def test_handles_print_what_they_hold():
+    import grainkit as gk
+    d, w = gk.sphere_directions(200)
+    m = gk.convex_hull(d)
+    assert repr(m).startswith("<grainkit.Mesh: 200 vertices, 396 faces, volume ")
+    radii = np.array([np.full(200, 1.0 + 0.1 * i) + 0.01 * np.sin(i * d[:, 0]) for i in range(6)])
+    model = gk.PodModel.fit(radii, d, w)
+    assert repr(model).startswith("<grainkit.PodModel: 6 grains, 200 directions, ")
+    s = gk.Sampler(model, seed=4, modes=3)
+    assert repr(s) == "<grainkit.Sampler: kernel 'soize', 3 modes, seed 4, 200 directions>"
+    p = gk.Polyhedron(m)
+    assert repr(p).startswith("<grainkit.Polyhedron: volume ") and "mass" in repr(p)
+    # An open mesh says so rather than a volume it does not have.
+    tri = gk.Mesh.from_arrays([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    assert repr(tri) == "<grainkit.Mesh: 3 vertices, 1 faces, open>"
+
+
+def test_the_version_is_the_crate_version():
+    import importlib.metadata
+    import pathlib
+    import re
+    import grainkit as gk
+    cargo = pathlib.Path(__file__).resolve().parents[3] / "Cargo.toml"
+    v = re.search(r'^version = "([^"]+)"', cargo.read_text(), re.M).group(1)
+    assert gk.version() == v == importlib.metadata.version("grainkit")

@@ -1,0 +1,42 @@
+"""The chain in Python, typed (mypy --strict checks it against the package's stub): radii
+of 40 random ellipsoidal grains (mm) along 800 isotropic directions → POD → 10 new grains
+from the kernel density estimate of 8 modes → each decimated to 100 faces → DEM polyhedra
+(density 2700 kg/m³ in mesh units) resting on a plane. Prints what it made; exit code 0."""
+import numpy as np
+import numpy.typing as npt
+
+import grainkit
+
+
+def ellipsoid_radii(directions: npt.NDArray[np.float64], axes: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Radii of the ellipsoid with semi-axes `axes` (mm) along unit `directions`."""
+    q = (directions / axes) ** 2
+    r: npt.NDArray[np.float64] = 1.0 / np.sqrt(q.sum(axis=1))
+    return r
+
+
+def main() -> int:
+    rng = np.random.default_rng(7)
+    d, w = grainkit.sphere_directions(800)
+    axes = rng.uniform([12.0, 9.0, 6.0], [16.0, 12.0, 9.0], size=(40, 3))
+    radii = np.array([ellipsoid_radii(d, a) for a in axes])
+    model = grainkit.PodModel.fit(radii, d, w)
+    print(model)
+    sampler = grainkit.Sampler(model, seed=3, modes=8)
+    print(sampler)
+    drawn = sampler.draw(10)
+    bodies = []
+    for r in drawn:
+        mesh = model.mesh(r)
+        coarse, result = mesh.decimate(faces=100)
+        assert len(coarse) == 100 and result["reached"], result
+        bodies.append(grainkit.Polyhedron(coarse.convex_hull()))
+    print(mesh, "→", coarse)
+    print(bodies[-1])
+    c = grainkit.contact_plane((0.0, 0.0, -20.0), (0.0, 0.0, 1.0), bodies[0], alert=50.0)
+    print("plane contact:", c["class"], f"gap {c['gap']:.3f} mm")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
