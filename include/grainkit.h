@@ -340,9 +340,9 @@ typedef struct {
    */
   size_t active_lmgc90[3];
   /**
-   * The normal impulse above which a point carries force: 1e-9 (the Rust crate's `FORCE_THRESHOLD`) times the
-   * scene's impulse scale (pushing wall forces × dt, else the free grains' weight × dt,
-   * else the largest impulse of the step).
+   * The normal impulse above which a point carries force: 1e-9 (the Rust crate's
+   * `FORCE_THRESHOLD`) times the scene's impulse scale (pushing wall forces × dt, else the
+   * free grains' weight × dt, else the largest impulse of the step).
    */
   double force_threshold;
   /**

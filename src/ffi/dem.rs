@@ -287,9 +287,9 @@ pub struct gk_dem_stats {
     pub active: [usize; 3],
     /// The same contacts by the class LMGC90's default PRPRx detection gives them.
     pub active_lmgc90: [usize; 3],
-    /// The normal impulse above which a point carries force: 1e-9 (the Rust crate's `FORCE_THRESHOLD`) times the
-    /// scene's impulse scale (pushing wall forces × dt, else the free grains' weight × dt,
-    /// else the largest impulse of the step).
+    /// The normal impulse above which a point carries force: 1e-9 (the Rust crate's
+    /// `FORCE_THRESHOLD`) times the scene's impulse scale (pushing wall forces × dt, else the
+    /// free grains' weight × dt, else the largest impulse of the step).
     pub force_threshold: f64,
     /// NLGS iterations, residual and convergence of the last step.
     pub iterations: usize,
