@@ -842,6 +842,17 @@ gk_status gk_dem_add_wall(gk_dem *d,
 gk_status gk_dem_step(gk_dem *d, size_t steps, gk_dem_stats *out);
 
 /**
+ * Writes the scene as it stands as a snapshot of a ParaView time series in the existing
+ * folder `dir`: `grains_<step>.vtp` (grain id, velocity, coordination, rattler),
+ * `walls_<step>.vtp` (force), `contacts_<step>.vtp` (the contact network as lines between
+ * grain centres with normal and tangential force and class) and the collection
+ * `grains.pvd`, rewritten each time (time value per snapshot), as `grainkit dem compress`
+ * writes them. Calls with the same folder add snapshots to its series (a step already
+ * written is skipped); another folder starts a new series. Files are written atomically.
+ */
+gk_status gk_dem_write_paraview(gk_dem *d, const char *dir);
+
+/**
  * Numbers of grains, walls and contacts (of the last step); any pointer may be NULL.
  */
 gk_status gk_dem_counts(const gk_dem *d, size_t *grains, size_t *walls, size_t *contacts);

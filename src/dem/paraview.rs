@@ -326,6 +326,11 @@ impl Series {
         }
     }
 
+    /// The folder the series is written in.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
     /// The collection file.
     pub fn pvd(&self) -> PathBuf {
         self.dir.join(format!("{}.pvd", self.name))

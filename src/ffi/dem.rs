@@ -3,7 +3,7 @@
 //! on their own; and `gk_dem`, a whole NSCD scene (grains, walls, periodic cell) to build,
 //! step and query.
 
-use super::args::{deref, deref_mut, optional, put};
+use super::args::{deref, deref_mut, optional, path, put};
 use super::boundary::{boundary, free_handle, new_handle};
 use super::mesh::gk_mesh;
 use super::status::{gk_status, invalid, FfiError};
@@ -12,6 +12,7 @@ use crate::dem::broad::PeriodicCell;
 use crate::dem::contact::{contact, contact_plane, Contact, ContactClass, Placed};
 use crate::dem::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
 use crate::dem::solver::NlgsParams;
+use std::ffi::c_char;
 
 /// No contact within the alert distance.
 pub const GK_CONTACT_NONE: u32 = 0;
@@ -269,6 +270,8 @@ impl From<&gk_dem_params> for SceneParams {
 #[allow(non_camel_case_types)]
 pub struct gk_dem {
     inner: Scene,
+    /// The ParaView series `gk_dem_write_paraview` adds to (its folder and snapshots).
+    series: Option<crate::dem::paraview::Series>,
 }
 
 /// What the last `gk_dem_step` did and where the scene stands.
@@ -361,6 +364,7 @@ pub unsafe extern "C" fn gk_dem_new(
         };
         Ok(gk_dem {
             inner: Scene::new(Vec::new(), Vec::new(), cell, p.into())?,
+            series: None,
         })
     })
 }
@@ -480,6 +484,29 @@ pub unsafe extern "C" fn gk_dem_step(
             put(out, stats(scene, &last), "out")?;
         }
         Ok(())
+    })
+}
+
+/// Writes the scene as it stands as a snapshot of a ParaView time series in the existing
+/// folder `dir`: `grains_<step>.vtp` (grain id, velocity, coordination, rattler),
+/// `walls_<step>.vtp` (force), `contacts_<step>.vtp` (the contact network as lines between
+/// grain centres with normal and tangential force and class) and the collection
+/// `grains.pvd`, rewritten each time (time value per snapshot), as `grainkit dem compress`
+/// writes them. Calls with the same folder add snapshots to its series (a step already
+/// written is skipped); another folder starts a new series. Files are written atomically.
+#[no_mangle]
+pub unsafe extern "C" fn gk_dem_write_paraview(d: *mut gk_dem, dir: *const c_char) -> gk_status {
+    boundary(|| {
+        let dir = path(dir, "dir")?;
+        let d = deref_mut(d, "dem")?;
+        if !dir.is_dir() {
+            return Err(invalid(format!("{}: not a folder", dir.display())));
+        }
+        let series = match &mut d.series {
+            Some(s) if s.dir() == dir => s,
+            other => other.insert(crate::dem::paraview::Series::new(&dir, "grains")),
+        };
+        Ok(series.write(&d.inner)?)
     })
 }
 

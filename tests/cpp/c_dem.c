@@ -2,10 +2,13 @@
  * (triple), edge-on-face (double), vertex-on-face (simple) and plane contacts with exact
  * gaps and normals; misuse. Then a gk_dem scene: a cube resting on a fixed floor under
  * gravity carries m g without drift; a cube on a force-driven wall; misuse. */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp */
 #include "check.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 static const double cube_xyz[24] = {-0.5, -0.5, -0.5, 0.5, -0.5, -0.5, 0.5, 0.5, -0.5, -0.5, 0.5, -0.5,
                                     -0.5, -0.5, 0.5,  0.5, -0.5, 0.5,  0.5, 0.5, 0.5,  -0.5, 0.5, 0.5};
@@ -96,6 +99,34 @@ int main(void) {
   double sum = 0;
   for (size_t i = 0; i < dc.point_count; ++i) sum += dc.impulses[i];
   CHECK(fabs(sum - 2000.0 * 9.81 * 1e-3) < 1e-6 * 2000.0 * 9.81 * 1e-3);
+  /* ParaView: two snapshots of one series (grains, walls, contacts .vtp + grains.pvd). */
+  char dir[] = "/tmp/gk_c_dem_XXXXXX";
+  CHECK(mkdtemp(dir) != NULL);
+  CHECK(gk_dem_write_paraview(dem, dir) == GK_OK);
+  CHECK(gk_dem_step(dem, 10, NULL) == GK_OK);
+  CHECK(gk_dem_write_paraview(dem, dir) == GK_OK);
+  CHECK(gk_dem_write_paraview(dem, dir) == GK_OK); /* the same step again: skipped */
+  char file[256];
+  snprintf(file, sizeof file, "%s/grains.pvd", dir);
+  FILE *pvd = fopen(file, "r");
+  CHECK(pvd != NULL);
+  char line[512];
+  int datasets = 0, contacts_at_210 = 0;
+  while (pvd && fgets(line, sizeof line, pvd)) {
+    datasets += strstr(line, "<DataSet ") != NULL;
+    contacts_at_210 += strstr(line, "file=\"contacts_0000210.vtp\"") != NULL;
+  }
+  if (pvd) fclose(pvd);
+  CHECK(datasets == 6 && contacts_at_210 == 1);
+  snprintf(file, sizeof file, "%s/contacts_0000210.vtp", dir);
+  FILE *vtp = fopen(file, "r");
+  int lines_one = 0;
+  while (vtp && fgets(line, sizeof line, vtp)) lines_one += strstr(line, "NumberOfLines=\"1\"") != NULL;
+  if (vtp) fclose(vtp);
+  CHECK(lines_one == 1); /* the cube's one contact with the floor */
+  CHECK(gk_dem_write_paraview(dem, NULL) == GK_ERR_NULL);
+  CHECK(gk_dem_write_paraview(dem, "/nonexistent/grainkit") == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_dem_write_paraview(NULL, dir) == GK_ERR_NULL);
   /* Misuse: indices out of range, a zero normal, NULL scene. */
   CHECK(gk_dem_get_contact(dem, 1, &dc) == GK_ERR_INVALID_ARGUMENT);
   CHECK(gk_dem_grain_state(dem, 5, &now, NULL, NULL) == GK_ERR_INVALID_ARGUMENT);
