@@ -266,6 +266,12 @@ impl<'a> AlphaShape<'a> {
     /// only a grain's surface, so the cells inside it are large and stay out of the α-shape
     /// at any α that keeps the surface's detail; filling them gives the grain, not a shell.
     pub fn filled_interior(&self, alpha: f64) -> Vec<bool> {
+        self.unreached(|_, _, u| self.alpha[u] > alpha)
+    }
+
+    /// The finite cells the infinite ones cannot reach by steps from a cell `i` through its
+    /// facet `j` to the neighbour `u` that `passable(i, j, u)` allows.
+    fn unreached(&self, passable: impl Fn(usize, usize, usize) -> bool) -> Vec<bool> {
         let (tets, alive) = self.dt.slots();
         let mut outside = vec![false; tets.len()];
         let mut stack: Vec<usize> = (0..tets.len())
@@ -275,9 +281,9 @@ impl<'a> AlphaShape<'a> {
             outside[i] = true;
         }
         while let Some(i) = stack.pop() {
-            for &u in &tets[i].n {
+            for (j, &u) in tets[i].n.iter().enumerate() {
                 let u = u.index();
-                if !outside[u] && self.alpha[u] > alpha {
+                if !outside[u] && passable(i, j, u) {
                     outside[u] = true;
                     stack.push(u);
                 }
@@ -334,26 +340,7 @@ impl<'a> AlphaShape<'a> {
     /// (`facets` from [`AlphaShape::facet_alpha`]). Every interior cell is inside (its facets
     /// are in the complex), and so is every cell a closed sheet of small facets encloses.
     pub fn wrapped_interior(&self, facets: &[[f64; 4]], alpha: f64) -> Vec<bool> {
-        let (tets, alive) = self.dt.slots();
-        let mut outside = vec![false; tets.len()];
-        let mut stack: Vec<usize> = (0..tets.len())
-            .filter(|&i| alive[i] && tets[i].is_infinite())
-            .collect();
-        for &i in &stack {
-            outside[i] = true;
-        }
-        while let Some(i) = stack.pop() {
-            for (j, &u) in tets[i].n.iter().enumerate() {
-                let u = u.index();
-                if !outside[u] && facets[i][j] > alpha {
-                    outside[u] = true;
-                    stack.push(u);
-                }
-            }
-        }
-        (0..tets.len())
-            .map(|i| alive[i] && !tets[i].is_infinite() && !outside[i])
-            .collect()
+        self.unreached(|i, j, _| facets[i][j] > alpha)
     }
 
     /// The smallest α at which every point is a vertex of a facet of the α-complex.

@@ -61,13 +61,26 @@ pub fn dir_files(
     want: impl Fn(Format) -> bool,
     what: &str,
 ) -> Result<Vec<PathBuf>, GkError> {
+    dir_files_where(
+        dir,
+        |p| matches!(Format::from_path(p), Ok(f) if want(f)),
+        what,
+    )
+}
+
+/// The files of a directory that `want` accepts, sorted; none is an error.
+pub fn dir_files_where(
+    dir: &Path,
+    want: impl Fn(&Path) -> bool,
+    what: &str,
+) -> Result<Vec<PathBuf>, GkError> {
     let rd = std::fs::read_dir(dir).map_err(|e| GkError::Io {
         path: dir.to_path_buf(),
         source: e,
     })?;
     let mut v: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| matches!(Format::from_path(p), Ok(f) if want(f)))
+        .filter(|p| want(p))
         .collect();
     v.sort();
     if v.is_empty() {
@@ -95,22 +108,7 @@ pub fn is_anm(path: &Path) -> bool {
 
 /// The spherical-harmonic grain files of a directory ([`is_anm`]), sorted.
 pub fn anm_files(dir: &Path) -> Result<Vec<PathBuf>, GkError> {
-    let rd = std::fs::read_dir(dir).map_err(|e| GkError::Io {
-        path: dir.to_path_buf(),
-        source: e,
-    })?;
-    let mut v: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && is_anm(p))
-        .collect();
-    v.sort();
-    if v.is_empty() {
-        return Err(GkError::InvalidArgument(format!(
-            "{}: no .anm files",
-            dir.display()
-        )));
-    }
-    Ok(v)
+    dir_files_where(dir, |p| p.is_file() && is_anm(p), ".anm files")
 }
 
 /// The .xyz scans of a directory, sorted.
