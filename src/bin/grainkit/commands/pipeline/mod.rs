@@ -45,7 +45,8 @@ pub struct Args {
     /// Directory for everything the run writes (created; report.html, summary.json, ...).
     #[arg(long, short, default_value = "grainkit-pipeline")]
     pub out: PathBuf,
-    /// Grains to scan (built-in) or to take from --input; as many are generated.
+    /// Grains to scan (built-in) or to take from --input (as many are generated unless
+    /// --generate says otherwise, and at least the DEM's grains).
     #[arg(long, default_value_t = 100)]
     pub grains: usize,
     #[arg(long, default_value_t = 1)]
@@ -314,7 +315,7 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
             "scanned_nearest_median": g.distinctness.scanned_median})).collect::<Vec<_>>(),
         "large_faces_mean": {"scanned": faces_mean(&rows_s), "scanned_k": faces_mean(&rows_k),
                              "generated": faces_mean(&rows_g)},
-        "meshing": {"grains": m_grains, "faces": shown.stages().iter().map(|(n, m)| json!({"stage": n, "faces": m.face_count()})).collect::<Vec<_>>(),
+        "meshing": {"grains": chains.len(), "faces": shown.stages().iter().map(|(n, m)| json!({"stage": n, "faces": m.face_count()})).collect::<Vec<_>>(),
                     "hausdorff_100_mean": mean(&chain_error)},
         "dem": dem,
         "warnings": warnings,
@@ -357,10 +358,11 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
         println!("{text}");
     } else {
         println!(
-            "{n} grains → POD (δ1 {:.3}, k = {k} for ε ≤ {}) → {n_gen} generated → {m_grains} DEM \
+            "{n} grains → POD (δ1 {:.3}, k = {k} for ε ≤ {}) → {n_gen} generated → {} DEM \
              grains: ρ = {:.3}, z1 = {:.2} ({}, t = {:.2} s)\nreport: {} ({:.0} s)",
             model.delta1(),
             a.error_level,
+            r.grains,
             p.solid_fraction,
             p.z[0],
             if r.equilibrium {
