@@ -264,11 +264,7 @@ pub fn cell_for(bodies: &[Polyhedron], alert: f64) -> Result<Cell> {
         ));
     }
     let n = bodies.len() as f64;
-    let d = bodies
-        .iter()
-        .map(|b| (6.0 * b.volume / std::f64::consts::PI).cbrt())
-        .sum::<f64>()
-        / n;
+    let d = mean_body_diameter(bodies.iter());
     let r_max = bodies.iter().map(|b| b.radius).fold(0.0, f64::max);
     let scaled = d * (n / seed000_grains_per_d2()).sqrt();
     let minimum = PERIOD_MARGIN * 2.0 * (2.0 * r_max + alert * d);
@@ -503,10 +499,14 @@ fn deposited(
 
 /// Mean volume-equivalent diameter (6V/π)^(1/3).
 pub fn mean_diameter(grains: &[Grain]) -> f64 {
-    let n = grains.len().max(1) as f64;
-    grains
-        .iter()
-        .map(|g| (6.0 * g.body.volume / std::f64::consts::PI).cbrt())
+    mean_body_diameter(grains.iter().map(|g| &g.body))
+}
+
+/// Mean volume-equivalent diameter (6V/π)^(1/3) of bodies (0 for none).
+fn mean_body_diameter<'a>(bodies: impl ExactSizeIterator<Item = &'a Polyhedron>) -> f64 {
+    let n = bodies.len().max(1) as f64;
+    bodies
+        .map(|b| (6.0 * b.volume / std::f64::consts::PI).cbrt())
         .sum::<f64>()
         / n
 }
