@@ -19,174 +19,17 @@
 //! The test needs python3 with compas_lmgc90 (tests/run-all.sh installs it); without it the
 //! test says so and passes, unless GRAINKIT_REQUIRE_LMGC90 is set (run-all.sh sets it).
 
-use grainkit::dem::body::{Polyhedron, Pose, Quaternion};
-use grainkit::dem::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
-use grainkit::dem::solver::NlgsParams;
+#[path = "common/lmgc90_scenes.rs"]
+mod scenes;
+
+use grainkit::dem::body::{Polyhedron, Quaternion};
+use grainkit::dem::scene::{Entity, Scene, WallMotion};
 use grainkit::kernel::vector::{cross, dot, norm, normalize, sub};
 use grainkit::mesh::{Point3, TriMesh};
-use serde_json::{json, Value};
+use scenes::*;
+use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
-
-const DT: f64 = 1e-3;
-const G: f64 = 9.81;
-const DENSITY: f64 = 2700.0;
-
-/// A block: world vertices, triangles, held or free (or pushed along z by a force).
-struct Block {
-    vertices: Vec<Point3>,
-    faces: Vec<[u32; 3]>,
-    support: bool,
-}
-
-fn cuboid(c: Point3, h: Point3) -> Block {
-    let vertices = (0..8)
-        .map(|i| {
-            let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
-            [c[0] + s(0) * h[0], c[1] + s(1) * h[1], c[2] + s(2) * h[2]]
-        })
-        .collect();
-    let faces = vec![
-        [0, 2, 3],
-        [0, 3, 1],
-        [4, 5, 7],
-        [4, 7, 6],
-        [0, 1, 5],
-        [0, 5, 4],
-        [2, 6, 7],
-        [2, 7, 3],
-        [0, 4, 6],
-        [0, 6, 2],
-        [1, 3, 7],
-        [1, 7, 5],
-    ];
-    Block {
-        vertices,
-        faces,
-        support: false,
-    }
-}
-
-fn available() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import compas_lmgc90.solver"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok && std::env::var_os("GRAINKIT_REQUIRE_LMGC90").is_some() {
-        panic!("compas_lmgc90 is required (GRAINKIT_REQUIRE_LMGC90) but python3 cannot import it");
-    }
-    if !ok {
-        eprintln!("compas_lmgc90 not importable: LMGC90 cross-checks skipped");
-    }
-    ok
-}
-
-/// The scene in LMGC90: final centres and contact points (bodies, rn as a force, gap).
-fn lmgc90(
-    blocks: &[Block],
-    plate_force: Option<f64>,
-    steps: usize,
-    friction: f64,
-    alert: f64,
-    detection: &str,
-) -> Value {
-    let mut bj: Vec<Value> = blocks
-        .iter()
-        .map(|b| json!({"vertices": b.vertices, "faces": b.faces, "support": b.support}))
-        .collect();
-    if let (Some(f), Some(last)) = (plate_force, bj.last_mut()) {
-        last["force"] = json!([0.0, 0.0, -f]);
-    }
-    let scene = json!({"dt": DT, "theta": 0.5, "steps": steps, "friction": friction,
-                       "alert": alert, "density": DENSITY, "blocks": bj,
-                       "detection": detection});
-    let dir = tempfile::tempdir().unwrap();
-    let (input, output) = (
-        dir.path().join("scene.json"),
-        dir.path().join("result.json"),
-    );
-    std::fs::write(&input, scene.to_string()).unwrap();
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/compas_lmgc90_scene.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .arg(&input)
-        .arg(&output)
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_str(&std::fs::read_to_string(output).unwrap()).unwrap()
-}
-
-fn body(b: &Block) -> (Polyhedron, Pose) {
-    let p = Polyhedron::new(
-        &TriMesh::new(b.vertices.clone(), b.faces.clone()).unwrap(),
-        DENSITY,
-    )
-    .unwrap();
-    let pose = p.initial_pose;
-    (p, pose)
-}
-
-/// The scene in grainkit: blocks as grains (supports fixed); a pushed plate as a wall.
-fn grainkit_scene(
-    blocks: &[Block],
-    plate: Option<(f64, f64, f64)>,
-    friction: f64,
-    alert: f64,
-) -> Scene {
-    let grains = blocks
-        .iter()
-        .map(|b| {
-            let (p, pose) = body(b);
-            if b.support {
-                Grain::fixed(p, pose)
-            } else {
-                Grain::at_rest(p, pose)
-            }
-        })
-        .collect();
-    let walls = plate
-        .map(|(z, mass, force)| {
-            vec![Wall {
-                origin: [0.0, 0.0, z],
-                normal: [0.0, 0.0, -1.0],
-                motion: WallMotion::Pushed { mass, force },
-                velocity: 0.0,
-                friction,
-            }]
-        })
-        .unwrap_or_default();
-    let params = SceneParams {
-        solver: NlgsParams {
-            dt: DT,
-            theta: 0.5,
-            tolerance: 1.666e-5,
-            max_iterations: 1000,
-            max_correction: 0.0,
-            velocity_recovery: false,
-        },
-        alert,
-        points: grainkit::dem::contact::PointRule::Tolerance(1e-3),
-        friction,
-        gravity: [0.0, 0.0, -G],
-    };
-    Scene::new(grains, walls, None, params).unwrap()
-}
-
-fn run(mut s: Scene, steps: usize) -> Scene {
-    let mut audit = grainkit::dem::energy::Audit::new(&s);
-    for _ in 0..steps {
-        s.step().unwrap();
-        audit.record(&s).unwrap();
-    }
-    s
-}
 
 /// Summed normal force between bodies i and j (0-based; LMGC90 numbers them from 1).
 fn lmgc_force(r: &Value, i: usize, j: usize) -> (f64, usize) {
@@ -265,32 +108,6 @@ fn our_loaded(s: &Scene, i: usize, j: usize, floor: f64) -> usize {
         .sum()
 }
 
-/// A grainkit grain (synth seed, index; `faces` after `prepare_grain`) in metres, centred on
-/// its vertex mean.
-fn grainkit_grain(seed: u64, index: u64, faces: usize) -> (Vec<Point3>, Vec<[u32; 3]>) {
-    let so = grainkit::synth::SynthOptions {
-        resolution: 6,
-        points: 200,
-        ..grainkit::synth::SynthOptions::ellipsoid()
-    };
-    let g = grainkit::synth::grain(seed, index, &so).unwrap();
-    let m = grainkit::dem::compression::prepare_grain(&g.mesh, faces).unwrap();
-    let v: Vec<Point3> = m.vertices().iter().map(|p| p.map(|x| x * 1e-3)).collect();
-    let n = v.len() as f64;
-    let c = [0, 1, 2].map(|k| v.iter().map(|p| p[k]).sum::<f64>() / n);
-    (v.iter().map(|p| sub(*p, c)).collect(), m.faces().to_vec())
-}
-
-/// The alert distance of the grain scenes. compas_lmgc90 detects with PRPRx's "STO" method,
-/// which finds a face resting on a face and nothing else: a block turned by 0.3 rad, or any
-/// grain falling vertex first, falls through the floor (measured). The grain laid on its
-/// face below is detected from an alert of 3 mm (at 1 and 2 mm it falls through too); the
-/// pile runs LMGC90's triangle-intersection detection instead (tests/python/
-/// compas_lmgc90_scene.py, "wti"), which does find vertices and edges but lets grains
-/// overlap by up to 2.8 mm before it pushes back. Both codes use the same alert; each holds
-/// every vertex within it.
-const GRAIN_ALERT: f64 = 5e-3;
-
 #[test]
 #[cfg_attr(
     debug_assertions,
@@ -356,64 +173,6 @@ fn a_grain_resting_on_a_fixed_block_matches_lmgc90() {
     // Every vertex within the alert is a point in both (LMGC90 may hold fewer: it keeps the
     // vertices its common plane sees).
     assert!(nl >= ll && no >= nl, "points {no} vs LMGC90 {nl}");
-}
-
-/// 30 grainkit grains poured into a box of fixed blocks: a floor and four walls.
-fn pile() -> Vec<Block> {
-    let (half, wall) = (0.05, 0.01);
-    let mut blocks = vec![
-        Block {
-            support: true,
-            ..cuboid(
-                [0.0, 0.0, -wall],
-                [half + 2.0 * wall, half + 2.0 * wall, wall],
-            )
-        },
-        Block {
-            support: true,
-            ..cuboid([half + wall, 0.0, 0.1], [wall, half, 0.1])
-        },
-        Block {
-            support: true,
-            ..cuboid([-half - wall, 0.0, 0.1], [wall, half, 0.1])
-        },
-        Block {
-            support: true,
-            ..cuboid([0.0, half + wall, 0.1], [half + 2.0 * wall, wall, 0.1])
-        },
-        Block {
-            support: true,
-            ..cuboid([0.0, -half - wall, 0.1], [half + 2.0 * wall, wall, 0.1])
-        },
-    ];
-    // A 3 x 3 lattice of layers 3.5 cm apart (the grains are 2-3 cm), each grain turned at
-    // random about a random axis.
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(30);
-    for k in 0..30 {
-        let (v, faces) = grainkit_grain(6, k, 30);
-        let axis = normalize([
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-        ]);
-        let q = Quaternion::from_axis_angle(axis, rng.gen_range(0.0..std::f64::consts::TAU));
-        let c = [
-            -0.033 + 0.033 * (k % 3) as f64,
-            -0.033 + 0.033 * (k / 3 % 3) as f64,
-            0.02 + 0.035 * (k / 9) as f64,
-        ];
-        blocks.push(Block {
-            vertices: v.iter().map(|&p| add(q.rotate(p), c)).collect(),
-            faces,
-            support: false,
-        });
-    }
-    blocks
-}
-
-fn add(a: Point3, b: Point3) -> Point3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 #[test]

@@ -325,53 +325,118 @@ fn contact_on_axis(a: &Placed, b: &Placed, gap: f64, d: Point3, feature_tol: f64
     }
 }
 
+/// A candidate axis of the separating-axis test, by what it is made of: a face normal of A,
+/// one of B (negated), or the cross product of an edge of A and an edge of B.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    FaceA(u32),
+    FaceB(u32),
+    Edges(u32, u32),
+}
+
+/// [`contact_by`] that first tries `hint`, the axis that separated the pair last time (the
+/// bodies have moved little since): if it still separates them by more than `alert` the
+/// pair is apart without the full test, which would have found that axis too. Returns the
+/// contact, or the axis that separates the pair (`None` when their bounding spheres do).
+pub fn contact_by_hinted(
+    a: &Placed,
+    b: &Placed,
+    alert: f64,
+    rule: PointRule,
+    hint: Option<Axis>,
+) -> std::result::Result<Contact, Option<Axis>> {
+    if spheres_apart(a, b, alert) {
+        return Err(None);
+    }
+    if let Some(axis) = hint {
+        if separation(a, b, axis).is_some_and(|sep| sep > alert) {
+            return Err(Some(axis));
+        }
+    }
+    let (gap, d) = full_test(a, b, alert).map_err(Some)?;
+    Ok(contact_on_axis(a, b, gap, d, rule.tolerance(a, b, d, gap)))
+}
+
+fn spheres_apart(a: &Placed, b: &Placed, alert: f64) -> bool {
+    norm(sub(b.center, a.center)) - a.radius - b.radius > alert
+}
+
+/// The separation of A and B along a candidate axis, computed as the full test computes it;
+/// `None` for an edge pair the full test skips (not a face of the Minkowski difference, or
+/// parallel edges).
+fn separation(a: &Placed, b: &Placed, axis: Axis) -> Option<f64> {
+    let along = |n: Point3| support_min(&b.vertices, n) - support_max(&a.vertices, n);
+    match axis {
+        Axis::FaceA(k) => a.normals.get(k as usize).map(|&n| along(n)),
+        Axis::FaceB(k) => b.normals.get(k as usize).map(|&m| along(scale(m, -1.0))),
+        Axis::Edges(i, j) => {
+            let (ea, eb) = (a.edges.get(i as usize)?, b.edges.get(j as usize)?);
+            edge_axis(a, ea, eb).map(|d| dot(d, sub(eb.point, ea.point)))
+        }
+    }
+}
+
+/// The unit axis of an edge pair, outward from A, when the full test uses the pair.
+fn edge_axis(a: &Placed, ea: &PlacedEdge, eb: &PlacedEdge) -> Option<Point3> {
+    if !minkowski_face(ea, eb) {
+        return None;
+    }
+    let c = cross(ea.dir, eb.dir);
+    let len = norm(c);
+    if len < 1e-9 {
+        return None;
+    }
+    let d = scale(c, 1.0 / len);
+    // Outward from A (its centroid is inside it).
+    Some(if dot(d, sub(ea.point, a.center)) < 0.0 {
+        scale(d, -1.0)
+    } else {
+        d
+    })
+}
+
 /// The separating axis test: the gap and the unit axis (A to B) of largest separation, or
 /// `None` when some axis separates the bodies by more than `alert`.
 fn separating_axis(a: &Placed, b: &Placed, alert: f64) -> Option<(f64, Point3)> {
-    // Bounding spheres first.
-    if norm(sub(b.center, a.center)) - a.radius - b.radius > alert {
+    if spheres_apart(a, b, alert) {
         return None;
     }
+    full_test(a, b, alert).ok()
+}
+
+/// [`separating_axis`] past the bounding spheres; `Err` names the axis that separates the
+/// bodies by more than `alert`.
+fn full_test(a: &Placed, b: &Placed, alert: f64) -> std::result::Result<(f64, Point3), Axis> {
     let tie = 1e-9 * a.radius.max(b.radius);
     // Any axis's separation bounds the distance from below: one above `alert` ends the test.
     let mut best: (f64, Point3) = (f64::NEG_INFINITY, [0.0, 0.0, 1.0]);
-    for &n in &a.normals {
+    for (k, &n) in a.normals.iter().enumerate() {
         let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
         if sep > alert {
-            return None;
+            return Err(Axis::FaceA(k as u32));
         }
         if sep > best.0 {
             best = (sep, n);
         }
     }
-    for &m in &b.normals {
+    for (k, &m) in b.normals.iter().enumerate() {
         let n = scale(m, -1.0);
         let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
         if sep > alert {
-            return None;
+            return Err(Axis::FaceB(k as u32));
         }
         if sep > best.0 {
             best = (sep, n);
         }
     }
-    for ea in &a.edges {
-        for eb in &b.edges {
-            if !minkowski_face(ea, eb) {
+    for (i, ea) in a.edges.iter().enumerate() {
+        for (j, eb) in b.edges.iter().enumerate() {
+            let Some(d) = edge_axis(a, ea, eb) else {
                 continue;
-            }
-            let c = cross(ea.dir, eb.dir);
-            let len = norm(c);
-            if len < 1e-9 {
-                continue;
-            }
-            let mut d = scale(c, 1.0 / len);
-            // Outward from A (its centroid is inside it).
-            if dot(d, sub(ea.point, a.center)) < 0.0 {
-                d = scale(d, -1.0);
-            }
+            };
             let sep = dot(d, sub(eb.point, ea.point));
             if sep > alert {
-                return None;
+                return Err(Axis::Edges(i as u32, j as u32));
             }
             // Face axes win ties: resting faces give face normals.
             if sep > best.0 + tie {
@@ -380,7 +445,12 @@ fn separating_axis(a: &Placed, b: &Placed, alert: f64) -> Option<(f64, Point3)> 
         }
     }
     let (gap, d) = best;
-    gap.is_finite().then_some((gap, d))
+    if gap.is_finite() {
+        Ok((gap, d))
+    } else {
+        // No axis at all (bodies without faces cannot be built): apart.
+        Err(Axis::FaceA(0))
+    }
 }
 
 /// The contact of body B with the half-space below the plane through `origin` with unit

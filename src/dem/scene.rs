@@ -10,8 +10,8 @@
 use super::body::{Polyhedron, Pose, Quaternion};
 use super::broad::{candidate_pairs, PeriodicCell};
 use super::contact::{
-    contact_by, contact_plane_by, points_by, with_near_points, Contact, ContactClass, Placed,
-    PointRule,
+    contact_by_hinted, contact_plane_by, points_by, with_near_points, Axis, Contact, ContactClass,
+    Placed, PointRule,
 };
 use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsParams, NlgsReport};
 use crate::error::{GkError, Result};
@@ -200,7 +200,31 @@ pub struct Scene {
     pub params: SceneParams,
     pub time: f64,
     pub steps: u64,
+    /// Wall-clock seconds spent in each phase of [`Scene::step`] since the scene was made
+    /// (for profiles and benchmarks; never part of a result).
+    pub timing: StepTiming,
     contacts: Vec<ContactRecord>,
+    /// The axis that separated each candidate grain pair that was apart at the last step.
+    separations: HashMap<PairKey, Axis>,
+}
+
+/// Where a scene's steps spend their time, in seconds summed over the steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepTiming {
+    /// Broad and narrow phase: candidate pairs, contact geometry and points.
+    pub detection: f64,
+    /// Bodies' free velocities, contact points' frames and warm starts.
+    pub assembly: f64,
+    /// NLGS and the overlap recovery.
+    pub solver: f64,
+    /// Records, positions and orientations, periodic wrapping.
+    pub update: f64,
+}
+
+impl StepTiming {
+    pub fn total(&self) -> f64 {
+        self.detection + self.assembly + self.solver + self.update
+    }
 }
 
 impl Scene {
@@ -245,7 +269,9 @@ impl Scene {
             params,
             time: 0.0,
             steps: 0,
+            timing: StepTiming::default(),
             contacts: Vec::new(),
+            separations: HashMap::new(),
         };
         for g in &mut scene.grains {
             g.pose.orientation = g.pose.orientation.normalized();
@@ -380,8 +406,9 @@ impl Scene {
     }
 
     /// The contacts within the alert distance, in a fixed order (grain pairs by index, then
-    /// walls by grain).
-    fn detect(&self) -> Result<Vec<Detected>> {
+    /// walls by grain), and the axis that separates each candidate pair that is apart (the
+    /// next step's hints).
+    fn detect(&self) -> Result<(Vec<Detected>, HashMap<PairKey, Axis>)> {
         let mut p = self.params;
         p.alert = self.effective_alert();
         let p = &p;
@@ -393,10 +420,10 @@ impl Scene {
         let centers: Vec<Point3> = placed.iter().map(|g| g.center).collect();
         let radii: Vec<f64> = placed.iter().map(|g| g.radius).collect();
         let pairs = candidate_pairs(&centers, &radii, self.cell, p.alert)?;
-        let mut found: Vec<Detected> = pairs
+        let tested: Vec<(PairKey, std::result::Result<Detected, Option<Axis>>)> = pairs
             .par_iter()
             .filter(|pair| !(self.grains[pair.a].fixed && self.grains[pair.b].fixed))
-            .filter_map(|pair| {
+            .map(|pair| {
                 let a = &placed[pair.a];
                 let shifted;
                 let b = if pair.shift == [0.0; 3] {
@@ -405,21 +432,43 @@ impl Scene {
                     shifted = placed[pair.b].translated(pair.shift);
                     &shifted
                 };
-                let c = contact_by(a, b, p.alert, p.points)?;
-
+                let key = (
+                    Entity::Grain(pair.a),
+                    Entity::Grain(pair.b),
+                    self.shift_key(pair.shift),
+                );
+                let hint = self.separations.get(&key).copied();
+                let c = match contact_by_hinted(a, b, p.alert, p.points, hint) {
+                    Ok(c) => c,
+                    Err(axis) => return (key, Err(axis)),
+                };
                 let lmgc90 = match p.points {
                     PointRule::Cundall { .. } => c.points.len().min(4),
                     PointRule::Tolerance(_) => points_by(a, b, c.normal, c.gap, PointRule::LMGC90),
                 };
-                Some((
-                    Entity::Grain(pair.a),
-                    Entity::Grain(pair.b),
-                    pair.shift,
-                    with_near_points(c, a, b, p.alert),
-                    lmgc90,
-                ))
+                (
+                    key,
+                    Ok((
+                        Entity::Grain(pair.a),
+                        Entity::Grain(pair.b),
+                        pair.shift,
+                        with_near_points(c, a, b, p.alert),
+                        lmgc90,
+                    )),
+                )
             })
             .collect();
+        let mut found = Vec::with_capacity(tested.len());
+        let mut separations = HashMap::new();
+        for (key, t) in tested {
+            match t {
+                Ok(d) => found.push(d),
+                Err(Some(axis)) => {
+                    separations.insert(key, axis);
+                }
+                Err(None) => {}
+            }
+        }
         let walls: Vec<Detected> = placed
             .par_iter()
             .enumerate()
@@ -438,7 +487,7 @@ impl Scene {
             })
             .collect();
         found.extend(walls);
-        Ok(found)
+        Ok((found, separations))
     }
 
     /// The alert distance, widened to twice the largest distance a body's surface can travel
@@ -493,7 +542,9 @@ impl Scene {
         let p = self.params;
         let h = p.solver.dt;
         let theta = p.solver.theta;
-        let found = self.detect()?;
+        let clock = std::time::Instant::now();
+        let (found, separations) = self.detect()?;
+        let detected = clock.elapsed().as_secs_f64();
         // Bodies at the beginning of the step.
         let mut dofs: Vec<Dof> = self
             .grains
@@ -614,8 +665,10 @@ impl Scene {
                 dofs[self.grains.len() + k].v += Vector3::from(w.normal) * (h * force / mass);
             }
         }
+        let assembled = clock.elapsed().as_secs_f64();
         let report = solve(&mut dofs, &mut points, &p.solver);
         let pseudo = recover(&dofs, &points, &p.solver);
+        let solved = clock.elapsed().as_secs_f64();
         // Records for statistics and the next warm start.
         let mut records: Vec<ContactRecord> = found
             .iter()
@@ -675,8 +728,14 @@ impl Scene {
         }
         self.wrap();
         self.contacts = records;
+        self.separations = separations;
         self.time += h;
         self.steps += 1;
+        let t = &mut self.timing;
+        t.detection += detected;
+        t.assembly += assembled - detected;
+        t.solver += solved - assembled;
+        t.update += clock.elapsed().as_secs_f64() - solved;
         Ok(StepReport {
             time: self.time,
             contacts: self.contacts.len(),

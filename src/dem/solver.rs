@@ -14,8 +14,10 @@
 //! would inject kinetic energy); what overlap remains (NLGS stopped at its cap, a mass ratio
 //! of 10⁵) is recovered by at most δ per step by [`recover`], through positions only; and
 //! Coulomb ‖r_t‖ ≤ μ r_n, sliding against u_t⁺. NLGS visits the points in order, solving each
-//! one's 3 × 3 local problem with the others frozen, until the relative change of the
-//! impulses over a sweep falls below a tolerance or an iteration cap is hit. The sweep is
+//! one's 3 × 3 local problem with the others frozen (a sliding point by at most
+//! [`SLIP_STEPS`] steps of its fixed point per visit: the sweeps carry its iteration on),
+//! until the relative change of the impulses over a sweep falls below a tolerance or an
+//! iteration cap is hit. The sweep is
 //! sequential and in a fixed order: results do not depend on the thread count.
 
 use nalgebra::{Matrix3, Vector3};
@@ -165,20 +167,35 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
     let groups = points.iter().map(|c| c.group + 1).max().unwrap_or(0);
     let mut delta = vec![Vector3::zeros(); groups];
     let mut resultant = vec![Vector3::zeros(); groups];
+    // What each body's pushes and velocities reduce to in the sweeps: nothing for a body
+    // that cannot move, a scalar for a grain's m⁻¹I (the same sums without the zero terms).
+    let motion: Vec<Motion> = dofs.iter().map(Motion::of).collect();
     for it in 1..=p.max_iterations.max(1) {
         delta.iter_mut().for_each(|d| *d = Vector3::zeros());
         resultant.iter_mut().for_each(|d| *d = Vector3::zeros());
         for (i, c) in points.iter_mut().enumerate() {
-            let u = c.frame * (dofs[c.b].velocity_at(&c.rb) - dofs[c.a].velocity_at(&c.ra));
+            let rel =
+                velocity(&dofs[c.b], motion[c.b], &c.rb) - velocity(&dofs[c.a], motion[c.a], &c.ra);
+            if c.r == Vector3::zeros() {
+                // An open point with no impulse stays so while its normal velocity and gap
+                // term are not negative: its normal row alone decides (the row of the frame
+                // product below, summed in the same order).
+                let frame = &c.frame;
+                let un = frame[(2, 0)] * rel.x + frame[(2, 1)] * rel.y + frame[(2, 2)] * rel.z;
+                if un + offset[i] >= 0.0 {
+                    continue;
+                }
+            }
+            let u = c.frame * rel;
             let w = &w_loc[i];
             let mut q = u - w * c.r;
             q.z += offset[i];
-            let r = local_solve(w, w_inv[i].as_ref(), &q, c.friction, &c.r);
+            let r = local_solve(w, w_inv[i].as_ref(), &q, c.friction, &c.r, SLIP_STEPS);
             let dr = r - c.r;
             if dr != Vector3::zeros() {
                 let imp = c.frame.transpose() * dr;
-                dofs[c.b].push(&imp, &c.rb);
-                dofs[c.a].push(&-imp, &c.ra);
+                push(&mut dofs[c.b], motion[c.b], &imp, &c.rb);
+                push(&mut dofs[c.a], motion[c.a], &-imp, &c.ra);
                 c.r = r;
                 delta[c.group] += imp;
             }
@@ -194,6 +211,54 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
         }
     }
     report
+}
+
+/// How a body takes part in the sweeps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Motion {
+    /// No inverse mass or inertia: an impulse does not change it.
+    Held { at_rest: bool },
+    /// Inverse mass m⁻¹ I.
+    Isotropic(f64),
+    /// Any inverse mass (a wall on rails: n nᵀ / m).
+    General,
+}
+
+impl Motion {
+    fn of(d: &Dof) -> Self {
+        let m = d.inv_mass;
+        if m == Matrix3::zeros() && d.inv_inertia == Matrix3::zeros() {
+            Motion::Held {
+                at_rest: d.v == Vector3::zeros() && d.w == Vector3::zeros(),
+            }
+        } else if m == Matrix3::identity() * m[(0, 0)] {
+            Motion::Isotropic(m[(0, 0)])
+        } else {
+            Motion::General
+        }
+    }
+}
+
+/// [`Dof::velocity_at`], zero for a body held at rest.
+#[inline]
+fn velocity(d: &Dof, m: Motion, r: &Vector3<f64>) -> Vector3<f64> {
+    match m {
+        Motion::Held { at_rest: true } => Vector3::zeros(),
+        _ => d.velocity_at(r),
+    }
+}
+
+/// [`Dof::push`] by what the body's inverse mass reduces to.
+#[inline]
+fn push(d: &mut Dof, m: Motion, p: &Vector3<f64>, r: &Vector3<f64>) {
+    match m {
+        Motion::Held { .. } => {}
+        Motion::Isotropic(inv) => {
+            d.v += p * inv;
+            d.w += d.inv_inertia * r.cross(p);
+        }
+        Motion::General => d.push(p, r),
+    }
 }
 
 /// The overlap recovery of a step, by split impulses: the end-of-step overlaps
@@ -269,16 +334,27 @@ pub fn recover(
     Some(pseudo.iter().map(|d| (d.v, d.w)).collect())
 }
 
+/// Fixed-point steps of a sliding point's local problem per NLGS visit. Solving it to
+/// round-off at every visit (up to 50 steps, 12 on average in a pour) took 85 % of the
+/// solver's time, though the next sweep changes its q again; a few steps from the last
+/// impulse leave the converged answer as it was (at NLGS's convergence the fixed point's
+/// step changes nothing either) and need fewer sweeps, not more (benches/dem_vs_lmgc90.rs,
+/// 200 grains, 300 steps: 245 sweeps a step and 55 ms with 50 steps; 229 and 30 ms with 4;
+/// 208 and 23 ms with 2). Three: with two, the loading-rate test of tests/dem_compression.rs
+/// (ρ(T) of 30 grains, a mean over three trajectories within 0.005) missed by 0.002.
+pub const SLIP_STEPS: usize = 3;
+
 /// The impulse of one contact point given q, its local velocity without its own impulse
 /// (the gap term added to q_n), so that u = q + W r: separation (r = 0 when q_n ≥ 0), stick
-/// (r = −W⁻¹ q inside the cone) or slip (r_t = −μ r_n û_t, solved by a fixed point with the
-/// tangential block split at its mean diagonal).
+/// (r = −W⁻¹ q inside the cone) or slip (r_t = −μ r_n û_t, by at most `steps` steps of a
+/// fixed point from `start`, with the tangential block split at its mean diagonal).
 fn local_solve(
     w: &Matrix3<f64>,
     w_inv: Option<&Matrix3<f64>>,
     q: &Vector3<f64>,
     mu: f64,
     start: &Vector3<f64>,
+    steps: usize,
 ) -> Vector3<f64> {
     if q.z >= 0.0 {
         return Vector3::zeros();
@@ -295,7 +371,7 @@ fn local_solve(
     let wt = 0.5 * (w[(0, 0)] + w[(1, 1)]);
     let mut r = *start;
     r.z = r.z.max(0.0);
-    for _ in 0..50 {
+    for _ in 0..steps {
         let rn = (-(q.z + w[(2, 0)] * r.x + w[(2, 1)] * r.y) / w[(2, 2)]).max(0.0);
         let ut_x = q.x + w[(0, 2)] * rn + (w[(0, 0)] - wt) * r.x + w[(0, 1)] * r.y;
         let ut_y = q.y + w[(1, 2)] * rn + w[(1, 0)] * r.x + (w[(1, 1)] - wt) * r.y;
@@ -308,7 +384,8 @@ fn local_solve(
             ty *= f;
         }
         let next = Vector3::new(tx, ty, rn);
-        let done = (next - r).norm() <= 1e-14 * next.norm();
+        // |Δr| ≤ 1e-14 |r|, squared: no square roots on the loop's critical path.
+        let done = (next - r).norm_squared() <= 1e-28 * next.norm_squared();
         r = next;
         if done {
             break;
@@ -364,7 +441,8 @@ mod tests {
                 w.try_inverse().as_ref(),
                 &Vector3::new(1.0, 0.0, 0.5),
                 0.5,
-                &Vector3::zeros()
+                &Vector3::zeros(),
+                50
             ),
             Vector3::zeros()
         );
@@ -375,6 +453,7 @@ mod tests {
             &Vector3::new(0.1, 0.0, -1.0),
             0.5,
             &Vector3::zeros(),
+            50,
         );
         assert!((r - Vector3::new(-0.05, 0.0, 0.5)).norm() < 1e-14);
         // Slipping: r_n = 0.5, |r_t| = μ r_n against the slip.
@@ -384,6 +463,7 @@ mod tests {
             &Vector3::new(3.0, 4.0, -1.0),
             0.2,
             &Vector3::zeros(),
+            50,
         );
         assert!((r.z - 0.5).abs() < 1e-12);
         assert!((r.x.hypot(r.y) - 0.1).abs() < 1e-12);

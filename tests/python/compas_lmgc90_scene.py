@@ -7,7 +7,10 @@ Usage: python3 compas_lmgc90_scene.py scene.json result.json
 scene.json: {"dt", "theta", "steps", "friction", "alert", "density",
              "blocks": [{"vertices": [[x,y,z],...], "faces": [[i,j,k],...], "support": bool,
                          "force": [fx, fy, fz] or absent (other dofs then held at rest)}],
-             "detection": "sto" (the wrapper's, default) or "wti" (triangle intersection)}
+             "detection": "sto" (the wrapper's, default) or "wti" (triangle intersection),
+             "nlgs": {"tolerance", "relax", "check_every", "checks"} (optional: NLGS settings
+                     instead of the wrapper's own, see set_nlgs),
+             "profile": true (optional: per-step seconds, contacts and NLGS sweeps)}
 
 compas_lmgc90 0.1.11 always detects with PRPRx's "STO" method, which finds a face resting on
 a face but no vertex or edge on a face (a cube turned by 0.3 rad falls through the floor).
@@ -52,6 +55,46 @@ def use_triangle_intersection(max_points):
     method.value = _WTI
 
 
+# The wrapper's NLGS settings, read by every compute_one_step (passed to LMGC90's
+# set_nlgs_parameter and its iteration loop): tolerance and relaxation (doubles, stored from
+# single-precision literals: 1.666e-4 and 0.1 in 0.1.11) with the norm 'QM/16', and a check
+# of convergence after every 50 sweeps, at most 500 checks.
+_NLGS_AT = {"tolerance": 0x53B850, "relax": 0x53B860, "checks": 0x53B8A0, "check_every": 0x53B8A4}
+_NLGS_SHIPPED = {"tolerance": 1.666e-4, "relax": 0.1, "checks": 500, "check_every": 50}
+
+
+def set_nlgs(settings):
+    """Replaces the wrapper's NLGS settings by `settings` (any of _NLGS_AT's keys), after
+    checking that the addresses hold the shipped values."""
+    _, method = _detection_method()
+    base = ctypes.addressof(method) - _METHOD_AT
+    cells = {
+        "tolerance": ctypes.c_double.from_address(base + _NLGS_AT["tolerance"]),
+        "relax": ctypes.c_double.from_address(base + _NLGS_AT["relax"]),
+        "checks": ctypes.c_int.from_address(base + _NLGS_AT["checks"]),
+        "check_every": ctypes.c_int.from_address(base + _NLGS_AT["check_every"]),
+    }
+    for k, cell in cells.items():
+        if abs(cell.value - _NLGS_SHIPPED[k]) > 1e-6 * _NLGS_SHIPPED[k]:
+            sys.exit(f"compas_lmgc90's NLGS {k} reads {cell.value}, not {_NLGS_SHIPPED[k]}: "
+                     "not the 0.1.11 layout this script knows")
+    for k, v in settings.items():
+        cells[k].value = v
+
+
+def _sweep_counter():
+    """The NLGS sweep counter of benches/lmgc90_nlgs_count.c when python runs with it
+    preloaded (GK_NLGS_COUNTER names it), bound to this wheel's solve_nlgs; else None."""
+    path = os.environ.get("GK_NLGS_COUNTER")
+    if not path:
+        return None
+    counter = ctypes.CDLL(path)
+    so = glob.glob(os.path.join(os.path.dirname(compas_lmgc90.__file__), "_lmgc90*.so"))[0]
+    if counter.gk_nlgs_bind(so.encode()) != 0:
+        sys.exit(f"{path} could not find LMGC90's solve_nlgs in {so}")
+    return ctypes.c_long.in_dll(counter, "gk_nlgs_sweeps")
+
+
 def main(scene_path, out_path):
     with open(scene_path) as f:
         scene = json.load(f)
@@ -72,12 +115,31 @@ def main(scene_path, out_path):
     s.preprocess()
     if scene.get("detection", "sto") == "wti":
         use_triangle_intersection(int(scene.get("max_points", 8)))
-    start = time.perf_counter()
-    s.run(nb_steps=scene["steps"])
-    seconds = time.perf_counter() - start
+    if "nlgs" in scene:
+        set_nlgs(scene["nlgs"])
+    profile = {}
+    if scene.get("profile"):
+        # LMGC90's own step alone, without the wrapper's Python mesh updates.
+        sweeps = _sweep_counter()
+        profile = {"step_seconds": [], "contacts": [], "sweeps": []}
+        start = time.perf_counter()
+        for _ in range(scene["steps"]):
+            t0 = time.perf_counter()
+            before = sweeps.value if sweeps is not None else 0
+            s.last_result = s.lmgc90.compute_one_step()
+            profile["step_seconds"].append(time.perf_counter() - t0)
+            profile["contacts"].append(len(s.last_result.interaction_coords))
+            if sweeps is not None:
+                profile["sweeps"].append(sweeps.value - before)
+        seconds = time.perf_counter() - start
+    else:
+        start = time.perf_counter()
+        s.run(nb_steps=scene["steps"])
+        seconds = time.perf_counter() - start
     r = s.last_result
     out = {
         "seconds": seconds,
+        "profile": profile,
         "centres": [list(map(float, c)) for c in r.bodies],
         "contacts": [
             {
