@@ -9,9 +9,11 @@
 //!
 //! Tolerances: rest positions agree to 2e-5 m (both codes leave a contact at rest within
 //! about h·|u| of its gap; the grains here are 1–4 cm), summed normal forces through each
-//! interface to 1 % (both must equal the weight above it; NLGS stops at a tolerance of
-//! 1.666e-5 in both), contact-point counts exactly where a face rests on a face (4 corners of
-//! a box face, the polygon of a grain's face).
+//! interface to 1 % (both must equal the weight above it; NLGS stops at 1.666e-5 in grainkit,
+//! and at the wheel's own 1.666e-4 with relaxation 0.1 and its `QM/16` norm in LMGC90, read
+//! from the wheel's data by tests/python/compas_lmgc90_scene.py), contact-point counts
+//! exactly where a face rests on a face (4 corners of a box face, the polygon of a grain's
+//! face).
 //!
 //! LMGC90's own readers also read the DATBOX files grainkit writes
 //! (tests/python/lmgc90_read_datbox.py calls them through ctypes in chipy's ReadDatbox order).
