@@ -176,6 +176,23 @@ fn run_all(threads: usize, dir: &Path) -> Vec<serde_json::Value> {
         ),
         dir,
     ));
+    // The LMGC90 deck: the same parallel grain preparation, written as DATBOX files.
+    grainkit(
+        threads,
+        &[
+            "export",
+            "lmgc90",
+            &d("gen"),
+            "--count",
+            "8",
+            "--faces",
+            "40",
+            "--section",
+            "0.09",
+            "--out",
+            &d("lmgc90"),
+        ],
+    );
     let dem = &json[json.len() - 1];
     assert!(
         dem["wall_forces"][0].as_f64().unwrap() > 0.0,
@@ -191,7 +208,7 @@ fn one_and_two_threads_give_identical_results() {
     let ja = run_all(1, a.path());
     let jb = run_all(2, b.path());
     assert_eq!(ja, jb, "JSON outputs differ between 1 and 2 threads");
-    for sub in ["clean", "gen", "dem"] {
+    for sub in ["clean", "gen", "dem", "lmgc90"] {
         let (fa, fb) = (files(&a.path().join(sub)), files(&b.path().join(sub)));
         assert!(!fa.is_empty(), "{sub}: no files");
         let names: Vec<_> = fa.iter().map(|f| &f.0).collect();

@@ -83,7 +83,9 @@ pub struct CompressArgs {
 }
 
 pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
+    let clock = std::time::Instant::now();
     let bodies = load(&a.grains, files)?;
+    let preparation_seconds = clock.elapsed().as_secs_f64();
     let (o, cell) = compression::sized(a.options, &bodies, a.grains.section, a.grains.force)?;
     if cell.fewer_layers() {
         eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
@@ -152,6 +154,7 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
             "cell": cell,
             "dt": o.dt,
             "benchmark": {
+                "preparation_seconds": preparation_seconds,
                 "wall_seconds": wall,
                 "steps_per_second": steps / wall,
                 "contact_points_per_step": points as f64 / steps,
