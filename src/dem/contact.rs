@@ -353,7 +353,7 @@ pub fn contact_by_hinted(
             return Err(Some(axis));
         }
     }
-    let (gap, d) = full_test(a, b, alert).map_err(Some)?;
+    let (gap, d) = full_test(a, b, alert)?;
     Ok(contact_on_axis(a, b, gap, d, rule.tolerance(a, b, d, gap)))
 }
 
@@ -405,15 +405,19 @@ fn separating_axis(a: &Placed, b: &Placed, alert: f64) -> Option<(f64, Point3)> 
 }
 
 /// [`separating_axis`] past the bounding spheres; `Err` names the axis that separates the
-/// bodies by more than `alert`.
-fn full_test(a: &Placed, b: &Placed, alert: f64) -> std::result::Result<(f64, Point3), Axis> {
+/// bodies by more than `alert` (`None`: no finite separation at all).
+fn full_test(
+    a: &Placed,
+    b: &Placed,
+    alert: f64,
+) -> std::result::Result<(f64, Point3), Option<Axis>> {
     let tie = 1e-9 * a.radius.max(b.radius);
     // Any axis's separation bounds the distance from below: one above `alert` ends the test.
     let mut best: (f64, Point3) = (f64::NEG_INFINITY, [0.0, 0.0, 1.0]);
     for (k, &n) in a.normals.iter().enumerate() {
         let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
         if sep > alert {
-            return Err(Axis::FaceA(k as u32));
+            return Err(Some(Axis::FaceA(k as u32)));
         }
         if sep > best.0 {
             best = (sep, n);
@@ -423,7 +427,7 @@ fn full_test(a: &Placed, b: &Placed, alert: f64) -> std::result::Result<(f64, Po
         let n = scale(m, -1.0);
         let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
         if sep > alert {
-            return Err(Axis::FaceB(k as u32));
+            return Err(Some(Axis::FaceB(k as u32)));
         }
         if sep > best.0 {
             best = (sep, n);
@@ -436,7 +440,7 @@ fn full_test(a: &Placed, b: &Placed, alert: f64) -> std::result::Result<(f64, Po
             };
             let sep = dot(d, sub(eb.point, ea.point));
             if sep > alert {
-                return Err(Axis::Edges(i as u32, j as u32));
+                return Err(Some(Axis::Edges(i as u32, j as u32)));
             }
             // Face axes win ties: resting faces give face normals.
             if sep > best.0 + tie {
@@ -448,8 +452,7 @@ fn full_test(a: &Placed, b: &Placed, alert: f64) -> std::result::Result<(f64, Po
     if gap.is_finite() {
         Ok((gap, d))
     } else {
-        // No axis at all (bodies without faces cannot be built): apart.
-        Err(Axis::FaceA(0))
+        Err(None)
     }
 }
 
@@ -652,6 +655,34 @@ mod tests {
 
     fn cube() -> Polyhedron {
         Polyhedron::new(&cuboid(1.0, 1.0, 1.0), 1.0).unwrap()
+    }
+
+    #[test]
+    fn the_last_separating_axis_as_a_hint_changes_no_answer() {
+        // A turned cube against a cube, B moved along a line through touching, apart and
+        // overlapping: with the axis found at the previous position as its hint, every
+        // answer is the unhinted one (the same contact, bit for bit, or apart).
+        let body = cube();
+        let a = Placed::new(&body, &at([0.0; 3], Quaternion::IDENTITY));
+        let turn = Quaternion::from_axis_angle([1.0, 2.0, 0.5], 0.7);
+        let mut hint = None;
+        let (mut apart, mut hinted) = (0, 0);
+        for k in 0..400 {
+            let x = 0.9 + 0.002 * k as f64;
+            let b = Placed::new(&body, &at([x, 0.3, 0.1 * (k as f64 * 0.05).sin()], turn));
+            let plain = contact_by(&a, &b, 0.05, PointRule::Tolerance(1e-6));
+            let with = contact_by_hinted(&a, &b, 0.05, PointRule::Tolerance(1e-6), hint);
+            assert_eq!(plain, with.clone().ok(), "x = {x}");
+            if let Err(axis) = with {
+                apart += 1;
+                hinted += usize::from(hint.is_some() && axis == hint);
+                hint = axis;
+            }
+        }
+        assert!(
+            apart > 100 && hinted > 50,
+            "apart {apart}, ended by the hint {hinted}"
+        );
     }
 
     fn at(p: Point3, q: Quaternion) -> Pose {
