@@ -119,7 +119,7 @@ fn state_hash(s: &grainkit::dem::scene::Scene) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for g in &s.grains {
         let q = g.pose.orientation;
-        for x in g.pose.position.iter().chain(&[q.w, q.x, q.y, q.z]) {
+        for x in g.pose.position.iter().chain(&[q.w, q.i, q.j, q.k]) {
             for b in x.to_bits().to_le_bytes() {
                 h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
             }

@@ -185,11 +185,6 @@ typedef int32_t gk_status;
 #endif // __cplusplus
 
 /**
- * A unit quaternion (w, x, y, z) for orientations.
- */
-typedef struct Quaternion Quaternion;
-
-/**
  * Opaque point cloud of f64 points.
  */
 typedef struct gk_cloud gk_cloud;
@@ -711,8 +706,6 @@ typedef struct {
   double principal_axes[9];
   double volume;
 } gk_scan_report;
-
-
 
 #ifdef __cplusplus
 extern "C" {

@@ -258,8 +258,13 @@ fn contact_values(m: &TriMesh) -> Result<Vec<f64>, GkError> {
     let (a, b) = place(m)?;
     let r = a.radius;
     let k = contact(&a, &b, 0.1 * r).map_or(vec![0.0], |c| vec![c.gap, c.points.len() as f64]);
-    let g = contact_plane([0.0, 0.0, -2.0 * r], [0.0, 0.0, 1.0], &a, 4.0 * r)
-        .map_or(vec![0.0], |c| vec![c.gap]);
+    let g = contact_plane(
+        [0.0, 0.0, -2.0 * r].into(),
+        [0.0, 0.0, 1.0].into(),
+        &a,
+        4.0 * r,
+    )
+    .map_or(vec![0.0], |c| vec![c.gap]);
     Ok([k, g].concat())
 }
 

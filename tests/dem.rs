@@ -1,10 +1,11 @@
 //! The NSCD solver against mechanics known in closed form: a block resting on a plane, a block
 //! on an incline below and above the friction angle, a free two-body impact, a loaded column.
 
-use grainkit::dem::body::{Polyhedron, Pose, Quaternion};
+use grainkit::dem::body::{axis_angle, rotate, Polyhedron, Pose};
 use grainkit::dem::scene::{Entity, Grain, Scene, SceneParams, Wall};
 use grainkit::dem::solver::NlgsParams;
 use grainkit::mesh::primitives::cuboid;
+use nalgebra::{UnitQuaternion, Vector3};
 
 const SIDE: f64 = 0.1;
 const RHO: f64 = 2700.0;
@@ -27,7 +28,7 @@ fn params(gravity: [f64; 3], friction: f64) -> SceneParams {
         alert: 1e-3,
         points: grainkit::dem::contact::PointRule::Tolerance(1e-6),
         friction,
-        gravity,
+        gravity: gravity.into(),
     }
 }
 
@@ -37,8 +38,8 @@ fn floor(friction: f64) -> Wall {
 
 fn at(z: f64) -> Pose {
     Pose {
-        position: [0.0, 0.0, z],
-        orientation: Quaternion::IDENTITY,
+        position: Vector3::new(0.0, 0.0, z),
+        orientation: UnitQuaternion::identity(),
     }
 }
 
@@ -81,7 +82,7 @@ fn incline(alpha: f64, mu: f64, steps: usize) -> ([f64; 3], f64) {
     for _ in 0..steps {
         s.step().unwrap();
     }
-    (s.grains[0].velocity, s.grains[0].pose.position[2])
+    (s.grains[0].velocity.into(), s.grains[0].pose.position[2])
 }
 
 #[test]
@@ -126,13 +127,13 @@ fn momenta(s: &Scene) -> ([f64; 3], [f64; 3], f64) {
         let v = g.velocity;
         // Spin momentum R I Rᵀ ω.
         let q = g.pose.orientation;
-        let wb = q.conjugate().rotate(g.spin);
-        let lb = [
+        let wb = rotate(&q.conjugate(), &g.spin);
+        let lb = Vector3::new(
             g.body.inertia[0] * wb[0],
             g.body.inertia[1] * wb[1],
             g.body.inertia[2] * wb[2],
-        ];
-        let lw = q.rotate(lb);
+        );
+        let lw = rotate(&q, &lb);
         for k in 0..3 {
             p[k] += m * v[k];
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
@@ -150,12 +151,12 @@ fn impact(dt: f64) -> (f64, f64, f64, f64) {
     let mut g2 = Grain::at_rest(
         b,
         Pose {
-            position: [0.03, 0.02, 0.2],
-            orientation: Quaternion::from_axis_angle([1.0, 0.3, 0.0], 0.4),
+            position: Vector3::new(0.03, 0.02, 0.2),
+            orientation: axis_angle(Vector3::new(1.0, 0.3, 0.0), 0.4),
         },
     );
-    g2.velocity = [0.1, 0.0, -2.0];
-    g2.spin = [0.5, -1.0, 2.0];
+    g2.velocity = Vector3::new(0.1, 0.0, -2.0);
+    g2.spin = Vector3::new(0.5, -1.0, 2.0);
     let mut p = params([0.0; 3], 0.3);
     p.solver.dt = dt;
     let mut s = Scene::new(vec![g1, g2], vec![], None, p).unwrap();

@@ -2,12 +2,13 @@
 //! stays below its initial value plus the work of gravity and of the forces pushing walls
 //! (tolerance 1e-6 of that budget, see grainkit::dem::energy). Run in release (run-all.sh).
 
-use grainkit::dem::body::{Polyhedron, Pose, Quaternion};
+use grainkit::dem::body::{axis_angle, Polyhedron, Pose};
 use grainkit::dem::compression::{deposit, prepare_grain, CompressionOptions};
 use grainkit::dem::energy::Audit;
 use grainkit::dem::scene::{Grain, Scene, SceneParams, Wall, WallMotion};
 use grainkit::dem::solver::NlgsParams;
 use grainkit::mesh::TriMesh;
+use nalgebra::Vector3;
 
 /// `grainkit synth --seed S` grains, decimated to `faces` as `dem compress` prepares them.
 fn synth_bodies(seed: u64, count: u64, points: usize, faces: usize) -> Vec<Polyhedron> {
@@ -93,7 +94,7 @@ fn params(dt: f64, gravity: f64) -> SceneParams {
         alert: 1e-3,
         points: grainkit::dem::contact::PointRule::Tolerance(1e-3),
         friction: 0.3,
-        gravity: [0.0, 0.0, -gravity],
+        gravity: Vector3::new(0.0, 0.0, -gravity),
     }
 }
 
@@ -108,20 +109,20 @@ fn a_grain_squeezed_by_a_2000_kg_wall_gains_no_energy() {
     let grain = Grain::at_rest(
         body,
         Pose {
-            position: [0.0, 0.0, r],
-            orientation: Quaternion::from_axis_angle([1.0, 2.0, 3.0], 0.7),
+            position: Vector3::new(0.0, 0.0, r),
+            orientation: axis_angle(Vector3::new(1.0, 2.0, 3.0), 0.7),
         },
     );
     let floor = Wall {
-        origin: [0.0; 3],
-        normal: [0.0, 0.0, 1.0],
+        origin: Vector3::zeros(),
+        normal: Vector3::new(0.0, 0.0, 1.0),
         motion: WallMotion::Fixed,
         velocity: 0.0,
         friction: 0.3,
     };
     let lid = Wall {
-        origin: [0.0, 0.0, 2.0 * r + 1e-3],
-        normal: [0.0, 0.0, -1.0],
+        origin: Vector3::new(0.0, 0.0, 2.0 * r + 1e-3),
+        normal: Vector3::new(0.0, 0.0, -1.0),
         motion: WallMotion::Pushed {
             mass: 2000.0,
             force: 2e5,
@@ -136,7 +137,7 @@ fn a_grain_squeezed_by_a_2000_kg_wall_gains_no_energy() {
         audit.max_excess,
         audit.initial + audit.max_work,
         s.walls[1].origin[2],
-        grainkit::kernel::vector::norm(s.grains[0].velocity)
+        s.grains[0].velocity.norm()
     );
     // The grain is held between the plates, not shot out.
     let p = s.grains[0].pose.position;
@@ -170,8 +171,8 @@ fn a_sparse_gas_of_grains_in_a_box_gains_no_energy() {
             let mut g = Grain::at_rest(
                 b,
                 Pose {
-                    position: p,
-                    orientation: Quaternion::from_axis_angle([1.0, 0.0, 1.0], i as f64),
+                    position: p.into(),
+                    orientation: axis_angle(Vector3::new(1.0, 0.0, 1.0), i as f64),
                 },
             );
             let d: [f64; 3] = [
@@ -180,14 +181,14 @@ fn a_sparse_gas_of_grains_in_a_box_gains_no_energy() {
                 rng.gen::<f64>() - 0.5,
             ];
             let n = grainkit::kernel::vector::norm(d);
-            g.velocity = d.map(|x| x / n);
-            g.spin = [rng.gen::<f64>() * 10.0, 0.0, rng.gen::<f64>() * 10.0];
+            g.velocity = d.map(|x| x / n).into();
+            g.spin = Vector3::new(rng.gen::<f64>() * 10.0, 0.0, rng.gen::<f64>() * 10.0);
             g
         })
         .collect();
     let wall = |origin: [f64; 3], normal: [f64; 3]| Wall {
-        origin,
-        normal,
+        origin: origin.into(),
+        normal: normal.into(),
         motion: WallMotion::Fixed,
         velocity: 0.0,
         friction: 0.3,

@@ -24,10 +24,11 @@
 #[path = "common/lmgc90_scenes.rs"]
 mod scenes;
 
-use grainkit::dem::body::{Polyhedron, Quaternion};
+use grainkit::dem::body::{axis_angle, rotate, Polyhedron};
 use grainkit::dem::scene::{Entity, Scene, WallMotion};
 use grainkit::kernel::vector::{cross, dot, norm, normalize, sub};
 use grainkit::mesh::{Point3, TriMesh};
+use nalgebra::Vector3;
 use scenes::*;
 use serde_json::Value;
 use std::path::Path;
@@ -133,11 +134,14 @@ fn a_grain_resting_on_a_fixed_block_matches_lmgc90() {
     let down = [0.0, 0.0, -1.0];
     let axis = cross(n, down);
     let q = if norm(axis) > 1e-12 {
-        Quaternion::from_axis_angle(axis, dot(n, down).clamp(-1.0, 1.0).acos())
+        axis_angle(Vector3::from(axis), dot(n, down).clamp(-1.0, 1.0).acos())
     } else {
-        Quaternion::from_axis_angle([1.0, 0.0, 0.0], 0.0)
+        axis_angle(Vector3::new(1.0, 0.0, 0.0), 0.0)
     };
-    let rotated: Vec<Point3> = v.iter().map(|&p| q.rotate(p)).collect();
+    let rotated: Vec<Point3> = v
+        .iter()
+        .map(|&p| rotate(&q, &Vector3::from(p)).into())
+        .collect();
     let zmin = rotated.iter().map(|p| p[2]).fold(f64::MAX, f64::min);
     let grain = Block {
         vertices: rotated

@@ -6,9 +6,9 @@
 use crate::error::{GkError, Result};
 use crate::geometry::hull::convex_hull;
 use crate::geometry::mass::{integrate, mass_properties};
-use crate::kernel::vector::{add, cross, dot, norm, normalize, scale, sub};
 use crate::mesh::validate::require_closed_oriented;
-use crate::mesh::{Point3, TriMesh};
+use crate::mesh::TriMesh;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 /// Relative volume defect (1 − V/V_hull) above which a mesh is not convex.
 pub const CONVEXITY_TOLERANCE: f64 = 1e-9;
@@ -17,16 +17,16 @@ pub const CONVEXITY_TOLERANCE: f64 = 1e-9;
 #[derive(Clone, Debug)]
 pub struct Polyhedron {
     /// Vertices in the body frame (centroid at the origin, principal axes).
-    pub vertices: Vec<Point3>,
+    pub vertices: Vec<Vector3<f64>>,
     pub faces: Vec<[u32; 3]>,
     pub volume: f64,
     pub mass: f64,
     /// Principal moments of inertia (ascending) about the body axes.
-    pub inertia: [f64; 3],
+    pub inertia: Vector3<f64>,
     /// Radius of the sphere about the centroid that holds every vertex.
     pub radius: f64,
     /// Distinct outward face normals (unit, body frame): the separating-axis candidates.
-    pub normals: Vec<Point3>,
+    pub normals: Vec<Vector3<f64>>,
     /// The edges between faces that are not coplanar, with their two outward face normals
     /// (body frame): the edge–edge separating-axis candidates (Gauss-map arcs).
     pub edges: Vec<Edge>,
@@ -60,16 +60,17 @@ impl Polyhedron {
                 mp.volume
             )));
         }
-        let axes = mp.principal_axes;
-        let vertices: Vec<Point3> = mesh
+        let axes = mp.principal_axes.map(Vector3::from);
+        let centroid = Vector3::from(mp.centroid);
+        let vertices: Vec<Vector3<f64>> = mesh
             .vertices()
             .iter()
             .map(|&p| {
-                let d = sub(p, mp.centroid);
-                [dot(axes[0], d), dot(axes[1], d), dot(axes[2], d)]
+                let d = Vector3::from(p) - centroid;
+                Vector3::new(axes[0].dot(&d), axes[1].dot(&d), axes[2].dot(&d))
             })
             .collect();
-        let radius = vertices.iter().map(|&p| norm(p)).fold(0.0, f64::max);
+        let radius = vertices.iter().map(|p| p.norm()).fold(0.0, f64::max);
         let (normals, edges) = directions(&vertices, mesh.faces());
         Ok(Polyhedron {
             normals,
@@ -78,18 +79,24 @@ impl Polyhedron {
             faces: mesh.faces().to_vec(),
             volume: mp.volume,
             mass: density * mp.volume,
-            inertia: mp.principal_moments.map(|m| density * m),
+            inertia: Vector3::from(mp.principal_moments.map(|m| density * m)),
             radius,
             initial_pose: Pose {
-                position: mp.centroid,
-                orientation: Quaternion::from_rotation_rows(&axes).conjugate(),
+                position: centroid,
+                orientation: from_rotation_rows(&mp.principal_axes).conjugate(),
             },
         })
     }
 
     /// The vertices placed by `pose`.
-    pub fn world_vertices(&self, pose: &Pose) -> Vec<Point3> {
-        self.vertices.iter().map(|&p| pose.apply(p)).collect()
+    pub fn world_vertices(&self, pose: &Pose) -> Vec<Vector3<f64>> {
+        self.vertices.iter().map(|p| pose.apply(p)).collect()
+    }
+
+    /// The body as a mesh in its own frame.
+    pub fn mesh(&self) -> TriMesh {
+        let v = self.vertices.iter().map(|&p| p.into()).collect();
+        TriMesh::new(v, self.faces.clone()).expect("a polyhedron's mesh is valid")
     }
 }
 
@@ -97,25 +104,43 @@ impl Polyhedron {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Edge {
     pub ends: [u32; 2],
-    pub normals: [Point3; 2],
+    pub normals: [Vector3<f64>; 2],
+}
+
+/// `v / |v|` as `v · (1/|v|)`, or `v` unchanged when it is zero (the rounding the DEM has
+/// always used; nalgebra's `normalize` divides).
+pub fn unit(v: &Vector3<f64>) -> Vector3<f64> {
+    let n = v.norm();
+    if n > 0.0 {
+        v * (1.0 / n)
+    } else {
+        *v
+    }
+}
+
+/// An orthonormal pair spanning the plane normal to the unit vector `n` (u × v = n): the
+/// kernel's [`crate::kernel::vector::plane_basis`] on nalgebra vectors.
+pub fn plane_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let (u, v) = crate::kernel::vector::plane_basis((*n).into());
+    (u.into(), v.into())
 }
 
 /// 1 − cos of the angle under which two directions count as the same.
 const PARALLEL: f64 = 1e-12;
 
 /// The distinct unit face normals of a mesh, and its edges between non-coplanar faces.
-fn directions(v: &[Point3], faces: &[[u32; 3]]) -> (Vec<Point3>, Vec<Edge>) {
-    let mut normals: Vec<Point3> = Vec::new();
+fn directions(v: &[Vector3<f64>], faces: &[[u32; 3]]) -> (Vec<Vector3<f64>>, Vec<Edge>) {
+    let mut normals: Vec<Vector3<f64>> = Vec::new();
     let mut face_normal = Vec::with_capacity(faces.len());
     for t in faces {
         let p = t.map(|i| v[i as usize]);
-        let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-        let n = if norm(n) > 0.0 {
-            normalize(n)
+        let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+        let n = if n.norm() > 0.0 {
+            unit(&n)
         } else {
-            [0.0; 3]
+            Vector3::zeros()
         };
-        if norm(n) > 0.0 && !normals.iter().any(|&m| dot(m, n) > 1.0 - PARALLEL) {
+        if n.norm() > 0.0 && !normals.iter().any(|m| m.dot(&n) > 1.0 - PARALLEL) {
             normals.push(n);
         }
         face_normal.push(n);
@@ -128,7 +153,7 @@ fn directions(v: &[Point3], faces: &[[u32; 3]]) -> (Vec<Point3>, Vec<Edge>) {
             let (a, b) = (t[k], t[(k + 1) % 3]);
             if let Some(g) = half.remove(&(b, a)) {
                 let (n0, n1) = (face_normal[g], face_normal[f]);
-                if dot(n0, n1) < 1.0 - PARALLEL && norm(sub(v[a as usize], v[b as usize])) > 0.0 {
+                if n0.dot(&n1) < 1.0 - PARALLEL && (v[a as usize] - v[b as usize]).norm() > 0.0 {
                     edges.push(Edge {
                         ends: [a, b],
                         normals: [n0, n1],
@@ -142,139 +167,99 @@ fn directions(v: &[Point3], faces: &[[u32; 3]]) -> (Vec<Point3>, Vec<Edge>) {
     (normals, edges)
 }
 
-/// A unit quaternion (w, x, y, z) for orientations.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Quaternion {
-    pub w: f64,
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
+/// q / |q|, the sum of squares taken in the order w, i, j, k.
+///
+/// This and the other rotation helpers below keep the arithmetic the DEM has always used, so
+/// trajectories stay bit-identical: nalgebra's own `renormalize`, `from_axis_angle`,
+/// `from_rotation_matrix` and `q * v` compute the same values with other roundings.
+pub fn normalized(q: &Quaternion<f64>) -> UnitQuaternion<f64> {
+    let n = (q.w * q.w + q.i * q.i + q.j * q.j + q.k * q.k).sqrt();
+    UnitQuaternion::new_unchecked(Quaternion::new(q.w / n, q.i / n, q.j / n, q.k / n))
 }
 
-impl Quaternion {
-    pub const IDENTITY: Quaternion = Quaternion {
-        w: 1.0,
-        x: 0.0,
-        y: 0.0,
-        z: 0.0,
+/// Rotation by `angle` (radians) about `axis` (any length; the identity for a zero axis).
+pub fn axis_angle(axis: Vector3<f64>, angle: f64) -> UnitQuaternion<f64> {
+    let n = axis.norm();
+    let (s, c) = (0.5 * angle).sin_cos();
+    let a = if n > 0.0 {
+        axis * (s / n)
+    } else {
+        Vector3::zeros()
     };
+    UnitQuaternion::new_unchecked(Quaternion::new(c, a.x, a.y, a.z))
+}
 
-    /// Rotation by `angle` (radians) about `axis` (any non-zero length).
-    pub fn from_axis_angle(axis: Point3, angle: f64) -> Self {
-        let n = norm(axis);
-        let (s, c) = (0.5 * angle).sin_cos();
-        let a = if n > 0.0 {
-            scale(axis, s / n)
-        } else {
-            [0.0; 3]
-        };
-        Quaternion {
-            w: c,
-            x: a[0],
-            y: a[1],
-            z: a[2],
-        }
-    }
+/// The rotation whose matrix has these rows (a proper rotation, rows orthonormal).
+pub fn from_rotation_rows(r: &[[f64; 3]; 3]) -> UnitQuaternion<f64> {
+    // Shepperd's method on the largest diagonal combination.
+    let t = r[0][0] + r[1][1] + r[2][2];
+    let [w, x, y, z] = if t > 0.0 {
+        let s = 0.5 / (t + 1.0).sqrt();
+        [
+            0.25 / s,
+            (r[2][1] - r[1][2]) * s,
+            (r[0][2] - r[2][0]) * s,
+            (r[1][0] - r[0][1]) * s,
+        ]
+    } else if r[0][0] > r[1][1] && r[0][0] > r[2][2] {
+        let s = 2.0 * (1.0 + r[0][0] - r[1][1] - r[2][2]).sqrt();
+        [
+            (r[2][1] - r[1][2]) / s,
+            0.25 * s,
+            (r[0][1] + r[1][0]) / s,
+            (r[0][2] + r[2][0]) / s,
+        ]
+    } else if r[1][1] > r[2][2] {
+        let s = 2.0 * (1.0 + r[1][1] - r[0][0] - r[2][2]).sqrt();
+        [
+            (r[0][2] - r[2][0]) / s,
+            (r[0][1] + r[1][0]) / s,
+            0.25 * s,
+            (r[1][2] + r[2][1]) / s,
+        ]
+    } else {
+        let s = 2.0 * (1.0 + r[2][2] - r[0][0] - r[1][1]).sqrt();
+        [
+            (r[1][0] - r[0][1]) / s,
+            (r[0][2] + r[2][0]) / s,
+            (r[1][2] + r[2][1]) / s,
+            0.25 * s,
+        ]
+    };
+    normalized(&Quaternion::new(w, x, y, z))
+}
 
-    /// The rotation whose matrix has these rows (a proper rotation, rows orthonormal).
-    pub fn from_rotation_rows(r: &[[f64; 3]; 3]) -> Self {
-        // Shepperd's method on the largest diagonal combination.
-        let t = r[0][0] + r[1][1] + r[2][2];
-        let q = if t > 0.0 {
-            let s = 0.5 / (t + 1.0).sqrt();
-            Quaternion {
-                w: 0.25 / s,
-                x: (r[2][1] - r[1][2]) * s,
-                y: (r[0][2] - r[2][0]) * s,
-                z: (r[1][0] - r[0][1]) * s,
-            }
-        } else if r[0][0] > r[1][1] && r[0][0] > r[2][2] {
-            let s = 2.0 * (1.0 + r[0][0] - r[1][1] - r[2][2]).sqrt();
-            Quaternion {
-                w: (r[2][1] - r[1][2]) / s,
-                x: 0.25 * s,
-                y: (r[0][1] + r[1][0]) / s,
-                z: (r[0][2] + r[2][0]) / s,
-            }
-        } else if r[1][1] > r[2][2] {
-            let s = 2.0 * (1.0 + r[1][1] - r[0][0] - r[2][2]).sqrt();
-            Quaternion {
-                w: (r[0][2] - r[2][0]) / s,
-                x: (r[0][1] + r[1][0]) / s,
-                y: 0.25 * s,
-                z: (r[1][2] + r[2][1]) / s,
-            }
-        } else {
-            let s = 2.0 * (1.0 + r[2][2] - r[0][0] - r[1][1]).sqrt();
-            Quaternion {
-                w: (r[1][0] - r[0][1]) / s,
-                x: (r[0][2] + r[2][0]) / s,
-                y: (r[1][2] + r[2][1]) / s,
-                z: 0.25 * s,
-            }
-        };
-        q.normalized()
-    }
-
-    pub fn normalized(self) -> Self {
-        let n = (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
-        Quaternion {
-            w: self.w / n,
-            x: self.x / n,
-            y: self.y / n,
-            z: self.z / n,
-        }
-    }
-
-    pub fn conjugate(self) -> Self {
-        Quaternion {
-            w: self.w,
-            x: -self.x,
-            y: -self.y,
-            z: -self.z,
-        }
-    }
-
-    /// The product self · o: the rotation o, then self.
-    pub fn then_after(self, o: Quaternion) -> Self {
-        Quaternion {
-            w: self.w * o.w - self.x * o.x - self.y * o.y - self.z * o.z,
-            x: self.w * o.x + self.x * o.w + self.y * o.z - self.z * o.y,
-            y: self.w * o.y - self.x * o.z + self.y * o.w + self.z * o.x,
-            z: self.w * o.z + self.x * o.y - self.y * o.x + self.z * o.w,
-        }
-    }
-
-    /// R p.
-    pub fn rotate(self, p: Point3) -> Point3 {
-        let u = [self.x, self.y, self.z];
-        let t = scale(cross(u, p), 2.0);
-        add(add(p, scale(t, self.w)), cross(u, t))
-    }
+/// R(q) p, as p + w t + u × t with u = (x, y, z) and t = 2 u × p.
+pub fn rotate(q: &UnitQuaternion<f64>, p: &Vector3<f64>) -> Vector3<f64> {
+    let u = q.imag();
+    let t = u.cross(p) * 2.0;
+    (p + t * q.w) + u.cross(&t)
 }
 
 /// Where a body is: x_world = position + R(orientation) x_body.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {
-    pub position: Point3,
-    pub orientation: Quaternion,
+    pub position: Vector3<f64>,
+    pub orientation: UnitQuaternion<f64>,
 }
 
 impl Pose {
     pub const IDENTITY: Pose = Pose {
-        position: [0.0; 3],
-        orientation: Quaternion::IDENTITY,
+        position: Vector3::new(0.0, 0.0, 0.0),
+        orientation: UnitQuaternion::new_unchecked(Quaternion::new(1.0, 0.0, 0.0, 0.0)),
     };
 
-    pub fn apply(&self, p: Point3) -> Point3 {
-        add(self.position, self.orientation.rotate(p))
+    pub fn apply(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.position + rotate(&self.orientation, p)
     }
 
     /// `other` after this pose: (self ∘ other)(p) = self(other(p)).
     pub fn compose(&self, other: &Pose) -> Pose {
         Pose {
-            position: self.apply(other.position),
-            orientation: self.orientation.then_after(other.orientation).normalized(),
+            position: self.apply(&other.position),
+            orientation: normalized(
+                &(self.orientation.quaternion() * other.orientation.quaternion()),
+            ),
         }
     }
 }
@@ -282,6 +267,7 @@ impl Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::vector::scale;
     use crate::mesh::primitives::{cuboid, icosphere};
 
     #[test]
@@ -308,7 +294,7 @@ mod tests {
         assert!((p.radius - r).abs() < 1e-12);
         // The initial pose puts the body back on the input mesh.
         for (q, w) in p.world_vertices(&p.initial_pose).iter().zip(m.vertices()) {
-            assert!(norm(sub(*q, *w)) < 1e-12);
+            assert!((q - Vector3::from(*w)).norm() < 1e-12);
         }
     }
 
@@ -326,27 +312,35 @@ mod tests {
 
     #[test]
     fn quaternions_rotate_and_compose() {
-        let q = Quaternion::from_axis_angle([0.0, 0.0, 1.0], std::f64::consts::FRAC_PI_2);
-        let p = q.rotate([1.0, 0.0, 0.0]);
-        assert!(norm(sub(p, [0.0, 1.0, 0.0])) < 1e-15);
-        let r = Quaternion::from_axis_angle([1.0, 2.0, 3.0], 0.7);
+        let q = axis_angle(Vector3::z(), std::f64::consts::FRAC_PI_2);
+        let p = rotate(&q, &Vector3::x());
+        assert!((p - Vector3::y()).norm() < 1e-15);
+        let r = axis_angle(Vector3::new(1.0, 2.0, 3.0), 0.7);
         let rows = {
-            let c = |e: Point3| r.rotate(e);
-            let (x, y, z) = (c([1.0, 0.0, 0.0]), c([0.0, 1.0, 0.0]), c([0.0, 0.0, 1.0]));
+            let c = |e: Vector3<f64>| rotate(&r, &e);
+            let (x, y, z) = (c(Vector3::x()), c(Vector3::y()), c(Vector3::z()));
             [[x[0], y[0], z[0]], [x[1], y[1], z[1]], [x[2], y[2], z[2]]]
         };
-        let back = Quaternion::from_rotation_rows(&rows);
-        let w = [0.3, -0.2, 0.9];
-        assert!(norm(sub(back.rotate(w), r.rotate(w))) < 1e-14);
+        let back = from_rotation_rows(&rows);
+        let w = Vector3::new(0.3, -0.2, 0.9);
+        assert!((rotate(&back, &w) - rotate(&r, &w)).norm() < 1e-14);
+        // The same rotation as nalgebra's own (to round-off).
+        assert!((r * w - rotate(&r, &w)).norm() < 1e-15);
+        let nq = UnitQuaternion::from_axis_angle(
+            &nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, 3.0)),
+            0.7,
+        );
+        assert!(r.angle_to(&nq) < 1e-7, "{}", r.angle_to(&nq));
         let a = Pose {
-            position: [1.0, 2.0, 3.0],
+            position: Vector3::new(1.0, 2.0, 3.0),
             orientation: q,
         };
         let b = Pose {
-            position: [-1.0, 0.5, 0.0],
+            position: Vector3::new(-1.0, 0.5, 0.0),
             orientation: r,
         };
         let ab = a.compose(&b);
-        assert!(norm(sub(ab.apply(w), a.apply(b.apply(w)))) < 1e-14);
+        assert!((ab.apply(&w) - a.apply(&b.apply(&w))).norm() < 1e-14);
+        assert_eq!(Pose::IDENTITY.apply(&w), w);
     }
 }

@@ -4,7 +4,7 @@
 //! carries the shift to apply to its second body (the minimum image).
 
 use crate::error::{GkError, Result};
-use crate::mesh::Point3;
+use nalgebra::Vector3;
 use std::collections::HashMap;
 
 /// A cell periodic in x ∈ [0, lx) and y ∈ [0, ly) (z is free).
@@ -20,14 +20,14 @@ pub struct PeriodicCell {
 pub struct Pair {
     pub a: usize,
     pub b: usize,
-    pub shift: Point3,
+    pub shift: Vector3<f64>,
 }
 
 /// Every pair i < j with |c_i − (c_j + shift)| ≤ r_i + r_j + alert, sorted by (a, b). With a
 /// periodic cell the minimum image is used, so each period must exceed twice the largest
 /// reach 2 r_max + alert (else a pair would touch through two images: an error).
 pub fn candidate_pairs(
-    centers: &[Point3],
+    centers: &[Vector3<f64>],
     radii: &[f64],
     cell: Option<PeriodicCell>,
     alert: f64,
@@ -58,13 +58,13 @@ pub fn candidate_pairs(
         }
     }
     // Wrapped positions and their grid cells.
-    let wrap = |p: Point3| -> Point3 {
+    let wrap = |p: Vector3<f64>| -> Vector3<f64> {
         match cell {
-            Some(c) => [p[0].rem_euclid(c.lx), p[1].rem_euclid(c.ly), p[2]],
+            Some(c) => Vector3::new(p[0].rem_euclid(c.lx), p[1].rem_euclid(c.ly), p[2]),
             None => p,
         }
     };
-    let pos: Vec<Point3> = centers.iter().map(|&p| wrap(p)).collect();
+    let pos: Vec<Vector3<f64>> = centers.iter().map(|&p| wrap(p)).collect();
     let (nx, ny) = match cell {
         Some(c) => (
             ((c.lx / size).floor() as i64).max(1),
@@ -72,7 +72,7 @@ pub fn candidate_pairs(
         ),
         None => (i64::MAX, i64::MAX),
     };
-    let key = |p: Point3| -> [i64; 3] {
+    let key = |p: Vector3<f64>| -> [i64; 3] {
         let k = |x: f64, n: i64| {
             let i = (x / size).floor() as i64;
             if n == i64::MAX {
@@ -108,17 +108,17 @@ pub fn candidate_pairs(
                             continue;
                         }
                         let mut d = [pos[j][0] - p[0], pos[j][1] - p[1], pos[j][2] - p[2]];
-                        let mut image = [0.0; 3];
+                        let mut image = Vector3::zeros();
                         if let Some(c) = cell {
                             let wx = d[0] - c.lx * (d[0] / c.lx).round();
                             let wy = d[1] - c.ly * (d[1] / c.ly).round();
                             (d[0], d[1]) = (wx, wy);
                             // The shift that takes b's given centre to its nearest image.
-                            image = [
+                            image = Vector3::new(
                                 p[0] + wx - centers[j][0] + (centers[i][0] - p[0]),
                                 p[1] + wy - centers[j][1] + (centers[i][1] - p[1]),
                                 0.0,
-                            ];
+                            );
                         }
                         let reach = radii[i] + radii[j] + alert;
                         if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= reach * reach {
@@ -143,7 +143,7 @@ mod tests {
     use crate::random::lcg;
 
     fn brute(
-        c: &[Point3],
+        c: &[Vector3<f64>],
         r: &[f64],
         cell: Option<PeriodicCell>,
         alert: f64,
@@ -170,8 +170,8 @@ mod tests {
         let mut st = 11u64;
         let mut next = || lcg(&mut st);
         let n = 400;
-        let c: Vec<Point3> = (0..n)
-            .map(|_| [10.0 * next(), 10.0 * next(), 3.0 * next() - 1.0])
+        let c: Vec<Vector3<f64>> = (0..n)
+            .map(|_| Vector3::new(10.0 * next(), 10.0 * next(), 3.0 * next() - 1.0))
             .collect();
         let r: Vec<f64> = (0..n).map(|_| 0.1 + 0.3 * next()).collect();
         for cell in [None, Some(PeriodicCell { lx: 10.0, ly: 10.0 })] {
@@ -197,7 +197,7 @@ mod tests {
             }
             if cell.is_some() {
                 assert!(
-                    got.iter().any(|p| p.shift != [0.0; 3]),
+                    got.iter().any(|p| p.shift != Vector3::zeros()),
                     "no pair across the boundary"
                 );
             }
@@ -206,12 +206,12 @@ mod tests {
 
     #[test]
     fn a_contact_across_the_periodic_boundary_equals_the_unwrapped_one() {
-        use crate::dem::body::{Polyhedron, Pose, Quaternion};
+        use crate::dem::body::{axis_angle, Polyhedron, Pose};
         use crate::dem::contact::{contact, Placed};
         let cube = Polyhedron::new(&crate::mesh::primitives::cuboid(1.0, 1.0, 1.0), 1.0).unwrap();
-        let q = Quaternion::from_axis_angle([0.0, 0.0, 1.0], 0.3);
+        let q = axis_angle(Vector3::z(), 0.3);
         let pose = |x: f64| Pose {
-            position: [x, 2.0, 0.5],
+            position: Vector3::new(x, 2.0, 0.5),
             orientation: q,
         };
         let cell = PeriodicCell { lx: 8.0, ly: 8.0 };
@@ -220,9 +220,9 @@ mod tests {
         let centers = [pose(xa).position, pose(xb).position];
         let pairs = candidate_pairs(&centers, &[cube.radius; 2], Some(cell), 0.1).unwrap();
         assert_eq!(pairs.len(), 1);
-        assert_eq!(pairs[0].shift, [8.0, 0.0, 0.0]);
+        assert_eq!(pairs[0].shift, Vector3::new(8.0, 0.0, 0.0));
         let shifted = Pose {
-            position: [xb + pairs[0].shift[0], 2.0, 0.5],
+            position: Vector3::new(xb + pairs[0].shift[0], 2.0, 0.5),
             orientation: q,
         };
         let across = contact(
@@ -246,7 +246,7 @@ mod tests {
 
     #[test]
     fn bad_cells_and_inputs_are_errors() {
-        let c = vec![[0.0; 3], [1.0, 0.0, 0.0]];
+        let c = vec![Vector3::zeros(), Vector3::x()];
         let r = vec![1.0, 1.0];
         assert!(candidate_pairs(&c, &r, Some(PeriodicCell { lx: 3.0, ly: 30.0 }), 0.0).is_err());
         assert!(candidate_pairs(&c, &[1.0], None, 0.0).is_err());

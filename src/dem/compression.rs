@@ -28,6 +28,7 @@ use crate::error::{GkError, Result};
 use crate::geometry::hull::convex_hull;
 use crate::mesh::TriMesh;
 use crate::meshing::decimate::{decimate, DecimateOptions};
+use nalgebra::Vector3;
 
 /// The test's settings (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -387,8 +388,8 @@ pub fn initial_state(
     let walls = vec![
         Wall::floor(0.0),
         Wall {
-            origin: [0.0, 0.0, top],
-            normal: [0.0, 0.0, -1.0],
+            origin: Vector3::new(0.0, 0.0, top),
+            normal: -Vector3::z(),
             motion: WallMotion::Pushed {
                 mass: o.wall_mass.unwrap_or(o.force * ct * ct / (2.0 * top)),
                 force: o.force,
@@ -410,7 +411,7 @@ pub fn initial_state(
         alert: o.alert * d,
         points: o.points,
         friction: o.friction,
-        gravity: [0.0; 3],
+        gravity: Vector3::zeros(),
     };
     let scene = Scene::new(
         grains,
@@ -448,11 +449,11 @@ fn lattice(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<(Vec<Grain
             let (layer, site) = (i / (nx * ny), i % (nx * ny));
             let z = spacing * (layer as f64 + 0.5);
             top = top.max(z + 0.5 * spacing);
-            let position = [
+            let position = Vector3::new(
                 dx * ((site % nx) as f64 + 0.5),
                 dy * ((site / nx) as f64 + 0.5),
                 z,
-            ];
+            );
             Grain::at_rest(
                 b,
                 Pose {

@@ -24,10 +24,9 @@
 //! so LMGC90's default classes nearly every nearly-flat contact as triple; ν = 1e-4 comes
 //! close to grainkit's rule.
 
-use super::body::{Polyhedron, Pose};
+use super::body::{plane_basis, rotate, unit, Polyhedron, Pose};
 use crate::kernel::polygon::{convex_outline, cross2, dedup_within, distance, intersect_outlines};
-use crate::kernel::vector::{add, cross, dot, norm, normalize, plane_basis, scale, sub};
-use crate::mesh::Point3;
+use nalgebra::Vector3;
 
 /// LMGC90's PRPRx contact classes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,10 +56,10 @@ pub struct Contact {
     /// Distance between the support planes along `normal`: > 0 apart, < 0 interpenetrating.
     pub gap: f64,
     /// Unit normal from A to B.
-    pub normal: Point3,
+    pub normal: Vector3<f64>,
     /// 1–4 contact points, halfway between the two surfaces (more after
     /// [`with_near_points`]).
-    pub points: Vec<Point3>,
+    pub points: Vec<Vector3<f64>>,
     /// The gap at each point: B's surface minus A's along `normal` there (equal to `gap` for
     /// parallel features; they differ when a feature tolerance takes in tilted ones).
     pub gaps: Vec<f64>,
@@ -71,22 +70,22 @@ pub struct Contact {
 /// with their cross product (the Gauss-map arc).
 #[derive(Clone, Copy, Debug)]
 pub struct PlacedEdge {
-    pub point: Point3,
-    pub dir: Point3,
-    pub normals: [Point3; 2],
-    arc: Point3,
+    pub point: Vector3<f64>,
+    pub dir: Vector3<f64>,
+    pub normals: [Vector3<f64>; 2],
+    arc: Vector3<f64>,
 }
 
 /// A convex polyhedron placed in the world, with what the separating-axis test needs.
 #[derive(Clone, Debug)]
 pub struct Placed {
-    pub vertices: Vec<Point3>,
+    pub vertices: Vec<Vector3<f64>>,
     /// Distinct outward face normals (unit) and their planes' offsets (n·x ≤ offset inside).
-    pub normals: Vec<Point3>,
+    pub normals: Vec<Vector3<f64>>,
     pub offsets: Vec<f64>,
     /// Edges between non-coplanar faces.
     pub edges: Vec<PlacedEdge>,
-    pub center: Point3,
+    pub center: Vector3<f64>,
     pub radius: f64,
 }
 
@@ -94,7 +93,7 @@ impl Placed {
     /// The body's vertices, face normals and edges (precomputed in the body frame) moved by
     /// `pose`.
     pub fn new(body: &Polyhedron, pose: &Pose) -> Self {
-        let r = |d: Point3| pose.orientation.rotate(d);
+        let r = |d: Vector3<f64>| rotate(&pose.orientation, &d);
         let vertices = body.world_vertices(pose);
         let edges = body
             .edges
@@ -104,13 +103,13 @@ impl Placed {
                 let normals = e.normals.map(r);
                 PlacedEdge {
                     point: p,
-                    dir: normalize(sub(q, p)),
+                    dir: unit(&(q - p)),
                     normals,
-                    arc: cross(normals[1], normals[0]),
+                    arc: normals[1].cross(&normals[0]),
                 }
             })
             .collect();
-        let normals: Vec<Point3> = body.normals.iter().map(|&n| r(n)).collect();
+        let normals: Vec<Vector3<f64>> = body.normals.iter().map(|&n| r(n)).collect();
         let offsets = normals.iter().map(|&n| support_max(&vertices, n)).collect();
         Placed {
             vertices,
@@ -123,30 +122,30 @@ impl Placed {
     }
 
     /// The same body translated by `t` (a periodic image).
-    pub fn translated(&self, t: Point3) -> Self {
+    pub fn translated(&self, t: Vector3<f64>) -> Self {
         let mut p = self.clone();
         for v in &mut p.vertices {
-            *v = add(*v, t);
+            *v += t;
         }
         for e in &mut p.edges {
-            e.point = add(e.point, t);
+            e.point += t;
         }
         for (c, n) in p.offsets.iter_mut().zip(&p.normals) {
-            *c += dot(*n, t);
+            *c += n.dot(&t);
         }
-        p.center = add(p.center, t);
+        p.center += t;
         p
     }
 }
 
-fn support_max(v: &[Point3], d: Point3) -> f64 {
+fn support_max(v: &[Vector3<f64>], d: Vector3<f64>) -> f64 {
     v.iter()
-        .map(|&p| dot(p, d))
+        .map(|&p| p.dot(&d))
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-fn support_min(v: &[Point3], d: Point3) -> f64 {
-    v.iter().map(|&p| dot(p, d)).fold(f64::INFINITY, f64::min)
+fn support_min(v: &[Vector3<f64>], d: Vector3<f64>) -> f64 {
+    v.iter().map(|&p| p.dot(&d)).fold(f64::INFINITY, f64::min)
 }
 
 /// How the touching features of a contact are chosen (see the module doc).
@@ -176,11 +175,11 @@ impl PointRule {
 
     /// The absolute feature tolerance for A and B, whose separating axis is `d` (A to B)
     /// with gap `gap`.
-    pub fn tolerance(&self, a: &Placed, b: &Placed, d: Point3, gap: f64) -> f64 {
+    pub fn tolerance(&self, a: &Placed, b: &Placed, d: Vector3<f64>, gap: f64) -> f64 {
         match *self {
             PointRule::Tolerance(t) => t * a.radius.max(b.radius),
             PointRule::Cundall { neighbor } => {
-                let ell = support_distance(a, d).min(support_distance(b, scale(d, -1.0)));
+                let ell = support_distance(a, d).min(support_distance(b, -d));
                 neighbor * ell + (-0.5 * gap).max(0.0)
             }
         }
@@ -188,11 +187,11 @@ impl PointRule {
 
     /// The absolute feature tolerance for B against a plane of unit normal `n` (towards B),
     /// at gap `gap`; under the Cundall rule ℓ is B's alone (a plane has no centre).
-    pub fn plane_tolerance(&self, b: &Placed, n: Point3, gap: f64) -> f64 {
+    pub fn plane_tolerance(&self, b: &Placed, n: Vector3<f64>, gap: f64) -> f64 {
         match *self {
             PointRule::Tolerance(t) => t * b.radius,
             PointRule::Cundall { neighbor } => {
-                neighbor * support_distance(b, scale(n, -1.0)) + (-0.5 * gap).max(0.0)
+                neighbor * support_distance(b, -n) + (-0.5 * gap).max(0.0)
             }
         }
     }
@@ -207,14 +206,14 @@ pub fn with_near_points(mut c: Contact, a: &Placed, b: &Placed, alert: f64) -> C
     let d = c.normal;
     let (ha, hb) = (support_max(&a.vertices, d), support_min(&b.vertices, d));
     let merge = 1e-6 * a.radius.max(b.radius);
-    let mut add = |q: Point3, za: f64, zb: f64| {
+    let mut add = |q: Vector3<f64>, za: f64, zb: f64| {
         if !(za.is_finite() && zb.is_finite()) || zb - za > alert {
             return;
         }
-        let p = add(q, scale(d, 0.5 * (za + zb)));
+        let p = q + d * (0.5 * (za + zb));
         if c.points.iter().any(|&x| {
-            let r = sub(x, p);
-            norm(sub(r, scale(d, dot(r, d)))) < merge
+            let r = x - p;
+            (r - d * r.dot(&d)).norm() < merge
         }) {
             return;
         }
@@ -222,17 +221,17 @@ pub fn with_near_points(mut c: Contact, a: &Placed, b: &Placed, alert: f64) -> C
         c.gaps.push(zb - za);
     };
     // Only where the line along d through the vertex crosses the other body.
-    let crosses = |p: &Placed, q: Point3| p.entry(q, d) <= p.exit(q, d);
+    let crosses = |p: &Placed, q: Vector3<f64>| p.entry(q, d) <= p.exit(q, d);
     for &v in &b.vertices {
-        let h = dot(v, d);
-        let q = sub(v, scale(d, h));
+        let h = v.dot(&d);
+        let q = v - d * h;
         if h <= hb + alert && crosses(a, q) {
             add(q, a.exit(q, d), h);
         }
     }
     for &w in &a.vertices {
-        let h = dot(w, d);
-        let q = sub(w, scale(d, h));
+        let h = w.dot(&d);
+        let q = w - d * h;
         if h >= ha - alert && crosses(b, q) {
             add(q, h, b.entry(q, d));
         }
@@ -241,17 +240,17 @@ pub fn with_near_points(mut c: Contact, a: &Placed, b: &Placed, alert: f64) -> C
 }
 
 /// The distance from a body's centre to its vertex farthest along `d` (its support vertex).
-fn support_distance(p: &Placed, d: Point3) -> f64 {
+fn support_distance(p: &Placed, d: Vector3<f64>) -> f64 {
     p.vertices
         .iter()
         .copied()
-        .max_by(|x, y| dot(*x, d).total_cmp(&dot(*y, d)))
-        .map_or(0.0, |v| norm(sub(v, p.center)))
+        .max_by(|x, y| x.dot(&d).total_cmp(&y.dot(&d)))
+        .map_or(0.0, |v| (v - p.center).norm())
 }
 
 /// The points of the contact between A and B along axis `d` (gap `gap`) under `rule`: what
 /// [`contact_by`] would find with that separating axis.
-pub fn points_by(a: &Placed, b: &Placed, d: Point3, gap: f64, rule: PointRule) -> usize {
+pub fn points_by(a: &Placed, b: &Placed, d: Vector3<f64>, gap: f64, rule: PointRule) -> usize {
     let tol = rule.tolerance(a, b, d, gap);
     touching_points(
         &a.vertices,
@@ -275,15 +274,15 @@ pub const FEATURE_TOLERANCE: f64 = 1e-7;
 /// GDC 2013); the others cannot give the largest separation.
 fn minkowski_face(ea: &PlacedEdge, eb: &PlacedEdge) -> bool {
     let [a, b] = ea.normals;
-    let (c, d) = (scale(eb.normals[0], -1.0), scale(eb.normals[1], -1.0));
-    let cba = dot(c, ea.arc);
-    let dba = dot(d, ea.arc);
+    let (c, d) = (-eb.normals[0], -eb.normals[1]);
+    let cba = c.dot(&ea.arc);
+    let dba = d.dot(&ea.arc);
     if cba * dba >= 0.0 {
         return false;
     }
     // B's arc negated: d × c = n₁ × n₀ = eb.arc.
-    let adc = dot(a, eb.arc);
-    let bdc = dot(b, eb.arc);
+    let adc = a.dot(&eb.arc);
+    let bdc = b.dot(&eb.arc);
     adc * bdc < 0.0 && cba * bdc > 0.0
 }
 
@@ -306,7 +305,7 @@ pub fn contact_by(a: &Placed, b: &Placed, alert: f64, rule: PointRule) -> Option
     Some(contact_on_axis(a, b, gap, d, rule.tolerance(a, b, d, gap)))
 }
 
-fn contact_on_axis(a: &Placed, b: &Placed, gap: f64, d: Point3, feature_tol: f64) -> Contact {
+fn contact_on_axis(a: &Placed, b: &Placed, gap: f64, d: Vector3<f64>, feature_tol: f64) -> Contact {
     let (points, gaps) = touching_points(
         &a.vertices,
         &b.vertices,
@@ -358,38 +357,38 @@ pub fn contact_by_hinted(
 }
 
 fn spheres_apart(a: &Placed, b: &Placed, alert: f64) -> bool {
-    norm(sub(b.center, a.center)) - a.radius - b.radius > alert
+    (b.center - a.center).norm() - a.radius - b.radius > alert
 }
 
 /// The separation of A and B along a candidate axis, computed as the full test computes it;
 /// `None` for an edge pair the full test skips (not a face of the Minkowski difference, or
 /// parallel edges).
 fn separation(a: &Placed, b: &Placed, axis: Axis) -> Option<f64> {
-    let along = |n: Point3| support_min(&b.vertices, n) - support_max(&a.vertices, n);
+    let along = |n: Vector3<f64>| support_min(&b.vertices, n) - support_max(&a.vertices, n);
     match axis {
         Axis::FaceA(k) => a.normals.get(k as usize).map(|&n| along(n)),
-        Axis::FaceB(k) => b.normals.get(k as usize).map(|&m| along(scale(m, -1.0))),
+        Axis::FaceB(k) => b.normals.get(k as usize).map(|&m| along(-m)),
         Axis::Edges(i, j) => {
             let (ea, eb) = (a.edges.get(i as usize)?, b.edges.get(j as usize)?);
-            edge_axis(a, ea, eb).map(|d| dot(d, sub(eb.point, ea.point)))
+            edge_axis(a, ea, eb).map(|d| d.dot(&(eb.point - ea.point)))
         }
     }
 }
 
 /// The unit axis of an edge pair, outward from A, when the full test uses the pair.
-fn edge_axis(a: &Placed, ea: &PlacedEdge, eb: &PlacedEdge) -> Option<Point3> {
+fn edge_axis(a: &Placed, ea: &PlacedEdge, eb: &PlacedEdge) -> Option<Vector3<f64>> {
     if !minkowski_face(ea, eb) {
         return None;
     }
-    let c = cross(ea.dir, eb.dir);
-    let len = norm(c);
+    let c = ea.dir.cross(&eb.dir);
+    let len = c.norm();
     if len < 1e-9 {
         return None;
     }
-    let d = scale(c, 1.0 / len);
+    let d = c * (1.0 / len);
     // Outward from A (its centroid is inside it).
-    Some(if dot(d, sub(ea.point, a.center)) < 0.0 {
-        scale(d, -1.0)
+    Some(if d.dot(&(ea.point - a.center)) < 0.0 {
+        -d
     } else {
         d
     })
@@ -397,7 +396,7 @@ fn edge_axis(a: &Placed, ea: &PlacedEdge, eb: &PlacedEdge) -> Option<Point3> {
 
 /// The separating axis test: the gap and the unit axis (A to B) of largest separation, or
 /// `None` when some axis separates the bodies by more than `alert`.
-fn separating_axis(a: &Placed, b: &Placed, alert: f64) -> Option<(f64, Point3)> {
+fn separating_axis(a: &Placed, b: &Placed, alert: f64) -> Option<(f64, Vector3<f64>)> {
     if spheres_apart(a, b, alert) {
         return None;
     }
@@ -410,10 +409,10 @@ fn full_test(
     a: &Placed,
     b: &Placed,
     alert: f64,
-) -> std::result::Result<(f64, Point3), Option<Axis>> {
+) -> std::result::Result<(f64, Vector3<f64>), Option<Axis>> {
     let tie = 1e-9 * a.radius.max(b.radius);
     // Any axis's separation bounds the distance from below: one above `alert` ends the test.
-    let mut best: (f64, Point3) = (f64::NEG_INFINITY, [0.0, 0.0, 1.0]);
+    let mut best: (f64, Vector3<f64>) = (f64::NEG_INFINITY, Vector3::z());
     for (k, &n) in a.normals.iter().enumerate() {
         let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
         if sep > alert {
@@ -424,7 +423,7 @@ fn full_test(
         }
     }
     for (k, &m) in b.normals.iter().enumerate() {
-        let n = scale(m, -1.0);
+        let n = -m;
         let sep = support_min(&b.vertices, n) - support_max(&a.vertices, n);
         if sep > alert {
             return Err(Some(Axis::FaceB(k as u32)));
@@ -438,7 +437,7 @@ fn full_test(
             let Some(d) = edge_axis(a, ea, eb) else {
                 continue;
             };
-            let sep = dot(d, sub(eb.point, ea.point));
+            let sep = d.dot(&(eb.point - ea.point));
             if sep > alert {
                 return Err(Some(Axis::Edges(i as u32, j as u32)));
             }
@@ -458,14 +457,19 @@ fn full_test(
 
 /// The contact of body B with the half-space below the plane through `origin` with unit
 /// normal `normal` (pointing into the free side, towards B).
-pub fn contact_plane(origin: Point3, normal: Point3, b: &Placed, alert: f64) -> Option<Contact> {
+pub fn contact_plane(
+    origin: Vector3<f64>,
+    normal: Vector3<f64>,
+    b: &Placed,
+    alert: f64,
+) -> Option<Contact> {
     contact_plane_with(origin, normal, b, alert, FEATURE_TOLERANCE * b.radius)
 }
 
 /// [`contact_plane`] with an absolute feature tolerance.
 pub fn contact_plane_with(
-    origin: Point3,
-    normal: Point3,
+    origin: Vector3<f64>,
+    normal: Vector3<f64>,
     b: &Placed,
     alert: f64,
     feature_tol: f64,
@@ -475,37 +479,37 @@ pub fn contact_plane_with(
 
 /// [`contact_plane`] with the touching feature chosen by `rule`.
 pub fn contact_plane_by(
-    origin: Point3,
-    normal: Point3,
+    origin: Vector3<f64>,
+    normal: Vector3<f64>,
     b: &Placed,
     alert: f64,
     rule: PointRule,
 ) -> Option<Contact> {
-    let n = normalize(normal);
+    let n = unit(&normal);
     plane_contact(origin, n, b, alert, |gap| rule.plane_tolerance(b, n, gap))
 }
 
 fn plane_contact(
-    origin: Point3,
-    normal: Point3,
+    origin: Vector3<f64>,
+    normal: Vector3<f64>,
     b: &Placed,
     alert: f64,
     feature_tol: impl Fn(f64) -> f64,
 ) -> Option<Contact> {
-    let n = normalize(normal);
-    let h = dot(origin, n);
+    let n = unit(&normal);
+    let h = origin.dot(&n);
     let gap = support_min(&b.vertices, n) - h;
     if gap > alert {
         return None;
     }
     let feature_tol = feature_tol(gap);
     // The plane as a large square feature centred under B.
-    let (u, v) = plane_basis(n);
-    let c = sub(b.center, scale(n, dot(b.center, n) - h));
+    let (u, v) = plane_basis(&n);
+    let c = b.center - (n * (b.center.dot(&n) - h));
     let r = 4.0 * b.radius + 1.0;
-    let square: Vec<Point3> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+    let square: Vec<Vector3<f64>> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
         .iter()
-        .map(|&(s, t)| add(c, add(scale(u, s * r), scale(v, t * r))))
+        .map(|&(s, t)| c + (u * (s * r) + v * (t * r)))
         .collect();
     let (points, gaps) = touching_points(
         &square,
@@ -528,24 +532,24 @@ fn plane_contact(
 impl Placed {
     /// Where the line q + t d leaves the body (its upper surface along d): the least t over
     /// the faces facing d. Exact for a convex body, whatever the feature tolerance.
-    fn exit(&self, q: Point3, d: Point3) -> f64 {
+    fn exit(&self, q: Vector3<f64>, d: Vector3<f64>) -> f64 {
         let mut t = f64::INFINITY;
         for (n, c) in self.normals.iter().zip(&self.offsets) {
-            let nd = dot(*n, d);
+            let nd = n.dot(&d);
             if nd > 1e-12 {
-                t = t.min((c - dot(*n, q)) / nd);
+                t = t.min((c - n.dot(&q)) / nd);
             }
         }
         t
     }
 
     /// Where the line q + t d enters the body (its lower surface along d).
-    fn entry(&self, q: Point3, d: Point3) -> f64 {
+    fn entry(&self, q: Vector3<f64>, d: Vector3<f64>) -> f64 {
         let mut t = f64::NEG_INFINITY;
         for (n, c) in self.normals.iter().zip(&self.offsets) {
-            let nd = dot(*n, d);
+            let nd = n.dot(&d);
             if nd < -1e-12 {
-                t = t.max((c - dot(*n, q)) / nd);
+                t = t.max((c - n.dot(&q)) / nd);
             }
         }
         t
@@ -557,24 +561,24 @@ impl Placed {
 /// distance along d between A's upper surface (`top_a`: the height t where q + t d leaves
 /// A) and B's lower one (`bottom_b`) over the point.
 fn touching_points(
-    a: &[Point3],
-    b: &[Point3],
-    d: Point3,
+    a: &[Vector3<f64>],
+    b: &[Vector3<f64>],
+    d: Vector3<f64>,
     tol: f64,
-    top_a: impl Fn(Point3) -> f64,
-    bottom_b: impl Fn(Point3) -> f64,
-) -> (Vec<Point3>, Vec<f64>) {
+    top_a: impl Fn(Vector3<f64>) -> f64,
+    bottom_b: impl Fn(Vector3<f64>) -> f64,
+) -> (Vec<Vector3<f64>>, Vec<f64>) {
     let (ha, hb) = (support_max(a, d), support_min(b, d));
-    let (u, v) = plane_basis(d);
-    let to2 = |p: Point3| [dot(p, u), dot(p, v)];
+    let (u, v) = plane_basis(&d);
+    let to2 = |p: Vector3<f64>| [p.dot(&u), p.dot(&v)];
     let fa: Vec<[f64; 2]> = a
         .iter()
-        .filter(|&&p| dot(p, d) >= ha - tol)
+        .filter(|&&p| p.dot(&d) >= ha - tol)
         .map(|&p| to2(p))
         .collect();
     let fb: Vec<[f64; 2]> = b
         .iter()
-        .filter(|&&p| dot(p, d) <= hb + tol)
+        .filter(|&&p| p.dot(&d) <= hb + tol)
         .map(|&p| to2(p))
         .collect();
     // Outlines merge and clip within a tolerance relative to their size, so a large feature
@@ -595,12 +599,12 @@ fn touching_points(
     let mut points = Vec::with_capacity(pts.len());
     let mut gaps = Vec::with_capacity(pts.len());
     for p in pts {
-        let q = add(scale(u, p[0]), scale(v, p[1]));
+        let q = u * p[0] + v * p[1];
         // The surfaces over q (clamped to the support planes where q sits on an outline's
         // edge and the line only grazes a body).
         let za = top_a(q).clamp(ha - tol, ha);
         let zb = bottom_b(q).clamp(hb, hb + tol);
-        points.push(add(q, scale(d, 0.5 * (za + zb))));
+        points.push(q + d * (0.5 * (za + zb)));
         gaps.push(zb - za);
     }
     (points, gaps)
@@ -649,8 +653,9 @@ fn reduce_to_four(p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dem::body::Quaternion;
+    use crate::dem::body::axis_angle;
     use crate::mesh::primitives::cuboid;
+    use nalgebra::UnitQuaternion;
     use std::f64::consts::{FRAC_PI_4, PI};
 
     fn cube() -> Polyhedron {
@@ -663,8 +668,8 @@ mod tests {
         // overlapping: with the axis found at the previous position as its hint, every
         // answer is the unhinted one (the same contact, bit for bit, or apart).
         let body = cube();
-        let a = Placed::new(&body, &at([0.0; 3], Quaternion::IDENTITY));
-        let turn = Quaternion::from_axis_angle([1.0, 2.0, 0.5], 0.7);
+        let a = Placed::new(&body, &at([0.0; 3], UnitQuaternion::identity()));
+        let turn = axis_angle(Vector3::new(1.0, 2.0, 0.5), 0.7);
         let mut hint = None;
         let (mut apart, mut hinted) = (0, 0);
         for k in 0..400 {
@@ -685,15 +690,15 @@ mod tests {
         );
     }
 
-    fn at(p: Point3, q: Quaternion) -> Pose {
+    fn at(p: impl Into<Vector3<f64>>, q: UnitQuaternion<f64>) -> Pose {
         Pose {
-            position: p,
+            position: p.into(),
             orientation: q,
         }
     }
 
-    fn close(a: Point3, b: Point3) -> bool {
-        norm(sub(a, b)) < 1e-9
+    fn close(a: Vector3<f64>, b: impl Into<Vector3<f64>>) -> bool {
+        (a - b.into()).norm() < 1e-9
     }
 
     const G: f64 = 0.01;
@@ -711,7 +716,7 @@ mod tests {
             &cube(),
             &at(
                 [0.0, 0.0, z],
-                Quaternion::from_axis_angle([0.0, 1.0, 0.0], alpha),
+                axis_angle(Vector3::new(0.0, 1.0, 0.0), alpha),
             ),
         );
         (a, b)
@@ -740,10 +745,7 @@ mod tests {
         // LMGC90's default ν = 0.1 takes the tilted face in; grainkit's 1e-3 does not.
         assert_eq!(points(PointRule::LMGC90), 4);
         assert_eq!(points(PointRule::Tolerance(1e-3)), 2);
-        assert_eq!(
-            points_by(&a, &b, [0.0, 0.0, 1.0], 1e-3, PointRule::LMGC90),
-            4
-        );
+        assert_eq!(points_by(&a, &b, Vector3::z(), 1e-3, PointRule::LMGC90), 4);
         // Overlapping, the band widens by half the overlap (LMGC90 centres it on the common
         // plane halfway between the two bodies).
         let (a, b) = tilted_on_big(-0.02, tilt);
@@ -760,7 +762,7 @@ mod tests {
     fn face_on_face_is_triple_with_the_overlap_corners() {
         let c = cube();
         let a = Placed::new(&c, &Pose::IDENTITY);
-        let b = Placed::new(&c, &at([0.3, 0.0, 1.0 + G], Quaternion::IDENTITY));
+        let b = Placed::new(&c, &at([0.3, 0.0, 1.0 + G], UnitQuaternion::identity()));
         let k = contact(&a, &b, 0.1).unwrap();
         assert!((k.gap - G).abs() < 1e-12, "{k:?}");
         assert!(close(k.normal, [0.0, 0.0, 1.0]));
@@ -773,7 +775,7 @@ mod tests {
         let xs: f64 = k.points.iter().map(|p| p[0]).sum::<f64>() / 4.0;
         assert!((xs - 0.15).abs() < 1e-9);
         // Far apart: none.
-        let far = Placed::new(&c, &at([0.0, 0.0, 1.5], Quaternion::IDENTITY));
+        let far = Placed::new(&c, &at([0.0, 0.0, 1.5], UnitQuaternion::identity()));
         assert!(contact(&a, &far, 0.1).is_none());
     }
 
@@ -782,7 +784,7 @@ mod tests {
         let c = cube();
         let a = Placed::new(&c, &Pose::IDENTITY);
         // Rotated 45° about x: its lowest edge runs along x, √2/2 below its centre.
-        let q = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
+        let q = axis_angle(Vector3::new(1.0, 0.0, 0.0), FRAC_PI_4);
         let b = Placed::new(&c, &at([0.0, 0.0, 0.5 + 0.5_f64.sqrt() + G], q));
         let k = contact(&a, &b, 0.1).unwrap();
         assert!((k.gap - G).abs() < 1e-12, "{k:?}");
@@ -801,9 +803,9 @@ mod tests {
         let c = cube();
         let a = Placed::new(&c, &Pose::IDENTITY);
         // A body diagonal along z: rotate (1, 1, 1) onto (0, 0, 1).
-        let axis = cross([1.0, 1.0, 1.0], [0.0, 0.0, 1.0]);
+        let axis = Vector3::new(1.0, 1.0, 1.0).cross(&Vector3::z());
         let angle = (1.0 / 3.0_f64.sqrt()).acos();
-        let q = Quaternion::from_axis_angle(axis, angle);
+        let q = axis_angle(axis, angle);
         let half_diag = 3.0_f64.sqrt() / 2.0;
         let b = Placed::new(&c, &at([0.1, -0.2, 0.5 + half_diag + G], q));
         let k = contact(&a, &b, 0.1).unwrap();
@@ -818,8 +820,8 @@ mod tests {
         let c = cube();
         let s = 0.5_f64.sqrt();
         // A's top edge along x, B's bottom edge along y.
-        let qa = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
-        let qb = Quaternion::from_axis_angle([0.0, 1.0, 0.0], FRAC_PI_4);
+        let qa = axis_angle(Vector3::new(1.0, 0.0, 0.0), FRAC_PI_4);
+        let qb = axis_angle(Vector3::new(0.0, 1.0, 0.0), FRAC_PI_4);
         let a = Placed::new(&c, &at([0.0, 0.0, 0.0], qa));
         let b = Placed::new(&c, &at([0.0, 0.0, 2.0 * s + G], qb));
         let k = contact(&a, &b, 0.1).unwrap();
@@ -832,14 +834,14 @@ mod tests {
     #[test]
     fn contacts_move_with_rigid_motions_and_report_penetration() {
         let c = cube();
-        let q = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
+        let q = axis_angle(Vector3::new(1.0, 0.0, 0.0), FRAC_PI_4);
         let pa = Pose::IDENTITY;
         let pb = at([0.0, 0.0, 0.5 + 0.5_f64.sqrt() - 0.02], q);
         let k = contact(&Placed::new(&c, &pa), &Placed::new(&c, &pb), 0.1).unwrap();
         assert!((k.gap + 0.02).abs() < 1e-12);
         let m = at(
             [3.0, -1.0, 7.0],
-            Quaternion::from_axis_angle([0.3, -0.5, 0.8], 0.3 * PI),
+            axis_angle(Vector3::new(0.3, -0.5, 0.8), 0.3 * PI),
         );
         let k2 = contact(
             &Placed::new(&c, &m.compose(&pa)),
@@ -849,9 +851,9 @@ mod tests {
         .unwrap();
         assert!((k2.gap - k.gap).abs() < 1e-12);
         assert_eq!(k2.class, k.class);
-        assert!(close(k2.normal, m.orientation.rotate(k.normal)));
+        assert!(close(k2.normal, rotate(&m.orientation, &k.normal)));
         for (p, q) in k.points.iter().zip(&k2.points) {
-            let moved = m.apply(*p);
+            let moved = m.apply(p);
             assert!(k2.points.iter().any(|r| close(*r, moved)) || close(*q, moved));
         }
     }
@@ -859,41 +861,41 @@ mod tests {
     #[test]
     fn a_cube_on_a_plane_by_face_edge_and_vertex() {
         let c = cube();
-        let up = [0.0, 0.0, 1.0];
-        let flat = Placed::new(&c, &at([0.0, 0.0, 0.5 + G], Quaternion::IDENTITY));
-        let k = contact_plane([0.0; 3], up, &flat, 0.1).unwrap();
+        let up = Vector3::z();
+        let flat = Placed::new(&c, &at([0.0, 0.0, 0.5 + G], UnitQuaternion::identity()));
+        let k = contact_plane(Vector3::zeros(), up, &flat, 0.1).unwrap();
         assert_eq!((k.class, k.points.len()), (ContactClass::Triple, 4));
         assert!((k.gap - G).abs() < 1e-12);
-        let q = Quaternion::from_axis_angle([1.0, 0.0, 0.0], FRAC_PI_4);
+        let q = axis_angle(Vector3::new(1.0, 0.0, 0.0), FRAC_PI_4);
         let edge = Placed::new(&c, &at([0.0, 0.0, 0.5_f64.sqrt() + G], q));
-        let k = contact_plane([0.0; 3], up, &edge, 0.1).unwrap();
+        let k = contact_plane(Vector3::zeros(), up, &edge, 0.1).unwrap();
         assert_eq!(k.class, ContactClass::Double);
         assert!((k.gap - G).abs() < 1e-12);
-        let axis = cross([1.0, 1.0, 1.0], [0.0, 0.0, 1.0]);
-        let qv = Quaternion::from_axis_angle(axis, (1.0 / 3.0_f64.sqrt()).acos());
+        let axis = Vector3::new(1.0, 1.0, 1.0).cross(&Vector3::z());
+        let qv = axis_angle(axis, (1.0 / 3.0_f64.sqrt()).acos());
         let vertex = Placed::new(&c, &at([0.0, 0.0, 3.0_f64.sqrt() / 2.0 + G], qv));
-        let k = contact_plane([0.0; 3], up, &vertex, 0.1).unwrap();
+        let k = contact_plane(Vector3::zeros(), up, &vertex, 0.1).unwrap();
         assert_eq!(k.class, ContactClass::Simple);
-        assert!(contact_plane([0.0; 3], up, &vertex, 0.001).is_none());
+        assert!(contact_plane(Vector3::zeros(), up, &vertex, 0.001).is_none());
     }
 
     /// The largest separation over every face normal and every edge-direction cross product
     /// (no Gauss-map pruning): the truth the pruned test must reproduce.
     fn brute_force_separation(a: &Placed, b: &Placed) -> f64 {
-        let sep = |d: Point3| support_min(&b.vertices, d) - support_max(&a.vertices, d);
+        let sep = |d: Vector3<f64>| support_min(&b.vertices, d) - support_max(&a.vertices, d);
         let mut best = f64::NEG_INFINITY;
         for &n in &a.normals {
             best = best.max(sep(n));
         }
         for &n in &b.normals {
-            best = best.max(sep(scale(n, -1.0)));
+            best = best.max(sep(-n));
         }
         for ea in &a.edges {
             for eb in &b.edges {
-                let c = cross(ea.dir, eb.dir);
-                if norm(c) > 1e-9 {
-                    let d = normalize(c);
-                    best = best.max(sep(d)).max(sep(scale(d, -1.0)));
+                let c = ea.dir.cross(&eb.dir);
+                if c.norm() > 1e-9 {
+                    let d = unit(&c);
+                    best = best.max(sep(d)).max(sep(-d));
                 }
             }
         }
@@ -903,14 +905,14 @@ mod tests {
     fn random_body(seed: u64) -> Polyhedron {
         use rand::Rng;
         let mut rng = crate::random::stream(seed, 0);
-        let pts: Vec<Point3> = (0..40)
+        let pts: Vec<[f64; 3]> = (0..40)
             .map(|_| {
-                let d = normalize([
+                let d = unit(&Vector3::new(
                     rng.gen_range(-1.0..1.0),
                     rng.gen_range(-1.0..1.0),
                     rng.gen_range(-1.0..1.0),
-                ]);
-                scale(d, rng.gen_range(0.8..1.0))
+                ));
+                (d * rng.gen_range(0.8..1.0)).into()
             })
             .collect();
         let hull = crate::geometry::hull::convex_hull(&pts).unwrap();
@@ -925,14 +927,18 @@ mod tests {
         for trial in 0..200 {
             let (ba, bb) = (random_body(2 * trial), random_body(2 * trial + 1));
             let q = |rng: &mut rand_chacha::ChaCha8Rng| {
-                Quaternion::from_axis_angle(
-                    [rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), 0.5],
+                axis_angle(
+                    Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), 0.5),
                     rng.gen_range(0.0..PI),
                 )
             };
             let a = Placed::new(&ba, &at([0.0; 3], q(&mut rng)));
-            let dir = normalize([rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), 0.3]);
-            let b = Placed::new(&bb, &at(scale(dir, rng.gen_range(1.2..1.9)), q(&mut rng)));
+            let dir = unit(&Vector3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                0.3,
+            ));
+            let b = Placed::new(&bb, &at(dir * rng.gen_range(1.2..1.9), q(&mut rng)));
             let truth = brute_force_separation(&a, &b);
             let k = contact(&a, &b, 10.0).unwrap();
             if truth < 0.0 {
@@ -949,8 +955,8 @@ mod tests {
                 assert!(k.gap <= truth + 1e-12);
                 continue;
             }
-            let on_face = a.normals.iter().any(|&n| dot(n, k.normal) > 1.0 - 1e-12)
-                || b.normals.iter().any(|&n| dot(n, k.normal) < -1.0 + 1e-12);
+            let on_face = a.normals.iter().any(|&n| n.dot(&k.normal) > 1.0 - 1e-12)
+                || b.normals.iter().any(|&n| n.dot(&k.normal) < -1.0 + 1e-12);
             edge_axes += usize::from(!on_face);
             // Early exits never hide a contact within the alert distance.
             assert!(contact(&a, &b, truth + 1e-9).is_some());
@@ -970,7 +976,7 @@ mod tests {
         // Tilted about y: B's bottom face rises across its width; the tolerance takes the
         // whole face into the feature (1e-4 rad: 1e-4 rise; 0.1 rad: 0.1 rise).
         for (t, tol) in [(1e-4_f64, 1e-3), (0.1, 0.2)] {
-            let q = Quaternion::from_axis_angle([0.0, 1.0, 0.0], t);
+            let q = axis_angle(Vector3::new(0.0, 1.0, 0.0), t);
             let b = Placed::new(&c, &at([0.0, 0.0, 1.0 + G], q));
             let exact = contact(&a, &b, 0.1).unwrap();
             assert_eq!(exact.class, ContactClass::Double, "{exact:?}");

@@ -13,13 +13,12 @@
 //! by its grain at a uniformly random orientation, at rest: the grain lies inside its sphere,
 //! so the packing of grains starts free of overlaps.
 
-use super::body::{Polyhedron, Quaternion};
+use super::body::{normalized, Polyhedron};
 use super::broad::{candidate_pairs, PeriodicCell};
 use super::scene::Grain;
 use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsParams};
 use crate::error::{GkError, Result};
-use crate::mesh::Point3;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use rand::Rng;
 use std::collections::HashMap;
 
@@ -57,7 +56,7 @@ impl Default for DepositionOptions {
 pub struct Deposit {
     /// Sphere centres at rest (inside the cell in x and y).
     #[cfg_attr(feature = "serde", serde(skip))]
-    pub centres: Vec<Point3>,
+    pub centres: Vec<Vector3<f64>>,
     /// The spheres' radii (each grain's bounding radius).
     #[cfg_attr(feature = "serde", serde(skip))]
     pub radii: Vec<f64>,
@@ -92,7 +91,7 @@ impl Deposit {
 /// Falling spheres: centre, velocity and spin of each (the orientation of a sphere does not
 /// matter), with the mass and the inverse moment of inertia of a solid ball.
 struct Spheres {
-    x: Vec<Point3>,
+    x: Vec<Vector3<f64>>,
     v: Vec<Vector3<f64>>,
     w: Vec<Vector3<f64>>,
     r: Vec<f64>,
@@ -155,7 +154,7 @@ impl Spheres {
             v: Vector3::zeros(),
             w: Vector3::zeros(),
         });
-        let key_of = |s: Point3| {
+        let key_of = |s: Vector3<f64>| {
             [
                 (s[0] / cell.lx).round() as i64,
                 (s[1] / cell.ly).round() as i64,
@@ -241,11 +240,11 @@ impl Spheres {
             let (vc, _) = pseudo.as_ref().map_or(Default::default(), |q| q[i]);
             let vt = (dofs[i].v + vc) * theta + v_begin[i] * (1.0 - theta);
             let x = &mut self.x[i];
-            *x = [
+            *x = Vector3::new(
                 (x[0] + h * vt.x).rem_euclid(cell.lx),
                 (x[1] + h * vt.y).rem_euclid(cell.ly),
                 x[2] + h * vt.z,
-            ];
+            );
             self.v[i] = dofs[i].v;
             self.w[i] = dofs[i].w;
         }
@@ -296,7 +295,7 @@ pub fn deposit_spheres(
     }
     let (dx, dy) = (section[0] / nx as f64, section[1] / ny as f64);
     let mut rng = crate::random::stream(o.seed, 1);
-    let centres: Vec<Point3> = radii
+    let centres: Vec<Vector3<f64>> = radii
         .iter()
         .enumerate()
         .map(|(i, &r)| {
@@ -307,11 +306,11 @@ pub fn deposit_spheres(
                 play(dx) * (2.0 * rng.gen::<f64>() - 1.0),
                 play(dy) * (2.0 * rng.gen::<f64>() - 1.0),
             );
-            [
+            Vector3::new(
                 dx * ((site % nx) as f64 + 0.5) + jx,
                 dy * ((site / nx) as f64 + 0.5) + jy,
                 spacing * (layer as f64 + 0.5),
-            ]
+            )
         })
         .collect();
     let n = radii.len();
@@ -394,17 +393,16 @@ pub fn deposit_spheres(
 }
 
 /// A uniformly random rotation (Shoemake's method).
-pub(crate) fn random_orientation(rng: &mut impl Rng) -> Quaternion {
+pub(crate) fn random_orientation(rng: &mut impl Rng) -> UnitQuaternion<f64> {
     let (u1, u2, u3): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
     let tau = std::f64::consts::TAU;
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-    Quaternion {
-        w: a * (tau * u2).sin(),
-        x: a * (tau * u2).cos(),
-        y: b * (tau * u3).sin(),
-        z: b * (tau * u3).cos(),
-    }
-    .normalized()
+    normalized(&Quaternion::new(
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+        b * (tau * u3).cos(),
+    ))
 }
 
 /// The grains at the deposited spheres' centres, each at a random orientation, at rest.

@@ -9,8 +9,7 @@
 
 use super::scene::{Scene, WallMotion};
 use crate::error::{GkError, Result};
-use crate::kernel::vector::{dot, sub};
-use crate::mesh::Point3;
+use nalgebra::Vector3;
 
 /// Kinetic energy of the grains and of the walls that move.
 pub fn kinetic_energy(scene: &Scene) -> f64 {
@@ -37,7 +36,7 @@ pub struct Audit {
     pub max_excess: f64,
     pub worst_step: u64,
     pub tolerance: f64,
-    positions: Vec<Point3>,
+    positions: Vec<Vector3<f64>>,
     walls: Vec<f64>,
 }
 
@@ -55,7 +54,7 @@ impl Audit {
             walls: scene
                 .walls
                 .iter()
-                .map(|w| dot(w.origin, w.normal))
+                .map(|w| w.origin.dot(&w.normal))
                 .collect(),
         }
     }
@@ -69,16 +68,16 @@ impl Audit {
             if gr.fixed {
                 continue;
             }
-            let mut d = sub(now[i], self.positions[i]);
+            let mut d = now[i] - self.positions[i];
             // Positions wrap in a periodic cell: the displacement is the minimum image.
             if let Some(c) = cell {
                 d[0] -= c.lx * (d[0] / c.lx).round();
                 d[1] -= c.ly * (d[1] / c.ly).round();
             }
-            self.work += gr.body.mass * dot(g, d);
+            self.work += gr.body.mass * g.dot(&d);
         }
         for (k, w) in scene.walls.iter().enumerate() {
-            let s = dot(w.origin, w.normal);
+            let s = w.origin.dot(&w.normal);
             if let WallMotion::Pushed { force, .. } = w.motion {
                 self.work += force * (s - self.walls[k]);
             }
@@ -104,6 +103,6 @@ impl Audit {
     }
 }
 
-fn positions(scene: &Scene) -> Vec<Point3> {
+fn positions(scene: &Scene) -> Vec<Vector3<f64>> {
     scene.grains.iter().map(|g| g.pose.position).collect()
 }

@@ -14,6 +14,13 @@
 //!   PolyData, a `.pvd` time series);
 //! - [`lmgc90`]: LMGC90 decks (DATBOX written and read in its fixed columns, scenes from
 //!   decks, chipy and pylmgc90 scripts).
+//!
+//! One vocabulary, nalgebra's: `Vector3<f64>` for points, directions and velocities,
+//! `UnitQuaternion<f64>` for orientations, `Matrix3<f64>` for inertia (both re-exported here).
+//! The rotation helpers in [`body`] (`rotate`, `axis_angle`, `normalized`, `unit`) keep the
+//! rounding the DEM has always had, so trajectories did not move when the vocabulary did.
+//! Meshes come in as the kernel's `[f64; 3]` (`TriMesh`), and LMGC90 decks keep their files'
+//! plain arrays; both are converted where a body or a scene is built.
 
 pub mod body;
 pub mod broad;
@@ -25,3 +32,5 @@ pub mod lmgc90;
 pub mod paraview;
 pub mod scene;
 pub mod solver;
+
+pub use nalgebra::{Matrix3, UnitQuaternion, Vector3};

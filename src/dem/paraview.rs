@@ -18,19 +18,19 @@
 //! File format: VTK's XML formats, "VTKFile type=PolyData" with inline ASCII data arrays and
 //! the "Collection" file of `.pvd` (Kitware's VTK file formats document).
 
+use super::body::plane_basis;
 use super::scene::{Entity, Scene};
 use crate::error::Result;
-use crate::kernel::vector::{add, dot, plane_basis, scale, sub};
 use crate::mesh::io::write_atomic;
-use crate::mesh::Point3;
+use nalgebra::Vector3;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// One contact as the network shows it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NetworkLine {
-    pub from: Point3,
-    pub to: Point3,
+    pub from: Vector3<f64>,
+    pub to: Vector3<f64>,
     pub normal_force: f64,
     pub tangential_force: f64,
     pub class: u8,
@@ -50,10 +50,13 @@ pub fn contact_network(scene: &Scene) -> Vec<NetworkLine> {
         .contacts()
         .iter()
         .filter_map(|c| {
-            let (n, t) = c.impulses.iter().fold((0.0, [0.0; 3]), |(n, t), imp| {
-                let rn = dot(*imp, c.normal);
-                (n + rn, add(t, sub(*imp, scale(c.normal, rn))))
-            });
+            let (n, t) = c
+                .impulses
+                .iter()
+                .fold((0.0, Vector3::zeros()), |(n, t), imp| {
+                    let rn = imp.dot(&c.normal);
+                    (n + rn, t + (imp - c.normal * rn))
+                });
             let class = match c.class {
                 super::contact::ContactClass::Simple => 1,
                 super::contact::ContactClass::Double => 2,
@@ -63,7 +66,7 @@ pub fn contact_network(scene: &Scene) -> Vec<NetworkLine> {
             let (from, to, wall, a, b) = match (c.a, c.b) {
                 (Entity::Grain(a), Entity::Grain(b)) => (
                     scene.grains[a].pose.position,
-                    add(scene.grains[b].pose.position, c.shift),
+                    (scene.grains[b].pose.position + c.shift),
                     false,
                     a,
                     b,
@@ -73,7 +76,7 @@ pub fn contact_network(scene: &Scene) -> Vec<NetworkLine> {
                     let centroid = c
                         .points
                         .iter()
-                        .fold([0.0; 3], |s, p| add(s, scale(*p, 1.0 / m)));
+                        .fold(Vector3::zeros(), |s, p| s + p * (1.0 / m));
                     (scene.grains[b].pose.position, centroid, true, k, b)
                 }
                 _ => return None,
@@ -82,7 +85,7 @@ pub fn contact_network(scene: &Scene) -> Vec<NetworkLine> {
                 from,
                 to,
                 normal_force: n / h,
-                tangential_force: crate::kernel::vector::norm(t) / h,
+                tangential_force: t.norm() / h,
                 class,
                 loaded,
                 wall,
@@ -114,7 +117,7 @@ fn footer(w: &mut dyn Write) -> std::io::Result<()> {
     writeln!(w, "</Piece>\n</PolyData>\n</VTKFile>")
 }
 
-fn points(w: &mut dyn Write, p: &[Point3]) -> std::io::Result<()> {
+fn points(w: &mut dyn Write, p: &[Vector3<f64>]) -> std::io::Result<()> {
     writeln!(
         w,
         "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">"
@@ -220,7 +223,7 @@ pub fn write_walls(scene: &Scene, w: &mut dyn Write) -> std::io::Result<()> {
     let reach = scene
         .grains
         .iter()
-        .map(|g| crate::kernel::vector::norm(g.pose.position) + g.body.radius)
+        .map(|g| g.pose.position.norm() + g.body.radius)
         .fold(0.0, f64::max);
     let mut pts = Vec::new();
     let mut quads = Vec::new();
@@ -231,17 +234,17 @@ pub fn write_walls(scene: &Scene, w: &mut dyn Write) -> std::io::Result<()> {
             Some(c) if wall.normal[0] == 0.0 && wall.normal[1] == 0.0 => {
                 let z = wall.origin[2];
                 pts.extend([
-                    [0.0, 0.0, z],
-                    [c.lx, 0.0, z],
-                    [c.lx, c.ly, z],
-                    [0.0, c.ly, z],
+                    Vector3::new(0.0, 0.0, z),
+                    Vector3::new(c.lx, 0.0, z),
+                    Vector3::new(c.lx, c.ly, z),
+                    Vector3::new(0.0, c.ly, z),
                 ]);
             }
             _ => {
-                let (u, v) = plane_basis(wall.normal);
+                let (u, v) = plane_basis(&wall.normal);
                 let r = reach.max(f64::MIN_POSITIVE);
                 for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                    pts.push(add(wall.origin, add(scale(u, a * r), scale(v, b * r))));
+                    pts.push(wall.origin + (u * (a * r) + v * (b * r)));
                 }
             }
         }
@@ -272,7 +275,7 @@ pub fn write_walls(scene: &Scene, w: &mut dyn Write) -> std::io::Result<()> {
 /// The contact network as lines with their forces.
 pub fn write_contacts(scene: &Scene, w: &mut dyn Write) -> std::io::Result<()> {
     let net = contact_network(scene);
-    let pts: Vec<Point3> = net.iter().flat_map(|l| [l.from, l.to]).collect();
+    let pts: Vec<Vector3<f64>> = net.iter().flat_map(|l| [l.from, l.to]).collect();
     let lines: Vec<Vec<usize>> = (0..net.len()).map(|i| vec![2 * i, 2 * i + 1]).collect();
     header(w, pts.len(), ("Lines", lines.len()))?;
     points(w, &pts)?;

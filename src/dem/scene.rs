@@ -7,7 +7,7 @@
 //! at the nearest point of the same pair. Positions follow the θ-scheme,
 //! x⁺ = x⁻ + h(θ v⁺ + (1−θ) v⁻), orientations the exponential map of the θ angular velocity.
 
-use super::body::{Polyhedron, Pose, Quaternion};
+use super::body::{axis_angle, normalized, rotate, unit, Polyhedron, Pose};
 use super::broad::{candidate_pairs, PeriodicCell};
 use super::contact::{
     contact_by_hinted, contact_plane_by, points_by, with_near_points, Axis, Contact, ContactClass,
@@ -15,9 +15,7 @@ use super::contact::{
 };
 use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsParams, NlgsReport};
 use crate::error::{GkError, Result};
-use crate::kernel::vector::{add, dot, norm, normalize, scale, sub};
-use crate::mesh::Point3;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -40,9 +38,9 @@ pub struct ClassCounts {
 pub struct Grain {
     pub body: Polyhedron,
     pub pose: Pose,
-    pub velocity: Point3,
+    pub velocity: Vector3<f64>,
     /// Angular velocity (world frame).
-    pub spin: Point3,
+    pub spin: Vector3<f64>,
     /// Held in place (a support block): infinite mass, never moves.
     pub fixed: bool,
 }
@@ -52,8 +50,8 @@ impl Grain {
         Grain {
             body,
             pose,
-            velocity: [0.0; 3],
-            spin: [0.0; 3],
+            velocity: Vector3::zeros(),
+            spin: Vector3::zeros(),
             fixed: false,
         }
     }
@@ -71,8 +69,8 @@ impl Grain {
             return 0.0;
         }
         let b = &self.body;
-        let w = self.pose.orientation.conjugate().rotate(self.spin);
-        0.5 * b.mass * dot(self.velocity, self.velocity)
+        let w = rotate(&self.pose.orientation.conjugate(), &self.spin);
+        0.5 * b.mass * self.velocity.dot(&self.velocity)
             + 0.5
                 * (b.inertia[0] * w[0] * w[0]
                     + b.inertia[1] * w[1] * w[1]
@@ -95,8 +93,8 @@ pub enum WallMotion {
 /// A plane through `origin` with unit `normal` pointing into the grains' side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Wall {
-    pub origin: Point3,
-    pub normal: Point3,
+    pub origin: Vector3<f64>,
+    pub normal: Vector3<f64>,
     pub motion: WallMotion,
     /// Velocity along the normal.
     pub velocity: f64,
@@ -108,8 +106,8 @@ impl Wall {
     /// The fixed plane z = 0 facing up, with the given grain–wall friction.
     pub fn floor(friction: f64) -> Self {
         Wall {
-            origin: [0.0; 3],
-            normal: [0.0, 0.0, 1.0],
+            origin: Vector3::zeros(),
+            normal: Vector3::z(),
             motion: WallMotion::Fixed,
             velocity: 0.0,
             friction,
@@ -128,7 +126,7 @@ pub struct SceneParams {
     pub points: PointRule,
     /// Grain–grain friction coefficient.
     pub friction: f64,
-    pub gravity: Point3,
+    pub gravity: Vector3<f64>,
 }
 
 /// A contact point carries force when its normal impulse exceeds this fraction of the
@@ -138,7 +136,7 @@ pub const FORCE_THRESHOLD: f64 = 1e-9;
 
 /// A detected contact: A, B, the periodic shift of B, the contact, and its points under
 /// LMGC90's default rule.
-type Detected = (Entity, Entity, Point3, Contact, usize);
+type Detected = (Entity, Entity, Vector3<f64>, Contact, usize);
 
 /// Which body: grain index or wall index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -153,14 +151,14 @@ pub struct ContactRecord {
     pub a: Entity,
     pub b: Entity,
     /// Periodic shift applied to B (grain pairs across the boundary).
-    pub shift: Point3,
-    pub normal: Point3,
+    pub shift: Vector3<f64>,
+    pub normal: Vector3<f64>,
     /// The touching features' points (1–4, which set `class`), then every other vertex of
     /// either body within the alert distance along the normal (held by the solver too).
-    pub points: Vec<Point3>,
+    pub points: Vec<Vector3<f64>>,
     pub gaps: Vec<f64>,
     /// Impulse on B at each point in the world frame (−impulse on A).
-    pub impulses: Vec<Point3>,
+    pub impulses: Vec<Vector3<f64>>,
     /// The class of the detected contact (its detected points, under `SceneParams::points`).
     pub class: ContactClass,
     /// The points LMGC90's PRPRx detection gives the same pair on the same axis, with the
@@ -178,7 +176,7 @@ impl ContactRecord {
 
     /// The normal impulse at each point.
     pub fn normal_impulses(&self) -> impl Iterator<Item = f64> + '_ {
-        self.impulses.iter().map(|p| dot(*p, self.normal))
+        self.impulses.iter().map(|p| p.dot(&self.normal))
     }
 }
 
@@ -274,7 +272,7 @@ impl Scene {
             separations: HashMap::new(),
         };
         for g in &mut scene.grains {
-            g.pose.orientation = g.pose.orientation.normalized();
+            g.pose.orientation = normalized(&g.pose.orientation);
         }
         scene.wrap();
         Ok(scene)
@@ -283,7 +281,7 @@ impl Scene {
     /// Add a grain (its state checked; cell room checked at the next step); its index.
     pub fn add_grain(&mut self, mut g: Grain) -> Result<usize> {
         check_grain(self.grains.len(), &g)?;
-        g.pose.orientation = g.pose.orientation.normalized();
+        g.pose.orientation = normalized(&g.pose.orientation);
         if let Some(c) = self.cell {
             g.pose.position[0] = g.pose.position[0].rem_euclid(c.lx);
             g.pose.position[1] = g.pose.position[1].rem_euclid(c.ly);
@@ -336,7 +334,7 @@ impl Scene {
         if pushed > 0.0 {
             return pushed * h;
         }
-        let g = norm(self.params.gravity);
+        let g = self.params.gravity.norm();
         let weight: f64 = self
             .grains
             .iter()
@@ -417,7 +415,7 @@ impl Scene {
             .par_iter()
             .map(|g| Placed::new(&g.body, &g.pose))
             .collect();
-        let centers: Vec<Point3> = placed.iter().map(|g| g.center).collect();
+        let centers: Vec<Vector3<f64>> = placed.iter().map(|g| g.center).collect();
         let radii: Vec<f64> = placed.iter().map(|g| g.radius).collect();
         let pairs = candidate_pairs(&centers, &radii, self.cell, p.alert)?;
         let tested: Vec<(PairKey, std::result::Result<Detected, Option<Axis>>)> = pairs
@@ -426,7 +424,7 @@ impl Scene {
             .map(|pair| {
                 let a = &placed[pair.a];
                 let shifted;
-                let b = if pair.shift == [0.0; 3] {
+                let b = if pair.shift == Vector3::zeros() {
                     &placed[pair.b]
                 } else {
                     shifted = placed[pair.b].translated(pair.shift);
@@ -475,13 +473,13 @@ impl Scene {
             .filter(|(i, _)| !self.grains[*i].fixed)
             .flat_map_iter(|(i, g)| {
                 self.walls.iter().enumerate().filter_map(move |(k, w)| {
-                    if dot(sub(g.center, w.origin), w.normal) - g.radius > p.alert {
+                    if (g.center - w.origin).dot(&w.normal) - g.radius > p.alert {
                         return None;
                     }
                     contact_plane_by(w.origin, w.normal, g, p.alert, p.points).map(|c| {
                         let c = with_near_vertices(c, w, g, p.alert);
                         let n = c.points.len();
-                        (Entity::Wall(k), Entity::Grain(i), [0.0; 3], c, n)
+                        (Entity::Wall(k), Entity::Grain(i), Vector3::zeros(), c, n)
                     })
                 })
             })
@@ -497,7 +495,7 @@ impl Scene {
         let grain = self
             .grains
             .iter()
-            .map(|g| norm(g.velocity) + norm(g.spin) * g.body.radius)
+            .map(|g| g.velocity.norm() + g.spin.norm() * g.body.radius)
             .fold(0.0, f64::max);
         let wall = self
             .walls
@@ -529,9 +527,9 @@ impl Scene {
     }
 
     /// Position of an entity's reference point (walls: their origin), B's shifted.
-    fn reference(&self, e: Entity, shift: Point3) -> Point3 {
+    fn reference(&self, e: Entity, shift: Vector3<f64>) -> Vector3<f64> {
         match e {
-            Entity::Grain(i) => add(self.grains[i].pose.position, shift),
+            Entity::Grain(i) => self.grains[i].pose.position + shift,
             Entity::Wall(k) => self.walls[k].origin,
         }
     }
@@ -568,13 +566,13 @@ impl Scene {
                 Dof {
                     inv_mass: Matrix3::identity() / b.mass,
                     inv_inertia: r * inv_i * r.transpose(),
-                    v: Vector3::from(g.velocity),
-                    w: Vector3::from(g.spin),
+                    v: g.velocity,
+                    w: g.spin,
                 }
             })
             .collect();
         dofs.extend(self.walls.iter().map(|w| {
-            let n = Vector3::from(w.normal);
+            let n = w.normal;
             let inv_mass = match w.motion {
                 WallMotion::Fixed => Matrix3::zeros(),
                 WallMotion::Pushed { mass, .. } => n * n.transpose() / mass,
@@ -588,7 +586,7 @@ impl Scene {
         }));
         let begin: Vec<Dof> = dofs.clone();
         // Warm starts from the last step: pair key → (point, world impulse).
-        let mut previous: HashMap<PairKey, Vec<(Point3, Point3)>> = HashMap::new();
+        let mut previous: HashMap<PairKey, Vec<_>> = HashMap::new();
         for c in &self.contacts {
             previous.insert(
                 (c.a, c.b, self.shift_key(c.shift)),
@@ -603,8 +601,11 @@ impl Scene {
         let mut owner = Vec::new();
         for (ci, (ea, eb, shift, c, _)) in found.iter().enumerate() {
             let (ia, ib) = (self.dof_index(*ea), self.dof_index(*eb));
-            let (xa, xb) = (self.reference(*ea, [0.0; 3]), self.reference(*eb, *shift));
-            let n = Vector3::from(c.normal);
+            let (xa, xb) = (
+                self.reference(*ea, Vector3::zeros()),
+                self.reference(*eb, *shift),
+            );
+            let n = c.normal;
             let frame = local_frame(n);
             let friction = match ea {
                 Entity::Wall(k) => self.walls[*k].friction,
@@ -613,18 +614,18 @@ impl Scene {
             let old = previous.get(&(*ea, *eb, self.shift_key(*shift)));
             let reach = 0.1 * self.radius_of(*eb);
             for (x, &gap) in c.points.iter().zip(&c.gaps) {
-                let ra = Vector3::from(sub(*x, xa));
-                let rb = Vector3::from(sub(*x, xb));
+                let ra = x - xa;
+                let rb = x - xb;
                 let un = n.dot(&(begin[ib].velocity_at(&rb) - begin[ia].velocity_at(&ra)));
                 let r = old
                     .and_then(|o| {
                         o.iter()
-                            .map(|(q, imp)| (norm(sub(*q, *x)), *imp))
+                            .map(|(q, imp)| ((q - x).norm(), *imp))
                             .filter(|(d, _)| *d <= reach)
                             .min_by(|a, b| a.0.total_cmp(&b.0))
                     })
                     .map(|(_, imp)| {
-                        let mut r = frame * Vector3::from(imp);
+                        let mut r = frame * imp;
                         r.z = r.z.max(0.0);
                         r
                     })
@@ -645,7 +646,7 @@ impl Scene {
             }
         }
         // Free velocities: gravity on grains, gyroscopic torque, wall forces.
-        let g = Vector3::from(p.gravity);
+        let g = p.gravity;
         for (i, gr) in self.grains.iter().enumerate() {
             if gr.fixed {
                 continue;
@@ -653,16 +654,14 @@ impl Scene {
             let d = &mut dofs[i];
             let r = rotation(gr.pose.orientation);
             let b = &gr.body;
-            let inertia = r
-                * Matrix3::from_diagonal(&Vector3::new(b.inertia[0], b.inertia[1], b.inertia[2]))
-                * r.transpose();
+            let inertia = r * Matrix3::from_diagonal(&b.inertia) * r.transpose();
             let gyro = -d.w.cross(&(inertia * d.w));
             d.v += h * g;
             d.w += h * (d.inv_inertia * gyro);
         }
         for (k, w) in self.walls.iter().enumerate() {
             if let WallMotion::Pushed { mass, force } = w.motion {
-                dofs[self.grains.len() + k].v += Vector3::from(w.normal) * (h * force / mass);
+                dofs[self.grains.len() + k].v += w.normal * (h * force / mass);
             }
         }
         let assembled = clock.elapsed().as_secs_f64();
@@ -686,7 +685,7 @@ impl Scene {
             .collect();
         for (pt, &ci) in points.iter().zip(&owner) {
             let imp = pt.frame.transpose() * pt.r;
-            records[ci].impulses.push([imp.x, imp.y, imp.z]);
+            records[ci].impulses.push(imp);
         }
         // Nothing is changed before here, so a failed step leaves the scene as it was.
         if dofs
@@ -708,14 +707,14 @@ impl Scene {
             let (vc, wc) = pseudo.as_ref().map_or(Default::default(), |p| p[i]);
             let vt = (v1 + vc) * theta + v0 * (1.0 - theta);
             let wt = (w1 + wc) * theta + w0 * (1.0 - theta);
-            gr.pose.position = add(gr.pose.position, [h * vt.x, h * vt.y, h * vt.z]);
+            gr.pose.position += vt * h;
             let angle = wt.norm() * h;
             if angle > 0.0 {
-                let dq = Quaternion::from_axis_angle([wt.x, wt.y, wt.z], angle);
-                gr.pose.orientation = dq.then_after(gr.pose.orientation).normalized();
+                let q = axis_angle(wt, angle).quaternion() * gr.pose.orientation.quaternion();
+                gr.pose.orientation = normalized(&q);
             }
-            gr.velocity = [v1.x, v1.y, v1.z];
-            gr.spin = [w1.x, w1.y, w1.z];
+            gr.velocity = v1;
+            gr.spin = w1;
         }
         let n = self.grains.len();
         for (k, w) in self.walls.iter_mut().enumerate() {
@@ -723,7 +722,7 @@ impl Scene {
             let u1 = dofs[n + k].v.dot(&nrm);
             let uc = pseudo.as_ref().map_or(0.0, |p| p[n + k].0.dot(&nrm));
             let s = h * (theta * (u1 + uc) + (1.0 - theta) * w.velocity);
-            w.origin = add(w.origin, scale(w.normal, s));
+            w.origin += w.normal * s;
             w.velocity = u1;
         }
         self.wrap();
@@ -744,7 +743,7 @@ impl Scene {
         })
     }
 
-    fn shift_key(&self, s: Point3) -> [i64; 2] {
+    fn shift_key(&self, s: Vector3<f64>) -> [i64; 2] {
         match self.cell {
             Some(c) => [(s[0] / c.lx).round() as i64, (s[1] / c.ly).round() as i64],
             None => [0, 0],
@@ -765,7 +764,7 @@ fn check_wall(i: usize, w: Wall) -> Result<Wall> {
         WallMotion::Fixed => true,
         WallMotion::Pushed { mass, force } => finite(mass) && mass > 0.0 && finite(force),
     };
-    if !(norm(w.normal) > 0.0
+    if !(w.normal.norm() > 0.0
         && w.origin.iter().chain(&w.normal).all(|x| x.is_finite())
         && ok_motion
         && finite(w.velocity)
@@ -777,21 +776,21 @@ fn check_wall(i: usize, w: Wall) -> Result<Wall> {
         )));
     }
     Ok(Wall {
-        normal: normalize(w.normal),
+        normal: unit(&w.normal),
         ..w
     })
 }
 
 fn check_grain(i: usize, g: &Grain) -> Result<()> {
     let q = g.pose.orientation;
-    let n = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+    let n = q.w * q.w + q.i * q.i + q.j * q.j + q.k * q.k;
     if !(g
         .pose
         .position
         .iter()
         .chain(&g.velocity)
         .chain(&g.spin)
-        .chain(&[q.w, q.x, q.y, q.z])
+        .chain(&[q.w, q.i, q.j, q.k])
         .all(|x| x.is_finite())
         && n > 1e-24)
     {
@@ -806,16 +805,16 @@ fn check_grain(i: usize, g: &Grain) -> Result<()> {
 /// own (beyond the touching feature), so a spinning grain's next vertex is held before it
 /// crosses the wall rather than one step late.
 fn with_near_vertices(mut c: Contact, w: &Wall, g: &Placed, alert: f64) -> Contact {
-    let h = dot(w.origin, w.normal);
+    let h = w.origin.dot(&w.normal);
     for &v in &g.vertices {
-        let gap = dot(v, w.normal) - h;
+        let gap = v.dot(&w.normal) - h;
         if gap <= alert
             && !c
                 .points
                 .iter()
-                .any(|&q| norm(sub(q, v)) < 1e-9 * g.radius + 0.5 * gap.abs())
+                .any(|&q| (q - v).norm() < 1e-9 * g.radius + 0.5 * gap.abs())
         {
-            c.points.push(sub(v, scale(w.normal, 0.5 * gap)));
+            c.points.push(v - w.normal * (0.5 * gap));
             c.gaps.push(gap);
         }
     }
@@ -823,7 +822,7 @@ fn with_near_vertices(mut c: Contact, w: &Wall, g: &Placed, alert: f64) -> Conta
 }
 
 /// The rotation matrix of a unit quaternion (columns: the rotated axes).
-fn rotation(q: Quaternion) -> Matrix3<f64> {
-    let c = |e: Point3| Vector3::from(q.rotate(e));
-    Matrix3::from_columns(&[c([1.0, 0.0, 0.0]), c([0.0, 1.0, 0.0]), c([0.0, 0.0, 1.0])])
+fn rotation(q: UnitQuaternion<f64>) -> Matrix3<f64> {
+    let c = |e: Vector3<f64>| rotate(&q, &e);
+    Matrix3::from_columns(&[c(Vector3::x()), c(Vector3::y()), c(Vector3::z())])
 }

@@ -118,12 +118,8 @@ pub struct NlgsReport {
 
 /// A frame (rows t, s, n) for the unit normal `n`.
 pub fn local_frame(n: Vector3<f64>) -> Matrix3<f64> {
-    let (t, s) = crate::kernel::vector::plane_basis([n.x, n.y, n.z]);
-    Matrix3::from_rows(&[
-        Vector3::from(t).transpose(),
-        Vector3::from(s).transpose(),
-        n.transpose(),
-    ])
+    let (t, s) = super::body::plane_basis(&n);
+    Matrix3::from_rows(&[t.transpose(), s.transpose(), n.transpose()])
 }
 
 /// Solve the contact impulses of one step. On entry `dofs` hold the free velocities and

@@ -7,11 +7,12 @@ use super::args::{deref, deref_mut, optional, path, put};
 use super::boundary::{boundary, free_handle, new_handle};
 use super::mesh::gk_mesh;
 use super::status::{gk_status, invalid, FfiError};
-use crate::dem::body::{Polyhedron, Pose, Quaternion};
+use crate::dem::body::{normalized, Polyhedron, Pose};
 use crate::dem::broad::PeriodicCell;
 use crate::dem::contact::{contact, contact_plane, Contact, ContactClass, Placed};
 use crate::dem::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
 use crate::dem::solver::NlgsParams;
+use nalgebra::Quaternion;
 use std::ffi::c_char;
 
 /// No contact within the alert distance.
@@ -80,13 +81,13 @@ impl From<Option<Contact>> for gk_contact {
         let mut out = gk_contact {
             contact_class: class_code(c.class),
             gap: c.gap,
-            normal: c.normal,
+            normal: c.normal.into(),
             point_count: c.points.len(),
             points: [0.0; 12],
             gaps: [0.0; 4],
         };
         for (i, p) in c.points.iter().enumerate() {
-            out.points[3 * i..3 * i + 3].copy_from_slice(p);
+            out.points[3 * i..3 * i + 3].copy_from_slice(p.as_slice());
             out.gaps[i] = c.gaps[i];
         }
         out
@@ -111,14 +112,8 @@ unsafe fn pose(p: *const gk_pose, name: &'static str) -> Result<Pose, FfiError> 
         )));
     }
     Ok(Pose {
-        position: p.position,
-        orientation: Quaternion {
-            w: q[0],
-            x: q[1],
-            y: q[2],
-            z: q[3],
-        }
-        .normalized(),
+        position: p.position.into(),
+        orientation: normalized(&Quaternion::new(q[0], q[1], q[2], q[3])),
     })
 }
 
@@ -167,10 +162,10 @@ pub unsafe extern "C" fn gk_polyhedron_get_info(
             gk_polyhedron_info {
                 volume: b.volume,
                 mass: b.mass,
-                inertia: b.inertia,
+                inertia: b.inertia.into(),
                 radius: b.radius,
-                initial_position: b.initial_pose.position,
-                initial_orientation: [q.w, q.x, q.y, q.z],
+                initial_position: b.initial_pose.position.into(),
+                initial_orientation: [q.w, q.i, q.j, q.k],
             },
             "out",
         )
@@ -217,7 +212,11 @@ pub unsafe extern "C" fn gk_contact_plane(
             return Err(invalid("origin and a non-zero normal must be finite"));
         }
         let pb = Placed::new(&deref(b, "b")?.inner, &pose(pose_b, "pose_b")?);
-        put(out, contact_plane(o, n, &pb, alert).into(), "out")
+        put(
+            out,
+            contact_plane(o.into(), n.into(), &pb, alert).into(),
+            "out",
+        )
     })
 }
 
@@ -260,7 +259,7 @@ impl From<&gk_dem_params> for SceneParams {
             alert: p.alert,
             points: crate::dem::contact::PointRule::Tolerance(p.feature_tolerance),
             friction: p.friction,
-            gravity: p.gravity,
+            gravity: p.gravity.into(),
         }
     }
 }
@@ -401,8 +400,8 @@ pub unsafe extern "C" fn gk_dem_add_grain(
         let g = Grain {
             body: deref(body, "body")?.inner.clone(),
             pose: pose(pose_body, "pose")?,
-            velocity: vec3(velocity, "velocity")?,
-            spin: vec3(spin, "spin")?,
+            velocity: vec3(velocity, "velocity")?.into(),
+            spin: vec3(spin, "spin")?.into(),
             fixed: false,
         };
         let i = scene.add_grain(g)?;
@@ -434,8 +433,8 @@ pub unsafe extern "C" fn gk_dem_add_wall(
             WallMotion::Pushed { mass, force }
         };
         let k = scene.add_wall(Wall {
-            origin: *deref(origin, "origin")?,
-            normal: *deref(normal, "normal")?,
+            origin: (*deref(origin, "origin")?).into(),
+            normal: (*deref(normal, "normal")?).into(),
             motion,
             velocity: 0.0,
             friction,
@@ -553,17 +552,17 @@ pub unsafe extern "C" fn gk_dem_grain_state(
             put(
                 pose_out,
                 gk_pose {
-                    position: g.pose.position,
-                    orientation: [q.w, q.x, q.y, q.z],
+                    position: g.pose.position.into(),
+                    orientation: [q.w, q.i, q.j, q.k],
                 },
                 "pose",
             )?;
         }
         if !velocity.is_null() {
-            put(velocity, g.velocity, "velocity")?;
+            put(velocity, g.velocity.into(), "velocity")?;
         }
         if !spin.is_null() {
-            put(spin, g.spin, "spin")?;
+            put(spin, g.spin.into(), "spin")?;
         }
         Ok(())
     })
@@ -586,7 +585,7 @@ pub unsafe extern "C" fn gk_dem_wall_state(
             .get(k)
             .ok_or_else(|| invalid(format!("wall {k} of {}", s.walls.len())))?;
         if !origin.is_null() {
-            put(origin, w.origin, "origin")?;
+            put(origin, w.origin.into(), "origin")?;
         }
         if !velocity.is_null() {
             put(velocity, w.velocity, "velocity")?;
@@ -620,7 +619,7 @@ pub unsafe extern "C" fn gk_dem_get_contact(
             a: id(c.a),
             b: id(c.b),
             contact_class: class_code(c.class),
-            normal: c.normal,
+            normal: c.normal.into(),
             point_count: c.points.len().min(4),
             ..Default::default()
         };
@@ -632,7 +631,7 @@ pub unsafe extern "C" fn gk_dem_get_contact(
             .take(4)
             .enumerate()
         {
-            o.points[3 * k..3 * k + 3].copy_from_slice(p);
+            o.points[3 * k..3 * k + 3].copy_from_slice(p.as_slice());
             o.gaps[k] = *g;
             o.impulses[k] = r;
         }

@@ -5,11 +5,12 @@
 //! (benches/dem_vs_lmgc90.rs), each of which includes it by path.
 #![allow(dead_code)] // each includer uses a part
 
-use grainkit::dem::body::{Polyhedron, Pose, Quaternion};
+use grainkit::dem::body::{axis_angle, rotate, Polyhedron, Pose};
 use grainkit::dem::scene::{Grain, Scene, SceneParams, Wall, WallMotion};
 use grainkit::dem::solver::NlgsParams;
 use grainkit::kernel::vector::{normalize, sub};
 use grainkit::mesh::{Point3, TriMesh};
+use nalgebra::Vector3;
 use serde_json::{json, Value};
 use std::path::Path;
 use std::process::Command;
@@ -169,8 +170,8 @@ pub fn grainkit_scene(
     let walls = plate
         .map(|(z, mass, force)| {
             vec![Wall {
-                origin: [0.0, 0.0, z],
-                normal: [0.0, 0.0, -1.0],
+                origin: Vector3::new(0.0, 0.0, z),
+                normal: Vector3::new(0.0, 0.0, -1.0),
                 motion: WallMotion::Pushed { mass, force },
                 velocity: 0.0,
                 friction,
@@ -189,7 +190,7 @@ pub fn grainkit_scene(
         alert,
         points: grainkit::dem::contact::PointRule::Tolerance(1e-3),
         friction,
-        gravity: [0.0, 0.0, -G],
+        gravity: Vector3::new(0.0, 0.0, -G),
     };
     Scene::new(grains, walls, None, params).unwrap()
 }
@@ -278,14 +279,20 @@ pub fn pile_of(n: u64, m: u64, distinct: u64) -> Vec<Block> {
             rng.gen_range(-1.0..1.0),
             rng.gen_range(-1.0..1.0),
         ]);
-        let q = Quaternion::from_axis_angle(axis, rng.gen_range(0.0..std::f64::consts::TAU));
+        let q = axis_angle(
+            Vector3::from(axis),
+            rng.gen_range(0.0..std::f64::consts::TAU),
+        );
         let c = [
             corner + 0.033 * (k % m) as f64,
             corner + 0.033 * (k / m % m) as f64,
             0.02 + 0.035 * (k / (m * m)) as f64,
         ];
         blocks.push(Block {
-            vertices: v.iter().map(|&p| add(q.rotate(p), c)).collect(),
+            vertices: v
+                .iter()
+                .map(|&p| add(rotate(&q, &Vector3::from(p)).into(), c))
+                .collect(),
             faces,
             support: false,
         });

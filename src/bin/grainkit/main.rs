@@ -34,7 +34,7 @@ fn run(cmd: Command) -> Result<(), GkError> {
         Command::Demo(a) => commands::demo::demo_command(a),
         Command::Pipeline(args) => commands::pipeline::run(args),
         Command::Dem(DemCommand::Compress(a)) => commands::dem::compress_command(a),
-        Command::Dem(DemCommand::Run(a)) => commands::dem::run_command(a),
+        Command::Dem(DemCommand::Run(a)) => commands::deck::run_command(a),
         Command::Export(ExportCommand::Lmgc90(a)) => commands::dem::export_command(a),
         Command::Study(StudyCommand::Simplification(a)) => {
             commands::study::simplification_command(a)

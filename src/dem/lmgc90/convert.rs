@@ -16,7 +16,7 @@
 //! POLYR–POLYR alert.
 
 use super::{ContactLaw, Contactor, Deck, DeckBody, DrivenDof, DrivenKind, Material, SeeTable};
-use crate::dem::body::{Polyhedron, Pose, Quaternion};
+use crate::dem::body::{from_rotation_rows, normalized, rotate, Polyhedron, Pose};
 use crate::dem::broad::PeriodicCell;
 use crate::dem::contact::PointRule;
 use crate::dem::scene::{Grain, Scene, SceneParams, Wall, WallMotion};
@@ -24,6 +24,7 @@ use crate::dem::solver::NlgsParams;
 use crate::error::{GkError, Result};
 use crate::kernel::vector::{dot, sub};
 use crate::mesh::{Point3, TriMesh};
+use nalgebra::{UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 
 /// Names of the compression deck's laws, materials and colours.
@@ -47,12 +48,8 @@ fn avrd(v: f64) -> f64 {
 }
 
 /// The rotation's columns (body axes in world coordinates).
-fn frame_of(q: Quaternion) -> [Point3; 3] {
-    [
-        q.rotate([1.0, 0.0, 0.0]),
-        q.rotate([0.0, 1.0, 0.0]),
-        q.rotate([0.0, 0.0, 1.0]),
-    ]
+fn frame_of(q: UnitQuaternion<f64>) -> [Point3; 3] {
+    [Vector3::x(), Vector3::y(), Vector3::z()].map(|e| rotate(&q, &e).into())
 }
 
 const IDENTITY: [Point3; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
@@ -63,12 +60,12 @@ fn grain_body(g: &Grain) -> DeckBody {
     let density = b.mass / b.volume;
     let q = g.pose.orientation;
     // LMGC90's V(4..6) is the spin in the body frame.
-    let w = q.conjugate().rotate(g.spin);
+    let w = rotate(&q.conjugate(), &g.spin);
     DeckBody {
         material: GRAIN_MATERIAL.into(),
         avrd: avrd(b.volume),
-        inertia: b.inertia.map(|i| i / density),
-        node: g.pose.position,
+        inertia: b.inertia.map(|i| i / density).into(),
+        node: g.pose.position.into(),
         displacement: [0.0; 6],
         velocity: [
             g.velocity[0],
@@ -81,7 +78,7 @@ fn grain_body(g: &Grain) -> DeckBody {
         frame: frame_of(q),
         contactor: Contactor::Polyr {
             color: GRAIN_COLOR.into(),
-            vertices: b.vertices.clone(),
+            vertices: b.vertices.iter().map(|&v| v.into()).collect(),
             faces: b.faces.iter().map(|f| f.map(|i| i as usize + 1)).collect(),
         },
         driven: if g.fixed { held(None) } else { Vec::new() },
@@ -216,7 +213,7 @@ pub fn compression_deck(scene: &Scene) -> Result<Deck> {
                 alert,
             },
         ],
-        gravity: scene.params.gravity,
+        gravity: scene.params.gravity.into(),
     })
 }
 
@@ -287,8 +284,8 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
                 let body = Polyhedron::new(&mesh, density(b)?)
                     .map_err(|e| GkError::InvalidMesh(format!("body {}: {e}", i + 1)))?;
                 let deck_pose = Pose {
-                    position: b.position(),
-                    orientation: Quaternion::from_rotation_rows(&rows_of(&b.frame)).normalized(),
+                    position: b.position().into(),
+                    orientation: normalized(&from_rotation_rows(&rows_of(&b.frame))),
                 };
                 let pose = deck_pose.compose(&body.initial_pose);
                 let v = &b.velocity;
@@ -297,8 +294,8 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
                 if holds_all {
                     g.fixed = true;
                 } else {
-                    g.velocity = [v[0], v[1], v[2]];
-                    g.spin = spin;
+                    g.velocity = Vector3::new(v[0], v[1], v[2]);
+                    g.spin = spin.into();
                 }
                 placement.push(Placement::Grain(grains.len()));
                 grains.push(g);
@@ -342,8 +339,8 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
             pushed_motion(deck, b, i, normal)?
         };
         walls.push(Wall {
-            origin,
-            normal,
+            origin: origin.into(),
+            normal: normal.into(),
             motion,
             velocity: dot(normal, [b.velocity[0], b.velocity[1], b.velocity[2]]),
             friction: wall_law.map_or(0.0, |(_, f)| f),
@@ -355,7 +352,7 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
         alert,
         points: s.points,
         friction: grain_law.map_or(0.0, |(_, f)| f),
-        gravity: s.gravity.unwrap_or(deck.gravity),
+        gravity: s.gravity.unwrap_or(deck.gravity).into(),
     };
     Ok(DeckScene {
         scene: Scene::new(grains, walls, s.cell, params)?,

@@ -1,6 +1,7 @@
 //! One module per family of commands: each command parses its arguments (`crate::cli`),
 //! calls the library and prints.
 
+pub mod deck;
 pub mod dem;
 pub mod demo;
 pub mod describe;
