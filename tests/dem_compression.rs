@@ -8,16 +8,29 @@ use grainkit::dem::compression::{deposit, packing, prepare_grain, run, Compressi
 use grainkit::mesh::TriMesh;
 use grainkit::synth::{grain, SynthOptions};
 
-fn grains(n: usize, scale: f64) -> Vec<Polyhedron> {
+/// The built-in ellipsoidal grains of the reduced-size tests, prepared as `dem compress`
+/// prepares them (hull → 100-face decimation → hull), in mesh units.
+fn prepared(n: usize) -> Vec<TriMesh> {
     let so = SynthOptions {
         resolution: 8,
         points: 100,
         ..SynthOptions::ellipsoid()
     };
     (0..n)
-        .map(|i| {
-            let g = grain(5, i as u64, &so).unwrap();
-            let (v, f) = prepare_grain(&g.mesh, 100).unwrap().into_parts();
+        .map(|i| prepare_grain(&grain(5, i as u64, &so).unwrap().mesh, 100).unwrap())
+        .collect()
+}
+
+include!("common/frozen.rs");
+
+/// The 30 grains of [`prepared`] at `scale` metres per mesh unit, frozen (see
+/// [`frozen_grains`]: the loading-rate criterion sits at its noise level).
+fn grains(n: usize, scale: f64) -> Vec<Polyhedron> {
+    frozen_grains("compression_30", || prepared(30))
+        .into_iter()
+        .take(n)
+        .map(|m| {
+            let (v, f) = m.into_parts();
             let v = v.iter().map(|p| p.map(|x| x * scale)).collect();
             Polyhedron::new(&TriMesh::new(v, f).unwrap(), 2700.0).unwrap()
         })

@@ -10,16 +10,27 @@ use grainkit::dem::solver::NlgsParams;
 use grainkit::mesh::TriMesh;
 use nalgebra::Vector3;
 
-/// `grainkit synth --seed S` grains, decimated to `faces` as `dem compress` prepares them.
+include!("common/frozen.rs");
+
+/// `grainkit synth --seed S` grains, decimated to `faces` as `dem compress` prepares them,
+/// frozen (see [`frozen_grains`]: whether the squeezed grain stays between the plates
+/// depends on its shape).
 fn synth_bodies(seed: u64, count: u64, points: usize, faces: usize) -> Vec<Polyhedron> {
     let o = grainkit::synth::SynthOptions {
         points,
         ..grainkit::synth::SynthOptions::ellipsoid()
     };
-    (0..count)
-        .map(|i| {
-            let g = grainkit::synth::grain(seed, i, &o).unwrap();
-            let (v, f) = prepare_grain(&g.mesh, faces).unwrap().into_parts();
+    let make = || {
+        (0..count)
+            .map(|i| {
+                prepare_grain(&grainkit::synth::grain(seed, i, &o).unwrap().mesh, faces).unwrap()
+            })
+            .collect()
+    };
+    frozen_grains(&format!("synth_{seed}_{count}_{points}_{faces}"), make)
+        .into_iter()
+        .map(|m| {
+            let (v, f) = m.into_parts();
             let v = v.iter().map(|p| p.map(|x| x * 1e-3)).collect();
             Polyhedron::new(&TriMesh::new(v, f).unwrap(), 2700.0).unwrap()
         })

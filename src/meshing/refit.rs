@@ -77,8 +77,8 @@ pub fn refit(
     let mut hints = Hints::new(coarse, samples.len());
     let mut stale = 0;
     let walks = Walks {
-        coarse: VertexStar::new(coarse),
-        dense: VertexStar::new(dense),
+        coarse: Adjacency::new(coarse),
+        dense: Adjacency::new(dense),
         dense_mesh: dense,
     };
     for it in 0..=o.iterations {
@@ -133,14 +133,34 @@ const EXACT_EVERY: usize = 8;
 
 /// The adjacency both walks need.
 struct Walks<'a> {
-    coarse: VertexStar,
-    dense: VertexStar,
+    coarse: Adjacency,
+    dense: Adjacency,
     dense_mesh: &'a TriMesh,
 }
 
-/// The closest point to `q` found by walking over `m` from face `start` to the closest face
-/// sharing a vertex with the current one, until none is closer.
-fn walk(m: &TriMesh, star: &VertexStar, q: Point3, start: usize) -> (f64, Point3, usize) {
+/// Each face's neighbours across its three edges (`u32::MAX` on a boundary), and every
+/// vertex's star for the ring check.
+struct Adjacency {
+    across: Vec<[u32; 3]>,
+    star: VertexStar,
+}
+
+impl Adjacency {
+    fn new(m: &TriMesh) -> Self {
+        let star = VertexStar::new(m);
+        let across = m
+            .faces()
+            .iter()
+            .map(|t| [0, 1, 2].map(|k| star.unique(t[(k + 1) % 3], t[k]).unwrap_or(u32::MAX)))
+            .collect();
+        Adjacency { across, star }
+    }
+}
+
+/// The closest point to `q` found by walking over `m` from face `start`: to the closest
+/// edge neighbour while one is closer, then, where the closest point lies on an edge or a
+/// vertex of the face, over the faces sharing a vertex with it, until none is closer.
+fn walk(m: &TriMesh, adj: &Adjacency, q: Point3, start: usize) -> (f64, Point3, usize) {
     let dist = |f: usize| {
         let c = closest_on_triangle(q, &m.triangle(f));
         let d = sub(c, q);
@@ -149,12 +169,31 @@ fn walk(m: &TriMesh, star: &VertexStar, q: Point3, start: usize) -> (f64, Point3
     let (mut d2, mut c) = dist(start);
     let mut f = start;
     let mut ring = Vec::with_capacity(32);
-    for _ in 0..64 {
-        // The faces sharing a vertex with f, each once.
+    for _ in 0..256 {
+        let mut next = f;
+        for &g in &adj.across[f] {
+            if g != u32::MAX {
+                let (dg, cg) = dist(g as usize);
+                if dg < d2 {
+                    (d2, c, next) = (dg, cg, g as usize);
+                }
+            }
+        }
+        if next != f {
+            f = next;
+            continue;
+        }
+        // Inside the face (all barycentric weights clear of 0), no neighbour can be closer
+        // on a locally convex patch; on an edge or a vertex the umbrella may be.
+        let b = barycentric(c, m.triangle(f));
+        if b.iter().all(|&w| w > 1e-9) {
+            break;
+        }
         ring.clear();
         for &v in &m.faces()[f] {
             ring.extend(
-                star.of(v)
+                adj.star
+                    .of(v)
                     .iter()
                     .map(|&(_, g)| g)
                     .filter(|&g| g as usize != f),
@@ -162,7 +201,6 @@ fn walk(m: &TriMesh, star: &VertexStar, q: Point3, start: usize) -> (f64, Point3
         }
         ring.sort_unstable();
         ring.dedup();
-        let mut next = f;
         for &g in &ring {
             let (dg, cg) = dist(g as usize);
             if dg < d2 {

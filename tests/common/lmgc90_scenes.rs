@@ -204,6 +204,8 @@ pub fn run(mut s: Scene, steps: usize) -> Scene {
     s
 }
 
+include!("frozen.rs");
+
 /// A grainkit grain (synth seed, index; `faces` after `prepare_grain`) in metres, centred on
 /// its vertex mean.
 pub fn grainkit_grain(seed: u64, index: u64, faces: usize) -> (Vec<Point3>, Vec<[u32; 3]>) {
@@ -212,8 +214,12 @@ pub fn grainkit_grain(seed: u64, index: u64, faces: usize) -> (Vec<Point3>, Vec<
         points: 200,
         ..grainkit::synth::SynthOptions::ellipsoid()
     };
-    let g = grainkit::synth::grain(seed, index, &so).unwrap();
-    let m = grainkit::dem::compression::prepare_grain(&g.mesh, faces).unwrap();
+    // Frozen (see `frozen_grains`: the pile's floor load moves with the grains' shapes).
+    let m = frozen_grains(&format!("lmgc90_{seed}_{index}_{faces}"), || {
+        let g = grainkit::synth::grain(seed, index, &so).unwrap();
+        vec![grainkit::dem::compression::prepare_grain(&g.mesh, faces).unwrap()]
+    })
+    .remove(0);
     let v: Vec<Point3> = m.vertices().iter().map(|p| p.map(|x| x * 1e-3)).collect();
     let n = v.len() as f64;
     let c = [0, 1, 2].map(|k| v.iter().map(|p| p[k]).sum::<f64>() / n);
