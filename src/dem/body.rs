@@ -92,12 +92,6 @@ impl Polyhedron {
     pub fn world_vertices(&self, pose: &Pose) -> Vec<Vector3<f64>> {
         self.vertices.iter().map(|p| pose.apply(p)).collect()
     }
-
-    /// The body as a mesh in its own frame.
-    pub fn mesh(&self) -> TriMesh {
-        let v = self.vertices.iter().map(|&p| p.into()).collect();
-        TriMesh::new(v, self.faces.clone()).expect("a polyhedron's mesh is valid")
-    }
 }
 
 /// An edge of a convex polyhedron: its end vertices and the outward normals of its two faces.
