@@ -610,7 +610,7 @@ typedef struct {
    */
   bool quality_weight;
   /**
-   * Rounds fitting the result to the input surface (24; 0: MeshLab's algorithm alone).
+   * Rounds fitting the result to the input surface (8; 0: MeshLab's algorithm alone).
    */
   size_t fit_iterations;
 } gk_decimate_options;

@@ -146,6 +146,36 @@ fn run_all(threads: usize, dir: &Path) -> Vec<serde_json::Value> {
         ),
         dir,
     ));
+    // A 20,480-face mesh: the queue's first costs and the fit's projections are split
+    // over threads (the small grain above stays under their chunk sizes).
+    grainkit(
+        threads,
+        &[
+            "sh",
+            "mesh",
+            "tests/data/nist-anm/IN-coarse-anm-00005.dat",
+            "--resolution",
+            "32",
+            "--out",
+            &d("sh.ply"),
+        ],
+    );
+    json.push(untimed(
+        &grainkit(
+            threads,
+            &[
+                "decimate",
+                &d("sh.ply"),
+                "--faces",
+                "1000",
+                "--preserve-topology",
+                "--out",
+                &d("sh_dec.ply"),
+                "--json",
+            ],
+        ),
+        dir,
+    ));
     json.push(untimed(
         &grainkit(
             threads,

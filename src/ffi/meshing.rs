@@ -300,7 +300,7 @@ pub struct gk_decimate_options {
     pub planar_weight: f64,
     /// `qualityweight` (false): needs `vertex_quality` in `gk_mesh_decimate`.
     pub quality_weight: bool,
-    /// Rounds fitting the result to the input surface (24; 0: MeshLab's algorithm alone).
+    /// Rounds fitting the result to the input surface (8; 0: MeshLab's algorithm alone).
     pub fit_iterations: usize,
 }
 

@@ -26,6 +26,9 @@ pub struct Bvh {
     faces: Vec<u32>,
     /// The triangle of each mesh face.
     slot: Vec<u32>,
+    /// Each triangle's unit normal and offset (n·a): |n·q − offset| bounds the distance
+    /// from q to the triangle from below, which rejects most leaf triangles cheaply.
+    planes: Vec<[f64; 4]>,
 }
 
 impl Bvh {
@@ -46,11 +49,26 @@ impl Bvh {
         for (i, &f) in faces.iter().enumerate() {
             slot[f as usize] = i as u32;
         }
+        let planes = tris
+            .iter()
+            .map(|t| {
+                let n = cross(sub(t[1], t[0]), sub(t[2], t[0]));
+                let l = dot(n, n).sqrt();
+                if l > 0.0 {
+                    let n = scale(n, 1.0 / l);
+                    [n[0], n[1], n[2], dot(n, t[0])]
+                } else {
+                    // A degenerate triangle has no plane: never rejected.
+                    [0.0; 4]
+                }
+            })
+            .collect();
         Bvh {
             nodes,
             tris,
             faces,
             slot,
+            planes,
         }
     }
 
@@ -109,20 +127,31 @@ impl Bvh {
             let d = sub(c, q);
             best = (dot(d, d), c, f);
         }
-        // Nearer child pushed last. Each level pops one node and pushes two, so the stack
-        // holds at most depth + 1 ≤ 65 nodes (median splits: depth ≤ log2 of the count).
-        let mut stack = [0usize; 72];
+        // Nearer child pushed last, with its box distance (computed once). Each level pops
+        // one node and pushes at most two, so the stack holds at most depth + 1 ≤ 65 nodes
+        // (median splits: depth ≤ log2 of the count).
+        let mut stack = [(0usize, 0.0f64); 72];
+        stack[0].1 = box_distance2(self.nodes[0].lo, self.nodes[0].hi, q);
         let mut top = 1;
         while top > 0 {
             top -= 1;
-            let i = stack[top];
-            let nd = self.nodes[i];
-            if box_distance2(nd.lo, nd.hi, q) >= best.0 {
+            let (i, d2) = stack[top];
+            if d2 >= best.0 {
                 continue;
             }
+            let nd = self.nodes[i];
             if nd.count > 0 {
                 let range = nd.start as usize..(nd.start + nd.count) as usize;
-                for (t, &f) in self.tris[range.clone()].iter().zip(&self.faces[range]) {
+                for ((t, &f), pl) in self.tris[range.clone()]
+                    .iter()
+                    .zip(&self.faces[range.clone()])
+                    .zip(&self.planes[range])
+                {
+                    // The plane's distance bounds the triangle's from below.
+                    let h = pl[0] * q[0] + pl[1] * q[1] + pl[2] * q[2] - pl[3];
+                    if h * h >= best.0 {
+                        continue;
+                    }
                     let c = closest_on_triangle(q, t);
                     let d = sub(c, q);
                     let d2 = dot(d, d);
@@ -131,16 +160,24 @@ impl Bvh {
                     }
                 }
             } else {
-                // Visit the nearer child first (pushed last).
                 let (l, r) = (nd.start as usize, nd.start as usize + 1);
                 let (dl, dr) = (
                     box_distance2(self.nodes[l].lo, self.nodes[l].hi, q),
                     box_distance2(self.nodes[r].lo, self.nodes[r].hi, q),
                 );
-                let (far, near) = if dl < dr { (r, l) } else { (l, r) };
-                stack[top] = far;
-                stack[top + 1] = near;
-                top += 2;
+                let (far, near) = if dl < dr {
+                    ((r, dr), (l, dl))
+                } else {
+                    ((l, dl), (r, dr))
+                };
+                if far.1 < best.0 {
+                    stack[top] = far;
+                    top += 1;
+                }
+                if near.1 < best.0 {
+                    stack[top] = near;
+                    top += 1;
+                }
             }
         }
         Some(best)

@@ -30,6 +30,7 @@ use crate::error::{GkError, Result};
 use crate::kernel::vector::{add, cross, dot, norm, normalize, scale, sub};
 use crate::mesh::topology::EdgeTable;
 use crate::mesh::{bbox_diagonal, validate, Point3, TriMesh};
+use rayon::prelude::*;
 use std::collections::BinaryHeap;
 
 /// MeshLab's `meshing_decimation_quadric_edge_collapse` parameters; `Default` is MeshLab's
@@ -66,8 +67,7 @@ pub struct DecimateOptions {
     pub quality_weight: bool,
     /// grainkit's addition: rounds of fitting the decimated vertices to the input surface
     /// ([`super::refit`]: connectivity kept, never worse in the sampled symmetric Hausdorff
-    /// distance). With a fit, two queue-update rules are decimated and fitted side by side
-    /// and the closer result is kept. 0 gives MeshLab's algorithm alone.
+    /// distance; 8 by default). 0 gives MeshLab's algorithm alone.
     pub fit_iterations: usize,
 }
 
@@ -121,8 +121,8 @@ pub struct Decimation {
     pub refused_geometry: usize,
     /// Collapses refused by the link condition.
     pub refused_topology: usize,
-    /// With `fit_iterations`: the symmetric vertex Hausdorff distance to the input before
-    /// and after the fit.
+    /// With `fit_iterations`: the fit's sampled symmetric Hausdorff distance to the input
+    /// before the fit, and after it (at most: see [`super::refit::Refit`]).
     pub hausdorff_before_fit: Option<f64>,
     pub hausdorff: Option<f64>,
 }
@@ -205,7 +205,12 @@ impl Decimator {
     /// Collapses edges cheapest first down to the target, recomputing the costs `update`
     /// names after each collapse: MeshLab's algorithm under [`Update::StarAndLink`].
     pub fn pass(&self, update: Update) -> Result<Pass> {
-        let mut s = self.start.clone();
+        self.clone().into_pass(update)
+    }
+
+    /// [`Decimator::pass`] without keeping the decimator (no copy of its state).
+    pub fn into_pass(self, update: Update) -> Result<Pass> {
+        let mut s = self.start;
         s.update = update;
         s.run(self.target);
         let reached = s.alive_faces == self.target;
@@ -487,7 +492,11 @@ impl State {
     }
 
     /// Queues every edge once.
+    /// Queues every edge, each once from its lower vertex, in vertex order; the costs are
+    /// computed in parallel and pushed in that order, so the queue is the same on any
+    /// thread count.
     fn queue_all(&mut self) {
+        let mut pairs = Vec::new();
         for a in 0..self.pos.len() {
             if !self.alive[a] {
                 continue;
@@ -499,11 +508,31 @@ impl State {
                     let w = w as usize;
                     if w > a && self.mark[w] != st {
                         self.mark[w] = st;
-                        self.push(a, w);
+                        pairs.push((a, w));
                     }
                 }
             }
         }
+        let costs: Vec<Option<f64>> = pairs
+            .par_iter()
+            .with_min_len(4096)
+            .map(|&(a, b)| self.evaluate(a, b).map(|(cost, _)| cost))
+            .collect();
+        let mut keys = Vec::with_capacity(pairs.len());
+        for (&(a, b), cost) in pairs.iter().zip(costs) {
+            if let Some(cost) = cost {
+                self.entries.push(Entry {
+                    a: a as u32,
+                    b: b as u32,
+                    va: self.version[a],
+                    vb: self.version[b],
+                });
+                keys.push(key(cost, self.entries.len() - 1));
+            }
+        }
+        // Keys are distinct (the entry index is in their low bits): the pops do not depend
+        // on how the heap was built.
+        self.heap = BinaryHeap::from(keys);
     }
 
     fn push(&mut self, a: usize, b: usize) {

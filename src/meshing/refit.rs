@@ -1,13 +1,17 @@
 //! Fitting a coarse mesh to the dense surface it approximates, with its connectivity fixed
 //! (the distance term of Hoppe et al., "Mesh optimization", SIGGRAPH 1993): every vertex of
-//! the dense mesh is projected on the coarse one (BVH closest point, barycentric weights) and
-//! the coarse vertices solve the least-squares problem Σ w_s |Σ_k b_sk V_k − x_s|² + λ|V −
-//! V_prev|² (sparse normal equations on the coarse mesh's edge graph, Jacobi-preconditioned
-//! conjugate gradients). The weights w_s = d_s^{p−2} make the iteration an iteratively
-//! reweighted least-squares fit of the L^p distance, so a large p pulls on the worst samples
-//! the way the Hausdorff distance does. A step that would flip or degenerate a face is halved
-//! until it does not; the iterate with the lowest symmetric vertex Hausdorff distance wins, so
-//! the result is never worse than the input by that measure.
+//! the dense mesh is projected on the coarse one and grid points of the coarse faces on the
+//! dense one (closest points, barycentric weights), and the coarse vertices solve the
+//! least-squares problem Σ w_s |Σ_k b_sk V_k − x_s|² + λ|V − V_prev|² (sparse normal equations
+//! on the coarse mesh's edge graph, Jacobi-preconditioned conjugate gradients). The weights
+//! w_s = d_s^{p−2} make the iteration an iteratively reweighted least-squares fit of the L^p
+//! distance, so a large p pulls on the worst samples the way the Hausdorff distance does;
+//! each sample's weight is averaged with its last one, which removes plain IRLS's period-two
+//! swing and lets a few rounds converge. Projections are exact (BVH) at the start and every
+//! 8 rounds, and walks over the faces from the last closest face in between.
+//! A step that would flip or degenerate a face is halved until it does not; the iterate with
+//! the lowest sampled symmetric Hausdorff distance wins, so the result is never worse than
+//! the input by that measure.
 
 use crate::error::{GkError, Result};
 use crate::geometry::bvh::{closest_on_triangle, Bvh};
@@ -33,24 +37,52 @@ pub struct RefitOptions {
     /// Damping λ towards the previous positions, relative to the mean sample weight per
     /// vertex (keeps vertices with few samples in place).
     pub damping: f64,
+    /// The share of a sample's last weight kept in its next one (0: the plain IRLS weight
+    /// d^{p−2}). Plain IRLS on an L^p with p > 2 swings with period two: the worst samples
+    /// pull hard, overshoot, and let go the round after. Averaging each sample's weight over
+    /// rounds damps the swing, so the fit converges in a few rounds.
+    pub weight_memory: f64,
 }
 
 impl Default for RefitOptions {
     fn default() -> Self {
         RefitOptions {
-            iterations: 24,
-            power: 4.0,
-            damping: 0.5,
+            iterations: 8,
+            power: 6.0,
+            damping: 0.25,
+            weight_memory: 0.5,
         }
     }
 }
 
-/// The outcome: the best mesh and its symmetric vertex Hausdorff distance before and after.
+/// The outcome: the best mesh and its sampled symmetric Hausdorff distance (dense vertices
+/// and coarse face grids) before the fit and after it. `hausdorff_after` is exact when no
+/// round improved on the input and otherwise an upper bound (the distances of walks, each
+/// to some face of the mesh); it is never above `hausdorff_before`.
 #[derive(Clone, Debug)]
 pub struct Refit {
     pub mesh: TriMesh,
     pub hausdorff_before: f64,
     pub hausdorff_after: f64,
+}
+
+/// The dense surface prepared for fitting: its BVH (exact projections) and adjacency
+/// (walks). It depends on the dense mesh alone, so it can be built while the coarse mesh is
+/// being made.
+pub struct Surface<'a> {
+    mesh: &'a TriMesh,
+    bvh: Bvh,
+    adjacency: Adjacency,
+}
+
+impl<'a> Surface<'a> {
+    pub fn new(mesh: &'a TriMesh) -> Self {
+        Surface {
+            mesh,
+            bvh: Bvh::new(mesh),
+            adjacency: Adjacency::new(mesh),
+        }
+    }
 }
 
 /// Fits `coarse`'s vertex positions to `dense` (connectivity kept; vertices with
@@ -61,36 +93,38 @@ pub fn refit(
     fixed: Option<&[bool]>,
     o: &RefitOptions,
 ) -> Result<Refit> {
-    if coarse.face_count() == 0 || dense.face_count() == 0 {
+    refit_to(coarse, &Surface::new(dense), fixed, o)
+}
+
+/// [`refit`] onto a prepared dense surface.
+pub fn refit_to(
+    coarse: &TriMesh,
+    dense: &Surface,
+    fixed: Option<&[bool]>,
+    o: &RefitOptions,
+) -> Result<Refit> {
+    if coarse.face_count() == 0 || dense.mesh.face_count() == 0 {
         // Nothing to project onto (found by fuzzing: a decimation that removed every face).
         return Err(GkError::InvalidMesh(
             "refit needs faces on both meshes".into(),
         ));
     }
-    let dense_bvh = Bvh::new(dense);
-    let samples = dense.vertices();
+    let samples = dense.mesh.vertices();
     let diag = bbox_diagonal(coarse.vertices());
     let graph = Graph::new(coarse);
     let mut current = coarse.clone();
+    // The best iterate and its distance (exact at round 0, an upper bound after a walk).
     let mut best: Option<(TriMesh, f64)> = None;
     let mut before = 0.0;
     let mut hints = Hints::new(coarse, samples.len());
     let mut stale = 0;
-    let walks = Walks {
-        coarse: Adjacency::new(coarse),
-        dense: Adjacency::new(dense),
-        dense_mesh: dense,
-    };
+    let mut weights = Vec::new();
+    let coarse_adjacency = Adjacency::new(coarse);
     for it in 0..=o.iterations {
-        // Exact BVH projections now and then; walks from the last closest faces between.
-        let exact = it % EXACT_EVERY == 0;
-        let proj = project(
-            &current,
-            samples,
-            &dense_bvh,
-            &mut hints,
-            (!exact).then_some(&walks),
-        );
+        // Exact BVH projections at the start and now and then; walks from the last closest
+        // faces between and at the end (the last round only picks the best iterate).
+        let exact = it == 0 || (it % EXACT_EVERY == 0 && it < o.iterations);
+        let proj = project(&current, &coarse_adjacency, dense, &mut hints, exact);
         // A walk ends at a local minimum, so its distances bound the exact ones from above.
         let h = proj.iter().map(|p| p.3).fold(0.0, f64::max);
         if it == 0 {
@@ -105,22 +139,15 @@ pub fn refit(
         if it == o.iterations || stale >= STALL {
             break;
         }
-        let Some(next) = step(&current, &proj, &graph, fixed, o, diag) else {
+        let Some(next) = step(&current, &proj, &graph, fixed, o, diag, &mut weights) else {
             break;
         };
         current = next;
     }
-    let (mesh, _) = best.expect("iteration 0");
-    // The exact distance of the winner; never worse than the input.
-    let after = project(&mesh, samples, &dense_bvh, &mut hints, None)
-        .iter()
-        .map(|p| p.3)
-        .fold(0.0, f64::max);
-    let (mesh, after) = if after <= before {
-        (mesh, after)
-    } else {
-        (coarse.clone(), before)
-    };
+    // A walk ends on some face of the mesh, so its distances bound the exact ones from
+    // above: the winner's distance is at most its `h`, and a later iterate wins only below
+    // the input's exact distance, so the fit is never worse than its input.
+    let (mesh, after) = best.expect("iteration 0");
     Ok(Refit {
         mesh,
         hausdorff_before: before,
@@ -128,15 +155,9 @@ pub fn refit(
     })
 }
 
-/// Rounds between exact (BVH) projections.
+/// Rounds between exact (BVH) projections (the walks' starts are reset to the true closest
+/// faces).
 const EXACT_EVERY: usize = 8;
-
-/// The adjacency both walks need.
-struct Walks<'a> {
-    coarse: Adjacency,
-    dense: Adjacency,
-    dense_mesh: &'a TriMesh,
-}
 
 /// Each face's neighbours across its three edges (`u32::MAX` on a boundary), and every
 /// vertex's star for the ring check.
@@ -223,45 +244,50 @@ type Pair = (usize, [f64; 3], Point3, f64);
 /// distance is the symmetric Hausdorff distance so sampled.
 fn project(
     m: &TriMesh,
-    samples: &[Point3],
-    dense_bvh: &Bvh,
+    adjacency: &Adjacency,
+    dense: &Surface,
     hints: &mut Hints,
-    walks: Option<&Walks>,
+    exact: bool,
 ) -> Vec<Pair> {
-    let bvh = if walks.is_none() {
-        Some(Bvh::new(m))
-    } else {
-        None
-    };
-    let mut proj: Vec<Pair> = samples
+    let bvh = exact.then(|| Bvh::new(m));
+    let mut proj: Vec<Pair> = dense
+        .mesh
+        .vertices()
         .par_iter()
         .zip(hints.forward.par_iter_mut())
         .with_min_len(512)
         .map(|(&x, hint)| {
-            let (d2, c, f) = match (walks, *hint, &bvh) {
-                (Some(w), Some(h), _) => walk(m, &w.coarse, x, h),
-                (_, _, Some(b)) => b.closest_face_near(x, *hint).expect("faces"),
-                _ => unreachable!("walks start from an exact projection"),
+            let (d2, c, f) = match (&bvh, *hint) {
+                (None, Some(h)) => walk(m, adjacency, x, h),
+                (Some(b), _) => b.closest_face_near(x, *hint).expect("faces"),
+                (None, None) => unreachable!("walks start from an exact projection"),
             };
             *hint = Some(f);
             (f, barycentric(c, m.triangle(f)), x, d2.sqrt())
         })
         .collect();
-    let back: Vec<Pair> = hints
+    if hints.back.iter().any(|b| b.2.is_none()) {
+        seed_back(&proj, &dense.adjacency.star, m.face_count(), hints);
+    }
+    let back: Vec<(Point3, f64)> = hints
         .back
         .par_iter_mut()
         .with_min_len(256)
         .map(|(f, b, hint)| {
             let tri = m.triangle(*f);
             let p = [0, 1, 2].map(|k| b[0] * tri[0][k] + b[1] * tri[1][k] + b[2] * tri[2][k]);
-            let (d2, y, g) = match (walks, *hint) {
-                (Some(w), Some(h)) => walk(w.dense_mesh, &w.dense, p, h),
-                _ => dense_bvh.closest_face_near(p, *hint).expect("faces"),
+            let (d2, y, g) = match (exact, *hint) {
+                (false, Some(h)) => walk(dense.mesh, &dense.adjacency, p, h),
+                _ => dense.bvh.closest_face_near(p, *hint).expect("faces"),
             };
             *hint = Some(g);
-            (*f, *b, y, d2.sqrt())
+            (y, d2.sqrt())
         })
         .collect();
+    let back = hints.uses.iter().map(|&(f, b, k)| {
+        let (y, d) = back[k as usize];
+        (f, b, y, d)
+    });
     proj.extend(back);
     proj
 }
@@ -271,7 +297,52 @@ fn project(
 /// faces.
 struct Hints {
     forward: Vec<Option<usize>>,
+    /// The distinct points of the faces' grids (a coarse vertex or a point of an edge that
+    /// both faces grid alike is one point), each on one face, with its last closest face.
     back: Vec<(usize, [f64; 3], Option<usize>)>,
+    /// Every face's grid points: face, weights and which of `back` it is. A point shared by
+    /// k faces pulls on each of them, so it is projected once and used k times.
+    uses: Vec<(usize, [f64; 3], u32)>,
+}
+
+/// Starting faces for the back samples' first projection, which has no last closest face:
+/// on each coarse face, a dense face at the dense vertex that projected closest to it. A
+/// near start bounds the search from the first box on.
+fn seed_back(forward: &[Pair], dense_star: &VertexStar, faces: usize, hints: &mut Hints) {
+    let mut nearest = vec![(f64::INFINITY, u32::MAX); faces];
+    for (s, &(f, _, _, d)) in forward.iter().enumerate() {
+        if d < nearest[f].0 {
+            nearest[f] = (d, s as u32);
+        }
+    }
+    for (f, _, hint) in hints.back.iter_mut().filter(|b| b.2.is_none()) {
+        let (_, v) = nearest[*f];
+        if v != u32::MAX {
+            *hint = dense_star.of(v).first().map(|&(_, g)| g as usize);
+        }
+    }
+}
+
+/// Where a grid point lies: on a coarse vertex, on an edge (its ends sorted, the grid order
+/// and the steps from the first end), or inside its face.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum GridPoint {
+    Vertex(u32),
+    Edge(u32, u32, usize, usize),
+    Inside,
+}
+
+fn grid_point(t: [u32; 3], steps: [usize; 3], r: usize) -> GridPoint {
+    let zero: Vec<usize> = (0..3).filter(|&k| steps[k] == 0).collect();
+    match zero.as_slice() {
+        [a, b] => GridPoint::Vertex(t[3 - a - b]),
+        [z] => {
+            let (a, b) = ((z + 1) % 3, (z + 2) % 3);
+            let (lo, hi) = if t[a] < t[b] { (a, b) } else { (b, a) };
+            GridPoint::Edge(t[lo], t[hi], r, steps[hi])
+        }
+        _ => GridPoint::Inside,
+    }
 }
 
 impl Hints {
@@ -287,22 +358,32 @@ impl Hints {
         let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
         let budget = samples.clamp(7 * m.face_count(), BACK_BUDGET.max(7 * m.face_count())) as f64;
         let mut back = Vec::new();
+        let mut uses = Vec::new();
+        let mut seen = std::collections::HashMap::new();
         for (f, &a) in areas.iter().enumerate() {
             let r = ((2.0 * budget * a / total).sqrt().ceil() as usize).clamp(2, 64);
             for i in 0..=r {
                 for j in 0..=r - i {
-                    let b = [
-                        i as f64 / r as f64,
-                        j as f64 / r as f64,
-                        (r - i - j) as f64 / r as f64,
-                    ];
-                    back.push((f, b, None));
+                    let steps = [i, j, r - i - j];
+                    let b = steps.map(|s| s as f64 / r as f64);
+                    let key = grid_point(m.faces()[f], steps, r);
+                    let fresh = back.len() as u32;
+                    let k = if key == GridPoint::Inside {
+                        fresh
+                    } else {
+                        *seen.entry(key).or_insert(fresh)
+                    };
+                    if k == fresh {
+                        back.push((f, b, None));
+                    }
+                    uses.push((f, b, k));
                 }
             }
         }
         Hints {
             forward: vec![None; samples],
             back,
+            uses,
         }
     }
 }
@@ -312,6 +393,8 @@ impl Hints {
 struct Graph {
     offsets: Vec<usize>,
     cols: Vec<u32>,
+    /// Each face's 3×3 block: where entry (i, j) of its vertices lies in `cols`.
+    blocks: Vec<[usize; 9]>,
 }
 
 impl Graph {
@@ -332,7 +415,17 @@ impl Graph {
             cols.extend(a);
             offsets.push(cols.len());
         }
-        Graph { offsets, cols }
+        let mut g = Graph {
+            offsets,
+            cols,
+            blocks: Vec::new(),
+        };
+        g.blocks = m
+            .faces()
+            .iter()
+            .map(|t| std::array::from_fn(|e| g.index(t[e / 3] as usize, t[e % 3])))
+            .collect();
+        g
     }
 
     fn index(&self, i: usize, j: u32) -> usize {
@@ -349,6 +442,7 @@ fn step(
     fixed: Option<&[bool]>,
     o: &RefitOptions,
     diag: f64,
+    memory: &mut Vec<f64>,
 ) -> Option<TriMesh> {
     let v = m.vertices();
     let n = v.len();
@@ -357,25 +451,36 @@ fn step(
         return None;
     }
     let floor = 1e-3 * rms;
+    // d^{p−2} for p = 6 (the default) and 4 without powf.
+    let exponent = o.power - 2.0;
     let weight = |d: f64| {
         let x = d.max(floor) / rms;
-        if o.power == 4.0 {
-            x * x
+        if exponent == exponent.round() && (0.0..=16.0).contains(&exponent) {
+            x.powi(exponent as i32)
         } else {
-            x.powf(o.power - 2.0)
+            x.powf(exponent)
         }
     };
+    // The pairs come in the same order every round (dense vertices, then face samples);
+    // the first round starts from the least-squares weight 1.
+    if memory.len() != proj.len() {
+        memory.clear();
+        memory.resize(proj.len(), 1.0);
+    }
+    let keep = o.weight_memory.clamp(0.0, 1.0);
     let mut a = vec![0.0; g.cols.len()];
     let mut rhs = vec![[0.0; 3]; n];
     let mut total = 0.0;
-    for &(f, b, x, d) in proj {
-        let w = weight(d);
+    for (&(f, b, x, d), last) in proj.iter().zip(memory.iter_mut()) {
+        let w = keep * *last + (1.0 - keep) * weight(d);
+        *last = w;
         total += w;
         let t = m.faces()[f];
+        let block = &g.blocks[f];
         for i in 0..3 {
             let vi = t[i] as usize;
             for j in 0..3 {
-                a[g.index(vi, t[j])] += w * b[i] * b[j];
+                a[block[3 * i + j]] += w * b[i] * b[j];
             }
             for k in 0..3 {
                 rhs[vi][k] += w * b[i] * x[k];
