@@ -26,9 +26,11 @@ pub struct Bvh {
     faces: Vec<u32>,
     /// The triangle of each mesh face.
     slot: Vec<u32>,
-    /// Each triangle's unit normal and offset (n·a): |n·q − offset| bounds the distance
-    /// from q to the triangle from below, which rejects most leaf triangles cheaply.
-    planes: Vec<[f64; 4]>,
+    /// Each triangle's unit normal n, offset o = n·a and slack s: every point p of the
+    /// triangle has |n·p − o| ≤ s (s is the vertices' own deviation, the rounding of n, which
+    /// a sliver makes large), so |n·q − o| − s bounds the distance from q to the triangle
+    /// from below and rejects most leaf triangles before the closest-point test.
+    planes: Vec<[f64; 5]>,
 }
 
 impl Bvh {
@@ -54,12 +56,16 @@ impl Bvh {
             .map(|t| {
                 let n = cross(sub(t[1], t[0]), sub(t[2], t[0]));
                 let l = dot(n, n).sqrt();
-                if l > 0.0 {
+                if l > 0.0 && l.is_finite() {
                     let n = scale(n, 1.0 / l);
-                    [n[0], n[1], n[2], dot(n, t[0])]
+                    let o = dot(n, t[0]);
+                    let size = t.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let slack =
+                        t.iter().map(|v| (dot(n, *v) - o).abs()).fold(0.0, f64::max) + 1e-12 * size;
+                    [n[0], n[1], n[2], o, slack]
                 } else {
                     // A degenerate triangle has no plane: never rejected.
-                    [0.0; 4]
+                    [0.0, 0.0, 0.0, 0.0, f64::INFINITY]
                 }
             })
             .collect();
@@ -148,8 +154,8 @@ impl Bvh {
                     .zip(&self.planes[range])
                 {
                     // The plane's distance bounds the triangle's from below.
-                    let h = pl[0] * q[0] + pl[1] * q[1] + pl[2] * q[2] - pl[3];
-                    if h * h >= best.0 {
+                    let h = (pl[0] * q[0] + pl[1] * q[1] + pl[2] * q[2] - pl[3]).abs() - pl[4];
+                    if h > 0.0 && h * h >= best.0 {
                         continue;
                     }
                     let c = closest_on_triangle(q, t);
@@ -353,6 +359,45 @@ fn intersect(o: Point3, u: Point3, t: &[Point3; 3]) -> Option<f64> {
 mod tests {
     use super::*;
     use crate::mesh::primitives::{icosphere, unit_cube};
+
+    #[test]
+    fn closest_points_on_slivers_are_exact() {
+        // Needles whose computed normals are rounding noise: the plane bound must still
+        // never reject the closest triangle (brute force is the truth).
+        let mut state = 3u64;
+        let mut u = || crate::random::lcg(&mut state);
+        let mut v = Vec::new();
+        let mut f = Vec::new();
+        for i in 0..200u32 {
+            let a = [u(), u(), u()];
+            let d = [u() - 0.5, u() - 0.5, u() - 0.5];
+            let t = 1e-15 * (u() - 0.5);
+            let b = [a[0] + d[0], a[1] + d[1], a[2] + d[2]];
+            let c = [
+                a[0] + 0.5 * d[0] + t,
+                a[1] + 0.5 * d[1] - t,
+                a[2] + 0.5 * d[2],
+            ];
+            v.extend([a, b, c]);
+            f.push([3 * i, 3 * i + 1, 3 * i + 2]);
+        }
+        let m = TriMesh::new(v, f).unwrap();
+        let bvh = Bvh::new(&m);
+        for _ in 0..2000 {
+            let q = [1.4 * u() - 0.2, 1.4 * u() - 0.2, 1.4 * u() - 0.2];
+            let truth = (0..m.face_count())
+                .map(|f| {
+                    let d = sub(closest_on_triangle(q, &m.triangle(f)), q);
+                    dot(d, d)
+                })
+                .fold(f64::INFINITY, f64::min);
+            let (d2, _, _) = bvh.closest_face(q).unwrap();
+            assert!(
+                (d2.sqrt() - truth.sqrt()).abs() <= 1e-12,
+                "{q:?}: {d2} vs {truth}"
+            );
+        }
+    }
 
     #[test]
     fn rays_from_the_centre_hit_once() {
