@@ -632,8 +632,8 @@ typedef struct {
    */
   bool topology_checked;
   /**
-   * Sampled symmetric Hausdorff distance to the input before and after the fit (NaN
-   * without a fit).
+   * The fit's sampled symmetric Hausdorff distance to the input before the fit, and after
+   * it as an upper bound (its walks' distances; never above the first). NaN without a fit.
    */
   double hausdorff_before_fit;
   double hausdorff;

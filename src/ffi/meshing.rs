@@ -317,8 +317,8 @@ pub struct gk_decimate_result {
     pub collapses: usize,
     /// Whether the link condition was enforced.
     pub topology_checked: bool,
-    /// Sampled symmetric Hausdorff distance to the input before and after the fit (NaN
-    /// without a fit).
+    /// The fit's sampled symmetric Hausdorff distance to the input before the fit, and after
+    /// it as an upper bound (its walks' distances; never above the first). NaN without a fit.
     pub hausdorff_before_fit: f64,
     pub hausdorff: f64,
 }
