@@ -491,7 +491,6 @@ impl State {
         self.stamp
     }
 
-    /// Queues every edge once.
     /// Queues every edge, each once from its lower vertex, in vertex order; the costs are
     /// computed in parallel and pushed in that order, so the queue is the same on any
     /// thread count.

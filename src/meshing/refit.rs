@@ -266,7 +266,7 @@ fn project(
             (f, barycentric(c, m.triangle(f)), x, d2.sqrt())
         })
         .collect();
-    if hints.back.iter().any(|b| b.2.is_none()) {
+    if exact && hints.back.iter().any(|b| b.2.is_none()) {
         seed_back(&proj, &dense.adjacency.star, m.face_count(), hints);
     }
     let back: Vec<(Point3, f64)> = hints
@@ -333,15 +333,20 @@ enum GridPoint {
 }
 
 fn grid_point(t: [u32; 3], steps: [usize; 3], r: usize) -> GridPoint {
-    let zero: Vec<usize> = (0..3).filter(|&k| steps[k] == 0).collect();
-    match zero.as_slice() {
-        [a, b] => GridPoint::Vertex(t[3 - a - b]),
-        [z] => {
-            let (a, b) = ((z + 1) % 3, (z + 2) % 3);
-            let (lo, hi) = if t[a] < t[b] { (a, b) } else { (b, a) };
-            GridPoint::Edge(t[lo], t[hi], r, steps[hi])
-        }
-        _ => GridPoint::Inside,
+    match steps.map(|s| s == 0) {
+        // Two zero weights: the third corner.
+        [true, true, _] => GridPoint::Vertex(t[2]),
+        [true, _, true] => GridPoint::Vertex(t[1]),
+        [_, true, true] => GridPoint::Vertex(t[0]),
+        zeros => match zeros.iter().position(|&z| z) {
+            // One zero weight: on the edge of the other two corners.
+            Some(z) => {
+                let (a, b) = ((z + 1) % 3, (z + 2) % 3);
+                let (lo, hi) = if t[a] < t[b] { (a, b) } else { (b, a) };
+                GridPoint::Edge(t[lo], t[hi], r, steps[hi])
+            }
+            None => GridPoint::Inside,
+        },
     }
 }
 
