@@ -17,7 +17,9 @@
 //! one's 3 × 3 local problem with the others frozen (a sliding point by at most
 //! [`SLIP_STEPS`] steps of its fixed point per visit: the sweeps carry its iteration on),
 //! until the relative change of the impulses over a sweep falls below a tolerance or an
-//! iteration cap is hit. The sweep is
+//! iteration cap is hit. An open point is passed over without reading its bodies while a
+//! bound on how far the sweeps have moved them since its last evaluation (Σ|Δv| + Σ|Δω| |r|)
+//! stays below its margin to closing: what evaluating it would decide, bit for bit. The sweep is
 //! sequential and in a fixed order: results do not depend on the thread count.
 
 use nalgebra::{Matrix3, Vector3};
@@ -126,6 +128,17 @@ pub fn local_frame(n: Vector3<f64>) -> Matrix3<f64> {
 /// `points` their warm-start impulses; on return the velocities are v⁺ and the impulses
 /// satisfy the contact laws to the tolerance.
 pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> NlgsReport {
+    sweeps(dofs, points, p, true).0
+}
+
+/// [`solve`], skipping open points by their [`Open`] bound or not (the same answer, bit for
+/// bit), and how many visits the bound skipped.
+fn sweeps(
+    dofs: &mut [Dof],
+    points: &mut [ContactPoint],
+    p: &NlgsParams,
+    bounded: bool,
+) -> (NlgsReport, usize) {
     let h = p.dt;
     // Delassus blocks and the gap terms.
     let mut w_loc = Vec::with_capacity(points.len());
@@ -158,7 +171,7 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
     let mut report = NlgsReport::default();
     if points.is_empty() {
         report.converged = true;
-        return report;
+        return (report, 0);
     }
     let groups = points.iter().map(|c| c.group + 1).max().unwrap_or(0);
     let mut delta = vec![Vector3::zeros(); groups];
@@ -166,19 +179,41 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
     // What each body's pushes and velocities reduce to in the sweeps: nothing for a body
     // that cannot move, a scalar for a grain's m⁻¹I (the same sums without the zero terms).
     let motion: Vec<Motion> = dofs.iter().map(Motion::of).collect();
+    let mut drift = Drift::new(dofs, &motion);
+    let levers: Vec<[f64; 2]> = points.iter().map(|c| [c.ra.norm(), c.rb.norm()]).collect();
+    let mut open = vec![Open::NONE; points.len()];
+    let mut skipped = 0;
     for it in 1..=p.max_iterations.max(1) {
         delta.iter_mut().for_each(|d| *d = Vector3::zeros());
         resultant.iter_mut().for_each(|d| *d = Vector3::zeros());
         for (i, c) in points.iter_mut().enumerate() {
+            let closed = c.r != Vector3::zeros();
+            let travel = if closed {
+                0.0
+            } else {
+                drift.travel(c, levers[i])
+            };
+            if bounded && !closed && open[i].holds(travel) {
+                skipped += 1;
+                continue;
+            }
             let rel =
                 velocity(&dofs[c.b], motion[c.b], &c.rb) - velocity(&dofs[c.a], motion[c.a], &c.ra);
-            if c.r == Vector3::zeros() {
+            if !closed {
                 // An open point with no impulse stays so while its normal velocity and gap
                 // term are not negative: its normal row alone decides (the row of the frame
                 // product below, summed in the same order).
                 let frame = &c.frame;
                 let un = frame[(2, 0)] * rel.x + frame[(2, 1)] * rel.y + frame[(2, 2)] * rel.z;
                 if un + offset[i] >= 0.0 {
+                    let (da, db) = (&dofs[c.a], &dofs[c.b]);
+                    let size =
+                        l1(&db.v) + l1(&db.w) * levers[i][1] + l1(&da.v) + l1(&da.w) * levers[i][0];
+                    open[i] = Open {
+                        slack: un + offset[i],
+                        seen: travel,
+                        margin: 1e-9 * (size + offset[i].abs()),
+                    };
                     continue;
                 }
             }
@@ -192,6 +227,7 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
                 let imp = c.frame.transpose() * dr;
                 push(&mut dofs[c.b], motion[c.b], &imp, &c.rb);
                 push(&mut dofs[c.a], motion[c.a], &-imp, &c.ra);
+                drift.pushed(c, levers[i], l1(&dr));
                 c.r = r;
                 delta[c.group] += imp;
             }
@@ -206,7 +242,82 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
             break;
         }
     }
-    report
+    (report, skipped)
+}
+
+/// |x| + |y| + |z|, a bound on the Euclidean norm without a square root.
+#[inline]
+fn l1(v: &Vector3<f64>) -> f64 {
+    v.x.abs() + v.y.abs() + v.z.abs()
+}
+
+/// How far the sweeps may have moved each body's velocity and spin: Σ|Δv| and Σ|Δω| over its
+/// pushes so far, bounded above (‖M⁻¹‖_F |p| and ‖I⁻¹‖_F |r| |p|, the Frobenius norms bounding
+/// the spectral ones, |p| = |Δr| ≤ |Δr|₁). Both only grow.
+struct Drift {
+    /// Per body: the bounds per unit impulse on |Δv| and per unit moment on |Δω|.
+    rate: Vec<[f64; 2]>,
+    /// Per body: Σ|Δv| and Σ|Δω| so far.
+    sum: Vec<[f64; 2]>,
+}
+
+impl Drift {
+    fn new(dofs: &[Dof], motion: &[Motion]) -> Self {
+        let rate = dofs
+            .iter()
+            .zip(motion)
+            .map(|(d, m)| match m {
+                Motion::Held { .. } => [0.0, 0.0],
+                Motion::Isotropic(inv) => [inv.abs(), d.inv_inertia.norm()],
+                Motion::General => [d.inv_mass.norm(), d.inv_inertia.norm()],
+            })
+            .collect();
+        Drift {
+            rate,
+            sum: vec![[0.0; 2]; dofs.len()],
+        }
+    }
+
+    /// A push of size `size` (|Δr|₁) at point `c`, lever arms `levers` (|r_a|, |r_b|).
+    #[inline]
+    fn pushed(&mut self, c: &ContactPoint, levers: [f64; 2], size: f64) {
+        for (body, lever) in [(c.a, levers[0]), (c.b, levers[1])] {
+            let (rate, sum) = (self.rate[body], &mut self.sum[body]);
+            sum[0] += rate[0] * size;
+            sum[1] += rate[1] * lever * size;
+        }
+    }
+
+    /// A running total whose growth bounds how much point `c`'s relative velocity has changed.
+    #[inline]
+    fn travel(&self, c: &ContactPoint, levers: [f64; 2]) -> f64 {
+        let (a, b) = (self.sum[c.a], self.sum[c.b]);
+        a[0] + a[1] * levers[0] + b[0] + b[1] * levers[1]
+    }
+}
+
+/// An open point's last evaluation: its normal velocity plus gap term then (`slack`, ≥ 0),
+/// the [`Drift::travel`] then, and a margin far above the rounding of both. While the travel
+/// since is below slack − margin the point's normal row is still ≥ 0 and the point stays
+/// open: the sweep skips it without reading the bodies, exactly as evaluating it would.
+#[derive(Clone, Copy)]
+struct Open {
+    slack: f64,
+    seen: f64,
+    margin: f64,
+}
+
+impl Open {
+    const NONE: Open = Open {
+        slack: f64::NAN,
+        seen: 0.0,
+        margin: 0.0,
+    };
+
+    #[inline]
+    fn holds(&self, travel: f64) -> bool {
+        self.slack - (travel - self.seen) * (1.0 + 1e-9) > self.margin
+    }
 }
 
 /// How a body takes part in the sweeps.
@@ -425,6 +536,93 @@ mod tests {
             group: 0,
             r: Vector3::zeros(),
         }
+    }
+
+    #[test]
+    fn open_points_skipped_by_their_bound_change_no_bit() {
+        // A random scene: 40 grains (anisotropic inverse inertia) and a wall on rails, 400
+        // points from touching to 2 mm open, some warm-started, under approach velocities.
+        // Skipping open points by their drift bound gives the same velocities, impulses and
+        // report bit for bit as evaluating every one, while skipping most visits.
+        use rand::Rng;
+        let mut rng = crate::random::stream(5, 2);
+        let mut dofs: Vec<Dof> = (0..40)
+            .map(|_| {
+                let mut x = || {
+                    Vector3::new(
+                        rng.gen_range(-1.0..1.0),
+                        rng.gen_range(-1.0..1.0),
+                        rng.gen_range(-1.0..1.0),
+                    )
+                };
+                let (a, b, v, w) = (x(), x(), x() * 0.1, x() * 5.0);
+                let inv_inertia =
+                    Matrix3::identity() * 2e4 + a * a.transpose() * 1e4 + b * b.transpose() * 5e3;
+                Dof {
+                    inv_mass: Matrix3::identity() * 150.0,
+                    inv_inertia,
+                    v,
+                    w,
+                }
+            })
+            .collect();
+        let n = Vector3::new(0.0, 0.3, 1.0).normalize();
+        dofs.push(Dof {
+            inv_mass: n * n.transpose() / 2.0,
+            inv_inertia: Matrix3::zeros(),
+            v: n * -0.05,
+            w: Vector3::zeros(),
+        });
+        let mut points: Vec<ContactPoint> = (0..400)
+            .map(|k| {
+                let pair = k / 4;
+                let a = pair % 41;
+                let b = (a + 1 + pair % 7) % 41;
+                let mut x = || {
+                    Vector3::new(
+                        rng.gen_range(-1.0..1.0),
+                        rng.gen_range(-1.0..1.0),
+                        rng.gen_range(-1.0..1.0),
+                    )
+                };
+                let (ra, rb, nrm) = (x() * 3e-3, x() * 3e-3, x());
+                let mut c = point(a, b, 0.0, 0.0, 0.3);
+                c.ra = ra;
+                c.rb = rb;
+                c.frame = local_frame(nrm.normalize());
+                // Half nearly touching (the bound fails often), half wide open.
+                c.gap = if k % 2 == 0 {
+                    rng.gen_range(-1e-5..1e-4)
+                } else {
+                    rng.gen_range(1e-4..2e-3)
+                };
+                c.un_begin = rng.gen_range(-0.3..0.1);
+                c.group = pair;
+                if rng.gen_range(0.0..1.0) < 0.2 {
+                    c.r = Vector3::new(0.0, 0.0, rng.gen_range(0.0..1e-4));
+                }
+                c
+            })
+            .collect();
+        let p = NlgsParams {
+            tolerance: 1e-12,
+            ..Default::default()
+        };
+        let (mut d1, mut p1) = (dofs.clone(), points.clone());
+        let (plain, none) = sweeps(&mut d1, &mut p1, &p, false);
+        let (bounded, skipped) = sweeps(&mut dofs, &mut points, &p, true);
+        assert_eq!(none, 0);
+        assert_eq!(plain, bounded);
+        let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
+        for (x, y) in d1.iter().zip(&dofs) {
+            assert_eq!((bits(&x.v), bits(&x.w)), (bits(&y.v), bits(&y.w)));
+        }
+        for (x, y) in p1.iter().zip(&points) {
+            assert_eq!(bits(&x.r), bits(&y.r));
+        }
+        let visits = bounded.iterations * points.len();
+        assert!(bounded.iterations > 10, "{bounded:?}");
+        assert!(skipped * 4 > visits, "{skipped} of {visits} visits skipped");
     }
 
     #[test]

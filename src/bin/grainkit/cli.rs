@@ -518,6 +518,9 @@ pub struct DecimateArgs {
     pub fit_iterations: usize,
     #[arg(long, short)]
     pub out: PathBuf,
+    /// Print the result as JSON. With the fit on, `hausdorff` is the fit's sampled
+    /// symmetric distance to the input after it, an upper bound (`grainkit hausdorff`
+    /// measures it), and `hausdorff_before_fit` the same before the fit.
     #[arg(long)]
     pub json: bool,
 }
