@@ -27,7 +27,7 @@
 use super::quadric::Quadric;
 use super::refit::RefitOptions;
 use crate::error::{GkError, Result};
-use crate::kernel::vector::{add, cross, dot, norm, normalize, scale, sub};
+use crate::kernel::vector::{cross, dot, norm, normalize, scale, sub};
 use crate::mesh::topology::EdgeTable;
 use crate::mesh::{bbox_diagonal, validate, Point3, TriMesh};
 use rayon::prelude::*;
@@ -554,12 +554,7 @@ impl State {
         }
         let q = self.quadric[a].sum(&self.quadric[b]);
         if self.optimal {
-            let mid = scale(add(self.pos[a], self.pos[b]), 0.5);
-            let p = if self.scale * q.eval(mid) > 2.0 * QUADRIC_EPSILON {
-                q.minimum_near(mid)
-            } else {
-                mid
-            };
+            let p = q.placement(self.pos[a], self.pos[b]);
             return self.cost(a, b, p, &q).map(|c| (c, p));
         }
         let ca = self.cost(a, b, self.pos[a], &q);
@@ -799,6 +794,7 @@ fn triangle_quality(p: [Point3; 3], double_area: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::vector::add;
     use crate::mesh::primitives::{cuboid, geodesic_sphere, icosphere};
 
     fn closed_genus(m: &TriMesh) -> Option<u64> {

@@ -1,15 +1,15 @@
 //! Garland–Heckbert error quadrics (Garland & Heckbert 1997): the squared distance to a set
 //! of planes, Q(x) = xᵀA x + 2 bᵀx + c with A symmetric 3 × 3, stored as 10 numbers, and the
-//! point that minimises it, regularised about a reference point so that directions in which A
-//! is (nearly) singular keep the reference coordinate: flat and ridge regions give a point on
-//! the edge instead of a far-away spike.
+//! point that minimises it as vcglib places a collapse (MeshLab's quadric edge collapse):
+//! A x = −b by Gaussian elimination with partial pivoting, singular when a pivot falls below
+//! 10⁻³ of A's largest diagonal entry, and then the best of the edge's midpoint and its two
+//! ends (flat and ridge regions keep a point of the edge instead of a far-away spike).
 
 use crate::mesh::Point3;
 
-/// μ/trace A of the regularised solve.
-const REGULARISATION: f64 = 1e-6;
-/// det A / Π‖columns‖ above which A is solved exactly (1 for an orthogonal A).
-const WELL_CONDITIONED: f64 = 1e-3;
+/// A pivot below this fraction of A's largest diagonal entry makes A singular (vcglib's
+/// `Gauss33`).
+const PIVOT: f64 = 1e-3;
 
 /// An error quadric. `Default` is the zero quadric.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -80,69 +80,63 @@ impl Quadric {
         (xax + 2.0 * bx + self.c).max(0.0)
     }
 
-    /// The minimiser of Q near `reference`: A⁻¹(−b) when A is well conditioned, else
-    /// x = r + (A + μI)⁻¹(−b − A r) with μ = 10⁻⁶ trace A, so directions in which A is
-    /// (nearly) flat keep the reference coordinate, as a truncated eigen-solve (Lindstrom
-    /// 2000) would, at the price of a 3 × 3 solve.
-    pub fn minimum_near(&self, reference: Point3) -> Point3 {
-        let mut m = self.matrix();
-        let r = reference;
-        // Residual g = −(A r + b): the descent direction at the reference.
-        let g = [
-            -(m[0][0] * r[0] + m[0][1] * r[1] + m[0][2] * r[2] + self.b[0]),
-            -(m[1][0] * r[0] + m[1][1] * r[1] + m[1][2] * r[2] + self.b[1]),
-            -(m[2][0] * r[0] + m[2][1] * r[1] + m[2][2] * r[2] + self.b[2]),
+    /// The minimiser of Q, A⁻¹(−b), or `None` when A is singular to [`PIVOT`].
+    pub fn minimum(&self) -> Option<Point3> {
+        let a = self.matrix();
+        let mut m = [
+            [a[0][0], a[0][1], a[0][2], -self.b[0]],
+            [a[1][0], a[1][1], a[1][2], -self.b[1]],
+            [a[2][0], a[2][1], a[2][2], -self.b[2]],
         ];
-        if let Some(x) = solve(&m, g, WELL_CONDITIONED) {
-            return [r[0] + x[0], r[1] + x[1], r[2] + x[2]];
+        let eps = PIVOT * a[0][0].abs().max(a[1][1].abs()).max(a[2][2].abs());
+        if !eps.is_finite() {
+            return None;
         }
-        let mu = REGULARISATION * (m[0][0] + m[1][1] + m[2][2]);
-        if mu.is_nan() || mu <= 0.0 || !mu.is_finite() {
-            return r;
+        for i in 0..3 {
+            let p = (i..3)
+                .max_by(|&x, &y| m[x][i].abs().total_cmp(&m[y][i].abs()))
+                .unwrap_or(i);
+            // Also catches eps = 0 (the zero quadric) and NaN pivots.
+            if !(m[p][i].abs() >= eps && m[p][i] != 0.0) {
+                return None;
+            }
+            m.swap(i, p);
+            for k in i + 1..3 {
+                let f = m[k][i] / m[i][i];
+                for j in i..4 {
+                    m[k][j] -= f * m[i][j];
+                }
+            }
         }
-        for (i, row) in m.iter_mut().enumerate() {
-            row[i] += mu;
+        let mut x = [0.0; 3];
+        for i in (0..3).rev() {
+            let t: f64 = (i + 1..3).map(|j| m[i][j] * x[j]).sum();
+            x[i] = (m[i][3] - t) / m[i][i];
         }
-        match solve(&m, g, 0.0) {
-            Some(x) => [r[0] + x[0], r[1] + x[1], r[2] + x[2]],
-            None => r,
-        }
+        x.iter().all(|c| c.is_finite()).then_some(x)
     }
-}
 
-/// A⁻¹ g by Cramer's rule (A symmetric positive semi-definite), `None` unless det A exceeds
-/// `conditioning` times the product of A's column norms.
-fn solve(m: &[[f64; 3]; 3], g: Point3, conditioning: f64) -> Option<Point3> {
-    let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
-    let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
-    let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
-    let det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
-    let col = |j: usize| (m[0][j] * m[0][j] + m[1][j] * m[1][j] + m[2][j] * m[2][j]).sqrt();
-    if det.is_nan() || det <= conditioning * col(0) * col(1) * col(2) || !det.is_finite() {
-        return None;
+    /// Where a collapse of the edge (`a`, `b`) puts its vertex: [`Quadric::minimum`], or when
+    /// A is singular the best of the midpoint, `a` and `b` (the midpoint unless an end is
+    /// strictly better).
+    pub fn placement(&self, a: Point3, b: Point3) -> Point3 {
+        if let Some(x) = self.minimum() {
+            return x;
+        }
+        let mid = [
+            0.5 * (a[0] + b[0]),
+            0.5 * (a[1] + b[1]),
+            0.5 * (a[2] + b[2]),
+        ];
+        let (qm, qa, qb) = (self.eval(mid), self.eval(a), self.eval(b));
+        if qb < qm && qb < qa {
+            b
+        } else if qa < qm {
+            a
+        } else {
+            mid
+        }
     }
-    let inv = [
-        [
-            c00,
-            m[0][2] * m[2][1] - m[0][1] * m[2][2],
-            m[0][1] * m[1][2] - m[0][2] * m[1][1],
-        ],
-        [
-            c01,
-            m[0][0] * m[2][2] - m[0][2] * m[2][0],
-            m[0][2] * m[1][0] - m[0][0] * m[1][2],
-        ],
-        [
-            c02,
-            m[0][1] * m[2][0] - m[0][0] * m[2][1],
-            m[0][0] * m[1][1] - m[0][1] * m[1][0],
-        ],
-    ];
-    let mut x = [0.0; 3];
-    for i in 0..3 {
-        x[i] = (inv[i][0] * g[0] + inv[i][1] * g[1] + inv[i][2] * g[2]) / det;
-    }
-    Some(x)
 }
 
 #[cfg(test)]
@@ -153,52 +147,65 @@ mod tests {
         (0..3).all(|i| (a[i] - b[i]).abs() <= tol)
     }
 
-    /// |x − want| ≤ bias·|reference − want| (to 1 %), and x strictly between.
-    fn within_bias(x: Point3, reference: Point3, want: Point3, bias: f64) {
-        let d = |a: Point3, b: Point3| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
-        let (err, span) = (d(x, want), d(reference, want));
-        assert!(
-            err <= 1.01 * bias * span && err > 0.5 * bias * span,
-            "{x:?}: {err}"
-        );
-    }
-
     #[test]
     fn three_planes_meet_at_their_corner() {
         let mut q = Quadric::plane([1.0, 0.0, 0.0], 2.0);
         q.add(&Quadric::plane([0.0, 2.0, 0.0], -6.0)); // y = −3
         q.add(&Quadric::plane([0.0, 0.0, 1.0], 0.5));
-        let x = q.minimum_near([10.0, 10.0, 10.0]);
+        let x = q.minimum().unwrap();
         assert!(close(x, [2.0, -3.0, 0.5], 1e-12), "{x:?}");
+        assert_eq!(q.placement([9.0; 3], [7.0; 3]), x);
         assert!(q.eval(x) < 1e-20);
         // Squared distance, weighted by |n|².
         assert!((q.eval([3.0, -3.0, 0.5]) - 1.0).abs() < 1e-12);
         assert!((q.eval([2.0, -2.0, 0.5]) - 4.0).abs() < 1e-12);
+        // A corner of tilted planes needs the row swaps: (1, 1, 0)·x = 2, (0, 1, 1)·x = 3,
+        // (1, 0, 1)·x = 1 meet at (0, 2, 1).
+        let mut q = Quadric::plane([0.0, 1.0, 1.0], 3.0);
+        q.add(&Quadric::plane([1.0, 1.0, 0.0], 2.0));
+        q.add(&Quadric::plane([1.0, 0.0, 1.0], 1.0));
+        assert!(close(q.minimum().unwrap(), [0.0, 2.0, 1.0], 1e-12));
     }
 
     #[test]
-    fn a_single_plane_projects_the_reference() {
-        let n = [1.0, 1.0, 0.0];
-        let q = Quadric::plane(n, 1.0).scaled(3.0);
-        let x = q.minimum_near([5.0, 0.0, 7.0]);
-        // Foot of the perpendicular from (5, 0, 7) on x + y = 1: (3, −2, 7), short of it by
-        // the regularisation's μ/(λ + μ) of the way (λ = 6, μ = 10⁻⁶ trace = 6·10⁻⁶).
-        within_bias(x, [5.0, 0.0, 7.0], [3.0, -2.0, 7.0], 6e-6 / 6.0);
-    }
-
-    #[test]
-    fn two_planes_give_the_point_of_their_line_nearest_the_reference() {
+    fn a_flat_or_ridge_quadric_places_on_the_edge() {
+        // One plane x + y = 1 (rank 1) and two planes x = 1, y = 2 (rank 2): singular, so the
+        // vertex goes to the midpoint, or to an end when it is strictly closer to the planes.
+        let q = Quadric::plane([1.0, 1.0, 0.0], 1.0).scaled(3.0);
+        assert_eq!(q.minimum(), None);
+        assert_eq!(
+            q.placement([0.0, 1.0, 0.0], [1.0, 0.0, 4.0]),
+            [0.5, 0.5, 2.0]
+        );
+        assert_eq!(
+            q.placement([0.0, 1.0, 0.0], [5.0, 0.0, 0.0]),
+            [0.0, 1.0, 0.0]
+        );
+        assert_eq!(
+            q.placement([5.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+            [0.0, 1.0, 0.0]
+        );
         let mut q = Quadric::plane([1.0, 0.0, 0.0], 1.0);
         q.add(&Quadric::plane([0.0, 1.0, 0.0], 2.0));
-        let x = q.minimum_near([0.0, 0.0, 4.0]);
-        // λ = 1 on both constrained axes, μ = 2·10⁻⁶.
-        within_bias(x, [0.0, 0.0, 4.0], [1.0, 2.0, 4.0], 2e-6);
+        assert_eq!(q.minimum(), None);
+        assert_eq!(
+            q.placement([1.0, 2.0, 0.0], [1.0, 2.0, 4.0]),
+            [1.0, 2.0, 2.0]
+        );
+        // A nearly flat pair (normals 10⁻⁴ apart) is singular too: no spike along the ridge.
+        let mut q = Quadric::plane([0.0, 0.0, 1.0], 0.0);
+        q.add(&Quadric::plane([1e-4, 0.0, 1.0], 0.0));
+        assert_eq!(q.minimum(), None);
     }
 
     #[test]
-    fn the_zero_quadric_keeps_the_reference() {
+    fn the_zero_quadric_keeps_the_midpoint() {
         let q = Quadric::default();
-        assert_eq!(q.minimum_near([1.0, 2.0, 3.0]), [1.0, 2.0, 3.0]);
+        assert_eq!(q.minimum(), None);
+        assert_eq!(
+            q.placement([1.0, 2.0, 3.0], [3.0, 2.0, 1.0]),
+            [2.0, 2.0, 2.0]
+        );
         assert_eq!(q.eval([1.0, 2.0, 3.0]), 0.0);
     }
 }

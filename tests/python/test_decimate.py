@@ -75,12 +75,10 @@ def test_decimation_is_exact_closed_and_no_worse_than_meshlab(grains, tmp_path):
         assert statistics.mean(nist) <= 0.75
         assert max(nist) <= 1.0
     assert statistics.mean(every) <= 1.0
-    # The synthetic crushed grains: within 10 % of MeshLab except one known case. Synthetic
-    # grain 2 at 1000 faces is about 2.3x MeshLab's error: the greedy sequence cuts a corner
-    # that MeshLab keeps (fit 0 is 3.7x MeshLab's error there) and the default fit recovers
-    # half of it (issue 22's note; the two-sequence 24-round fit before it reached 1.07x).
-    synth = sorted(x for f in FACES for x in ratios[f][16:])
-    assert synth[-1] <= 2.4 and synth[-2] <= 1.1
+    # The synthetic crushed grains (flat faces, sharp corners): never worse than MeshLab
+    # either (at most 0.90 of its error since the collapses are placed as vcglib places them;
+    # a regularised placement cut one corner MeshLab keeps, 2.3x its error).
+    assert max(x for f in FACES for x in ratios[f][16:]) <= 1.0
 
 
 def test_seed_001_study_with_meshlab():
