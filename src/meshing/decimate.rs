@@ -11,7 +11,9 @@
 //! (10⁸/diag⁶, floored at 10⁻¹⁵ and then multiplied by the edge length so flat regions
 //! collapse short edges first), divided by the worst resulting triangle quality
 //! |e₁ × e₂|/max edge² clamped at `quality_threshold`, and with `preserve_normal` by
-//! (1 + min(cos Δn, cos π/4))/2 over the surviving faces. Cheapest collapse first.
+//! (1 + min(cos Δn, cos π/4))/2 over the surviving faces. Cheapest collapse first. The merged
+//! vertex goes where vcglib puts it ([`Quadric::placement`]): the quadric's minimum, or when
+//! the quadric is singular (flat and ridge regions) the best of the edge's midpoint and ends.
 //!
 //! Beyond MeshLab:
 //! - a collapse that flips a face (its normal turns by 90° or more) or makes one degenerate is
@@ -20,9 +22,7 @@
 //!   on any input with `preserve_topology`), so the output is a closed 2-manifold of the same
 //!   genus; a closed genus-0 mesh reaches any even target down to 4 faces;
 //! - priorities are re-evaluated when popped (lazy update), so every collapse is taken at its
-//!   current cost, and when the queue runs dry before the target all edges are queued again;
-//! - the optimal placement uses a truncated eigen-solve about the edge midpoint (Lindstrom
-//!   2000), so nearly singular quadrics place the vertex on the edge, not at a spike.
+//!   current cost, and when the queue runs dry before the target all edges are queued again.
 
 use super::quadric::Quadric;
 use super::refit::RefitOptions;

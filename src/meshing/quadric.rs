@@ -80,7 +80,8 @@ impl Quadric {
         (xax + 2.0 * bx + self.c).max(0.0)
     }
 
-    /// The minimiser of Q, A⁻¹(−b), or `None` when A is singular to [`PIVOT`].
+    /// The minimiser of Q, A⁻¹(−b), or `None` when A is singular (a pivot below 10⁻³ of its
+    /// largest diagonal entry).
     pub fn minimum(&self) -> Option<Point3> {
         let a = self.matrix();
         let mut m = [
