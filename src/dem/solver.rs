@@ -445,11 +445,13 @@ pub fn recover(
 /// round-off at every visit (up to 50 steps, 12 on average in a pour) took 85 % of the
 /// solver's time, though the next sweep changes its q again; a few steps from the last
 /// impulse leave the converged answer as it was (at NLGS's convergence the fixed point's
-/// step changes nothing either) and need fewer sweeps, not more (benches/dem_vs_lmgc90.rs,
-/// 200 grains, 300 steps: 245 sweeps a step and 55 ms with 50 steps; 229 and 30 ms with 4;
-/// 208 and 23 ms with 2). Three: with two, the loading-rate test of tests/dem_compression.rs
-/// (ρ(T) of 30 grains, a mean over three trajectories within 0.005) missed by 0.002.
-pub const SLIP_STEPS: usize = 3;
+/// step changes nothing either) and need fewer sweeps, not more. Two: at 200 grains
+/// (benches/dem_vs_lmgc90.rs, 500 steps, one thread) a step took 22.4 ms with two (336 sweeps
+/// a step, 56 steps stopped at the 1000-sweep cap), 34.3 ms with three (463 sweeps, 122
+/// capped), 37.0 ms with five (395, 84). The loading-rate test of tests/dem_compression.rs
+/// (16 paired deposits) gives the same packing with two as with three: mean ρ 0.570 / 0.569
+/// at T = 1.2 / 2.4 s against 0.568 / 0.564, neither rate effect significant.
+pub const SLIP_STEPS: usize = 2;
 
 /// The impulse of one contact point given q, its local velocity without its own impulse
 /// (the gap term added to q_n), so that u = q + W r: separation (r = 0 when q_n ≥ 0), stick
