@@ -297,8 +297,9 @@ fn the_packing_converges_as_the_loading_slows() {
         T975 * se,
         dm / se
     );
-    // And able to see one: the 95 % interval no wider than ±0.012 (σ ≤ 0.0225; 0.014–0.018
-    // measured), so that a rate effect of 0.02 in ρ fails the test nine times in ten.
+    // And able to see one: the 95 % interval no wider than ±0.012 (σ ≤ 0.0225). A rate
+    // effect of 0.02 in ρ then fails the test nine times in ten at the σ measured (0.014–0.018),
+    // and seven in ten at that bound.
     assert!(
         T975 * se <= 0.012,
         "too scattered to tell: σ {sd:.4} over {n} deposits"
