@@ -1285,6 +1285,7 @@ fn pipeline_runs_the_chain_and_writes_a_report_with_every_plot() {
         "fig-dem-z",
         "fig-dem-k",
         "fig-dem-forces",
+        "fig-dem-forces-settled",
         "fig-dem-connectivity",
     ] {
         let at = html.find(&format!("<figure id=\"{id}\"")).expect(id);

@@ -57,6 +57,9 @@ fn the_reduced_compression_grid_reaches_equilibrium_with_the_papers_trends() {
             friction: mu,
             dt: 2.5e-4,
             max_time: 3.0,
+            // The grid's loading since it was calibrated (faster than the rate-independent
+            // default; the loading-rate test below covers the default's regime).
+            compression_time: 0.6,
             ..Default::default()
         };
         let mut scene = deposit(bodies.clone(), &o).unwrap();

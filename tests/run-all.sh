@@ -16,7 +16,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-section() { printf '\n==== %s ====\n' "$*"; }
+# Each section's wall time is printed when the next one starts, the total at the end.
+started=$SECONDS
+last=$SECONDS
+section() {
+  if [ -n "${current:-}" ]; then printf '(%s: %d s)\n' "$current" $((SECONDS - last)); fi
+  current="$*"
+  last=$SECONDS
+  printf '\n==== %s ====\n' "$*"
+}
 
 section "dependencies"
 missing=()
@@ -78,6 +86,13 @@ cargo test --release --locked --test dem_energy -- --nocapture 2>&1
 
 section "LMGC90 cross-checks (release; the same scenes in compas_lmgc90's LMGC90 core)"
 GRAINKIT_REQUIRE_LMGC90=1 cargo test --release --locked --test lmgc90_compas -- --nocapture --test-threads 1 2>&1
+
+section "LMGC90 itself (pylmgc90): the exported gen_sample.py and command.py, when GRAINKIT_PYLMGC90 is set"
+if [ -n "${GRAINKIT_PYLMGC90:-}" ]; then
+  cargo test --release --locked --test lmgc90_pylmgc90 -- --ignored --nocapture --test-threads 1 2>&1
+else
+  echo "SKIPPED: LMGC90 tests (set GRAINKIT_PYLMGC90)"
+fi
 
 section "degenerate-geometry suite (release; every case through every operation)"
 cargo test --release --locked --test degenerate -- --nocapture 2>&1 | grep -v '^  '
@@ -149,3 +164,4 @@ ls "$prefix/generated" | head -3
 rm -rf "$prefix"
 
 section "all grainkit tests passed"
+echo "total: $((SECONDS - started)) s"

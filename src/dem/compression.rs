@@ -44,6 +44,10 @@ pub struct CompressionOptions {
     /// Upper wall mass (kg); `None`: the mass that the force alone would carry over the
     /// initial height in `compression_time` (M = F0 T² / 2H0), which sets the pace.
     pub wall_mass: Option<f64>,
+    /// T of M = F0 T² / 2H0 (s). The default, 1.2 s, is in the rate-independent regime: at
+    /// 30 grains a paired test over 16 deposits finds no effect of T = 1.2 against 2.4 s on
+    /// ρ (−0.001 ± 0.009), where T = 0.3 s packs 0.024 looser than 1.2 s
+    /// (`tests/dem_compression.rs`).
     pub compression_time: f64,
     pub dt: f64,
     pub tolerance: f64,
@@ -92,7 +96,7 @@ impl Default for CompressionOptions {
             friction: 0.3,
             density: 2700.0,
             wall_mass: None,
-            compression_time: 0.6,
+            compression_time: 1.2,
             dt: 2e-4,
             tolerance: 1.666e-5,
             max_iterations: 400,

@@ -695,8 +695,8 @@ pub struct DemCompressArgs {
     #[arg(long, default_value_t = 1e-5)]
     pub kinetic_threshold: f64,
     /// Time over which the upper wall alone would travel the initial height (sets its
-    /// mass M = F T²/2H0).
-    #[arg(long, default_value_t = 0.6)]
+    /// mass M = F T²/2H0; the default is in the rate-independent regime).
+    #[arg(long, default_value_t = grainkit::dem::compression::CompressionOptions::default().compression_time)]
     pub compression_time: f64,
     /// NLGS tolerance and iteration cap (LMGC90's reference: 1.666e-5, 400).
     #[arg(long, default_value_t = 1.666e-5)]

@@ -6,8 +6,8 @@
 //!   does (`lmgc90_result.json`);
 //! - `gen_sample.py` (pylmgc90.pre): the same DATBOX from LMGC90's own pre-processor.
 //!
-//! Both are written from the deck and the settings; neither has been run here (pylmgc90 is
-//! not installable from the package index), see the README.
+//! Both are run in a real LMGC90 by `tests/lmgc90_pylmgc90.rs` when `GRAINKIT_PYLMGC90` names
+//! a pylmgc90 build (the README says how to build one).
 
 use super::convert::GRAIN_MATERIAL;
 use super::{Contactor, Deck, DrivenKind};
@@ -36,7 +36,12 @@ pub struct CommandSettings {
     pub cundall_neighbor: f64,
 }
 
-/// `command.py` for `deck` (grains first, then the bottom and the upper plate).
+/// The body of `command.py`: the chipy loop, the statistics and the result files. The
+/// settings it reads (`DT`, `F0`, …) are written above it by [`write_command`].
+const COMMAND_BODY: &str = include_str!("command.py");
+
+/// `command.py` for `deck` (grains first, then the bottom and the upper plate): the deck's
+/// settings as Python constants, then [`COMMAND_BODY`].
 pub fn write_command(w: &mut dyn Write, deck: &Deck, s: &CommandSettings) -> std::io::Result<()> {
     let n = deck.bodies.len();
     let grains = n.saturating_sub(2);
@@ -44,115 +49,25 @@ pub fn write_command(w: &mut dyn Write, deck: &Deck, s: &CommandSettings) -> std
     let blocks = s.max_iterations.div_ceil(iter_check).max(1);
     writeln!(
         w,
-        r#""""Seed 000's compression of the DATBOX beside this script in LMGC90 (chipy), with the
-settings of `grainkit dem compress` (written by `grainkit export lmgc90`).
-Run from this folder: python3 command.py  (pylmgc90 importable). Prints and writes
-lmgc90_result.json: rho, z1-z3 and x0 computed as grainkit computes them."""
-import json
-import math
-from pylmgc90 import chipy
+        r#""""The compression test of the DATBOX beside this script, in LMGC90 (pylmgc90.chipy),
+with the settings of `grainkit dem compress` (written by `grainkit export lmgc90`).
 
+Run: python3 command.py [--threads N]  (pylmgc90 importable). Writes lmgc90_result.json,
+with the keys of `grainkit dem compress --json`, and lmgc90_timeseries.csv."""
+# The settings of grainkit's run of this deck.
 DT, THETA = {dt:e}, {theta:e}
 TOL, ITER_CHECK, ITER_BLOCKS = {tol:e}, {iter_check}, {blocks}  # at most {cap} NLGS iterations
-LX, LY = {lx:e}, {ly:e}
-F0 = {force:e}
+LX, LY = {lx:e}, {ly:e}  # periodic cell (m)
+F0 = {force:e}  # force on the upper plate (N)
 MAX_TIME, K_MAX, F_TOL, WINDOW = {max_time:e}, {k:e}, {ftol:e}, {window:e}
 D = {d:e}  # mean volume-equivalent diameter (m)
-R_MIN = {rmin:e} * F0 * DT  # a point carries force above this normal impulse
+THRESHOLD = {threshold:e}  # a point carries force above THRESHOLD * F0
+CUNDALL_NEIGHBOR = {neighbor:e}  # PRPRx_SetCundallNeighbor's nu
+SIZE_FACTOR = {size_factor}  # PRPRx_LowSizeArrayPolyr
 GRAINS = {grains}
 RHO = {rho:e}  # grain density (kg/m3)
 BOTTOM, TOP = {grains} + 1, {grains} + 2  # RBDY3 numbers of the plates
-
-chipy.Initialize()
-chipy.checkDirectories()
-chipy.utilities_DisableLogMes()
-chipy.SetDimension(3, 0)
-chipy.TimeEvolution_SetTimeStep(DT)
-chipy.Integrator_InitTheta(THETA)
-chipy.SetPeriodicCondition(xperiod=LX, yperiod=LY)
-chipy.PRPRx_UseCpCundallDetection(300)
-chipy.PRPRx_SetCundallNeighbor({neighbor:e})  # grainkit's z_lmgc90 classes contacts by this rule
-chipy.ReadDatbox(deformable=False)
-chipy.ComputeMass()
-
-sigma = F0 / (LX * LY)
-masses = [chipy.RBDY3_GetMass(i) for i in range(1, GRAINS + 1)]
-
-
-def kinetic_ratio():
-    e = 0.0
-    for i in range(1, GRAINS + 1):
-        v = chipy.RBDY3_GetBodyVector('V____', i)
-        e += 0.5 * masses[i - 1] * (v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
-    return e / GRAINS / (sigma * D ** 3)
-
-
-def statistics():
-    """rho, z1-z3 over non-rattlers (classes by detected points), x0 (seed 000's rattlers:
-    grains carrying no force; also those with fewer than two force-carrying contacts)."""
-    height = chipy.RBDY3_GetBodyVector('Coor_', TOP)[2] - chipy.RBDY3_GetBodyVector('Coor_', BOTTOM)[2]
-    height -= {plate_offsets:e}
-    volume = sum(masses) / RHO
-    inters = chipy.getInteractions()
-    pairs = {{}}
-    for it in inters:
-        key = (int(it['inter']), int(it['icdbdy']), int(it['ianbdy']))
-        loaded = it['rl'][1] > R_MIN  # (t, n, s): the normal impulse is the second component
-        n, c = pairs.get(key, (0, 0))
-        pairs[key] = (n + 1, c + int(loaded))
-    contacts = [0] * (GRAINS + 1)
-    classes = [0, 0, 0]
-    for (inter, a, b), (points, loaded) in pairs.items():
-        if loaded == 0:
-            continue
-        for x in (a, b):
-            if x <= GRAINS:
-                contacts[x] += 1
-        if inter == chipy.PRPRx_ID:
-            classes[min(points, 3) - 1] += 1
-    rattlers = sum(1 for i in range(1, GRAINS + 1) if contacts[i] == 0)
-    below_two = sum(1 for i in range(1, GRAINS + 1) if contacts[i] < 2)
-    active = max(GRAINS - rattlers, 1)
-    return {{'solid_fraction': volume / (LX * LY * height),
-            'z1': 2 * classes[0] / active, 'z2': 2 * classes[1] / active,
-            'z3': 2 * classes[2] / active, 'rattler_fraction': rattlers / GRAINS,
-            'rattler_fraction_below_two': below_two / GRAINS}}
-
-
-window = max(1, math.ceil(WINDOW / DT))
-forces = []
-step, t, equilibrium = 0, 0.0, False
-while t < MAX_TIME:
-    chipy.IncrementStep()
-    chipy.ComputeFext()
-    chipy.ComputeBulk()
-    chipy.ComputeFreeVelocity()
-    chipy.SelectProxTactors()
-    chipy.RecupRloc()
-    chipy.ExSolver('Stored_Delassus_Loops         ', 'Quad ', TOL, 1.0, ITER_CHECK, ITER_BLOCKS)
-    chipy.UpdateTactBehav()
-    chipy.StockRloc()
-    chipy.ComputeDof()
-    chipy.UpdateStep()
-    step, t = step + 1, t + DT
-    fb = chipy.RBDY3_GetBodyVector('Reac_', BOTTOM)[2] / DT
-    ft = -chipy.RBDY3_GetBodyVector('Reac_', TOP)[2] / DT
-    forces = (forces + [(fb, ft)])[-window:]
-    k = kinetic_ratio()
-    mb = sum(f[0] for f in forces) / len(forces)
-    mt = sum(f[1] for f in forces) / len(forces)
-    if step % 500 == 0:
-        print(step, 't', round(t, 4), 'K', k, 'bottom', mb, 'top', mt)
-    if len(forces) == window and k < K_MAX and abs(mb - F0) < F_TOL * F0 and abs(mt - F0) < F_TOL * F0:
-        equilibrium = True
-        break
-
-result = statistics()
-result.update({{'equilibrium': equilibrium, 'time': t, 'steps': step, 'kinetic_ratio': kinetic_ratio()}})
-print(json.dumps(result, indent=1))
-with open('lmgc90_result.json', 'w') as f:
-    json.dump(result, f, indent=1)
-chipy.Finalize()"#,
+PLATE_OFFSETS = {plate_offsets:e}  # the plates' half-thicknesses (m)"#,
         dt = s.dt,
         theta = s.theta,
         tol = s.tolerance,
@@ -165,11 +80,29 @@ chipy.Finalize()"#,
         ftol = s.force_tolerance,
         window = s.force_window,
         d = s.mean_diameter,
-        rmin = s.force_threshold,
+        threshold = s.force_threshold,
         neighbor = s.cundall_neighbor,
+        size_factor = size_factor(deck),
         plate_offsets = plate_offsets(deck),
         rho = deck.material(GRAIN_MATERIAL).map_or(0.0, |m| m.density),
-    )
+    )?;
+    w.write_all(COMMAND_BODY.as_bytes())
+}
+
+/// `PRPRx_LowSizeArrayPolyr`'s factor: PRPRx holds this many contact points per rough pair.
+/// LMGC90's default, 4, overflows on grains resting face to face (a pair then has as many
+/// points as the face has vertices); the largest vertex count of a grain bounds that, and
+/// never less than the default.
+fn size_factor(deck: &Deck) -> usize {
+    deck.bodies
+        .iter()
+        .filter_map(|b| match &b.contactor {
+            Contactor::Polyr { vertices, .. } => Some(vertices.len()),
+            Contactor::Planx { .. } => None,
+        })
+        .max()
+        .unwrap_or(0)
+        .max(4)
 }
 
 /// The sum of the plates' half-thicknesses: their centres' distance minus the height between
@@ -189,8 +122,9 @@ pub fn write_gen_sample(w: &mut dyn Write, deck: &Deck) -> std::io::Result<()> {
     writeln!(
         w,
         "\"\"\"The DATBOX beside this script, rebuilt with LMGC90's pre-processor (written by \
-         grainkit export lmgc90).\nRun: python3 gen_sample.py  (pylmgc90 importable; writes \
-         ./DATBOX).\"\"\"\nimport numpy as np\nfrom pylmgc90 import pre\n"
+         grainkit export lmgc90).\nRun: python3 gen_sample.py [FOLDER]  (pylmgc90 importable; \
+         writes FOLDER, ./DATBOX by default).\"\"\"\nimport sys\nimport numpy as np\n\
+         from pylmgc90 import pre\n"
     )?;
     writeln!(
         w,
@@ -299,7 +233,8 @@ pub fn write_gen_sample(w: &mut dyn Write, deck: &Deck) -> std::io::Result<()> {
     let g = deck.gravity;
     writeln!(
         w,
-        "pre.writeDatbox(3, mats, mods, bodies, tacts, svs, gravy=[{:e}, {:e}, {:e}])",
+        "pre.writeDatbox(3, mats, mods, bodies, tacts, svs, gravy=[{:e}, {:e}, {:e}],\n\
+         \x20               datbox_path=sys.argv[1] if len(sys.argv) > 1 else 'DATBOX')",
         g[0], g[1], g[2]
     )?;
     Ok(())

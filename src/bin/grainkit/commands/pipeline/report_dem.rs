@@ -162,11 +162,23 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
             .with(Series::new("K", t(|s| s.kinetic_ratio), SeriesKind::Line))
             .to_svg(),
     ));
+    let (peak_time, peak) = d
+        .samples
+        .iter()
+        .map(|s| (s.time, s.top_force.max(s.bottom_force)))
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
     dem.figures.push(fig(
         "fig-dem-forces",
         format!(
-            "Forces on the walls; the applied force is {:.1} N.",
-            o.force
+            "Forces on the walls; the applied force is {:.1} N. The peak, {:.0} N at t = {:.3} s, \
+             is the upper wall being stopped: until the grains jam it is pushed by the applied \
+             force alone and gains a momentum of up to F0·t = {:.1} N·s, which the packing \
+             takes up within a few steps of {} s. The next figure shows the forces converging.",
+            o.force,
+            peak,
+            peak_time,
+            o.force * peak_time,
+            o.dt
         ),
         Chart::new("Wall forces", "t (s)", "force (N)")
             .with(Series::new(
@@ -175,6 +187,22 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
                 SeriesKind::Line,
             ))
             .with(Series::new("top", t(|s| s.top_force), SeriesKind::Line))
+            .to_svg(),
+    ));
+    let settled = windowed_forces(d.samples, peak_time, o.force);
+    dem.figures.push(fig(
+        "fig-dem-forces-settled",
+        format!(
+            "Wall forces over F0 after the peak, averaged over the last {} s (the equilibrium \
+             test's window): both walls converge to the applied force (seed 000, §4: the \
+             bottom wall carries F0 at equilibrium); the run stops when both are within {} % \
+             of it and K is below its threshold.",
+            compression::FORCE_WINDOW,
+            100.0 * o.force_tolerance
+        ),
+        Chart::new("Wall forces / F0, settling", "t (s)", "force / F0")
+            .with(Series::new("bottom", settled[0].clone(), SeriesKind::Line))
+            .with(Series::new("top", settled[1].clone(), SeriesKind::Line))
             .to_svg(),
     ));
     let conn: Vec<[f64; 2]> = p
@@ -248,4 +276,30 @@ pub(super) fn faces_section(d: &ReportData, bins: usize) -> Result<Section, GkEr
         ),
     ));
     Ok(faces)
+}
+
+/// The bottom and top wall forces over `force`, each averaged over the preceding
+/// [`compression::FORCE_WINDOW`] as the equilibrium test averages them, from `from` on.
+fn windowed_forces(samples: &[Sample], from: f64, force: f64) -> [Vec<[f64; 2]>; 2] {
+    let mut out = [Vec::new(), Vec::new()];
+    let mut start = 0;
+    for (i, s) in samples.iter().enumerate() {
+        while samples[start].time < s.time - compression::FORCE_WINDOW {
+            start += 1;
+        }
+        if s.time < from {
+            continue;
+        }
+        let w = &samples[start..=i];
+        let n = w.len() as f64;
+        out[0].push([
+            s.time,
+            w.iter().map(|x| x.bottom_force).sum::<f64>() / n / force,
+        ]);
+        out[1].push([
+            s.time,
+            w.iter().map(|x| x.top_force).sum::<f64>() / n / force,
+        ]);
+    }
+    out
 }
