@@ -199,12 +199,13 @@ fn command_py_compresses_the_exported_deck_to_equilibrium_as_grainkit_does() {
             "LMGC90's wall force {f} against F0 {f0}"
         );
     }
-    // One deck is one chaotic trajectory in each code: the README's comparison over seeds
-    // gives the spread these bounds allow (ρ 0.01, x0 0.1).
+    // One deck is one chaotic trajectory in each code: at 30 grains one trajectory's ρ
+    // scatters with σ ≈ 0.014 (the loading-rate test's 16 deposits), so two independent
+    // ones differ by σ ≈ 0.02: 0.05 is 2.5 σ. x0 within 6 of the 40 grains.
     let rho = |v: &Value| v["solid_fraction"].as_f64().unwrap();
     let x0 = |v: &Value| v["rattler_fraction"].as_f64().unwrap();
     assert!(
-        (rho(&theirs) - rho(&ours)).abs() < 0.02,
+        (rho(&theirs) - rho(&ours)).abs() < 0.05,
         "ρ {} (LMGC90) against {} (grainkit)",
         rho(&theirs),
         rho(&ours)
