@@ -173,6 +173,7 @@ fn command_py_compresses_the_exported_deck_to_equilibrium_as_grainkit_does() {
         "rattler_fraction",
         "rattler_fraction_below_two",
         "connectivity",
+        "window",
         "wall_forces",
         "mean_diameter",
     ] {
@@ -185,6 +186,7 @@ fn command_py_compresses_the_exported_deck_to_equilibrium_as_grainkit_does() {
         "nlgs_iterations_per_step",
     ] {
         assert!(theirs["benchmark"][k].as_f64().unwrap() > 0.0, "{k}");
+        assert!(ours["benchmark"][k].as_f64().unwrap() > 0.0, "{k}");
     }
     assert_eq!(
         theirs["equilibrium"], true,
@@ -203,7 +205,10 @@ fn command_py_compresses_the_exported_deck_to_equilibrium_as_grainkit_does() {
     // scatters with σ ≈ 0.014 (the loading-rate test's 16 deposits), so two independent
     // ones differ by σ ≈ 0.02: 0.05 is 2.5 σ. x0 within 6 of the 40 grains.
     let rho = |v: &Value| v["solid_fraction"].as_f64().unwrap();
-    let x0 = |v: &Value| v["rattler_fraction"].as_f64().unwrap();
+    // x0 with the contacts' loads averaged over the equilibrium window: at one step the
+    // chatter of resting contacts decides it (LMGC90's last step can leave half the grains
+    // unloaded).
+    let x0 = |v: &Value| v["window"]["rattler_fraction"].as_f64().unwrap();
     assert!(
         (rho(&theirs) - rho(&ours)).abs() < 0.05,
         "ρ {} (LMGC90) against {} (grainkit)",

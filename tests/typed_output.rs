@@ -75,6 +75,7 @@ fn compression_results_carry_the_papers_names() {
             z: [1.0, 2.0, 3.0],
             ..Default::default()
         },
+        window_packing: Packing::default(),
         equilibrium: true,
         steps: 10,
         time: 0.1,

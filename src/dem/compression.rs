@@ -10,7 +10,9 @@
 //! walls carry F0 to a tolerance (averaged over [`FORCE_WINDOW`]), or at a time limit.
 //!
 //! Statistics (as seed 000 reports them): solid fraction ρ = ΣV / (S·h); a contact carries
-//! force when one of its points has a normal impulse above [`FORCE_THRESHOLD`]·F0·dt, and its
+//! force when one of its points has a normal impulse above [`FORCE_THRESHOLD`]·F0·dt at the
+//! last step (and, in `window_packing`, averaged over the equilibrium test's window:
+//! [`super::contact_loads`]), and its
 //! class is the number of its detected points (1 simple, 2 double, ≥ 3 triple) under the
 //! scene's point rule, also as LMGC90's default PRPRx rule classes it (`z_lmgc90`) and by
 //! force-carrying points; rattlers are seed 000's, grains carrying no force (x0 their share;
@@ -22,6 +24,7 @@
 use super::body::{Polyhedron, Pose};
 use super::broad::PeriodicCell;
 use super::contact::PointRule;
+use super::contact_loads::{step_loads, ContactLoad, LoadWindow};
 use super::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
 use super::solver::NlgsParams;
 use crate::error::{GkError, Result};
@@ -194,7 +197,13 @@ pub enum Rattlers {
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompressionResult {
     pub samples: Vec<Sample>,
+    /// The final packing, its contacts' loads at the last step.
     pub packing: Packing,
+    /// The same with the contacts' loads averaged over the last [`FORCE_WINDOW`] (the wall
+    /// forces' window): resting contacts chatter ([`super::contact_loads`]), so the last
+    /// step alone can leave loaded contacts out; with the force threshold as small as it is,
+    /// the average counts every contact that carried force in any step of the window.
+    pub window_packing: Packing,
     pub equilibrium: bool,
     pub steps: u64,
     pub time: f64,
@@ -516,19 +525,27 @@ fn mean_body_diameter<'a>(bodies: impl ExactSizeIterator<Item = &'a Polyhedron>)
         / n
 }
 
-/// The packing statistics of a scene of the compression test: z1–z3 over the non-rattlers
-/// of seed 000's definition ([`Rattlers::Unloaded`]).
+/// The packing statistics of a scene of the compression test at its last step: z1–z3 over
+/// the non-rattlers of seed 000's definition ([`Rattlers::Unloaded`]).
 pub fn packing(scene: &Scene) -> Packing {
     packing_with(scene, Rattlers::default())
 }
 
 /// [`packing`] with z1–z3 normalised over the non-rattlers of `rattlers`.
 pub fn packing_with(scene: &Scene, rattlers: Rattlers) -> Packing {
+    packing_of(scene, &step_loads(scene), rattlers)
+}
+
+/// The packing statistics with the contacts' loads `loads` (the last step's, or averaged
+/// over a [`LoadWindow`]): a contact carries force when its load passes
+/// [`Scene::force_threshold`].
+pub fn packing_of(scene: &Scene, loads: &[ContactLoad], rattlers: Rattlers) -> Packing {
     let n = scene.grains.len();
     let height = scene.walls[TOP].origin[2] - scene.walls[BOTTOM].origin[2];
     let volume: f64 = scene.grains.iter().map(|g| g.body.volume).sum();
     let section = scene.cell.map_or(1.0, |c| c.lx * c.ly);
-    let (contacts, neighbours) = force_carrying(scene);
+    let threshold = scene.force_threshold();
+    let (contacts, neighbours) = carrying(n, loads, threshold);
     let unloaded = contacts.iter().filter(|&&c| c == 0).count();
     let below_two = contacts.iter().filter(|&&c| c < 2).count();
     let excluded = match rattlers {
@@ -542,12 +559,20 @@ pub fn packing_with(scene: &Scene, rattlers: Rattlers) -> Packing {
         connectivity[nb.len()] += 1.0 / n.max(1) as f64;
     }
     let per = |c: [usize; 3]| c.map(|c| 2.0 * c as f64 / active);
-    let classes = scene.class_counts(true);
+    let (mut detected, mut lmgc90, mut loaded_points) = ([0; 3], [0; 3], [0; 3]);
+    for c in loads {
+        let between_grains = matches!((c.a, c.b), (Entity::Grain(_), Entity::Grain(_)));
+        if c.impulse > threshold && between_grains {
+            detected[c.class.min(2)] += 1;
+            lmgc90[c.lmgc90_points.clamp(1, 3) - 1] += 1;
+            loaded_points[c.loaded_points.clamp(1, 3) - 1] += 1;
+        }
+    }
     Packing {
         solid_fraction: volume / (section * height),
-        z: per(classes.detected),
-        z_lmgc90: per(classes.lmgc90),
-        z_loaded: per(classes.loaded_points),
+        z: per(detected),
+        z_lmgc90: per(lmgc90),
+        z_loaded: per(loaded_points),
         rattler_fraction: unloaded as f64 / n.max(1) as f64,
         rattler_fraction_below_two: below_two as f64 / n.max(1) as f64,
         connectivity,
@@ -555,16 +580,23 @@ pub fn packing_with(scene: &Scene, rattlers: Rattlers) -> Packing {
 }
 
 /// Force-carrying contacts of each grain (walls included) and its force-carrying grain
-/// neighbours: a contact carries force when a point's normal impulse passes
+/// neighbours at the last step: a contact carries force when a point's normal impulse passes
 /// [`Scene::force_threshold`]. The one count behind x0, z1–z3's normalisation, the
 /// connectivity and ParaView's coordination field.
 pub fn force_carrying(scene: &Scene) -> (Vec<usize>, Vec<Vec<usize>>) {
-    let n = scene.grains.len();
-    let threshold = scene.force_threshold();
+    carrying(
+        scene.grains.len(),
+        &step_loads(scene),
+        scene.force_threshold(),
+    )
+}
+
+/// [`force_carrying`] over `loads`.
+fn carrying(n: usize, loads: &[ContactLoad], threshold: f64) -> (Vec<usize>, Vec<Vec<usize>>) {
     let mut contacts = vec![0usize; n];
     let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for c in scene.contacts() {
-        if c.loaded_points(threshold) == 0 {
+    for c in loads {
+        if c.impulse <= threshold {
             continue;
         }
         match (c.a, c.b) {
@@ -655,9 +687,11 @@ pub fn run(
     let mut recent: std::collections::VecDeque<(f64, f64)> = Default::default();
     let mut averaged = [0.0; 2];
     let mut audit = super::energy::Audit::new(scene);
+    let mut loads = LoadWindow::new(window);
     while scene.time < o.max_time {
         let report = scene.step()?;
         audit.record(scene)?;
+        loads.push(scene);
         let s = sample(scene, o, &report);
         if scene.steps % every == 0 {
             samples.push(s);
@@ -687,6 +721,7 @@ pub fn run(
     Ok(CompressionResult {
         samples,
         packing: packing(scene),
+        window_packing: packing_of(scene, &loads.loads(), Rattlers::default()),
         equilibrium,
         steps: scene.steps,
         time: scene.time,
@@ -740,6 +775,7 @@ mod serialize {
             m.serialize_entry("time", &self.time)?;
             m.serialize_entry("steps", &self.steps)?;
             packing_entries(&self.packing, &mut m)?;
+            m.serialize_entry("window", &self.window_packing)?;
             m.serialize_entry("wall_forces", &self.wall_forces)?;
             m.serialize_entry(
                 "energy_audit",

@@ -7,6 +7,7 @@
 //!   Coulomb);
 //! - [`scene`]: grains, walls and the periodic cell stepped in time;
 //! - [`compression`]: seed 000's 1D compression test and its statistics;
+//! - [`contact_loads`]: which contacts carry force, averaged over the last steps;
 //! - [`deposition`]: seed 000's initial state, the grains' circumscribed spheres deposited
 //!   under gravity;
 //! - [`energy`]: the energy audit (kinetic energy against the work of external forces);
@@ -26,6 +27,7 @@ pub mod body;
 pub mod broad;
 pub mod compression;
 pub mod contact;
+pub mod contact_loads;
 pub mod deposition;
 pub mod energy;
 pub mod lmgc90;

@@ -6,9 +6,9 @@
 # both plates carry F0 to F_TOL, averaged over WINDOW seconds.
 #
 # Units, as LMGC90 gives them: RBDY3_GetBodyVector('Reac_') and getInteractions()' 'rl' are
-# forces (the step's impulses over the time step), so a contact point carries force when its
-# normal component 'rl'[1], averaged over the equilibrium window, exceeds THRESHOLD * F0
-# (grainkit's 1e-9 * F0 * dt on impulses).
+# forces (the step's impulses over the time step), so a contact carries force when its
+# largest point's normal component 'rl'[1], averaged over the equilibrium window, exceeds
+# THRESHOLD * F0 (grainkit's 1e-9 * F0 * dt on impulses).
 # A pressed bottom plate has Reac_z < 0 and the upper one Reac_z > 0.
 import argparse
 import json
@@ -109,8 +109,9 @@ def statistics(steps):
     >= 3), the same by force-carrying points, x0 (grains carrying no force), the grains with
     fewer than two force-carrying contacts (plates included) and P(Z) over force-carrying
     grain neighbours, as grainkit's packing statistics define them, over `steps`, the
-    interactions of one or more steps: a pair carries force when its normal force averaged
-    over them exceeds THRESHOLD * F0, and its points are the most it had in one step.
+    interactions of one or more steps: a pair carries force when its largest point's normal
+    force averaged over them exceeds THRESHOLD * F0, and its points are the most it had in
+    one step.
 
     Averaged over the equilibrium window because LMGC90's resting contacts chatter: a
     contact whose gap is slightly open at the start of a step carries nothing in that step
@@ -119,7 +120,8 @@ def statistics(steps):
     total, points, loaded = {}, {}, {}
     for key, rn in steps:
         pairs, inverse, count = np.unique(key, return_inverse=True, return_counts=True)
-        force = np.bincount(inverse, weights=rn, minlength=len(pairs))
+        force = np.zeros(len(pairs))
+        np.maximum.at(force, inverse, rn)
         over = np.bincount(inverse, weights=(rn > THRESHOLD * F0), minlength=len(pairs))
         for k, c, f, o in zip(pairs.tolist(), count.tolist(), force.tolist(), over.tolist()):
             total[k] = total.get(k, 0.0) + f
@@ -217,9 +219,10 @@ while t < args.max_time - 0.5 * DT:
 wall = time.perf_counter() - clock
 
 result = {'grains': GRAINS, 'equilibrium': equilibrium, 'time': t, 'steps': step}
-result.update(statistics(recent))
-# The same at the last step alone, as grainkit's packing statistics count them today.
-result['last_step'] = statistics(recent[-1:])
+# As `dem compress --json`: the last step's contacts, and under 'window' their loads averaged
+# over the equilibrium window (LMGC90's resting contacts chatter: see statistics()).
+result.update(statistics(recent[-1:]))
+result['window'] = statistics(recent)
 result.update({
     'wall_forces': list(mean), 'kinetic_ratio': kinetic_ratio(), 'mean_diameter': D,
     'force': F0, 'section': [LX, LY], 'dt': DT,

@@ -157,6 +157,7 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
                 "preparation_seconds": preparation_seconds,
                 "wall_seconds": wall,
                 "steps_per_second": steps / wall,
+                "seconds_per_step": wall / steps,
                 "contact_points_per_step": points as f64 / steps,
                 "nlgs_iterations_per_step": iterations as f64 / steps,
             },
