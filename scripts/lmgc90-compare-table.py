@@ -9,7 +9,17 @@ import sys
 
 out = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else '.')
 keys = [('solid_fraction', 'ρ', 3), ('rattler_fraction', 'x0', 3),
+        ('window.rattler_fraction', 'x0 (window)', 3),
         ('rattler_fraction_below_two', 'x<2', 3), ('time', 't_eq (s)', 2)]
+
+
+def get(r, k):
+    """r[k], with 'a.b' for r['a']['b']."""
+    for part in k.split('.'):
+        r = r[part]
+    return r
+
+
 rows = []
 for d in sorted(out.glob('n*_s*_mu*')):
     try:
@@ -31,7 +41,7 @@ for name, g, m in rows:
     for code, r in (('grainkit', g), ('LMGC90', m)):
         b = r['benchmark']
         print(f'| {name} | {code} | {r["equilibrium"]} | '
-              + ' | '.join(f'{r[k]:.{p}f}' for k, _, p in keys)
+              + ' | '.join(f'{get(r, k):.{p}f}' for k, _, p in keys)
               + f' | {z(r, "z_lmgc90")} | {b["seconds_per_step"]:.4f} | '
               f'{b["contact_points_per_step"]:.0f} | {b["nlgs_iterations_per_step"]:.0f} |')
 
@@ -46,8 +56,8 @@ def stats(v):
 if rows:
     print(f'\nover {len(rows)} decks: mean ± standard deviation')
     for k, label, p in keys:
-        a = [g[k] for _, g, _ in rows]
-        b = [m[k] for _, _, m in rows]
+        a = [get(g, k) for _, g, _ in rows]
+        b = [get(m, k) for _, _, m in rows]
         d = [y - x for x, y in zip(a, b)]
         (ma, sa), (mb, sb), (md, sd) = stats(a), stats(b), stats(d)
         print(f'{label}: grainkit {ma:.{p}f} ± {sa:.{p}f}, LMGC90 {mb:.{p}f} ± {sb:.{p}f}, '
