@@ -7,8 +7,8 @@
 #
 # Units, as LMGC90 gives them: RBDY3_GetBodyVector('Reac_') and getInteractions()' 'rl' are
 # forces (the step's impulses over the time step), so a contact carries force when its
-# largest point's normal component 'rl'[1], averaged over the equilibrium window, exceeds
-# THRESHOLD * F0 (grainkit's 1e-9 * F0 * dt on impulses).
+# largest point's normal component 'rl'[1] exceeds THRESHOLD * F0 (grainkit's 1e-9 * F0 * dt
+# on impulses): at the last step, and under 'window' averaged over the equilibrium window.
 # A pressed bottom plate has Reac_z < 0 and the upper one Reac_z > 0.
 import argparse
 import json
