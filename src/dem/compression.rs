@@ -24,7 +24,7 @@
 use super::body::{Polyhedron, Pose};
 use super::broad::PeriodicCell;
 use super::contact::PointRule;
-use super::contact_loads::{step_loads, ContactLoad, LoadWindow};
+use super::contact_loads::{class_counts, step_loads, ContactLoad, LoadWindow};
 use super::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
 use super::solver::NlgsParams;
 use crate::error::{GkError, Result};
@@ -559,20 +559,12 @@ pub fn packing_of(scene: &Scene, loads: &[ContactLoad], rattlers: Rattlers) -> P
         connectivity[nb.len()] += 1.0 / n.max(1) as f64;
     }
     let per = |c: [usize; 3]| c.map(|c| 2.0 * c as f64 / active);
-    let (mut detected, mut lmgc90, mut loaded_points) = ([0; 3], [0; 3], [0; 3]);
-    for c in loads {
-        let between_grains = matches!((c.a, c.b), (Entity::Grain(_), Entity::Grain(_)));
-        if c.impulse > threshold && between_grains {
-            detected[c.class.min(2)] += 1;
-            lmgc90[c.lmgc90_points.clamp(1, 3) - 1] += 1;
-            loaded_points[c.loaded_points.clamp(1, 3) - 1] += 1;
-        }
-    }
+    let classes = class_counts(loads, threshold, true);
     Packing {
         solid_fraction: volume / (section * height),
-        z: per(detected),
-        z_lmgc90: per(lmgc90),
-        z_loaded: per(loaded_points),
+        z: per(classes.detected),
+        z_lmgc90: per(classes.lmgc90),
+        z_loaded: per(classes.loaded_points),
         rattler_fraction: unloaded as f64 / n.max(1) as f64,
         rattler_fraction_below_two: below_two as f64 / n.max(1) as f64,
         connectivity,

@@ -9,7 +9,7 @@
 //! impulse, averaged over the window's steps, passes the threshold; its classes are the most
 //! points it had in one step of the window.
 
-use super::scene::{Entity, Scene};
+use super::scene::{ClassCounts, Entity, Scene};
 use std::collections::{HashMap, VecDeque};
 
 /// One contact's load: a pair, its largest point's normal impulse (mean over the steps it is
@@ -27,19 +27,39 @@ pub struct ContactLoad {
 
 /// The contacts of the scene's last step.
 pub fn step_loads(scene: &Scene) -> Vec<ContactLoad> {
+    let mut v = Vec::new();
+    fill(scene, &mut v);
+    v
+}
+
+/// [`step_loads`] into `out`, replacing what it held.
+fn fill(scene: &Scene, out: &mut Vec<ContactLoad>) {
     let threshold = scene.force_threshold();
-    scene
-        .contacts()
-        .iter()
-        .map(|c| ContactLoad {
-            a: c.a,
-            b: c.b,
-            impulse: c.normal_impulses().fold(0.0, f64::max),
-            class: c.class as usize,
-            lmgc90_points: c.lmgc90_points,
-            loaded_points: c.loaded_points(threshold),
-        })
-        .collect()
+    out.clear();
+    out.extend(scene.contacts().iter().map(|c| ContactLoad {
+        a: c.a,
+        b: c.b,
+        impulse: c.normal_impulses().fold(0.0, f64::max),
+        class: c.class as usize,
+        lmgc90_points: c.lmgc90_points,
+        loaded_points: c.loaded_points(threshold),
+    }));
+}
+
+/// The contacts of `loads` that carry force (a load above `threshold`) counted by class:
+/// all of them, or only those between two grains.
+pub fn class_counts(loads: &[ContactLoad], threshold: f64, grains_only: bool) -> ClassCounts {
+    let mut n = ClassCounts::default();
+    for c in loads {
+        let between_grains = matches!((c.a, c.b), (Entity::Grain(_), Entity::Grain(_)));
+        if c.impulse <= threshold || (grains_only && !between_grains) {
+            continue;
+        }
+        n.detected[c.class.min(2)] += 1;
+        n.lmgc90[c.lmgc90_points.clamp(1, 3) - 1] += 1;
+        n.loaded_points[c.loaded_points.clamp(1, 3) - 1] += 1;
+    }
+    n
 }
 
 /// The contacts of the last `len` steps.
@@ -60,7 +80,14 @@ impl LoadWindow {
 
     /// Record the scene's last step.
     pub fn push(&mut self, scene: &Scene) {
-        self.push_loads(step_loads(scene));
+        // The step leaving the window lends its allocation to the new one.
+        let mut v = if self.steps.len() == self.len {
+            self.steps.pop_front().unwrap_or_default()
+        } else {
+            Vec::new()
+        };
+        fill(scene, &mut v);
+        self.push_loads(v);
     }
 
     fn push_loads(&mut self, loads: Vec<ContactLoad>) {

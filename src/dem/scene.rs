@@ -360,19 +360,11 @@ impl Scene {
     /// [`Scene::force_threshold`]) counted by class: the one count behind `gk_dem_stats` (all
     /// contacts, walls included) and the compression's coordination numbers (`grains_only`).
     pub fn class_counts(&self, grains_only: bool) -> ClassCounts {
-        let threshold = self.force_threshold();
-        let mut n = ClassCounts::default();
-        for c in &self.contacts {
-            let k = c.loaded_points(threshold);
-            let between_grains = matches!((c.a, c.b), (Entity::Grain(_), Entity::Grain(_)));
-            if k == 0 || (grains_only && !between_grains) {
-                continue;
-            }
-            n.detected[c.class as usize] += 1;
-            n.lmgc90[c.lmgc90_points.clamp(1, 3) - 1] += 1;
-            n.loaded_points[k.min(3) - 1] += 1;
-        }
-        n
+        super::contact_loads::class_counts(
+            &super::contact_loads::step_loads(self),
+            self.force_threshold(),
+            grains_only,
+        )
     }
 
     /// Total kinetic energy of the grains.
