@@ -41,7 +41,7 @@ pub struct CommandSettings {
 const COMMAND_BODY: &str = include_str!("command.py");
 
 /// `command.py` for `deck` (grains first, then the bottom and the upper plate): the deck's
-/// settings as Python constants, then [`COMMAND_BODY`].
+/// settings as Python constants, then the chipy loop (`command.py` in this module's folder).
 pub fn write_command(w: &mut dyn Write, deck: &Deck, s: &CommandSettings) -> std::io::Result<()> {
     let n = deck.bodies.len();
     let grains = n.saturating_sub(2);
