@@ -28,6 +28,8 @@ pub enum GkError {
     Numerical(String),
     /// The file format or option is not supported.
     Unsupported(String),
+    /// The caller stopped the computation (an observer's or a progress callback's request).
+    Cancelled(String),
 }
 
 /// Short for `std::result::Result<T, GkError>`.
@@ -70,6 +72,7 @@ impl fmt::Display for GkError {
             GkError::Degenerate(m) => write!(f, "degenerate input: {m}"),
             GkError::Numerical(m) => write!(f, "numerical failure: {m}"),
             GkError::Unsupported(m) => write!(f, "unsupported: {m}"),
+            GkError::Cancelled(m) => write!(f, "cancelled: {m}"),
         }
     }
 }

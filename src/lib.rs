@@ -64,9 +64,11 @@
 //! 7. [`dem`] (convex polyhedra, contacts, NSCD, compression, LMGC90 decks), [`scan`] (scan
 //!    cleaning and surfaces), [`generate`] (KDE, face-preserving KDE, Gaussian, PLoM
 //!    generators).
-//! 8. [`study`] (the simplification and generation studies), [`ffi`] (the C ABI, thin
-//!    wrappers that hold no algorithms).
-//! 9. `fuzzing` (feature `fuzzing`): the fuzz targets' bodies.
+//! 8. [`study`] (the simplification and generation studies), [`protocols`] (seed 000's
+//!    compression test from meshes to statistics, and its LMGC90 deck: what the CLI, the C ABI
+//!    and Python run).
+//! 9. [`ffi`] (the C ABI, thin wrappers that hold no algorithms).
+//! 10. `fuzzing` (feature `fuzzing`): the fuzz targets' bodies.
 
 // Numerical kernels index several arrays with one loop variable; iterator chains would hide
 // the indices the algorithms are written in.
@@ -86,6 +88,7 @@ pub mod limits;
 pub mod mesh;
 pub mod meshing;
 pub mod pod;
+pub mod protocols;
 pub mod random;
 pub mod scan;
 pub mod sh;

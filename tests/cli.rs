@@ -1167,6 +1167,38 @@ fn dem_compress_and_lmgc90_export_write_their_files() {
         }
     }
     assert!(run.join("result.json").is_file() && run.join("contacts.csv").is_file());
+    // The command is the library's protocol: the same grains and options through
+    // `protocols::compression_test` give the same run, to the bit.
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&pop)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|f| f.extension().is_some_and(|x| x == "ply"))
+        .collect();
+    files.sort();
+    let meshes: Vec<_> = files
+        .iter()
+        .map(|f| grainkit::mesh::io::read_mesh(f).unwrap())
+        .collect();
+    let preparation = grainkit::protocols::GrainPreparation {
+        faces: 40,
+        ..Default::default()
+    };
+    let bodies = grainkit::protocols::prepare_grains(&meshes, 8, &preparation, &|| {}).unwrap();
+    let setup = grainkit::protocols::CompressionSetup {
+        options: grainkit::dem::compression::CompressionOptions {
+            friction: 0.3,
+            max_time: 0.004,
+            dt: 2e-4,
+            ..Default::default()
+        },
+        section: Some(0.2),
+        force: Some(5.0),
+        sample_every: 10,
+    };
+    let t = grainkit::protocols::compression_test(bodies, &setup, &mut ()).unwrap();
+    assert_eq!(v["steps"], t.result.steps);
+    assert_eq!(v["solid_fraction"], t.result.packing.solid_fraction);
+    assert_eq!(v["wall_forces"][1], t.result.wall_forces[1]);
     let deck = dir.path().join("deck").join("DATBOX");
     let out = grainkit(&[
         "export",
@@ -1497,4 +1529,69 @@ fn pipeline_takes_nist_anm_files_as_input() {
         .as_str()
         .unwrap()
         .starts_with("the cell is the smallest periodic one")));
+}
+
+/// The command line's defaults are the library's: each `[default: …]` that `dem compress
+/// --help` prints parses to the value of `CompressionOptions::default()` or
+/// `GrainPreparation::default()`.
+#[test]
+fn dem_compress_help_defaults_are_the_librarys() {
+    let help = String::from_utf8(grainkit(&["dem", "compress", "--help"]).stdout).unwrap();
+    let default_of = |flag: &str| -> f64 {
+        let at = help
+            .find(&format!("--{flag} <"))
+            .unwrap_or_else(|| panic!("--{flag} in {help}"));
+        let rest = &help[at..];
+        let d = rest.find("[default: ").unwrap() + "[default: ".len();
+        let end = rest[d..].find(']').unwrap();
+        rest[d..d + end].parse().unwrap()
+    };
+    let o = grainkit::dem::compression::CompressionOptions::default();
+    let g = grainkit::protocols::GrainPreparation::default();
+    for (flag, library) in [
+        ("dt", o.dt),
+        ("max-time", o.max_time),
+        ("kinetic-threshold", o.kinetic_threshold),
+        ("compression-time", o.compression_time),
+        ("tolerance", o.tolerance),
+        ("iterations", o.max_iterations as f64),
+        ("friction", o.friction),
+        ("seed", o.seed as f64),
+        ("faces", g.faces as f64),
+        ("unit", g.unit),
+        ("density", g.density),
+    ] {
+        assert_eq!(default_of(flag), library, "--{flag}");
+    }
+}
+
+/// `dem run --dof` starts a deck from the state an LMGC90 run reached (its OUTBOX/DOF.LAST):
+/// the solid fraction of that state is LMGC90's own (0.5424343, from its result), and the
+/// packing statistics come with it.
+#[test]
+fn dem_run_continues_lmgc90s_final_state() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lmgc90-restart");
+    let v = grainkit_json(&[
+        "dem",
+        "run",
+        dir.join("DATBOX").to_str().unwrap(),
+        "--dof",
+        dir.join("OUTBOX/DOF.LAST").to_str().unwrap(),
+        "--steps",
+        "1",
+        "--dt",
+        "2e-4",
+        "--iterations",
+        "400",
+        "--gravity",
+        "0,0,0",
+        "--periodic",
+        "0.11700158136861565,0.11700158136861565",
+        "--contact-points",
+        "lmgc90",
+        "--json",
+    ]);
+    let rho = v["packing"]["solid_fraction"].as_f64().unwrap();
+    assert!((rho - 0.5424343).abs() < 1e-6, "{rho}");
+    assert!(v["window"]["rattler_fraction"].as_f64().is_some());
 }

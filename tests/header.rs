@@ -80,3 +80,51 @@ fn python_constants_are_up_to_date() {
          `GK_BLESS=1 cargo test --test header`"
     );
 }
+
+/// The header's preamble is true: every function returns gk_status but the ones it names, and
+/// it names every opaque handle type the header declares.
+#[test]
+fn the_preamble_names_the_exceptions_and_every_handle() {
+    let header =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/grainkit.h"))
+            .unwrap();
+    let preamble = &header[..header.find("*/").unwrap()];
+    let named = [
+        "gk_version",
+        "gk_abi_version",
+        "gk_last_error",
+        "gk_status_name",
+    ];
+    let mut functions = 0;
+    for l in header.lines() {
+        let Some(open) = l
+            .find("gk_")
+            .filter(|_| !l.starts_with(' ') && l.contains('('))
+        else {
+            continue;
+        };
+        if l.starts_with("typedef") || l.starts_with('#') || l.starts_with("/*") {
+            continue;
+        }
+        let name = &l[open..l.find('(').unwrap()];
+        functions += 1;
+        if !l.starts_with("gk_status ") {
+            assert!(
+                name.ends_with("_free") || named.contains(&name),
+                "{name} does not return gk_status and the preamble does not say so"
+            );
+        }
+    }
+    assert!(functions > 80, "{functions} functions");
+    for l in header.lines() {
+        if let Some(rest) = l.strip_prefix("typedef struct ") {
+            let name = rest.split_whitespace().next().unwrap();
+            if l.ends_with(&format!("{name} {name};")) {
+                assert!(
+                    preamble.contains(name),
+                    "the preamble omits the handle {name}"
+                );
+            }
+        }
+    }
+}

@@ -367,3 +367,142 @@ fn a_deck_grainkit_cannot_represent_is_refused_not_approximated() {
     }
     assert!(scene_from_deck(&sideways, &settings).is_err());
 }
+
+fn restart() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lmgc90-restart")
+}
+
+/// Each contact of kind `kind` (PRPLx: grain–plate, PRPRx: grain–grain) of LMGC90's
+/// Vloc_Rloc.LAST, as (candidate body, antagonist body, its smallest point gapTT).
+fn lmgc90_gaps(text: &str, kind: &str) -> Vec<(usize, usize, f64)> {
+    let mut out: Vec<(usize, usize, f64)> = Vec::new();
+    for block in text.split("$icdan").skip(1) {
+        let lines: Vec<&str> = block.lines().collect();
+        if !lines[0].trim_start().starts_with(kind) {
+            continue;
+        }
+        let f: Vec<&str> = lines[2].split_whitespace().collect();
+        let (grain, plate) = (f[1].parse().unwrap(), f[7].parse().unwrap());
+        let gap = block
+            .lines()
+            .find_map(|l| l.trim().strip_prefix("gapTT"))
+            .and_then(|g| parse_real(g.trim()))
+            .unwrap();
+        match out.iter_mut().find(|(g, p, _)| *g == grain && *p == plate) {
+            Some(e) => e.2 = e.2.min(gap),
+            None => out.push((grain, plate, gap)),
+        }
+    }
+    out
+}
+
+/// LMGC90's record of the state it reached (DOF.LAST: displacements, velocities and the
+/// rotated frames, none of which a fresh deck's DOF.INI exercises) read into the deck: every
+/// grain–plate gap LMGC90 wrote in Vloc_Rloc.LAST is the distance of the grain's extreme
+/// vertex to the plate in grainkit's scene of that state. From that state grainkit's solver
+/// finds LMGC90's loose grains: x0 over the next 0.02 s is LMGC90's (0.275), far from the
+/// 0.025 of grainkit's own run of the deck, so the codes differ in the state they reach,
+/// not in how they count rattlers.
+#[test]
+fn lmgc90s_final_state_reads_back_with_its_plate_gaps() {
+    let dir = restart();
+    let mut deck = read_datbox(&dir.join("DATBOX")).unwrap();
+    grainkit::dem::lmgc90::read::read_dof_into(&mut deck, &dir.join("OUTBOX/DOF.LAST")).unwrap();
+    assert!(deck.bodies[0].frame[0][0] < 0.8, "grain 1 turned by LMGC90");
+    let l = 0.11700158136861565;
+    let settings = RunSettings {
+        solver: NlgsParams {
+            dt: 2e-4,
+            tolerance: 1.666e-5,
+            max_iterations: 400,
+            ..NlgsParams::default()
+        },
+        points: grainkit::dem::contact::PointRule::LMGC90,
+        gravity: Some([0.0; 3]),
+        cell: Some(grainkit::dem::broad::PeriodicCell { lx: l, ly: l }),
+    };
+    let mut d = scene_from_deck(&deck, &settings).unwrap();
+    let text = std::fs::read_to_string(dir.join("OUTBOX/Vloc_Rloc.LAST")).unwrap();
+    let gaps = lmgc90_gaps(&text, "PRPLx");
+    assert!(gaps.len() >= 30, "{} grain–plate contacts", gaps.len());
+    let mut worst = 0.0f64;
+    for &(grain, plate, lmgc90) in &gaps {
+        let Placement::Grain(i) = d.placement[grain - 1] else {
+            panic!("body {grain} is a grain")
+        };
+        let Placement::Wall(k) = d.placement[plate - 1] else {
+            panic!("body {plate} is a plate")
+        };
+        let (g, w) = (&d.scene.grains[i], &d.scene.walls[k]);
+        let ours = g
+            .body
+            .vertices
+            .iter()
+            .map(|v| {
+                // The gapTT LMGC90 stores is θ dt ahead of the step's end, which DOF.LAST
+                // holds: at X_end + θ dt V_end (θ = 1/2).
+                let x = g.pose.apply(v);
+                let r = x - g.pose.position;
+                let ahead = 0.5 * 2e-4 * (g.velocity + g.spin.cross(&r));
+                (x + ahead - w.origin).dot(&w.normal)
+            })
+            .fold(f64::INFINITY, f64::min);
+        worst = worst.max((ours - lmgc90).abs());
+    }
+    // DOF.LAST and Vloc_Rloc.LAST print 7 and 8 significant digits (~1e-9 m on positions
+    // and gaps here); the grains are 20 mm across.
+    assert!(
+        worst < 2e-8,
+        "largest grain–plate gap difference {worst:e} m"
+    );
+    println!(
+        "{} grain–plate gaps of LMGC90: largest difference {worst:.1e} m",
+        gaps.len()
+    );
+    // Grain pairs: grainkit's exact separating-axis gap of the nearest periodic image
+    // against the gap of LMGC90's PRPRx (its Cundall common plane).
+    let mut diffs = Vec::new();
+    for (a, b, lmgc90) in lmgc90_gaps(&text, "PRPRx") {
+        let (Placement::Grain(i), Placement::Grain(j)) = (d.placement[a - 1], d.placement[b - 1])
+        else {
+            panic!("bodies {a} and {b} are grains")
+        };
+        let (ga, gb) = (&d.scene.grains[i], &d.scene.grains[j]);
+        let pa = grainkit::dem::contact::Placed::new(&ga.body, &ga.pose);
+        let ours = (-1..=1)
+            .flat_map(|x| (-1..=1).map(move |y| (x, y)))
+            .filter_map(|(x, y)| {
+                let mut pose = gb.pose;
+                pose.position += nalgebra::Vector3::new(x as f64 * l, y as f64 * l, 0.0);
+                let pb = grainkit::dem::contact::Placed::new(&gb.body, &pose);
+                grainkit::dem::contact::contact(&pa, &pb, 5e-3).map(|c| c.gap)
+            })
+            .fold(f64::INFINITY, f64::min);
+        diffs.push((ours - lmgc90).abs());
+    }
+    diffs.sort_by(f64::total_cmp);
+    let median = diffs[diffs.len() / 2];
+    let far = diffs.iter().filter(|&&x| x > 1e-4).count();
+    println!(
+        "{} grain pairs: median gap difference {median:.1e} m; {far} differ by more than \
+         0.1 mm (largest {:.2e} m)",
+        diffs.len(),
+        diffs.last().unwrap()
+    );
+    assert!(
+        median < 2e-5,
+        "median grain–grain gap difference {median:e}"
+    );
+    let mut loads = grainkit::dem::contact_loads::LoadWindow::new(100);
+    for _ in 0..100 {
+        d.scene.step().unwrap();
+        loads.push(&d.scene);
+    }
+    let window =
+        grainkit::dem::compression::packing_of(&d.scene, &loads.loads(), Default::default());
+    assert!(
+        (0.2..0.6).contains(&window.rattler_fraction),
+        "x0 over the window {}",
+        window.rattler_fraction
+    );
+}

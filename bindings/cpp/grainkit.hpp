@@ -15,8 +15,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -208,6 +210,15 @@ class Cloud {
 class Polyhedron {
  public:
   Polyhedron(const Mesh& mesh, double density) { check(gk_polyhedron_new(mesh.get(), density, &h_)); }
+  /// Takes ownership of a handle from the C API.
+  explicit Polyhedron(gk_polyhedron* handle) noexcept : h_(handle) {}
+  /// A DEM grain from a mesh: its hull decimated to `options->faces`, made convex again and
+  /// scaled to metres (nullptr: gk_grain_options_default's 100 faces, mm, 2700 kg/m³).
+  static Polyhedron prepare(const Mesh& mesh, const gk_grain_options* options = nullptr) {
+    gk_polyhedron* h = nullptr;
+    check(gk_grain_prepare(mesh.get(), options, &h));
+    return Polyhedron(h);
+  }
   Polyhedron(const Polyhedron&) = delete;
   Polyhedron& operator=(const Polyhedron&) = delete;
   Polyhedron(Polyhedron&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
@@ -316,6 +327,70 @@ inline std::pair<std::vector<double>, std::vector<double>> sphere_directions(std
   std::pair<std::vector<double>, std::vector<double>> dw{std::vector<double>(3 * n), std::vector<double>(n)};
   check(gk_sphere_directions(n, dw.first.data(), dw.second.data()));
   return dw;
+}
+
+/// The library's compression-test defaults (gk_compression_options_default).
+inline gk_compression_options compression_options() {
+  gk_compression_options o{};
+  check(gk_compression_options_default(&o));
+  return o;
+}
+
+namespace detail {
+inline std::vector<const gk_polyhedron*> handles(const std::vector<Polyhedron>& grains) {
+  std::vector<const gk_polyhedron*> h;
+  for (const Polyhedron& g : grains) h.push_back(g.get());
+  return h;
+}
+
+/// Runs a C++ callable as the C progress callback: true stops the run; an exception stops it
+/// too and is rethrown by compress().
+template <typename F>
+struct ProgressCall {
+  F* f;
+  std::exception_ptr error;
+  static int32_t call(const gk_compression_sample* s, void* user) noexcept {
+    auto* self = static_cast<ProgressCall*>(user);
+    try {
+      return (*self->f)(*s) ? 1 : 0;
+    } catch (...) {
+      self->error = std::current_exception();
+      return 1;
+    }
+  }
+};
+}  // namespace detail
+
+/// Seed 000's compression test of `grains` (SI units: Polyhedron::prepare makes them);
+/// `progress(const gk_compression_sample&)` is called every `o.progress_every` steps and
+/// returns true to stop (grainkit::error with GK_ERR_CANCELLED).
+template <typename F>
+gk_compression_result compress(const std::vector<Polyhedron>& grains, const gk_compression_options& o,
+                               F&& progress) {
+  const std::vector<const gk_polyhedron*> h = detail::handles(grains);
+  using Fn = std::remove_reference_t<F>;
+  detail::ProgressCall<Fn> call{&progress, nullptr};
+  gk_compression_result r{};
+  const gk_status s = gk_compression_run(h.data(), h.size(), &o, &detail::ProgressCall<Fn>::call, &call, &r, nullptr);
+  if (call.error) std::rethrow_exception(call.error);
+  check(s);
+  return r;
+}
+
+/// The test without progress.
+inline gk_compression_result compress(const std::vector<Polyhedron>& grains, const gk_compression_options& o) {
+  const std::vector<const gk_polyhedron*> h = detail::handles(grains);
+  gk_compression_result r{};
+  check(gk_compression_run(h.data(), h.size(), &o, nullptr, nullptr, &r, nullptr));
+  return r;
+}
+
+/// The test's initial state as an LMGC90 deck: the DATBOX folder, command.py and
+/// gen_sample.py beside it.
+inline void export_lmgc90(const std::vector<Polyhedron>& grains, const gk_compression_options& o,
+                          const std::string& datbox) {
+  const std::vector<const gk_polyhedron*> h = detail::handles(grains);
+  check(gk_compression_export_lmgc90(h.data(), h.size(), &o, datbox.c_str()));
 }
 
 }  // namespace grainkit

@@ -18,7 +18,8 @@ module grainkit
   integer(c_int32_t), parameter :: GK_OK = 0
   integer(c_int32_t), parameter :: GK_ERR_NULL = 1, GK_ERR_INVALID_ARGUMENT = 2, GK_ERR_IO = 3, &
        GK_ERR_PARSE = 4, GK_ERR_INVALID_MESH = 5, GK_ERR_DEGENERATE = 6, GK_ERR_NUMERICAL = 7, &
-       GK_ERR_BUFFER_TOO_SMALL = 8, GK_ERR_UNSUPPORTED = 9, GK_ERR_PANIC = 10
+       GK_ERR_BUFFER_TOO_SMALL = 8, GK_ERR_UNSUPPORTED = 9, GK_ERR_PANIC = 10, &
+       GK_ERR_CANCELLED = 11
   integer(c_int32_t), parameter :: GK_CONTACT_NONE = 0, GK_CONTACT_SIMPLE = 1, &
        GK_CONTACT_DOUBLE = 2, GK_CONTACT_TRIPLE = 3
   integer(c_int32_t), parameter :: GK_WRITE_ASCII = 1

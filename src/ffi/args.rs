@@ -132,6 +132,39 @@ pub(crate) unsafe fn optional_slice_mut<'a, T>(
     }
 }
 
+/// A C callback and the caller's `user` pointer: `call` runs it with an argument and says
+/// whether it asked to stop (a non-zero return).
+pub(crate) struct Callback<T> {
+    f: Option<unsafe extern "C" fn(*const T, *mut std::ffi::c_void) -> i32>,
+    user: *mut std::ffi::c_void,
+}
+
+impl<T> Callback<T> {
+    /// # Safety
+    /// `f` is NULL or a live function of this signature that neither unwinds nor keeps its
+    /// argument past the call, for as long as the `Callback` is used; `user` is whatever the
+    /// caller gave for it.
+    pub(crate) unsafe fn new(
+        f: Option<unsafe extern "C" fn(*const T, *mut std::ffi::c_void) -> i32>,
+        user: *mut std::ffi::c_void,
+    ) -> Self {
+        Callback { f, user }
+    }
+
+    /// Calls the callback (none: false).
+    pub(crate) fn call(&self, arg: &T) -> bool {
+        match self.f {
+            // SAFETY: `new`'s caller promised a valid callback; `arg` lives for the call.
+            Some(f) => unsafe { f(arg, self.user) != 0 },
+            None => false,
+        }
+    }
+
+    pub(crate) fn is_set(&self) -> bool {
+        self.f.is_some()
+    }
+}
+
 /// Writes `*out = value` when `out` is non-null (an optional output).
 ///
 /// # Safety

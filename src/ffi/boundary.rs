@@ -44,6 +44,16 @@ pub(crate) unsafe fn new_handle<T>(
     })
 }
 
+/// Stores `value` as a new boxed handle in `*out` (a handle an entry point makes besides its
+/// main output).
+///
+/// # Safety
+/// `out` is NULL or points to a writable `*mut T`.
+pub(crate) unsafe fn store_handle<T>(out: *mut *mut T, value: T) -> Result<(), FfiError> {
+    *deref_mut(out, "out")? = Box::into_raw(Box::new(value));
+    Ok(())
+}
+
 /// Drops a handle made by [`new_handle`]; NULL is ignored.
 ///
 /// # Safety

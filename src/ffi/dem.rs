@@ -268,9 +268,9 @@ impl From<&gk_dem_params> for SceneParams {
 /// threads at once; distinct scenes are independent.
 #[allow(non_camel_case_types)]
 pub struct gk_dem {
-    inner: Scene,
+    pub(crate) inner: Scene,
     /// The ParaView series `gk_dem_write_paraview` adds to (its folder and snapshots).
-    series: Option<crate::dem::paraview::Series>,
+    pub(crate) series: Option<crate::dem::paraview::Series>,
 }
 
 /// What the last `gk_dem_step` did and where the scene stands.

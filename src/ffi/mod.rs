@@ -29,6 +29,7 @@ pub mod generate;
 pub mod mesh;
 pub mod meshing;
 pub mod pod;
+pub mod protocols;
 pub mod scan;
 pub mod sh;
 pub mod status;

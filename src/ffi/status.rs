@@ -33,6 +33,8 @@ pub enum gk_status {
     /// A bug: grainkit panicked. The handle arguments may be in an unspecified (but safe to
     /// free) state.
     GK_ERR_PANIC = 10,
+    /// The caller's progress callback asked to stop.
+    GK_ERR_CANCELLED = 11,
 }
 
 /// A failure at the boundary: a library error or an argument problem found by the FFI layer.
@@ -62,6 +64,7 @@ impl FfiError {
                 GkError::Degenerate(_) => gk_status::GK_ERR_DEGENERATE,
                 GkError::Numerical(_) => gk_status::GK_ERR_NUMERICAL,
                 GkError::Unsupported(_) => gk_status::GK_ERR_UNSUPPORTED,
+                GkError::Cancelled(_) => gk_status::GK_ERR_CANCELLED,
             },
         }
     }
@@ -115,6 +118,7 @@ pub extern "C" fn gk_status_name(status: i32) -> *const c_char {
         8 => b"GK_ERR_BUFFER_TOO_SMALL\0",
         9 => b"GK_ERR_UNSUPPORTED\0",
         10 => b"GK_ERR_PANIC\0",
+        11 => b"GK_ERR_CANCELLED\0",
         _ => b"unknown status\0",
     };
     s.as_ptr() as *const c_char

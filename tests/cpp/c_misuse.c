@@ -140,6 +140,36 @@ int main(int argc, char **argv) {
   gk_cloud_free(flat);
   gk_mesh_free(open);
 
+  /* The compression protocol: its grains, options and initial state are checked first. */
+  gk_compression_options co;
+  gk_compression_options_default(&co);
+  gk_compression_result cr;
+  gk_dem *scene = (gk_dem *)0x1; /* reset to NULL on failure */
+  expect("compression without options", gk_compression_run(NULL, 0, NULL, NULL, NULL, &cr, &scene), GK_ERR_NULL, "'options'");
+  if (scene != NULL) { fprintf(stderr, "FAIL scene not reset to NULL\n"); failures++; }
+  expect("compression: NULL grains, count 2", gk_compression_run(NULL, 2, &co, NULL, NULL, &cr, NULL), GK_ERR_NULL, "'grains'");
+  expect("compression of no grains", gk_compression_run(NULL, 0, &co, NULL, NULL, &cr, NULL), GK_ERR_INVALID_ARGUMENT, "no grains");
+  const gk_polyhedron *none[1] = {NULL};
+  expect("compression: a NULL grain", gk_compression_run(none, 1, &co, NULL, NULL, &cr, NULL), GK_ERR_NULL, "grains[i]");
+  co.initial = 7;
+  expect("compression: unknown initial state", gk_compression_run(NULL, 0, &co, NULL, NULL, &cr, NULL), GK_ERR_INVALID_ARGUMENT, "GK_INITIAL_");
+  gk_compression_options_default(&co);
+  expect("deck without a folder", gk_compression_export_lmgc90(NULL, 0, &co, NULL), GK_ERR_NULL, "'datbox'");
+  gk_grain_options go;
+  gk_grain_options_default(&go);
+  go.faces = 3;
+  gk_mesh *cube = NULL;
+  const double cv[24] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1, 1, 1, 1};
+  gk_cloud *cc = NULL;
+  gk_cloud_from_arrays(cv, 8, &cc);
+  gk_cloud_convex_hull(cc, &cube);
+  gk_cloud_free(cc);
+  gk_polyhedron *grain = (gk_polyhedron *)0x1;
+  expect("grain of 3 faces", gk_grain_prepare(cube, &go, &grain), GK_ERR_INVALID_ARGUMENT, "4 faces");
+  if (grain != NULL) { fprintf(stderr, "FAIL grain not reset to NULL\n"); failures++; }
+  expect("grain of a NULL mesh", gk_grain_prepare(NULL, NULL, &grain), GK_ERR_NULL, "'mesh'");
+  gk_mesh_free(cube);
+
   if (strcmp(gk_status_name(12345), "unknown status") != 0) failures++;
   if (failures) {
     fprintf(stderr, "c_misuse: %d failure(s)\n", failures);

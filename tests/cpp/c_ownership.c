@@ -122,7 +122,8 @@ int main(void) {
 
   /* 7. Messages: a failure sets one, a status name exists for every code. */
   CHECK(gk_mesh_read(NULL, &m) == GK_ERR_NULL && strlen(gk_last_error()) > 0);
-  for (int code = 0; code <= 11; code++) CHECK(gk_status_name(code) != NULL);
+  for (int code = 0; code <= GK_ERR_CANCELLED; code++) CHECK(strcmp(gk_status_name(code), "unknown status") != 0);
+  CHECK(strcmp(gk_status_name(GK_ERR_CANCELLED + 1), "unknown status") == 0);
 
   if (failures) {
     fprintf(stderr, "%d ownership check(s) failed\n", failures);

@@ -1,7 +1,14 @@
 """The chain in Python, typed (mypy --strict checks it against the package's stub): radii
 of 40 random ellipsoidal grains (mm) along 800 isotropic directions → POD → 10 new grains
 from the kernel density estimate of 8 modes → each decimated to 100 faces → DEM polyhedra
-(density 2700 kg/m³ in mesh units) resting on a plane. Prints what it made; exit code 0."""
+(density 2700 kg/m³ in mesh units) resting on a plane; then the same grains as the
+compression test prepares them (metres), seed 000's sample of them written as an LMGC90 deck
+(DATBOX, command.py) in OUT_DIR (default: a temporary folder). Prints what it made; exit
+code 0."""
+import pathlib
+import sys
+import tempfile
+
 import numpy as np
 import numpy.typing as npt
 
@@ -35,6 +42,14 @@ def main() -> int:
     print(bodies[-1])
     c = grainkit.contact_plane((0.0, 0.0, -20.0), (0.0, 0.0, 1.0), bodies[0], alert=50.0)
     print("plane contact:", c["class"], f"gap {c['gap']:.3f} mm")
+
+    grains = [grainkit.prepare_grain(model.mesh(r)) for r in drawn]
+    out = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(tempfile.mkdtemp())
+    grainkit.export_lmgc90(grains, out / "DATBOX", friction=0.3)
+    bodies_dat = (out / "DATBOX" / "BODIES.DAT").read_text()
+    count = bodies_dat.count("$bdyty")
+    assert count == len(grains) + 2 and (out / "command.py").exists(), count
+    print(f"LMGC90 deck: {count} bodies in {out / 'DATBOX'} (run python3 command.py in {out})")
     return 0
 
 

@@ -12,7 +12,8 @@ from ._native import CONSTANTS, ffi, lib
 __all__ = [
     "Error", "Mesh", "PodModel", "Sampler", "Polyhedron", "version", "convex_hull", "alpha_shape",
     "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
-    "contact", "contact_plane", "CONSTANTS",
+    "contact", "contact_plane", "prepare_grain", "compression_options", "compress", "export_lmgc90",
+    "CONSTANTS",
 ]
 
 
@@ -424,6 +425,12 @@ class Polyhedron:
         _check(lib.gk_polyhedron_new(mesh._h, density, out))
         self._h = ffi.gc(out[0], lib.gk_polyhedron_free)
 
+    @classmethod
+    def _own(cls, handle):
+        p = cls.__new__(cls)
+        p._h = ffi.gc(handle, lib.gk_polyhedron_free)
+        return p
+
     def info(self):
         """volume (mesh units³), mass (density × volume), principal inertia (ascending),
         bounding radius, and the pose that puts the body back on its mesh."""
@@ -468,3 +475,92 @@ def contact_plane(origin, normal, b, pose_b=None, alert=0.0):
     _check(lib.gk_contact_plane(ffi.cast("double (*)[3]", o), ffi.cast("double (*)[3]", n), b._h,
                                 _pose(*(pose_b or ())), alert, c))
     return _contact(c[0])
+
+
+def prepare_grain(mesh, faces=None, unit=None, density=None):
+    """A DEM grain from a mesh as the compression test makes it: the convex hull decimated to
+    `faces`, made convex again and scaled by `unit` metres per mesh unit, of `density` kg/m³
+    (None: the library's defaults, 100 faces, mm, 2700 kg/m³)."""
+    o = ffi.new("gk_grain_options *")
+    _check(lib.gk_grain_options_default(o))
+    for name, v in (("faces", faces), ("unit", unit), ("density", density)):
+        if v is not None:
+            setattr(o, name, v)
+    out = ffi.new("gk_polyhedron **")
+    _check(lib.gk_grain_prepare(mesh._h, o, out))
+    return Polyhedron._own(out[0])
+
+
+_INITIAL = {"spheres": 0, "lattice": 1}
+
+
+def compression_options():
+    """The compression test's defaults (gk_compression_options_default) as a dict: friction,
+    dt, compression_time, max_time, kinetic_threshold, force_tolerance, tolerance,
+    max_iterations, seed, section (0: sized to the grains), force (0: seed 000's stress),
+    initial ("spheres" or "lattice"), progress_every."""
+    o = ffi.new("gk_compression_options *")
+    _check(lib.gk_compression_options_default(o))
+    d = _struct(o[0])
+    d["initial"] = {v: k for k, v in _INITIAL.items()}[d["initial"]]
+    return d
+
+
+def _compression_options(options):
+    o = ffi.new("gk_compression_options *")
+    _check(lib.gk_compression_options_default(o))
+    for name, v in options.items():
+        if name == "initial":
+            if v not in _INITIAL:
+                raise ValueError(f"initial must be one of {sorted(_INITIAL)}, not {v!r}")
+            v = _INITIAL[v]
+        elif name not in dict(ffi.typeof(o[0]).fields):
+            raise TypeError(f"unknown compression option {name!r}")
+        setattr(o, name, v)
+    return o
+
+
+def _grains(grains):
+    grains = list(grains)
+    return grains, ffi.new("gk_polyhedron *[]", [g._h for g in grains])
+
+
+def compress(grains, progress=None, **options):
+    """Seed 000's compression test of DEM grains (prepare_grain makes them; SI units): the
+    cell sized to the grains, the circumscribed spheres deposited, the upper plate pushed to
+    equilibrium. `progress(sample)` (a dict: step, time, solid_fraction, kinetic_ratio,
+    bottom_force, top_force, height, points, iterations) is called every `progress_every`
+    steps; a true return stops the run (grainkit.Error GK_ERR_CANCELLED). Options as
+    compression_options(). Returns a dict: equilibrium, steps, time, section, force,
+    wall_forces, the packing at the last step ("last") and over the last 0.02 s ("window"),
+    each with solid_fraction, z, z_lmgc90, z_loaded, rattler_fraction and
+    rattler_fraction_below_two; the energy audit and the timings."""
+    keep, handles = _grains(grains)
+    o = _compression_options(options)
+    errors = []
+    callback = ffi.NULL
+    if progress is not None:
+        def call(sample, _user):
+            try:
+                return 1 if progress(_struct(sample[0])) else 0
+            except BaseException as e:  # stop the run and raise it here
+                errors.append(e)
+                return 1
+        callback = ffi.callback("gk_compression_progress", call)
+    r = ffi.new("gk_compression_result *")
+    status = lib.gk_compression_run(handles, len(keep), o, callback, ffi.NULL, r, ffi.NULL)
+    if errors:
+        raise errors[0]
+    _check(status)
+    out = _struct(r[0])
+    for k in ("wall_forces",):
+        out[k] = np.array(out[k])
+    return out
+
+
+def export_lmgc90(grains, datbox, **options):
+    """The initial state compress() would run, as an LMGC90 deck: the DATBOX folder `datbox`
+    (created) with command.py and gen_sample.py beside it (run `python3 command.py` there in
+    an LMGC90 install). Options as compression_options()."""
+    keep, handles = _grains(grains)
+    _check(lib.gk_compression_export_lmgc90(handles, len(keep), _compression_options(options), _path(datbox)))

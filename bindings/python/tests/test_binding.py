@@ -245,3 +245,53 @@ def test_the_version_is_the_crate_version():
     cargo = pathlib.Path(__file__).resolve().parents[3] / "Cargo.toml"
     v = re.search(r'^version = "([^"]+)"', cargo.read_text(), re.M).group(1)
     assert gk.version() == v == importlib.metadata.version("grainkit")
+
+
+def frozen_grains(n):
+    return [gk.Mesh.read(DATA / "frozen_grains" / f"compression_30_{i:03d}.ply") for i in range(n)]
+
+
+def test_prepare_grain_is_the_compression_tests_body():
+    # A 10 x 12 x 14 mm box: its hull has 12 faces (< 100, kept), 1.68e-6 m³, 2700 kg/m³.
+    v = np.array([[x, y, z] for x in (0, 10) for y in (0, 12) for z in (0, 14)], float)
+    g = gk.prepare_grain(gk.convex_hull(v))
+    i = g.info()
+    assert i["volume"] == pytest.approx(1.68e-6, rel=1e-12) and i["mass"] == pytest.approx(1.68e-6 * 2700, rel=1e-12)
+    # A grain of 100 faces decimated to 20: fewer than 20 vertices' worth of volume lost.
+    m = frozen_grains(1)[0]
+    coarse = gk.prepare_grain(m, faces=20, unit=1.0, density=1.0).info()
+    assert 0.8 * m.mass_properties()["volume"] < coarse["volume"] < m.mass_properties()["volume"] * 1.0001
+    with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+        gk.prepare_grain(m, faces=3)
+
+
+def test_compress_reaches_equilibrium_and_a_callback_cancels(tmp_path):
+    grains = [gk.prepare_grain(m) for m in frozen_grains(12)]
+    seen = []
+    r = gk.compress(grains, progress=lambda s: seen.append(s["step"]), progress_every=500)
+    assert r["equilibrium"] and r["grains"] == 12
+    assert seen and all(s % 500 == 0 for s in seen) and seen[-1] <= r["steps"]
+    # Both plates carry F0 (2 %), the kinetic energy never exceeded the plate's work.
+    assert np.all(np.abs(r["wall_forces"] - r["force"]) < 0.02 * r["force"])
+    assert r["energy_excess"] <= 1e-9 * r["energy_budget"]
+    assert 0.3 < r["last"]["solid_fraction"] < 0.75 and 0 <= r["window"]["rattler_fraction"] <= 1
+    # Deterministic: the same options give the same packing.
+    again = gk.compress(grains)
+    assert again["steps"] == r["steps"] and again["last"] == r["last"]
+    with pytest.raises(gk.Error, match="GK_ERR_CANCELLED"):
+        gk.compress(grains, progress=lambda s: s["step"] >= 30, progress_every=10)
+    with pytest.raises(ZeroDivisionError):
+        gk.compress(grains, progress=lambda s: 1 / 0)
+    with pytest.raises(TypeError, match="unknown compression option"):
+        gk.compress(grains, frcition=0.3)
+    with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+        gk.compress(grains, dt=-1.0)
+    assert gk.compression_options()["compression_time"] == 1.2
+
+
+def test_export_lmgc90_writes_the_deck(tmp_path):
+    grains = [gk.prepare_grain(m) for m in frozen_grains(6)]
+    gk.export_lmgc90(grains, tmp_path / "deck" / "DATBOX", friction=0.5)
+    assert (tmp_path / "deck" / "DATBOX" / "BODIES.DAT").read_text().count("$bdyty") == 8
+    assert "fric= 5.0000000e-01" in (tmp_path / "deck" / "DATBOX" / "TACT_BEHAV.DAT").read_text()
+    assert "import" in (tmp_path / "deck" / "command.py").read_text()

@@ -1,6 +1,8 @@
 //! The command line's types (clap): every command, its arguments and their help.
 
 use clap::{Parser, Subcommand};
+use grainkit::dem::compression::CompressionOptions;
+use grainkit::protocols::GrainPreparation;
 use std::path::PathBuf;
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -104,16 +106,16 @@ pub struct GrainArgs {
     #[arg(long, default_value_t = 300)]
     pub count: usize,
     /// Faces after decimation of each grain's convex hull (then convexified again).
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = GrainPreparation::default().faces)]
     pub faces: usize,
     /// Metres per mesh unit (1e-3: meshes in mm).
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = GrainPreparation::default().unit)]
     pub unit: f64,
     /// Grain density (kg/m³).
-    #[arg(long, default_value_t = 2700.0)]
+    #[arg(long, default_value_t = GrainPreparation::default().density)]
     pub density: f64,
     /// Grain–grain friction coefficient (walls are frictionless).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = CompressionOptions::default().friction)]
     pub friction: f64,
     /// Force on the upper wall (N) [default: seed 000's stress, 500 N over 0.3 × 0.3 m, on
     /// the section].
@@ -125,7 +127,7 @@ pub struct GrainArgs {
     #[arg(long)]
     pub section: Option<f64>,
     /// Orientation seed of the initial state (and its deposition's jitter).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = CompressionOptions::default().seed)]
     pub seed: u64,
     /// Initial state: seed 000's circumscribed spheres deposited under gravity, each replaced
     /// by its grain at a random orientation (spheres), or a dilute square lattice (lattice).
@@ -150,9 +152,11 @@ impl GrainArgs {
             crate::commands::dem::Grains {
                 dir: self.grains_dir.clone(),
                 count: self.count,
-                faces: self.faces,
-                unit: self.unit,
-                density: self.density,
+                preparation: GrainPreparation {
+                    faces: self.faces,
+                    unit: self.unit,
+                    density: self.density,
+                },
                 section: self.section,
                 force: self.force,
             },
@@ -221,6 +225,10 @@ impl PointArgs {
 pub struct DeckRunArgs {
     /// The DATBOX folder (BODIES.DAT, BULK_BEHAV.DAT, TACT_BEHAV.DAT, DOF.INI, DRV_DOF.DAT).
     pub datbox: PathBuf,
+    /// Start from this DOF file instead of DATBOX/DOF.INI: the state an LMGC90 run reached
+    /// (its OUTBOX/DOF.LAST, written by command.py, or a DOF.OUT.n).
+    #[arg(long)]
+    pub dof: Option<PathBuf>,
     /// Steps to run.
     #[arg(long, default_value_t = 2000)]
     pub steps: u64,
@@ -686,22 +694,22 @@ pub struct DemCompressArgs {
     #[arg(long, short)]
     pub out: PathBuf,
     /// Time step (s).
-    #[arg(long, default_value_t = 2e-4)]
+    #[arg(long, default_value_t = CompressionOptions::default().dt)]
     pub dt: f64,
     /// Simulated time limit (s).
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = CompressionOptions::default().max_time)]
     pub max_time: f64,
     /// Equilibrium when K = E_c/(σD³) falls below this (and the walls carry the force).
-    #[arg(long, default_value_t = 1e-5)]
+    #[arg(long, default_value_t = CompressionOptions::default().kinetic_threshold)]
     pub kinetic_threshold: f64,
     /// Time over which the upper wall alone would travel the initial height (sets its
     /// mass M = F T²/2H0; the default is in the rate-independent regime).
-    #[arg(long, default_value_t = grainkit::dem::compression::CompressionOptions::default().compression_time)]
+    #[arg(long, default_value_t = CompressionOptions::default().compression_time)]
     pub compression_time: f64,
     /// NLGS tolerance and iteration cap (LMGC90's reference: 1.666e-5, 400).
-    #[arg(long, default_value_t = 1.666e-5)]
+    #[arg(long, default_value_t = CompressionOptions::default().tolerance)]
     pub tolerance: f64,
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = CompressionOptions::default().max_iterations)]
     pub iterations: usize,
     /// Write a ParaView snapshot (grains, walls, contacts .vtp in grains.pvd) every N steps
     /// (0: first and last only).

@@ -238,4 +238,8 @@ for name, content in (('lmgc90_result.json', text + '\n'),
     with open(name + '.tmp', 'w') as f:
         f.write(content)
     os.replace(name + '.tmp', name)
+# LMGC90's own record of the final state (OUTBOX/DOF.LAST, OUTBOX/VlocRloc.LAST): what a
+# restart reads, and a DOF.INI for `grainkit dem run` on the same configuration.
+chipy.WriteLastDof()
+chipy.WriteLastVlocRloc()
 chipy.Finalize()

@@ -55,6 +55,14 @@ pub fn read_datbox(dir: &Path) -> Result<Deck> {
     })
 }
 
+/// The bodies' state from another DOF file (LMGC90's `OUTBOX/DOF.LAST` or `DOF.OUT.n`, in
+/// DOF.INI's format), replacing what DOF.INI gave: to continue, or analyse, the state an
+/// LMGC90 run reached. Every body of the file must be in the deck.
+pub fn read_dof_into(deck: &mut Deck, dof: &Path) -> Result<()> {
+    let t = std::fs::read_to_string(dof).map_err(|e| GkError::io(dof, e))?;
+    parse_dof(&t, &mut deck.bodies).map_err(|(l, m)| GkError::parse(dof, l, m))
+}
+
 /// A parse failure: 1-based line and message.
 type Failure = (usize, String);
 

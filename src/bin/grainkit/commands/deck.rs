@@ -11,6 +11,7 @@ use std::path::PathBuf;
 /// `dem run`'s inputs.
 pub struct DeckRun {
     pub datbox: PathBuf,
+    pub dof: Option<PathBuf>,
     pub steps: u64,
     pub settings: grainkit::dem::lmgc90::convert::RunSettings,
     pub out: Option<PathBuf>,
@@ -20,8 +21,15 @@ pub struct DeckRun {
 /// Run an LMGC90 deck in grainkit's solver under the energy audit.
 pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
     use grainkit::dem::lmgc90::convert::{scene_from_deck, Placement};
-    let deck = grainkit::dem::lmgc90::read::read_datbox(&a.datbox)?;
+    let mut deck = grainkit::dem::lmgc90::read::read_datbox(&a.datbox)?;
+    if let Some(dof) = &a.dof {
+        grainkit::dem::lmgc90::read::read_dof_into(&mut deck, dof)?;
+    }
     let mut d = scene_from_deck(&deck, &a.settings)?;
+    // The packing statistics of a compression deck (a bottom and an upper plate), the
+    // contacts' loads averaged over the last 0.02 s as `dem compress` reports them.
+    let window = (grainkit::dem::compression::FORCE_WINDOW / a.settings.solver.dt).ceil();
+    let mut loads = grainkit::dem::contact_loads::LoadWindow::new(window.max(1.0) as usize);
     let mut audit = grainkit::dem::energy::Audit::new(&d.scene);
     let bar = progress(a.steps as usize, "steps");
     let mut rows = vec![
@@ -33,6 +41,7 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
     for _ in 0..a.steps {
         let r = d.scene.step()?;
         audit.record(&d.scene)?;
+        loads.push(&d.scene);
         points += r.points;
         iterations += r.nlgs.iterations;
         if d.scene.steps % 10 == 0 {
@@ -65,6 +74,11 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
             }
         })
         .collect();
+    let plates = d.scene.walls.len() == 2 && d.scene.steps > 0;
+    let packing = plates.then(|| grainkit::dem::compression::packing(&d.scene));
+    let window = plates.then(|| {
+        grainkit::dem::compression::packing_of(&d.scene, &loads.loads(), Default::default())
+    });
     let v = json!({
         "datbox": a.datbox.display().to_string(),
         "bodies": deck.bodies.len(),
@@ -78,6 +92,8 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
         "kinetic_energy": grainkit::dem::energy::kinetic_energy(&d.scene),
         "external_work": audit.work,
         "energy_excess_max": audit.max_excess,
+        "packing": packing,
+        "window": window,
         "benchmark": {
             "seconds_per_step": wall / steps,
             "contact_points_per_step": points as f64 / steps,
@@ -110,6 +126,13 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
             d.scene.contact_points().0,
             d.scene.contact_points().1
         );
+        if let (Some(p), Some(w)) = (&packing, &window) {
+            println!(
+                "solid fraction {:.4}; x0 {:.3} at the last step, {:.3} with the loads over the \
+                 last 0.02 s",
+                p.solid_fraction, p.rattler_fraction, w.rattler_fraction
+            );
+        }
         for (i, c) in centres.iter().enumerate() {
             if matches!(d.placement[i], Placement::Wall(_)) {
                 println!(
@@ -129,6 +152,7 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
 pub fn run_command(a: DeckRunArgs) -> Result<(), GkError> {
     run_deck(DeckRun {
         datbox: a.datbox,
+        dof: a.dof,
         steps: a.steps,
         settings: grainkit::dem::lmgc90::convert::RunSettings {
             solver: grainkit::dem::solver::NlgsParams {

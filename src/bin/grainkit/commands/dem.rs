@@ -4,10 +4,10 @@
 use crate::cli::*;
 use crate::common::*;
 use grainkit::dem::body::Polyhedron;
-use grainkit::dem::compression::{
-    self, dem_body, deposit, prepare_grain, CompressionOptions, Sample,
-};
+use grainkit::dem::compression::{self, CompressionOptions, Sample};
+use grainkit::dem::scene::Scene;
 use grainkit::mesh::io::{read_mesh, write_atomic};
+use grainkit::protocols::{self, CompressionSetup, GrainPreparation, Observer};
 use grainkit::GkError;
 use rayon::prelude::*;
 use serde_json::json;
@@ -17,18 +17,14 @@ use std::path::{Path, PathBuf};
 pub struct Grains {
     pub dir: PathBuf,
     pub count: usize,
-    pub faces: usize,
-    /// Metres per mesh unit (1e-3: meshes in mm).
-    pub unit: f64,
-    pub density: f64,
+    pub preparation: GrainPreparation,
     /// The cell's side and force when given (else sized to the grains: `compression::sized`).
     pub section: Option<f64>,
     pub force: Option<f64>,
 }
 
-/// The first `count` meshes of the directory (cycled when there are fewer), hulled,
-/// decimated to `faces` and convexified, in metres. Each file is prepared once, in parallel,
-/// and copied where the cycle repeats it.
+/// The first `count` meshes of the directory (cycled if fewer) as DEM bodies
+/// (`protocols::prepare_grains`), read in parallel.
 pub fn load(g: &Grains, files: &[PathBuf]) -> Result<Vec<Polyhedron>, GkError> {
     if files.is_empty() {
         return Err(GkError::InvalidArgument(format!(
@@ -36,29 +32,29 @@ pub fn load(g: &Grains, files: &[PathBuf]) -> Result<Vec<Polyhedron>, GkError> {
             g.dir.display()
         )));
     }
-    if g.count == 0 || !(g.unit.is_finite() && g.unit > 0.0) {
-        return Err(GkError::InvalidArgument(
-            "--count must be ≥ 1 and --unit > 0".into(),
-        ));
-    }
-    let used = &files[..files.len().min(g.count)];
+    let used = &files[..files.len().min(g.count.max(1))];
+    let meshes = used
+        .par_iter()
+        .map(read_mesh)
+        .collect::<Result<Vec<_>, _>>()?;
     let bar = progress(used.len(), "grains");
     bar.set_message("preparing");
-    let prepared = used
-        .par_iter()
-        .map(|path| -> Result<Polyhedron, GkError> {
-            let m = read_mesh(path)?;
-            let b = dem_body(&prepare_grain(&m, g.faces)?, g.unit, g.density)
-                .map_err(|e| GkError::InvalidMesh(format!("{}: {e}", path.display())));
-            bar.inc(1);
-            b
-        })
-        .collect::<Result<Vec<_>, _>>();
+    let prepared = protocols::prepare_grains(&meshes, g.count, &g.preparation, &|| bar.inc(1));
     bar.finish_and_clear();
-    let prepared = prepared?;
-    Ok((0..g.count)
-        .map(|i| prepared[i % prepared.len()].clone())
-        .collect())
+    // The library names a failing mesh by its index: name its file instead.
+    prepared.map_err(|e| match e {
+        GkError::InvalidMesh(m) => {
+            let named = m.strip_prefix("grain mesh ").and_then(|rest| {
+                let (i, tail) = rest.split_once(':')?;
+                Some(format!(
+                    "{}:{tail}",
+                    used.get(i.parse::<usize>().ok()?)?.display()
+                ))
+            });
+            GkError::InvalidMesh(named.unwrap_or(m))
+        }
+        e => e,
+    })
 }
 
 /// What a user is told when the grains are too few for seed 000's layers.
@@ -82,46 +78,71 @@ pub struct CompressArgs {
     pub json: bool,
 }
 
-pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
-    let clock = std::time::Instant::now();
-    let bodies = load(&a.grains, files)?;
-    let preparation_seconds = clock.elapsed().as_secs_f64();
-    let (o, cell) = compression::sized(a.options, &bodies, a.grains.section, a.grains.force)?;
-    if cell.fewer_layers() {
-        eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
-    }
-    let start = std::time::Instant::now();
-    let (mut scene, deposition) = compression::initial_state(bodies, &o)?;
-    let deposition_seconds = start.elapsed().as_secs_f64();
-    if let Some(w) = deposition.as_ref().and_then(|d| d.unsettled_warning()) {
-        eprintln!("grainkit: warning: {w}");
-    }
-    create_dir(&a.out)?;
-    let start = std::time::Instant::now();
-    let bar = progress((o.max_time / o.dt).ceil() as usize, "steps");
-    let mut rows = vec![Sample::CSV_HEADER.to_string()];
-    let mut iterations = 0usize;
-    let mut points = 0usize;
-    let mut series = grainkit::dem::paraview::Series::new(&a.out, "grains");
-    series.write(&scene)?;
-    let r = compression::run(&mut scene, &o, a.csv_every, |s, x| {
-        iterations += x.iterations;
-        points += x.points;
-        if s.steps % a.csv_every.max(1) == 0 {
-            rows.push(x.csv_row());
+/// `dem compress`'s observer: the progress bar, the time-series rows and the snapshots.
+struct Files {
+    bar: indicatif::ProgressBar,
+    rows: Vec<String>,
+    series: grainkit::dem::paraview::Series,
+    csv_every: u64,
+    vtk_every: u64,
+}
+
+impl Observer for Files {
+    fn initial(
+        &mut self,
+        scene: &Scene,
+        o: &CompressionOptions,
+        cell: &compression::Cell,
+    ) -> grainkit::Result<()> {
+        if cell.fewer_layers() {
+            eprintln!("grainkit: warning: {}", periodic_minimum_warning(cell));
         }
-        if a.vtk_every > 0 && s.steps % a.vtk_every == 0 {
-            series.write(s)?;
+        self.bar = progress((o.max_time / o.dt).ceil() as usize, "steps");
+        self.series.write(scene)
+    }
+
+    fn step(&mut self, s: &Scene, x: &Sample) -> grainkit::Result<()> {
+        if s.steps % self.csv_every.max(1) == 0 {
+            self.rows.push(x.csv_row());
         }
-        bar.set_position(s.steps);
-        bar.set_message(format!(
+        if self.vtk_every > 0 && s.steps % self.vtk_every == 0 {
+            self.series.write(s)?;
+        }
+        self.bar.set_position(s.steps);
+        self.bar.set_message(format!(
             "ρ {:.3} K {:.1e}",
             x.solid_fraction, x.kinetic_ratio
         ));
         Ok(())
-    })?;
-    bar.finish_and_clear();
-    let wall = start.elapsed().as_secs_f64();
+    }
+}
+
+pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
+    let clock = std::time::Instant::now();
+    let bodies = load(&a.grains, files)?;
+    let preparation_seconds = clock.elapsed().as_secs_f64();
+    create_dir(&a.out)?;
+    let mut files = Files {
+        bar: indicatif::ProgressBar::hidden(),
+        rows: vec![Sample::CSV_HEADER.to_string()],
+        series: grainkit::dem::paraview::Series::new(&a.out, "grains"),
+        csv_every: a.csv_every,
+        vtk_every: a.vtk_every,
+    };
+    let setup = CompressionSetup {
+        options: a.options,
+        section: a.grains.section,
+        force: a.grains.force,
+        sample_every: a.csv_every,
+    };
+    let t = protocols::compression_test(bodies, &setup, &mut files)?;
+    files.bar.finish_and_clear();
+    if let Some(w) = t.deposition.as_ref().and_then(|d| d.unsettled_warning()) {
+        eprintln!("grainkit: warning: {w}");
+    }
+    let (o, cell, r, scene) = (&t.options, &t.cell, &t.result, &t.scene);
+    let mut rows = files.rows;
+    let mut series = files.series;
     if let Some(last) = r.samples.last() {
         if rows
             .last()
@@ -131,9 +152,9 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
             rows.push(last.csv_row());
         }
     }
-    series.write(&scene)?;
+    series.write(scene)?;
     write_atomic(&a.out.join("contacts.csv"), |w| {
-        grainkit::dem::paraview::write_contacts_csv(&scene, w)
+        grainkit::dem::paraview::write_contacts_csv(scene, w)
     })?;
     let csv = a.out.join("timeseries.csv");
     write_atomic(&csv, |w| {
@@ -142,12 +163,15 @@ pub fn compress(a: CompressArgs, files: &[PathBuf]) -> Result<(), GkError> {
         }
         Ok(())
     })?;
+    let (wall, points, iterations) = (t.compression_seconds, t.contact_points, t.nlgs_iterations);
+    let deposition_seconds = t.deposition_seconds;
+    let deposition = t.deposition.as_ref();
     let p = &r.packing;
     let steps = r.steps.max(1) as f64;
     let v = with_fields(
         &r,
         json!({
-            "faces": a.grains.faces,
+            "faces": a.grains.preparation.faces,
             "friction": o.friction,
             "force": o.force,
             "section": o.section,
@@ -216,13 +240,16 @@ pub fn export_lmgc90(
     files: &[PathBuf],
 ) -> Result<(), GkError> {
     let bodies = load(&g, files)?;
-    let (options, cell) = compression::sized(options, &bodies, g.section, g.force)?;
+    let setup = CompressionSetup {
+        options,
+        section: g.section,
+        force: g.force,
+        sample_every: 1,
+    };
+    let (_, cell, scene) = protocols::lmgc90_deck(bodies, &setup, out)?;
     if cell.fewer_layers() {
         eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
     }
-    let scene = deposit(bodies, &options)?;
-    let settings = compression::command_settings(&scene, &options);
-    grainkit::dem::lmgc90::export_compression(&scene, &settings, out)?;
     eprintln!(
         "{} grains + 2 plates -> {} (and command.py, gen_sample.py beside it)",
         scene.grains.len(),

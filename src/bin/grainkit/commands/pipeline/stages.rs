@@ -2,6 +2,8 @@
 //! the meshing chain of one grain.
 
 use super::*;
+use grainkit::dem::scene::Scene;
+use grainkit::protocols::{self, CompressionSetup, GrainPreparation, Observer};
 
 /// Stage 1's results: where the inputs came from, the directions' quadrature, each usable
 /// grain's surface (principal frame) and radii, and the inputs left out with their reasons.
@@ -160,6 +162,32 @@ pub(super) struct Dem {
     pub(super) cell: compression::Cell,
 }
 
+/// Stage 6's observer: the deck of the initial state, the snapshots and the progress bar.
+struct Stage6 {
+    deck: PathBuf,
+    series: grainkit::dem::paraview::Series,
+    bar: indicatif::ProgressBar,
+}
+
+impl Observer for Stage6 {
+    fn initial(
+        &mut self,
+        scene: &Scene,
+        o: &CompressionOptions,
+        _: &compression::Cell,
+    ) -> grainkit::Result<()> {
+        let settings = compression::command_settings(scene, o);
+        grainkit::dem::lmgc90::export_compression(scene, &settings, &self.deck.join("DATBOX"))?;
+        self.bar = bar((o.max_time / o.dt).ceil() as usize, "DEM steps");
+        self.series.write(scene)
+    }
+
+    fn step(&mut self, s: &Scene, _: &Sample) -> grainkit::Result<()> {
+        self.bar.set_position(s.steps);
+        Ok(())
+    }
+}
+
 /// Stage 6: the meshed grains' hulls (mm) as DEM bodies, deposited, exported as an LMGC90
 /// deck and compressed; VTK snapshots and the time series written.
 pub(super) fn dem_stage(
@@ -168,51 +196,43 @@ pub(super) fn dem_stage(
     max_time: f64,
     out: &Path,
 ) -> Result<Dem, GkError> {
-    let density = CompressionOptions::default().density;
+    let grain = GrainPreparation::default();
     let bodies: Vec<Polyhedron> = chains
         .iter()
-        .map(|c| compression::dem_body(&c.hull, 1e-3, density))
+        .map(|c| compression::dem_body(&c.hull, grain.unit, grain.density))
         .collect::<Result<_, _>>()?;
-    let (o, cell) = compression::sized(
-        CompressionOptions {
+    let setup = CompressionSetup {
+        options: CompressionOptions {
             friction,
             max_time,
             ..Default::default()
         },
-        &bodies,
-        None,
-        None,
-    )?;
-    let (mut scene, deposition) = compression::initial_state(bodies, &o)?;
-    let deck = mkdir(&out.join("lmgc90"))?;
-    let settings = compression::command_settings(&scene, &o);
-    grainkit::dem::lmgc90::export_compression(&scene, &settings, &deck.join("DATBOX"))?;
+        section: None,
+        force: None,
+        sample_every: 10,
+    };
     let dem_dir = mkdir(&out.join("dem"))?;
-    let mut series = grainkit::dem::paraview::Series::new(&dem_dir, "grains");
-    series.write(&scene)?;
-    let steps = (o.max_time / o.dt).ceil() as usize;
-    let b = bar(steps, "DEM steps");
-    let dem_start = Instant::now();
-    let r = compression::run(&mut scene, &o, 10, |s, _| {
-        b.set_position(s.steps);
-        Ok(())
-    })?;
-    b.finish_and_clear();
-    let dem_seconds = dem_start.elapsed().as_secs_f64();
-    series.write(&scene)?;
+    let mut stage = Stage6 {
+        deck: mkdir(&out.join("lmgc90"))?,
+        series: grainkit::dem::paraview::Series::new(&dem_dir, "grains"),
+        bar: indicatif::ProgressBar::hidden(),
+    };
+    let t = protocols::compression_test(bodies, &setup, &mut stage)?;
+    stage.bar.finish_and_clear();
+    stage.series.write(&t.scene)?;
     write_atomic(&dem_dir.join("timeseries.csv"), |w| {
         writeln!(w, "{}", Sample::CSV_HEADER)?;
-        for s in &r.samples {
+        for s in &t.result.samples {
             writeln!(w, "{}", s.csv_row())?;
         }
         Ok(())
     })?;
     Ok(Dem {
-        options: o,
-        result: r,
-        seconds: dem_seconds,
-        deposition,
-        cell,
+        options: t.options,
+        result: t.result,
+        seconds: t.compression_seconds,
+        deposition: t.deposition,
+        cell: t.cell,
     })
 }
 
