@@ -42,7 +42,8 @@ def run(tmp_path_factory):
     grainkit("synth", "--grains", 8, "--points", 2000, "--resolution", 8, "--out", d / "pop")
     r = json.loads(grainkit("dem", "compress", d / "pop", "--count", 40, "--faces", 40,
                             "--friction", 0.3, "--force", 20, "--section", 0.085,
-                            "--max-time", 0.5, "--vtk-every", 1000, "--out", d / "run", "--json"))
+                            "--max-time", 0.5, "--compression-time", 0.6, "--vtk-every", 1000,
+                            "--out", d / "run", "--json"))
     return d / "run", r
 
 
