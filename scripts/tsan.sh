@@ -10,5 +10,6 @@ rustup component list --toolchain nightly | grep -q 'rust-src (installed)' ||
 target=$(rustc -vV | sed -n 's/^host: //p')
 export RUSTFLAGS="-Zsanitizer=thread"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
+# The library alone (no command line, so no clap/serde/indicatif and no binary to build).
 cargo +nightly test -Zbuild-std --target "$target" --target-dir target/tsan --release \
-  --test ffi_threads -- --nocapture
+  --no-default-features --test ffi_threads -- --nocapture

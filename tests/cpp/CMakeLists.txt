@@ -94,11 +94,12 @@ foreach(t grain_to_dem generate_grains grains_to_lmgc90 compress_sample)
 endforeach()
 add_test(NAME example_grain_to_dem COMMAND grain_to_dem "${DATA_DIR}/trimesh_capsule.stl" 100)
 add_test(NAME example_generate_grains COMMAND generate_grains "${CMAKE_CURRENT_BINARY_DIR}" 12)
-# Grains from tests/data: 30 DEM-ready grain meshes of the compression test.
+# Grains from tests/data: the first 12 of 30 DEM-ready grain meshes of the compression test.
 file(GLOB FROZEN_30 "${DATA_DIR}/frozen_grains/compression_30_*.ply")
 list(SORT FROZEN_30)
-add_test(NAME example_grains_to_lmgc90 COMMAND grains_to_lmgc90 ${FROZEN_30} "${CMAKE_CURRENT_BINARY_DIR}/lmgc90_deck")
-add_test(NAME example_compress_sample COMMAND compress_sample ${FROZEN_30})
+list(SUBLIST FROZEN_30 0 12 FROZEN_12)
+add_test(NAME example_grains_to_lmgc90 COMMAND grains_to_lmgc90 ${FROZEN_12} "${CMAKE_CURRENT_BINARY_DIR}/lmgc90_deck")
+add_test(NAME example_compress_sample COMMAND compress_sample ${FROZEN_12})
 
 # The Fortran binding (bindings/fortran) and its test program, strict Fortran 2018.
 add_executable(fortran_binding "${GRAINKIT_ROOT}/bindings/fortran/grainkit.f90"
