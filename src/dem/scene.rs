@@ -129,6 +129,25 @@ pub struct SceneParams {
     pub gravity: Vector3<f64>,
 }
 
+impl SceneParams {
+    /// LMGC90's reference settings, what `gk_dem_params_default` gives C callers: dt = 2e-3 s,
+    /// θ = 0.5, NLGS tolerance 1.666e-5 and 400 iterations, no overlap recovery (IQS_CLB),
+    /// alert 1e-3, grainkit's feature tolerance 1e-3, no friction, no gravity.
+    pub fn lmgc90_reference() -> Self {
+        SceneParams {
+            solver: NlgsParams {
+                dt: 2e-3,
+                max_correction: 0.0,
+                ..NlgsParams::default()
+            },
+            alert: 1e-3,
+            points: PointRule::Tolerance(1e-3),
+            friction: 0.0,
+            gravity: Vector3::zeros(),
+        }
+    }
+}
+
 /// A contact point carries force when its normal impulse exceeds this fraction of the
 /// scene's impulse scale (F0·dt in the compression test; `Scene::impulse_scale`): one
 /// threshold for every statistic (compression, `gk_dem_stats`, `command.py`).

@@ -321,19 +321,22 @@ pub struct gk_dem_contact {
 #[no_mangle]
 pub unsafe extern "C" fn gk_dem_params_default(out: *mut gk_dem_params) -> gk_status {
     boundary(|| {
-        let s = NlgsParams::default();
+        let p = SceneParams::lmgc90_reference();
+        let crate::dem::contact::PointRule::Tolerance(feature_tolerance) = p.points else {
+            return Err(invalid("the reference settings have no feature tolerance"));
+        };
         put(
             out,
             gk_dem_params {
-                dt: 2e-3,
-                theta: s.theta,
-                tolerance: s.tolerance,
-                max_iterations: s.max_iterations,
-                max_correction: 0.0,
-                alert: 1e-3,
-                feature_tolerance: 1e-3,
-                friction: 0.0,
-                gravity: [0.0; 3],
+                dt: p.solver.dt,
+                theta: p.solver.theta,
+                tolerance: p.solver.tolerance,
+                max_iterations: p.solver.max_iterations,
+                max_correction: p.solver.max_correction,
+                alert: p.alert,
+                feature_tolerance,
+                friction: p.friction,
+                gravity: p.gravity.into(),
                 period: [0.0; 2],
             },
             "out",

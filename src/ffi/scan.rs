@@ -194,8 +194,11 @@ pub unsafe extern "C" fn gk_sphere_directions(
     weights: *mut f64,
 ) -> gk_status {
     boundary(|| {
-        if !(4..=100_000).contains(&n) {
-            return Err(invalid("direction count must be in 4..=100000"));
+        if !(4..=crate::limits::MAX_DIRECTIONS).contains(&n) {
+            return Err(invalid(format!(
+                "direction count must be in 4..={}",
+                crate::limits::MAX_DIRECTIONS
+            )));
         }
         let d = slice_mut(directions, 3 * n, "directions")?;
         let q = voronoi_quadrature(&repulsion(n, 100))?;
@@ -226,12 +229,6 @@ pub unsafe extern "C" fn gk_mesh_principal_radii(
             .ok_or_else(|| invalid("direction count overflows"))?;
         let d = slice(directions, total, "directions")?;
         let dirs: Vec<[f64; 3]> = d.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        if dirs.iter().any(|u| {
-            let l = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
-            (l - 1.0).abs().is_nan() || (l - 1.0).abs() >= 1e-6
-        }) {
-            return Err(invalid("directions must be finite unit vectors"));
-        }
         let out = slice_mut(radii, n, "radii")?;
         let s = principal_radii(m, &dirs)?;
         out.copy_from_slice(&s.radii);

@@ -27,6 +27,27 @@ pub fn principal_radii(mesh: &TriMesh, directions: &[Point3]) -> Result<RadialSa
     radii_along(mesh, mp.centroid, mp.principal_axes, directions)
 }
 
+/// The directions a radius is taken along: at most [`crate::limits::MAX_DIRECTIONS`], each a
+/// finite unit vector (to 1e-6): a ray of another length would scale its radius.
+pub fn check_directions(directions: &[Point3]) -> Result<()> {
+    if directions.len() > crate::limits::MAX_DIRECTIONS {
+        return Err(GkError::InvalidArgument(format!(
+            "{} directions exceed grainkit's limit of {}",
+            directions.len(),
+            crate::limits::MAX_DIRECTIONS
+        )));
+    }
+    if let Some((i, u)) = directions.iter().enumerate().find(|(_, u)| {
+        let l = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+        l.is_nan() || (l - 1.0).abs() >= 1e-6
+    }) {
+        return Err(GkError::InvalidArgument(format!(
+            "directions must be finite unit vectors: direction {i} is {u:?}"
+        )));
+    }
+    Ok(())
+}
+
 /// Radii along `directions` given in the frame `frame` (rows: its axes in world coordinates)
 /// about `center`.
 pub fn radii_along(
@@ -35,6 +56,7 @@ pub fn radii_along(
     frame: [Point3; 3],
     directions: &[Point3],
 ) -> Result<RadialSample> {
+    check_directions(directions)?;
     let bvh = Bvh::new(mesh);
     let merge = 1e-9 * bbox_diagonal(mesh.vertices()).max(f64::MIN_POSITIVE);
     let per: Vec<Option<(f64, bool)>> = directions
@@ -59,4 +81,24 @@ pub fn radii_along(
         centroid: center,
         frame,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::primitives::cuboid;
+
+    #[test]
+    fn directions_must_be_unit_vectors() {
+        let cube = cuboid(2.0, 2.0, 2.0);
+        let r = principal_radii(&cube, &[[0.0, 0.0, 1.0]]).unwrap();
+        assert!((r.radii[0] - 1.0).abs() < 1e-9, "{:?}", r.radii);
+        for bad in [[0.0, 0.0, 2.0], [f64::NAN, 0.0, 1.0], [0.0; 3]] {
+            let e = principal_radii(&cube, &[[1.0, 0.0, 0.0], bad]).unwrap_err();
+            assert!(
+                matches!(e, GkError::InvalidArgument(ref m) if m.contains("direction 1")),
+                "{e}"
+            );
+        }
+    }
 }

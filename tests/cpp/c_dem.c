@@ -65,7 +65,10 @@ int main(void) {
 
   /* A scene: the cube (m = 2000 kg) resting on a fixed floor under gravity. */
   gk_dem_params prm;
-  CHECK(gk_dem_params_default(&prm) == GK_OK && prm.max_iterations == 400);
+  /* LMGC90's reference settings (SceneParams::lmgc90_reference). */
+  CHECK(gk_dem_params_default(&prm) == GK_OK && prm.max_iterations == 400 && prm.dt == 2e-3 &&
+        prm.theta == 0.5 && prm.tolerance == 1.666e-5 && prm.max_correction == 0 && prm.alert == 1e-3 &&
+        prm.feature_tolerance == 1e-3 && prm.friction == 0 && prm.period[0] == 0 && prm.gravity[2] == 0);
   prm.dt = 1e-3;
   prm.tolerance = 1e-12;
   prm.max_iterations = 1000;
