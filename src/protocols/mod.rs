@@ -2,7 +2,7 @@
 //! command line, the C ABI and the Python binding all run, so that each caller gets the same
 //! chain, the same loop and the same errors.
 //!
-//! - [`compression_test`]: grain meshes → DEM polyhedra ([`prepare_grains`]) → the cell,
+//! - [`compression_test()`]: grain meshes → DEM polyhedra ([`prepare_grains`]) → the cell,
 //!   the deposition and the compression to equilibrium (Ouhbi et al., "3D particle shape
 //!   modelling and optimization through proper orthogonal decomposition", Granular Matter
 //!   2017, §4), watched by an [`Observer`]; the same initial state as an LMGC90 deck
