@@ -1183,7 +1183,9 @@ fn dem_compress_and_lmgc90_export_write_their_files() {
         faces: 40,
         ..Default::default()
     };
-    let bodies = grainkit::protocols::prepare_grains(&meshes, 8, &preparation, &|| {}).unwrap();
+    let bodies =
+        grainkit::protocols::prepare_grains(&meshes, 8, &preparation, &|i| i.to_string(), &|| {})
+            .unwrap();
     let setup = grainkit::protocols::CompressionSetup {
         options: grainkit::dem::compression::CompressionOptions {
             friction: 0.3,

@@ -57,11 +57,13 @@ pub fn prepare_grain(mesh: &TriMesh, p: &GrainPreparation) -> Result<Polyhedron>
 
 /// The first `count` of `meshes` as DEM bodies, cycled when there are fewer: each mesh is
 /// prepared once, in parallel, and copied where the cycle repeats it. `done` is called after
-/// each mesh (from the worker threads). A failure names the mesh by its index.
+/// each mesh (from the worker threads). A failing mesh is named by `name(index)` (a file, or
+/// "grain mesh i").
 pub fn prepare_grains(
     meshes: &[TriMesh],
     count: usize,
     p: &GrainPreparation,
+    name: &(dyn Fn(usize) -> String + Sync),
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<Polyhedron>> {
     if meshes.is_empty() || count == 0 {
@@ -77,7 +79,7 @@ pub fn prepare_grains(
         .map(|(i, m)| {
             let b = prepare_grain(m, p).map_err(|e| match e {
                 GkError::InvalidArgument(m) => GkError::InvalidArgument(m),
-                e => GkError::InvalidMesh(format!("grain mesh {i}: {e}")),
+                e => GkError::InvalidMesh(format!("{}: {e}", name(i))),
             });
             done();
             b
@@ -206,7 +208,14 @@ mod tests {
     fn grains_are_cycled_and_bad_meshes_named() {
         let cube = cuboid(10.0, 12.0, 14.0);
         let p = GrainPreparation::default();
-        let g = prepare_grains(std::slice::from_ref(&cube), 3, &p, &|| {}).unwrap();
+        let g = prepare_grains(
+            std::slice::from_ref(&cube),
+            3,
+            &p,
+            &|i| format!("grain mesh {i}"),
+            &|| {},
+        )
+        .unwrap();
         assert_eq!(g.len(), 3);
         // 10 × 12 × 14 mm at 2700 kg/m³.
         assert!((g[2].mass - 1.68e-6 * 2700.0).abs() < 1e-9, "{}", g[2].mass);
@@ -215,12 +224,19 @@ mod tests {
             vec![[0, 1, 2]],
         )
         .unwrap();
-        let e = prepare_grains(&[cube.clone(), flat], 2, &p, &|| {}).unwrap_err();
+        let e = prepare_grains(
+            &[cube.clone(), flat],
+            2,
+            &p,
+            &|i| format!("grain mesh {i}"),
+            &|| {},
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("grain mesh 1"), "{e}");
-        assert!(prepare_grains(&[], 2, &p, &|| {}).is_err());
+        assert!(prepare_grains(&[], 2, &p, &|i| format!("grain mesh {i}"), &|| {}).is_err());
         let few = GrainPreparation { faces: 3, ..p };
         assert!(matches!(
-            prepare_grains(&[cube], 1, &few, &|| {}),
+            prepare_grains(&[cube], 1, &few, &|i| format!("grain mesh {i}"), &|| {}),
             Err(GkError::InvalidArgument(_))
         ));
     }
@@ -240,8 +256,14 @@ mod tests {
 
     #[test]
     fn an_observer_stops_the_test() {
-        let g =
-            prepare_grains(&[cuboid(10.0, 12.0, 14.0)], 4, &Default::default(), &|| {}).unwrap();
+        let g = prepare_grains(
+            &[cuboid(10.0, 12.0, 14.0)],
+            4,
+            &Default::default(),
+            &|i| i.to_string(),
+            &|| {},
+        )
+        .unwrap();
         let e = compression_test(g, &CompressionSetup::default(), &mut StopAt(5)).unwrap_err();
         assert!(
             matches!(e, GkError::Cancelled(ref m) if m.contains("step 5")),

@@ -30,6 +30,7 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
     // contacts' loads averaged over the last 0.02 s as `dem compress` reports them.
     let window = (grainkit::dem::compression::FORCE_WINDOW / a.settings.solver.dt).ceil();
     let mut loads = grainkit::dem::contact_loads::LoadWindow::new(window.max(1.0) as usize);
+    let plates = d.scene.walls.len() == 2;
     let mut audit = grainkit::dem::energy::Audit::new(&d.scene);
     let bar = progress(a.steps as usize, "steps");
     let mut rows = vec![
@@ -41,7 +42,9 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
     for _ in 0..a.steps {
         let r = d.scene.step()?;
         audit.record(&d.scene)?;
-        loads.push(&d.scene);
+        if plates {
+            loads.push(&d.scene);
+        }
         points += r.points;
         iterations += r.nlgs.iterations;
         if d.scene.steps % 10 == 0 {
@@ -74,7 +77,7 @@ pub fn run_deck(a: DeckRun) -> Result<(), GkError> {
             }
         })
         .collect();
-    let plates = d.scene.walls.len() == 2 && d.scene.steps > 0;
+    let plates = plates && d.scene.steps > 0;
     let packing = plates.then(|| grainkit::dem::compression::packing(&d.scene));
     let window = plates.then(|| {
         grainkit::dem::compression::packing_of(&d.scene, &loads.loads(), Default::default())

@@ -39,22 +39,11 @@ pub fn load(g: &Grains, files: &[PathBuf]) -> Result<Vec<Polyhedron>, GkError> {
         .collect::<Result<Vec<_>, _>>()?;
     let bar = progress(used.len(), "grains");
     bar.set_message("preparing");
-    let prepared = protocols::prepare_grains(&meshes, g.count, &g.preparation, &|| bar.inc(1));
+    let name = |i: usize| used[i].display().to_string();
+    let prepared =
+        protocols::prepare_grains(&meshes, g.count, &g.preparation, &name, &|| bar.inc(1));
     bar.finish_and_clear();
-    // The library names a failing mesh by its index: name its file instead.
-    prepared.map_err(|e| match e {
-        GkError::InvalidMesh(m) => {
-            let named = m.strip_prefix("grain mesh ").and_then(|rest| {
-                let (i, tail) = rest.split_once(':')?;
-                Some(format!(
-                    "{}:{tail}",
-                    used.get(i.parse::<usize>().ok()?)?.display()
-                ))
-            });
-            GkError::InvalidMesh(named.unwrap_or(m))
-        }
-        e => e,
-    })
+    prepared
 }
 
 /// What a user is told when the grains are too few for seed 000's layers.
