@@ -35,6 +35,18 @@
 #include <stdint.h>
 
 /**
+ * Contact points: vertices within 1e-3 of the larger bounding radius of each support plane
+ * (grainkit's rule).
+ */
+#define GK_POINTS_GRAINKIT 0
+
+/**
+ * Contact points: LMGC90's PRPRx Cundall rule (within ν·ℓ of the common plane,
+ * ν = `cundall_neighbor`), what LMGC90's own run of the deck detects.
+ */
+#define GK_POINTS_LMGC90 1
+
+/**
  * No contact within the alert distance.
  */
 #define GK_CONTACT_NONE 0
@@ -247,6 +259,114 @@ typedef struct gk_sampler gk_sampler;
  * Condon–Shortley phase; θ polar from +z, φ azimuth).
  */
 typedef struct gk_sh gk_sh;
+
+/**
+ * How a deck is run (LMGC90 takes these from its computation script, not the DATBOX).
+ * `gk_lmgc90_settings_default` fills LMGC90's reference run.
+ */
+typedef struct {
+  /**
+   * Time step (s), θ of the Moreau–Jean scheme, NLGS tolerance and iteration cap.
+   */
+  double dt;
+  double theta;
+  double tolerance;
+  size_t max_iterations;
+  /**
+   * `GK_POINTS_GRAINKIT` or `GK_POINTS_LMGC90`, and ν of the latter.
+   */
+  uint32_t contact_points;
+  double cundall_neighbor;
+  /**
+   * Non-zero: `gravity` (m/s²) replaces the deck's (BULK_BEHAV.DAT).
+   */
+  uint32_t override_gravity;
+  double gravity[3];
+  /**
+   * Periods in x and y, as chipy's SetPeriodicCondition; both 0: not periodic.
+   */
+  double period[2];
+} gk_lmgc90_settings;
+
+/**
+ * One step of a deck run, as the progress callback sees it.
+ */
+typedef struct {
+  uint64_t step;
+  double time;
+  /**
+   * Kinetic energy and the external forces' work since the start (J).
+   */
+  double kinetic_energy;
+  double work;
+  size_t grain_grain_points;
+  size_t grain_wall_points;
+  size_t nlgs_iterations;
+} gk_lmgc90_sample;
+
+/**
+ * A deck run's progress callback: called with a step's sample and the caller's `user`
+ * pointer; a non-zero return stops the run (`GK_ERR_CANCELLED`). The sample is valid
+ * during the call.
+ */
+typedef int32_t (*gk_lmgc90_progress)(const gk_lmgc90_sample *sample, void *user);
+
+/**
+ * Coordination statistics of a packing (seed 000's Table 3 columns).
+ */
+typedef struct {
+  double solid_fraction;
+  /**
+   * z1, z2, z3 over the non-rattlers by the contacts' detected points (grainkit's rule).
+   */
+  double z[3];
+  /**
+   * The same contacts classed as LMGC90's PRPRx detection classes them.
+   */
+  double z_lmgc90[3];
+  /**
+   * The same classed by their force-carrying points.
+   */
+  double z_loaded[3];
+  /**
+   * x0: grains carrying no force; and grains with fewer than two loaded contacts.
+   */
+  double rattler_fraction;
+  double rattler_fraction_below_two;
+} gk_packing;
+
+/**
+ * What `gk_lmgc90_run` gives.
+ */
+typedef struct {
+  size_t bodies;
+  size_t grains;
+  size_t walls;
+  uint64_t steps;
+  double time;
+  /**
+   * The energy audit: kinetic energy at the end, the external forces' work, and the
+   * largest excess of kinetic energy over its initial value plus that work (J; ≤ 0 up to
+   * round-off: the run fails otherwise).
+   */
+  double kinetic_energy;
+  double external_work;
+  double energy_excess;
+  /**
+   * A compression deck (grains between a bottom plate and an upper one, at least one
+   * step): non-zero, and its packing by the last step's loads and by the loads averaged
+   * over the last 0.02 s.
+   */
+  uint32_t has_packing;
+  gk_packing last;
+  gk_packing window;
+  /**
+   * Wall seconds of the steps; contact points and NLGS iterations per step.
+   */
+  double seconds;
+  double contact_points_per_step;
+  double nlgs_iterations_per_step;
+} gk_lmgc90_result;
 
 /**
  * Mass properties of a `gk_polyhedron`, and the pose that puts its body frame back on the
@@ -768,30 +888,6 @@ typedef struct {
 typedef int32_t (*gk_compression_progress)(const gk_compression_sample *sample, void *user);
 
 /**
- * Coordination statistics of a packing (seed 000's Table 3 columns).
- */
-typedef struct {
-  double solid_fraction;
-  /**
-   * z1, z2, z3 over the non-rattlers by the contacts' detected points (grainkit's rule).
-   */
-  double z[3];
-  /**
-   * The same contacts classed as LMGC90's PRPRx detection classes them.
-   */
-  double z_lmgc90[3];
-  /**
-   * The same classed by their force-carrying points.
-   */
-  double z_loaded[3];
-  /**
-   * x0: grains carrying no force; and grains with fewer than two loaded contacts.
-   */
-  double rattler_fraction;
-  double rattler_fraction_below_two;
-} gk_packing;
-
-/**
  * What `gk_compression_run` gives.
  */
 typedef struct {
@@ -833,6 +929,38 @@ typedef struct {
   double contact_points_per_step;
   double nlgs_iterations_per_step;
 } gk_compression_result;
+
+/**
+ * What `gk_compression_deposit` gives: the cell and the deposition.
+ */
+typedef struct {
+  size_t grains;
+  /**
+   * The cell: its side (m), the upper plate's force (N), the grains' mean
+   * volume-equivalent diameter (m).
+   */
+  double section;
+  double force;
+  double mean_diameter;
+  /**
+   * The upper plate's mass M = F T²/2H0 (kg) and the initial height H0 between the
+   * plates (m).
+   */
+  double plate_mass;
+  double height;
+  /**
+   * The deposited spheres (`GK_INITIAL_SPHERES`; 0 for the lattice): their solid fraction,
+   * whether they came to rest before the time limit, the simulated time and steps.
+   */
+  double sphere_solid_fraction;
+  bool settled;
+  double time;
+  uint64_t steps;
+  /**
+   * Wall seconds.
+   */
+  double seconds;
+} gk_deposition_result;
 
 /**
  * Scan preprocessing options (`gk_scan_options_default` fills the defaults).
@@ -942,6 +1070,41 @@ gk_status gk_cloud_get_points(const gk_cloud *cloud, double *xyz, size_t capacit
  * extreme points. `GK_ERR_DEGENERATE` for fewer than 4 points or coplanar points.
  */
 gk_status gk_cloud_convex_hull(const gk_cloud *cloud, gk_mesh **out);
+
+/**
+ * LMGC90's reference run: dt = 1e-4 s, θ = 0.5, NLGS 1.666e-5 / 1000 iterations,
+ * grainkit's contact points (ν = 0.1 for LMGC90's), the deck's gravity, no periodic cell.
+ */
+gk_status gk_lmgc90_settings_default(gk_lmgc90_settings *out);
+
+/**
+ * The deck in the DATBOX folder `datbox` as a scene: its POLYR bodies with no driven dofs
+ * are the grains (in the deck's order), POLYR bodies with all six dofs held are fixed
+ * grains, its PLANx plates the walls (in the deck's order; a plate driven by a constant
+ * force along its normal is a pushed wall). `dof` (NULL: DATBOX/DOF.INI) is a DOF file to
+ * start from instead (LMGC90's OUTBOX/DOF.LAST or a DOF.OUT.n). `settings` NULL: the
+ * defaults. Step it with `gk_dem_step`; free with `gk_dem_free`.
+ */
+gk_status gk_lmgc90_read(const char *datbox,
+                         const char *dof,
+                         const gk_lmgc90_settings *settings,
+                         gk_dem **out);
+
+/**
+ * Runs the deck in `datbox` (and `dof`, as `gk_lmgc90_read`) for `steps` steps with
+ * `settings` (NULL: the defaults) under the energy audit, as `grainkit dem run` does.
+ * `progress` (NULL: none) is called with `user` after every step and may stop the run
+ * (`GK_ERR_CANCELLED`). The result goes to `*out`; when `scene` is non-NULL, `*scene`
+ * receives the final scene as a new `gk_dem` (free with `gk_dem_free`), or NULL on failure.
+ */
+gk_status gk_lmgc90_run(const char *datbox,
+                        const char *dof,
+                        const gk_lmgc90_settings *settings,
+                        uint64_t steps,
+                        gk_lmgc90_progress progress,
+                        void *user,
+                        gk_lmgc90_result *out,
+                        gk_dem **scene);
 
 /**
  * A rigid body from a closed, outward, convex mesh (checked) with mass density
@@ -1068,6 +1231,15 @@ gk_status gk_dem_wall_state(const gk_dem *d,
  * Contact `i` of the last step (0 ≤ i < the count from `gk_dem_counts`).
  */
 gk_status gk_dem_get_contact(const gk_dem *d, size_t i, gk_dem_contact *out);
+
+/**
+ * Seed 000's packing statistics of the scene by its last step's contact loads (solid
+ * fraction between the plates, z1–z3 by three point rules, x0): for grains between a bottom
+ * plate (wall 0, normal up) and an upper plate above it (wall 1, normal down), as
+ * `gk_compression_deposit` and `gk_lmgc90_read` of a compression deck make them; an error
+ * for any other scene.
+ */
+gk_status gk_dem_packing(const gk_dem *d, gk_packing *out);
 
 /**
  * Fills `*out` with the default options (seed 000's values).
@@ -1449,6 +1621,20 @@ gk_status gk_compression_run(const gk_polyhedron *const *grains,
                              void *user,
                              gk_compression_result *out,
                              gk_dem **scene);
+
+/**
+ * The initial state `gk_compression_run` compresses, alone: the cell sized to the grains,
+ * the circumscribed spheres deposited under gravity and each replaced by its grain (or the
+ * lattice), between the fixed bottom plate (wall 0) and the upper plate (wall 1, pushed by
+ * the force, no gravity). `*scene` receives it as a new `gk_dem` (free with `gk_dem_free`),
+ * or NULL on failure; `*out` (may be NULL) the cell and the deposition's report. Stepping
+ * the scene with `gk_dem_step` runs the compression. The grains are copied.
+ */
+gk_status gk_compression_deposit(const gk_polyhedron *const *grains,
+                                 size_t count,
+                                 const gk_compression_options *options,
+                                 gk_deposition_result *out,
+                                 gk_dem **scene);
 
 /**
  * The initial state `gk_compression_run` would compress, written as an LMGC90 deck: the

@@ -1533,21 +1533,24 @@ fn pipeline_takes_nist_anm_files_as_input() {
         .starts_with("the cell is the smallest periodic one")));
 }
 
+/// The `[default: …]` that `--help` prints for `--flag`, as a number.
+fn help_default(help: &str, flag: &str) -> f64 {
+    let at = help
+        .find(&format!("--{flag} <"))
+        .unwrap_or_else(|| panic!("--{flag} in {help}"));
+    let rest = &help[at..];
+    let d = rest.find("[default: ").unwrap() + "[default: ".len();
+    let end = rest[d..].find(']').unwrap();
+    rest[d..d + end].parse().unwrap()
+}
+
 /// The command line's defaults are the library's: each `[default: …]` that `dem compress
 /// --help` prints parses to the value of `CompressionOptions::default()` or
 /// `GrainPreparation::default()`.
 #[test]
 fn dem_compress_help_defaults_are_the_librarys() {
     let help = String::from_utf8(grainkit(&["dem", "compress", "--help"]).stdout).unwrap();
-    let default_of = |flag: &str| -> f64 {
-        let at = help
-            .find(&format!("--{flag} <"))
-            .unwrap_or_else(|| panic!("--{flag} in {help}"));
-        let rest = &help[at..];
-        let d = rest.find("[default: ").unwrap() + "[default: ".len();
-        let end = rest[d..].find(']').unwrap();
-        rest[d..d + end].parse().unwrap()
-    };
+    let default_of = |flag: &str| help_default(&help, flag);
     let o = grainkit::dem::compression::CompressionOptions::default();
     let g = grainkit::protocols::GrainPreparation::default();
     for (flag, library) in [
@@ -1562,6 +1565,22 @@ fn dem_compress_help_defaults_are_the_librarys() {
         ("faces", g.faces as f64),
         ("unit", g.unit),
         ("density", g.density),
+    ] {
+        assert_eq!(default_of(flag), library, "--{flag}");
+    }
+}
+
+/// `dem run`'s defaults are the library's `RunSettings::default()`.
+#[test]
+fn dem_run_help_defaults_are_the_librarys() {
+    let help = String::from_utf8(grainkit(&["dem", "run", "--help"]).stdout).unwrap();
+    let default_of = |flag: &str| help_default(&help, flag);
+    let s = grainkit::dem::lmgc90::convert::RunSettings::default().solver;
+    for (flag, library) in [
+        ("dt", s.dt),
+        ("theta", s.theta),
+        ("tolerance", s.tolerance),
+        ("iterations", s.max_iterations as f64),
     ] {
         assert_eq!(default_of(flag), library, "--{flag}");
     }

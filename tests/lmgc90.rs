@@ -288,19 +288,13 @@ fn the_reference_deck_runs_to_the_state_lmgc90_reached() {
     // each contact point within the alert distance, loaded or not (cube–floor 4, cube–plate 4,
     // tetrahedron–floor 3).
     let deck = read_datbox(&reference()).unwrap();
-    let settings = RunSettings {
-        solver: NlgsParams {
-            dt: 1e-4,
-            theta: 0.5,
-            tolerance: 1.666e-5,
-            max_iterations: 1000,
-            max_correction: 0.0,
-            velocity_recovery: false,
-        },
-        points: grainkit::dem::contact::PointRule::Tolerance(1e-3),
-        gravity: None,
-        cell: None,
-    };
+    // The library's default run is run_golden.py's.
+    let settings = RunSettings::default();
+    let s = settings.solver;
+    assert_eq!(
+        (s.dt, s.theta, s.tolerance, s.max_iterations),
+        (1e-4, 0.5, 1.666e-5, 1000)
+    );
     let mut d = scene_from_deck(&deck, &settings).unwrap();
     assert_eq!(
         d.placement,

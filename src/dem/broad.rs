@@ -14,6 +14,22 @@ pub struct PeriodicCell {
     pub ly: f64,
 }
 
+impl PeriodicCell {
+    /// A cell from its periods, as chipy's `SetPeriodicCondition` takes them: both 0, no
+    /// cell; both finite and > 0, the cell; anything else an error.
+    pub fn from_periods(period: [f64; 2]) -> Result<Option<PeriodicCell>> {
+        match period {
+            [x, y] if x == 0.0 && y == 0.0 => Ok(None),
+            [x, y] if x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0 => {
+                Ok(Some(PeriodicCell { lx: x, ly: y }))
+            }
+            _ => Err(GkError::InvalidArgument(format!(
+                "periods {period:?} must both be 0 (no cell) or both finite and > 0"
+            ))),
+        }
+    }
+}
+
 /// Bodies `a` < `b` whose spheres are within the alert distance when `b` is moved by `shift`
 /// (a multiple of the cell's periods; zero without periodicity).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,6 +157,23 @@ pub fn candidate_pairs(
 mod tests {
     use super::*;
     use crate::random::lcg;
+
+    #[test]
+    fn a_cell_needs_both_periods_or_neither() {
+        assert_eq!(PeriodicCell::from_periods([0.0, 0.0]).unwrap(), None);
+        assert_eq!(
+            PeriodicCell::from_periods([0.1, 0.2]).unwrap(),
+            Some(PeriodicCell { lx: 0.1, ly: 0.2 })
+        );
+        for bad in [
+            [0.1, 0.0],
+            [-0.1, 0.1],
+            [f64::NAN, 0.1],
+            [f64::INFINITY, 1.0],
+        ] {
+            assert!(PeriodicCell::from_periods(bad).is_err(), "{bad:?}");
+        }
+    }
 
     fn brute(
         c: &[Vector3<f64>],

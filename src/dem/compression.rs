@@ -106,7 +106,7 @@ impl Default for CompressionOptions {
             max_correction: 1e-3,
             velocity_recovery: false,
             alert: 0.02,
-            points: PointRule::Tolerance(1e-3),
+            points: PointRule::GRAINKIT,
             kinetic_threshold: 1e-5,
             force_tolerance: 0.02,
             max_time: 5.0,
@@ -529,6 +529,25 @@ fn mean_body_diameter<'a>(bodies: impl ExactSizeIterator<Item = &'a Polyhedron>)
 /// the non-rattlers of seed 000's definition ([`Rattlers::Unloaded`]).
 pub fn packing(scene: &Scene) -> Packing {
     packing_with(scene, Rattlers::default())
+}
+
+/// [`packing`] of any scene: an error unless it has grains and the compression's two plates
+/// (walls 0 and 1, the bottom one below the upper one).
+pub fn try_packing(scene: &Scene) -> Result<Packing> {
+    let ok = scene.walls.len() >= 2
+        && !scene.grains.is_empty()
+        && scene.walls[BOTTOM].normal[2] > 0.0
+        && scene.walls[TOP].normal[2] < 0.0
+        && scene.walls[TOP].origin[2] > scene.walls[BOTTOM].origin[2];
+    if !ok {
+        return Err(GkError::InvalidArgument(format!(
+            "packing statistics need grains between a bottom plate (wall 0, normal up) and an \
+             upper plate above it (wall 1, normal down): {} grains, {} walls",
+            scene.grains.len(),
+            scene.walls.len()
+        )));
+    }
+    Ok(packing(scene))
 }
 
 /// [`packing`] with z1–z3 normalised over the non-rattlers of `rattlers`.

@@ -186,7 +186,17 @@ pub enum PointRule {
     Cundall { neighbor: f64 },
 }
 
+impl Default for PointRule {
+    /// [`PointRule::GRAINKIT`].
+    fn default() -> Self {
+        PointRule::GRAINKIT
+    }
+}
+
 impl PointRule {
+    /// grainkit's default: vertices within 1e-3 of the larger bounding radius.
+    pub const GRAINKIT: PointRule = PointRule::Tolerance(1e-3);
+
     /// LMGC90's default (`cundall_neighbor = 0.1`), what the exported `command.py` runs.
     pub const LMGC90: PointRule = PointRule::Cundall { neighbor: 0.1 };
 

@@ -141,7 +141,7 @@ impl SceneParams {
                 ..NlgsParams::default()
             },
             alert: 1e-3,
-            points: PointRule::Tolerance(1e-3),
+            points: PointRule::GRAINKIT,
             friction: 0.0,
             gravity: Vector3::zeros(),
         }

@@ -352,18 +352,7 @@ pub unsafe extern "C" fn gk_dem_new(
 ) -> gk_status {
     new_handle(out, || {
         let p = deref(params, "params")?;
-        let cell = match p.period {
-            [x, y] if x == 0.0 && y == 0.0 => None,
-            [x, y] if x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0 => {
-                Some(PeriodicCell { lx: x, ly: y })
-            }
-            _ => {
-                return Err(invalid(format!(
-                    "periods {:?} must both be 0 (no cell) or both finite and > 0",
-                    p.period
-                )))
-            }
-        };
+        let cell = PeriodicCell::from_periods(p.period)?;
         Ok(gk_dem {
             inner: Scene::new(Vec::new(), Vec::new(), cell, p.into())?,
             series: None,
@@ -639,5 +628,22 @@ pub unsafe extern "C" fn gk_dem_get_contact(
             o.impulses[k] = r;
         }
         put(out, o, "out")
+    })
+}
+
+/// Seed 000's packing statistics of the scene by its last step's contact loads (solid
+/// fraction between the plates, z1–z3 by three point rules, x0): for grains between a bottom
+/// plate (wall 0, normal up) and an upper plate above it (wall 1, normal down), as
+/// `gk_compression_deposit` and `gk_lmgc90_read` of a compression deck make them; an error
+/// for any other scene.
+#[no_mangle]
+pub unsafe extern "C" fn gk_dem_packing(
+    d: *const gk_dem,
+    out: *mut super::protocols::gk_packing,
+) -> gk_status {
+    boundary(|| {
+        let s = &deref(d, "dem")?.inner;
+        let p = crate::dem::compression::try_packing(s)?;
+        put(out, (&p).into(), "out")
     })
 }

@@ -23,6 +23,7 @@
 pub mod args;
 pub mod boundary;
 pub mod cloud;
+pub mod deck;
 pub mod dem;
 pub mod descriptors;
 pub mod generate;

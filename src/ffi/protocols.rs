@@ -10,6 +10,7 @@ use super::mesh::gk_mesh;
 use super::status::{gk_status, invalid, FfiError};
 use crate::dem::body::Polyhedron;
 use crate::dem::compression::{CompressionOptions, InitialState, Packing, Sample};
+use crate::dem::scene::WallMotion;
 use crate::error::GkError;
 use crate::protocols::{self, CompressionSetup, GrainPreparation, Observer};
 use std::ffi::{c_char, c_void};
@@ -377,6 +378,87 @@ pub unsafe extern "C" fn gk_compression_run(
             store_handle(scene, final_scene)?;
         }
         Ok(())
+    })
+}
+
+/// What `gk_compression_deposit` gives: the cell and the deposition.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_deposition_result {
+    pub grains: usize,
+    /// The cell: its side (m), the upper plate's force (N), the grains' mean
+    /// volume-equivalent diameter (m).
+    pub section: f64,
+    pub force: f64,
+    pub mean_diameter: f64,
+    /// The upper plate's mass M = F T²/2H0 (kg) and the initial height H0 between the
+    /// plates (m).
+    pub plate_mass: f64,
+    pub height: f64,
+    /// The deposited spheres (`GK_INITIAL_SPHERES`; 0 for the lattice): their solid fraction,
+    /// whether they came to rest before the time limit, the simulated time and steps.
+    pub sphere_solid_fraction: f64,
+    pub settled: bool,
+    pub time: f64,
+    pub steps: u64,
+    /// Wall seconds.
+    pub seconds: f64,
+}
+
+/// The initial state `gk_compression_run` compresses, alone: the cell sized to the grains,
+/// the circumscribed spheres deposited under gravity and each replaced by its grain (or the
+/// lattice), between the fixed bottom plate (wall 0) and the upper plate (wall 1, pushed by
+/// the force, no gravity). `*scene` receives it as a new `gk_dem` (free with `gk_dem_free`),
+/// or NULL on failure; `*out` (may be NULL) the cell and the deposition's report. Stepping
+/// the scene with `gk_dem_step` runs the compression. The grains are copied.
+#[no_mangle]
+pub unsafe extern "C" fn gk_compression_deposit(
+    grains: *const *const gk_polyhedron,
+    count: usize,
+    options: *const gk_compression_options,
+    out: *mut gk_deposition_result,
+    scene: *mut *mut gk_dem,
+) -> gk_status {
+    put_optional(scene, std::ptr::null_mut());
+    boundary(|| {
+        let setup = setup(deref(options, "options")?)?;
+        deref(scene as *const *mut gk_dem, "scene")?;
+        let d = protocols::deposit(copy_grains(grains, count)?, &setup)?;
+        if !out.is_null() {
+            let s = &d.scene;
+            let (mass, height) = match s.walls[1].motion {
+                WallMotion::Pushed { mass, .. } => {
+                    (mass, s.walls[1].origin[2] - s.walls[0].origin[2])
+                }
+                WallMotion::Fixed => (0.0, s.walls[1].origin[2] - s.walls[0].origin[2]),
+            };
+            let dep = d.deposit.iter().next();
+            put(
+                out,
+                gk_deposition_result {
+                    grains: s.grains.len(),
+                    section: d.options.section[0],
+                    force: d.options.force,
+                    mean_diameter: d.cell.diameter,
+                    plate_mass: mass,
+                    height,
+                    sphere_solid_fraction: dep.map_or(0.0, |x| x.solid_fraction),
+                    settled: dep.is_some_and(|x| x.settled),
+                    time: dep.map_or(0.0, |x| x.time),
+                    steps: dep.map_or(0, |x| x.steps),
+                    seconds: d.seconds,
+                },
+                "out",
+            )?;
+        }
+        store_handle(
+            scene,
+            gk_dem {
+                inner: d.scene,
+                series: None,
+            },
+        )
     })
 }
 

@@ -153,6 +153,35 @@ fn initial_state(
     Ok((options, cell, scene, deposition))
 }
 
+/// The test's initial state alone: the cell, and the grains deposited (or on the lattice)
+/// between the bottom and the upper plate, ready to compress.
+#[derive(Clone, Debug)]
+pub struct Deposition {
+    /// The options with the cell's section and force set.
+    pub options: CompressionOptions,
+    pub cell: Cell,
+    /// The scene: grains, the fixed bottom plate, the upper plate pushed by the force (its
+    /// mass M = F T²/2H0), the periodic cell.
+    pub scene: Scene,
+    /// The deposition's report (`None` for the lattice).
+    pub deposit: Option<Deposit>,
+    pub seconds: f64,
+}
+
+/// The cell for `bodies` and the initial state [`compression_test`] compresses (seed 000's
+/// circumscribed spheres deposited under gravity, each replaced by its grain).
+pub fn deposit(bodies: Vec<Polyhedron>, setup: &CompressionSetup) -> Result<Deposition> {
+    let clock = Instant::now();
+    let (options, cell, scene, deposit) = initial_state(bodies, setup)?;
+    Ok(Deposition {
+        options,
+        cell,
+        scene,
+        deposit,
+        seconds: clock.elapsed().as_secs_f64(),
+    })
+}
+
 /// Seed 000's compression test of `bodies` (SI units; [`prepare_grains`] makes them from
 /// meshes): the cell, the initial state, then the compression to equilibrium or
 /// `max_time`, each step shown to `observer`.
@@ -161,9 +190,13 @@ pub fn compression_test(
     setup: &CompressionSetup,
     observer: &mut dyn Observer,
 ) -> Result<CompressionTest> {
-    let clock = Instant::now();
-    let (options, cell, mut scene, deposition) = initial_state(bodies, setup)?;
-    let deposition_seconds = clock.elapsed().as_secs_f64();
+    let Deposition {
+        options,
+        cell,
+        mut scene,
+        deposit: deposition,
+        seconds: deposition_seconds,
+    } = deposit(bodies, setup)?;
     observer.initial(&scene, &options, &cell)?;
     let clock = Instant::now();
     let (mut points, mut iterations) = (0, 0);

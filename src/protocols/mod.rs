@@ -6,11 +6,16 @@
 //!   the deposition and the compression to equilibrium (Ouhbi et al., "3D particle shape
 //!   modelling and optimization through proper orthogonal decomposition", Granular Matter
 //!   2017, §4), watched by an [`Observer`]; the same initial state as an LMGC90 deck
-//!   ([`lmgc90_deck`]).
+//!   ([`lmgc90_deck`]); the initial state alone ([`deposit`]).
+//! - [`run_deck`]: an LMGC90 deck ([`read_deck`]: a DATBOX, and the state an LMGC90 run
+//!   reached) run in grainkit's solver under the energy audit, watched by a
+//!   [`DeckObserver`], with the packing statistics of a compression deck.
 
 pub mod compression_test;
+pub mod deck_run;
 
 pub use compression_test::{
-    compression_test, lmgc90_deck, prepare_grain, prepare_grains, CompressionSetup,
-    CompressionTest, GrainPreparation, Observer,
+    compression_test, deposit, lmgc90_deck, prepare_grain, prepare_grains, CompressionSetup,
+    CompressionTest, Deposition, GrainPreparation, Observer,
 };
+pub use deck_run::{read_deck, run_deck, DeckObserver, DeckRun, DeckSample};

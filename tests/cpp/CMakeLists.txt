@@ -49,7 +49,7 @@ target_compile_options(c_misuse PRIVATE ${WARN_C})
 target_link_libraries(c_misuse PRIVATE grainkit)
 
 # C tests that use libm.
-foreach(t c_sh c_descriptors c_pod c_scan c_generate c_dem c_ownership c_threads)
+foreach(t c_sh c_descriptors c_pod c_scan c_generate c_dem c_deck c_ownership c_threads)
   add_executable(${t} ${t}.c)
   target_compile_options(${t} PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(${t} PRIVATE grainkit m Threads::Threads)
@@ -118,6 +118,7 @@ add_test(NAME c_pod COMMAND c_pod)
 add_test(NAME c_scan COMMAND c_scan)
 add_test(NAME c_generate COMMAND c_generate)
 add_test(NAME c_dem COMMAND c_dem)
+add_test(NAME c_deck COMMAND c_deck "${DATA_DIR}")
 add_test(NAME c_ownership COMMAND c_ownership)
 add_test(NAME c_threads COMMAND c_threads)
 add_test(NAME cgal_mass_properties COMMAND cgal_mass "${DATA_DIR}")
@@ -127,8 +128,8 @@ add_test(NAME cgal_alpha_shape COMMAND cgal_alpha_shape)
 
 find_program(VALGRIND valgrind)
 if(VALGRIND)
-  foreach(t c_smoke c_misuse cpp_wrapper c_sh c_descriptors c_pod c_scan c_generate c_dem c_ownership
-            c_threads fortran_binding c_leak_canary)
+  foreach(t c_smoke c_misuse cpp_wrapper c_sh c_descriptors c_pod c_scan c_generate c_dem c_deck
+            c_ownership c_threads fortran_binding c_leak_canary)
     add_test(NAME valgrind_${t}
       COMMAND ${VALGRIND} --error-exitcode=99 --leak-check=full --show-leak-kinds=all
               --errors-for-leak-kinds=definite,indirect,possible

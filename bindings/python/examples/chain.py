@@ -3,8 +3,8 @@ of 40 random ellipsoidal grains (mm) along 800 isotropic directions → POD → 
 from the kernel density estimate of 8 modes → each decimated to 100 faces → DEM polyhedra
 (density 2700 kg/m³ in mesh units) resting on a plane; then the same grains as the
 compression test prepares them (metres), seed 000's sample of them written as an LMGC90 deck
-(DATBOX, command.py) in OUT_DIR (default: a temporary folder). Prints what it made; exit
-code 0."""
+(DATBOX, command.py) in OUT_DIR (default: a temporary folder), deposited in memory and the
+deck read back into grainkit's solver. Prints what it made; exit code 0."""
 import pathlib
 import sys
 import tempfile
@@ -50,6 +50,21 @@ def main() -> int:
     count = bodies_dat.count("$bdyty")
     assert count == len(grains) + 2 and (out / "command.py").exists(), count
     print(f"LMGC90 deck: {count} bodies in {out / 'DATBOX'} (run python3 command.py in {out})")
+
+    # The same initial state in memory, and the deck read back into grainkit's solver as
+    # `grainkit dem run` reads it (the compression runs without gravity in the periodic cell).
+    scene, report = grainkit.deposit(grains, friction=0.3)
+    side = report["section"]
+    deck = grainkit.read_lmgc90(out / "DATBOX", gravity=(0.0, 0.0, 0.0), period=(side, side), dt=2e-4)
+    rho, rho_deck = scene.packing()["solid_fraction"], deck.packing()["solid_fraction"]
+    assert abs(rho - rho_deck) < 1e-6 * rho, (rho, rho_deck)
+    # Before it meets a grain the upper plate falls freely under F0 with its mass M = F0 T²/2H0:
+    # v(t) = 2 H0 t / T² (T = 1.2 s, the library's default compression time).
+    t = deck.step(50)["time"]
+    v = deck.walls()[1]["velocity"]
+    assert abs(v - 2 * report["height"] * t / 1.2**2) < 1e-6 * v, v
+    print(f"deposited: ρ {rho:.4f} in a {side * 1e3:.1f} mm cell; in the deck read back the upper plate "
+          f"moves at {v * 1e3:.4f} mm/s after {t} s")
     return 0
 
 

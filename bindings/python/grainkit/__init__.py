@@ -2,7 +2,7 @@
 
 Arrays are numpy: points and vertices (n, 3) float64, faces (m, 3) uint32, radii (n, d)
 float64; lengths are in the mesh's own units throughout (the built-in grains are in mm). Every failure raises `grainkit.Error` with the library's message and status name.
-Handles (`Mesh`, `PodModel`, `Sampler`, `Polyhedron`) free their C object when collected."""
+Handles (`Mesh`, `PodModel`, `Sampler`, `Polyhedron`, `Scene`) free their C object when collected."""
 import os
 
 import numpy as np
@@ -13,7 +13,7 @@ __all__ = [
     "Error", "Mesh", "PodModel", "Sampler", "Polyhedron", "version", "convex_hull", "alpha_shape",
     "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
     "contact", "contact_plane", "prepare_grain", "compression_options", "compress", "export_lmgc90",
-    "CONSTANTS",
+    "Scene", "deposit", "lmgc90_settings", "read_lmgc90", "run_lmgc90", "CONSTANTS",
 ]
 
 
@@ -415,21 +415,28 @@ class Sampler:
         return r
 
 
-class Polyhedron:
+class _Owned:
+    """A Python object owning a C handle it got from a library call (`_FREE` releases it)."""
+    _FREE = ""
+
+    @classmethod
+    def _own(cls, handle):
+        o = cls.__new__(cls)
+        o._h = ffi.gc(handle, getattr(lib, cls._FREE))
+        return o
+
+
+class Polyhedron(_Owned):
     """A rigid convex polyhedron for the DEM (its mesh's convex hull), in its principal frame.
     Units are the mesh's: density in kg/m³ with a mesh in metres gives a mass in kg (with a
     mesh in mm, convert the mesh first, as `grainkit dem compress --unit 1e-3` does)."""
+
+    _FREE = "gk_polyhedron_free"
 
     def __init__(self, mesh, density=2700.0):
         out = ffi.new("gk_polyhedron **")
         _check(lib.gk_polyhedron_new(mesh._h, density, out))
         self._h = ffi.gc(out[0], lib.gk_polyhedron_free)
-
-    @classmethod
-    def _own(cls, handle):
-        p = cls.__new__(cls)
-        p._h = ffi.gc(handle, lib.gk_polyhedron_free)
-        return p
 
     def info(self):
         """volume (mesh units³), mass (density × volume), principal inertia (ascending),
@@ -506,18 +513,33 @@ def compression_options():
     return d
 
 
-def _compression_options(options):
-    o = ffi.new("gk_compression_options *")
-    _check(lib.gk_compression_options_default(o))
+def _choice(name, v, choices):
+    if v not in choices:
+        raise ValueError(f"{name} must be one of {sorted(choices)}, not {v!r}")
+    return choices[v]
+
+
+def _filled(ctype, default, options, what, convert):
+    """The C struct `ctype` with the library's defaults (`default`), then each option set:
+    `convert(struct, name, value)` gives the value to store (None: already stored), or
+    raises; an unknown name is a TypeError."""
+    o = ffi.new(ctype + " *")
+    _check(default(o))
+    fields = dict(ffi.typeof(o[0]).fields)
     for name, v in options.items():
-        if name == "initial":
-            if v not in _INITIAL:
-                raise ValueError(f"initial must be one of {sorted(_INITIAL)}, not {v!r}")
-            v = _INITIAL[v]
-        elif name not in dict(ffi.typeof(o[0]).fields):
-            raise TypeError(f"unknown compression option {name!r}")
-        setattr(o, name, v)
+        if name not in fields:
+            raise TypeError(f"unknown {what} {name!r}")
+        v = convert(o, name, v)
+        if v is not None:
+            setattr(o, name, v)
     return o
+
+
+def _compression_options(options):
+    def convert(_o, name, v):
+        return _choice(name, v, _INITIAL) if name == "initial" else v
+    return _filled("gk_compression_options", lib.gk_compression_options_default, options,
+                   "compression option", convert)
 
 
 def _grains(grains):
@@ -525,7 +547,7 @@ def _grains(grains):
     return grains, ffi.new("gk_polyhedron *[]", [g._h for g in grains])
 
 
-def compress(grains, progress=None, **options):
+def compress(grains, progress=None, return_scene=False, **options):
     """Seed 000's compression test of DEM grains (prepare_grain makes them; SI units): the
     cell sized to the grains, the circumscribed spheres deposited, the upper plate pushed to
     equilibrium. `progress(sample)` (a dict: step, time, solid_fraction, kinetic_ratio,
@@ -534,28 +556,22 @@ def compress(grains, progress=None, **options):
     compression_options(). Returns a dict: equilibrium, steps, time, section, force,
     wall_forces, the packing at the last step ("last") and over the last 0.02 s ("window"),
     each with solid_fraction, z, z_lmgc90, z_loaded, rattler_fraction and
-    rattler_fraction_below_two; the energy audit and the timings."""
+    rattler_fraction_below_two; the energy audit and the timings. With `return_scene`,
+    returns (result, Scene): the final scene too."""
     keep, handles = _grains(grains)
     o = _compression_options(options)
     errors = []
-    callback = ffi.NULL
-    if progress is not None:
-        def call(sample, _user):
-            try:
-                return 1 if progress(_struct(sample[0])) else 0
-            except BaseException as e:  # stop the run and raise it here
-                errors.append(e)
-                return 1
-        callback = ffi.callback("gk_compression_progress", call)
+    callback = _progress_callback("gk_compression_progress", progress, errors)
     r = ffi.new("gk_compression_result *")
-    status = lib.gk_compression_run(handles, len(keep), o, callback, ffi.NULL, r, ffi.NULL)
+    scene = ffi.new("gk_dem **") if return_scene else ffi.NULL
+    status = lib.gk_compression_run(handles, len(keep), o, callback, ffi.NULL, r, scene)
     if errors:
         raise errors[0]
     _check(status)
     out = _struct(r[0])
     for k in ("wall_forces",):
         out[k] = np.array(out[k])
-    return out
+    return (out, Scene._own(scene[0])) if return_scene else out
 
 
 def export_lmgc90(grains, datbox, **options):
@@ -564,3 +580,225 @@ def export_lmgc90(grains, datbox, **options):
     an LMGC90 install). Options as compression_options()."""
     keep, handles = _grains(grains)
     _check(lib.gk_compression_export_lmgc90(handles, len(keep), _compression_options(options), _path(datbox)))
+
+
+def _progress_callback(ctype, progress, errors):
+    """A cffi callback calling progress(sample dict); a true return or an exception stops
+    the run (the exception is kept in `errors` and raised by the caller)."""
+    if progress is None:
+        return ffi.NULL
+
+    def call(sample, _user):
+        try:
+            return 1 if progress(_struct(sample[0])) else 0
+        except BaseException as e:  # stop the run and raise it here
+            errors.append(e)
+            return 1
+    return ffi.callback(ctype, call)
+
+
+class Scene(_Owned):
+    """A DEM scene (grains, plane walls, an optional periodic cell) stepped by grainkit's
+    non-smooth contact dynamics: built here (`Scene()`, add_grain, add_wall), or made by
+    deposit(), read_lmgc90() and compress(return_scene=True). Grains are numbered first, then
+    the walls (contacts' `a`/`b`)."""
+
+    _FREE = "gk_dem_free"
+
+    def __init__(self, dt=None, theta=None, tolerance=None, max_iterations=None, alert=None,
+                 friction=None, gravity=None, period=None):
+        """An empty scene; None keeps LMGC90's reference value (gk_dem_params_default:
+        dt 2e-3, θ 0.5, NLGS 1.666e-5 / 400, alert 1e-3, no friction, no gravity, no cell)."""
+        p = ffi.new("gk_dem_params *")
+        _check(lib.gk_dem_params_default(p))
+        for name, v in (("dt", dt), ("theta", theta), ("tolerance", tolerance),
+                        ("max_iterations", max_iterations), ("alert", alert), ("friction", friction)):
+            if v is not None:
+                setattr(p, name, v)
+        if gravity is not None:
+            p.gravity = list(map(float, gravity))
+        if period is not None:
+            p.period = list(map(float, period))
+        out = ffi.new("gk_dem **")
+        _check(lib.gk_dem_new(p, out))
+        self._h = ffi.gc(out[0], lib.gk_dem_free)
+
+    def _counts(self):
+        g, w, c = ffi.new("size_t *"), ffi.new("size_t *"), ffi.new("size_t *")
+        _check(lib.gk_dem_counts(self._h, g, w, c))
+        return g[0], w[0], c[0]
+
+    def __repr__(self):
+        g, w, c = self._counts()
+        st = self.stats()
+        return f"<grainkit.Scene: {g} grains, {w} walls, {c} contacts, step {st['steps']}, t = {st['time']:.6g}>"
+
+    def add_grain(self, body, position, orientation=(1.0, 0.0, 0.0, 0.0), velocity=None, spin=None):
+        """Adds a copy of the Polyhedron `body` at a pose (world frame); returns its index."""
+        i = ffi.new("size_t *")
+        v = ffi.new("double[3]", list(map(float, velocity))) if velocity is not None else ffi.NULL
+        w = ffi.new("double[3]", list(map(float, spin))) if spin is not None else ffi.NULL
+        _check(lib.gk_dem_add_grain(self._h, body._h, _pose(position, orientation),
+                                    ffi.cast("double (*)[3]", v), ffi.cast("double (*)[3]", w), i))
+        return i[0]
+
+    def add_wall(self, origin, normal, mass=0.0, force=0.0, friction=0.0):
+        """Adds a plane wall (normal towards the grains): fixed (mass 0) or moving along its
+        normal under `force` (> 0 pushes towards the grains); returns its index among walls."""
+        o, n = ffi.new("double[3]", list(map(float, origin))), ffi.new("double[3]", list(map(float, normal)))
+        k = ffi.new("size_t *")
+        _check(lib.gk_dem_add_wall(self._h, ffi.cast("double (*)[3]", o), ffi.cast("double (*)[3]", n),
+                                   mass, force, friction, k))
+        return k[0]
+
+    def step(self, steps=1):
+        """Advances `steps` time steps; returns stats() after the last."""
+        st = ffi.new("gk_dem_stats *")
+        _check(lib.gk_dem_step(self._h, steps, st))
+        return _struct(st[0])
+
+    def stats(self):
+        """Where the scene stands: time, steps, kinetic_energy (J), contacts, and of the last
+        step's force-carrying contacts the classes (active, active_lmgc90), the force
+        threshold and the NLGS report."""
+        return self.step(0)
+
+    @property
+    def time(self):
+        return self.stats()["time"]
+
+    @property
+    def kinetic_energy(self):
+        """Kinetic energy of the grains, translation and rotation (J)."""
+        return self.stats()["kinetic_energy"]
+
+    def grains(self):
+        """The grains' state as arrays: position (n, 3), orientation (n, 4) quaternions
+        (w, x, y, z), velocity (n, 3), spin (n, 3) (world frame)."""
+        n = self._counts()[0]
+        out = {k: np.zeros((n, 4 if k == "orientation" else 3)) for k in ("position", "orientation", "velocity", "spin")}
+        p, v, w = ffi.new("gk_pose *"), ffi.new("double[3]"), ffi.new("double[3]")
+        for i in range(n):
+            _check(lib.gk_dem_grain_state(self._h, i, p, ffi.cast("double (*)[3]", v), ffi.cast("double (*)[3]", w)))
+            out["position"][i] = list(p.position)
+            out["orientation"][i] = list(p.orientation)
+            out["velocity"][i] = list(v)
+            out["spin"][i] = list(w)
+        return out
+
+    def walls(self):
+        """Each wall's origin, velocity along its normal and the force the grains put on it
+        over the last step (N, > 0 when pushed)."""
+        out = []
+        o, v, f = ffi.new("double[3]"), ffi.new("double *"), ffi.new("double *")
+        for k in range(self._counts()[1]):
+            _check(lib.gk_dem_wall_state(self._h, k, ffi.cast("double (*)[3]", o), v, f))
+            out.append({"origin": np.array(list(o)), "velocity": v[0], "force": f[0]})
+        return out
+
+    def contacts(self):
+        """The last step's contacts: bodies a, b (grains first, then walls), class, normal,
+        points (k, 3), their gaps and normal impulses (divide by dt for forces)."""
+        out = []
+        c = ffi.new("gk_dem_contact *")
+        for i in range(self._counts()[2]):
+            _check(lib.gk_dem_get_contact(self._h, i, c))
+            n = c.point_count
+            out.append({"a": c.a, "b": c.b, "class": _CLASSES[c.contact_class],
+                        "normal": np.array(list(c.normal)),
+                        "points": np.array(list(c.points)[: 3 * n]).reshape(n, 3),
+                        "gaps": np.array(list(c.gaps)[:n]), "impulses": np.array(list(c.impulses)[:n])})
+        return out
+
+    def packing(self):
+        """Seed 000's packing statistics by the last step's loads (solid_fraction, z, z_lmgc90,
+        z_loaded, rattler_fraction, rattler_fraction_below_two), for grains between a bottom
+        plate (wall 0) and an upper plate (wall 1)."""
+        p = ffi.new("gk_packing *")
+        _check(lib.gk_dem_packing(self._h, p))
+        return _struct(p[0])
+
+    def write_paraview(self, folder):
+        """Adds the scene as it stands to the ParaView series in the existing `folder`
+        (grains.pvd and a .vtp per snapshot for grains, walls and contacts)."""
+        _check(lib.gk_dem_write_paraview(self._h, _path(folder)))
+
+
+def deposit(grains, **options):
+    """The initial state compress() would compress: the cell sized to the grains, their
+    circumscribed spheres deposited under gravity and each replaced by its grain, between the
+    fixed bottom plate (wall 0) and the upper plate (wall 1, pushed by the force). Options as
+    compression_options(). Returns (Scene, report): section, force, mean_diameter, plate_mass,
+    height, sphere_solid_fraction, settled, time, steps, seconds. Stepping the scene runs the
+    compression."""
+    keep, handles = _grains(grains)
+    r = ffi.new("gk_deposition_result *")
+    out = ffi.new("gk_dem **")
+    _check(lib.gk_compression_deposit(handles, len(keep), _compression_options(options), r, out))
+    return Scene._own(out[0]), _struct(r[0])
+
+
+_POINTS = {"grainkit": 0, "lmgc90": 1}
+
+
+def lmgc90_settings():
+    """How a deck is run by default (gk_lmgc90_settings_default: LMGC90's reference run) as a
+    dict: dt, theta, tolerance, max_iterations, contact_points ("grainkit" or "lmgc90"),
+    cundall_neighbor, gravity (None: the deck's), period ((0, 0): no cell)."""
+    s = ffi.new("gk_lmgc90_settings *")
+    _check(lib.gk_lmgc90_settings_default(s))
+    d = _struct(s[0])
+    d["contact_points"] = {v: k for k, v in _POINTS.items()}[d["contact_points"]]
+    d["gravity"] = d["gravity"] if d.pop("override_gravity") else None
+    return d
+
+
+def _lmgc90_settings(settings):
+    def convert(o, name, v):
+        if name == "override_gravity":
+            raise TypeError("unknown deck setting 'override_gravity' (give gravity=...)")
+        if name == "contact_points":
+            return _choice(name, v, _POINTS)
+        if name == "gravity":
+            if v is not None:
+                o.override_gravity = 1
+                o.gravity = list(map(float, v))
+            return None
+        return list(map(float, v)) if name == "period" else v
+    return _filled("gk_lmgc90_settings", lib.gk_lmgc90_settings_default, settings, "deck setting", convert)
+
+
+def _dof(dof):
+    return _path(dof) if dof is not None else ffi.NULL
+
+
+def read_lmgc90(datbox, dof=None, **settings):
+    """An LMGC90 deck (a DATBOX folder) as a Scene: its POLYR bodies the grains (in the deck's
+    order), its PLANx plates the walls. `dof`: a DOF file to start from instead of DOF.INI
+    (LMGC90's OUTBOX/DOF.LAST: the state an LMGC90 run reached). Settings as
+    lmgc90_settings()."""
+    out = ffi.new("gk_dem **")
+    _check(lib.gk_lmgc90_read(_path(datbox), _dof(dof), _lmgc90_settings(settings), out))
+    return Scene._own(out[0])
+
+
+def run_lmgc90(datbox, steps, dof=None, progress=None, **settings):
+    """Runs an LMGC90 deck for `steps` steps under the energy audit, as `grainkit dem run`
+    does. `progress(sample)` (step, time, kinetic_energy, work, grain_grain_points,
+    grain_wall_points, nlgs_iterations) is called after every step; a true return stops the
+    run (grainkit.Error GK_ERR_CANCELLED). Returns (result, Scene): bodies, grains, walls,
+    steps, time, kinetic_energy, external_work, energy_excess, has_packing and, for a
+    compression deck, the packing at the last step ("last") and over the last 0.02 s
+    ("window"); seconds and contact points and NLGS iterations per step."""
+    errors = []
+    callback = _progress_callback("gk_lmgc90_progress", progress, errors)
+    r = ffi.new("gk_lmgc90_result *")
+    out = ffi.new("gk_dem **")
+    status = lib.gk_lmgc90_run(_path(datbox), _dof(dof), _lmgc90_settings(settings), steps, callback,
+                               ffi.NULL, r, out)
+    if errors:
+        raise errors[0]
+    _check(status)
+    result = _struct(r[0])
+    result["has_packing"] = bool(result["has_packing"])
+    return result, Scene._own(out[0])

@@ -2,6 +2,8 @@
 `GK_BLESS=1 cargo test --test header`)."""
 
 CONSTANTS = {
+    "GK_POINTS_GRAINKIT": 0,
+    "GK_POINTS_LMGC90": 1,
     "GK_CONTACT_NONE": 0,
     "GK_CONTACT_SIMPLE": 1,
     "GK_CONTACT_DOUBLE": 2,

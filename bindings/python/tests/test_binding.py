@@ -295,3 +295,91 @@ def test_export_lmgc90_writes_the_deck(tmp_path):
     assert (tmp_path / "deck" / "DATBOX" / "BODIES.DAT").read_text().count("$bdyty") == 8
     assert "fric= 5.0000000e-01" in (tmp_path / "deck" / "DATBOX" / "TACT_BEHAV.DAT").read_text()
     assert "import" in (tmp_path / "deck" / "command.py").read_text()
+
+
+# LMGC90's run of the reference deck its own pre-processor wrote (run_golden.out: dt 1e-4,
+# θ 0.5, 2000 steps): the upper plate's centre from step 500 on, 11 grain-plate points; the
+# plate's contact face is its half-thickness (5e-3 m) below the centre.
+LMGC90_TOP_CENTRE = 0.024999940684864146
+GOLDEN = DATA / "lmgc90-datbox" / "DATBOX"
+
+
+def test_run_lmgc90_reaches_the_state_lmgc90_reached():
+    seen = []
+    r, scene = gk.run_lmgc90(GOLDEN, 2000, progress=lambda s: seen.append((s["step"], s["grain_wall_points"])))
+    assert (r["bodies"], r["grains"], r["walls"], r["steps"]) == (4, 2, 2, 2000)
+    assert [s for s, _ in seen] == list(range(1, 2001))
+    assert all(points == 11 for s, points in seen if s >= 500)
+    assert r["energy_excess"] <= 1e-12 and r["external_work"] > 0
+    # 1.7e-7 m below LMGC90's after a 15 mm fall (the residual overlaps at rest differ);
+    # 1e-6 m is 5e-5 of the 2 cm cube.
+    top = scene.walls()[1]["origin"][2] + 5e-3
+    assert abs(top - LMGC90_TOP_CENTRE) < 1e-6
+    # Read and stepped by hand: the same state.
+    again = gk.read_lmgc90(GOLDEN)
+    assert again.step(2000)["steps"] == 2000
+    assert again.walls()[1]["origin"][2] == scene.walls()[1]["origin"][2]
+    assert np.array_equal(again.grains()["position"], scene.grains()["position"])
+    with pytest.raises(gk.Error, match="GK_ERR_CANCELLED"):
+        gk.run_lmgc90(GOLDEN, 100, progress=lambda s: s["step"] >= 5)
+    with pytest.raises(TypeError, match="unknown deck setting"):
+        gk.read_lmgc90(GOLDEN, time_step=1e-4)
+    with pytest.raises(ValueError, match="contact_points"):
+        gk.read_lmgc90(GOLDEN, contact_points="cgal")
+    with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+        gk.read_lmgc90(GOLDEN, period=(0.1, 0.0))
+    assert gk.lmgc90_settings()["gravity"] is None
+
+
+def test_read_lmgc90_continues_the_state_an_lmgc90_run_reached():
+    # tests/data/lmgc90-restart: LMGC90's final state of a 40-grain compression deck (its
+    # OUTBOX/DOF.LAST), whose solid fraction LMGC90 gave as 0.5424343.
+    d = DATA / "lmgc90-restart"
+    side = 0.11700158136861565
+    s = gk.read_lmgc90(d / "DATBOX", dof=d / "OUTBOX" / "DOF.LAST", gravity=(0, 0, 0), period=(side, side),
+                       contact_points="lmgc90", dt=2e-4, max_iterations=400)
+    assert s.packing()["solid_fraction"] == pytest.approx(0.5424343, abs=1e-6)
+    st = s.step(1)
+    assert st["contacts"] > 40 and st["converged"]
+    p = s.packing()
+    assert p["solid_fraction"] == pytest.approx(0.5424343, abs=1e-4) and 0 <= p["rattler_fraction"] <= 1
+
+
+def test_a_scene_built_in_python_holds_a_resting_cube():
+    # A unit cube of 2000 kg/m³ on a fixed floor under gravity: the floor carries m g.
+    v = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)], float)
+    cube = gk.Polyhedron(gk.convex_hull(v), density=2000.0)
+    s = gk.Scene(dt=1e-3, gravity=(0, 0, -9.81))
+    assert s.add_wall((0, 0, 0), (0, 0, 1)) == 0
+    assert s.add_grain(cube, (0.0, 0.0, 0.5 + 1e-4)) == 0
+    s.step(300)
+    assert s.walls()[0]["force"] == pytest.approx(2000 * 9.81, rel=1e-6)
+    g = s.grains()
+    assert g["position"][0][2] == pytest.approx(0.5, abs=1e-6) and np.abs(g["velocity"]).max() < 1e-9
+    assert s.kinetic_energy < 1e-12 and s.time == pytest.approx(0.3)
+    c = s.contacts()
+    assert len(c) == 1 and c[0]["class"] == "triple" and (c[0]["a"], c[0]["b"]) == (1, 0)
+    assert c[0]["impulses"].sum() / 1e-3 == pytest.approx(2000 * 9.81, rel=1e-6)
+    with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+        s.packing()  # one wall: not a compression scene
+    with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+        gk.Scene(period=(0.1, -1.0))
+
+
+def test_deposit_is_the_state_compress_starts_from(tmp_path):
+    grains = [gk.prepare_grain(m) for m in frozen_grains(12)]
+    scene, d = gk.deposit(grains)
+    assert d["grains"] == 12 and d["settled"] and d["steps"] > 0
+    # Seed 000's stress (500 N on 0.3 m × 0.3 m) on the cell; M = F T²/2H0.
+    assert d["force"] == pytest.approx(500 * d["section"] ** 2 / 0.09, rel=1e-12)
+    assert d["plate_mass"] == pytest.approx(d["force"] * 1.2 ** 2 / (2 * d["height"]), rel=1e-12)
+    volume = sum(g.info()["volume"] for g in grains)
+    assert scene.packing()["solid_fraction"] == pytest.approx(volume / (d["section"] ** 2 * d["height"]), rel=1e-9)
+    floor, plate = (w["origin"][2] for w in scene.walls())
+    z = scene.grains()["position"][:, 2]
+    assert floor < z.min() and z.max() < plate
+    # compress() runs from this state: its final scene's packing is its result's.
+    r, final = gk.compress(grains, return_scene=True)
+    assert r["equilibrium"] and final.packing() == r["last"]
+    scene.write_paraview(tmp_path)
+    assert (tmp_path / "grains.pvd").exists()

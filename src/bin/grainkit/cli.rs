@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use grainkit::dem::compression::CompressionOptions;
+use grainkit::dem::lmgc90::convert::RunSettings;
 use grainkit::protocols::GrainPreparation;
 use std::path::PathBuf;
 
@@ -212,7 +213,7 @@ impl PointArgs {
     pub fn rule(self) -> grainkit::dem::contact::PointRule {
         use grainkit::dem::contact::PointRule;
         match self.contact_points {
-            PointChoice::Grainkit => PointRule::Tolerance(1e-3),
+            PointChoice::Grainkit => PointRule::GRAINKIT,
             PointChoice::Lmgc90 => PointRule::Cundall {
                 neighbor: self.cundall_neighbor,
             },
@@ -233,14 +234,14 @@ pub struct DeckRunArgs {
     #[arg(long, default_value_t = 2000)]
     pub steps: u64,
     /// Time step (s) and θ of the Moreau–Jean scheme.
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = RunSettings::default().solver.dt)]
     pub dt: f64,
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = RunSettings::default().solver.theta)]
     pub theta: f64,
     /// NLGS tolerance and iteration cap.
-    #[arg(long, default_value_t = 1.666e-5)]
+    #[arg(long, default_value_t = RunSettings::default().solver.tolerance)]
     pub tolerance: f64,
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = RunSettings::default().solver.max_iterations)]
     pub iterations: usize,
     /// Gravity "gx,gy,gz" (m/s²) instead of the deck's (BULK_BEHAV.DAT).
     #[arg(long, value_parser = parse_vec3)]

@@ -245,6 +245,26 @@ pub struct RunSettings {
     pub cell: Option<PeriodicCell>,
 }
 
+impl Default for RunSettings {
+    /// LMGC90's reference run of a deck: dt = 1e-4 s, θ = 0.5, NLGS to 1.666e-5 in at most
+    /// 1000 iterations, grainkit's contact points, the deck's gravity, no periodic cell.
+    fn default() -> Self {
+        RunSettings {
+            solver: NlgsParams {
+                dt: 1e-4,
+                theta: 0.5,
+                tolerance: 1.666e-5,
+                max_iterations: 1000,
+                max_correction: 0.0,
+                velocity_recovery: false,
+            },
+            points: PointRule::default(),
+            gravity: None,
+            cell: None,
+        }
+    }
+}
+
 fn unsupported<T>(m: String) -> Result<T> {
     Err(GkError::Unsupported(format!("LMGC90 deck: {m}")))
 }
