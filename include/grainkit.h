@@ -67,6 +67,11 @@
 #define GK_CONTACT_TRIPLE 3
 
 /**
+ * The most rows `gk_population_ks` gives: one per scalar descriptor.
+ */
+#define GK_KS_ROWS_MAX 12
+
+/**
  * `gk_sampler_options.kernel`: Soize's covariance-preserving kernel density estimate.
  */
 #define GK_KERNEL_SOIZE 0
@@ -563,6 +568,27 @@ typedef struct {
    */
   double zeta_lf;
 } gk_descriptors;
+
+/**
+ * One row of a KS comparison of two populations.
+ */
+typedef struct {
+  /**
+   * The descriptor's name (NUL-terminated): volume, area, mean_radius, sphericity,
+   * convexity, flatness, elongation, aspect_ratio, obb_ac, obb_bc, large_faces, zeta_lf.
+   */
+  char descriptor[32];
+  /**
+   * The two-sample KS statistic D and its p-value (scipy's `ks_2samp`).
+   */
+  double statistic;
+  double pvalue;
+  /**
+   * The values compared on each side.
+   */
+  size_t n_a;
+  size_t n_b;
+} gk_ks_row;
 
 /**
  * Sampler options (`gk_sampler_options_default` fills the defaults).
@@ -1283,6 +1309,32 @@ gk_status gk_ks_2samp(const double *a,
                       double *statistic,
                       double *pvalue,
                       bool *exact);
+
+/**
+ * Every descriptor of `count` closed meshes (`options` NULL: the defaults), described in
+ * parallel, into `out` (`count` structs, in input order). The first mesh that cannot be
+ * described fails the call, named in `gk_last_error()` (`mesh[i]: …`).
+ */
+gk_status gk_population_describe(const gk_mesh *const *meshes,
+                                 size_t count,
+                                 const gk_descriptor_options *options,
+                                 gk_descriptors *out);
+
+/**
+ * Seed 000's comparison of two populations of grains: every mesh of `a` and `b` described
+ * (as `gk_population_describe`; `a[i]` or `b[i]` names a mesh that fails), then the
+ * two-sample Kolmogorov–Smirnov test of each scalar descriptor both have. Rows go to `rows`
+ * (room for `capacity`; NULL: only `*count` is set) and their number to `*count`, at most
+ * `GK_KS_ROWS_MAX`, so a buffer of that size always suffices.
+ */
+gk_status gk_population_ks(const gk_mesh *const *a,
+                           size_t n_a,
+                           const gk_mesh *const *b,
+                           size_t n_b,
+                           const gk_descriptor_options *options,
+                           gk_ks_row *rows,
+                           size_t capacity,
+                           size_t *count);
 
 /**
  * Fills `*out` with the defaults: 100 modes, Soize kernel, multiplier 1, positive radii,

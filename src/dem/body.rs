@@ -243,6 +243,23 @@ impl Pose {
         orientation: UnitQuaternion::new_unchecked(Quaternion::new(1.0, 0.0, 0.0, 0.0)),
     };
 
+    /// A pose from a position and a quaternion (w, x, y, z) of any non-zero length
+    /// (normalised): an error for a non-finite value or a quaternion of length ≤ 1e-12.
+    pub fn try_new(position: [f64; 3], quaternion: [f64; 4]) -> Result<Pose> {
+        let q = quaternion;
+        let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+        if !position.iter().chain(q.iter()).all(|x| x.is_finite()) || n.is_nan() || n <= 1e-12 {
+            return Err(GkError::InvalidArgument(format!(
+                "a pose needs a finite position and a non-zero finite quaternion, not \
+                 {position:?}, {quaternion:?}"
+            )));
+        }
+        Ok(Pose {
+            position: position.into(),
+            orientation: normalized(&Quaternion::new(q[0], q[1], q[2], q[3])),
+        })
+    }
+
     pub fn apply(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.position + rotate(&self.orientation, p)
     }
@@ -263,6 +280,20 @@ mod tests {
     use super::*;
     use crate::kernel::vector::scale;
     use crate::mesh::primitives::{cuboid, icosphere};
+
+    #[test]
+    fn a_pose_needs_a_finite_position_and_a_non_zero_quaternion() {
+        let p = Pose::try_new([1.0, 2.0, 3.0], [2.0, 0.0, 0.0, 0.0]).unwrap();
+        assert_eq!(p.orientation.quaternion().w, 1.0);
+        assert_eq!(p.position, Vector3::new(1.0, 2.0, 3.0));
+        for (x, q) in [
+            ([0.0; 3], [0.0; 4]),
+            ([f64::NAN, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]),
+            ([0.0; 3], [1.0, f64::INFINITY, 0.0, 0.0]),
+        ] {
+            assert!(Pose::try_new(x, q).is_err(), "{x:?} {q:?}");
+        }
+    }
 
     #[test]
     fn a_box_has_its_analytic_mass_and_inertia() {

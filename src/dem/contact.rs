@@ -31,6 +31,7 @@
 //! close to grainkit's rule.
 
 use super::body::{plane_basis, rotate, unit, Polyhedron, Pose};
+use crate::error::{GkError, Result};
 use crate::kernel::polygon::{convex_outline, cross2, dedup_within, distance, intersect_outlines};
 use nalgebra::Vector3;
 
@@ -334,6 +335,44 @@ fn minkowski_face(ea: &PlacedEdge, eb: &PlacedEdge) -> bool {
 /// features within [`FEATURE_TOLERANCE`] of the support planes.
 pub fn contact(a: &Placed, b: &Placed, alert: f64) -> Option<Contact> {
     contact_with(a, b, alert, FEATURE_TOLERANCE * a.radius.max(b.radius))
+}
+
+/// [`contact`] of inputs from outside (a file, another language): an error for an alert
+/// distance that is negative or not finite.
+pub fn try_contact(a: &Placed, b: &Placed, alert: f64) -> Result<Option<Contact>> {
+    check_alert(alert)?;
+    Ok(contact(a, b, alert))
+}
+
+/// [`contact_plane`] of inputs from outside: an error for a bad alert distance, a
+/// non-finite origin or a normal that is zero or not finite (any other length is
+/// normalised).
+pub fn try_contact_plane(
+    origin: [f64; 3],
+    normal: [f64; 3],
+    b: &Placed,
+    alert: f64,
+) -> Result<Option<Contact>> {
+    check_alert(alert)?;
+    let n = Vector3::from(normal);
+    let len = n.norm();
+    if !origin.iter().chain(normal.iter()).all(|x| x.is_finite()) || len.is_nan() || len <= 0.0 {
+        return Err(GkError::InvalidArgument(format!(
+            "a plane needs a finite origin and a non-zero finite normal, not {origin:?}, \
+             {normal:?}"
+        )));
+    }
+    Ok(contact_plane(origin.into(), n, b, alert))
+}
+
+fn check_alert(alert: f64) -> Result<()> {
+    if alert.is_finite() && alert >= 0.0 {
+        Ok(())
+    } else {
+        Err(GkError::InvalidArgument(format!(
+            "alert distance {alert} must be finite and ≥ 0"
+        )))
+    }
 }
 
 /// [`contact`] with an absolute feature tolerance: vertices within `feature_tol` of a support

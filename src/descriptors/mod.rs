@@ -16,7 +16,7 @@ pub mod local;
 pub mod population;
 pub mod stats;
 
-use crate::error::Result;
+use crate::error::{GkError, Result};
 use crate::geometry::mass::mass_properties;
 use crate::mesh::TriMesh;
 use dimensions::Dimensions;
@@ -39,6 +39,26 @@ impl Default for DescribeOptions {
             faces: FaceOptions::default(),
             skip_faces: false,
         }
+    }
+}
+
+impl DescribeOptions {
+    /// The options' range: k in 3..=1000 neighbours, a finite DBSCAN ε ≥ 0 and a finite
+    /// edge threshold.
+    pub fn check(&self) -> Result<()> {
+        let f = &self.faces;
+        let ok = (3..=1000).contains(&self.k)
+            && f.epsilon.is_finite()
+            && f.epsilon >= 0.0
+            && f.edge_sigma.is_finite();
+        if !ok {
+            return Err(GkError::InvalidArgument(format!(
+                "descriptor options out of range (k in 3..=1000, epsilon finite and ≥ 0, a \
+                 finite edge threshold): k = {}, epsilon = {}, edge threshold = {}",
+                self.k, f.epsilon, f.edge_sigma
+            )));
+        }
+        Ok(())
     }
 }
 
@@ -67,6 +87,7 @@ pub struct Descriptors {
 
 /// All descriptors of a closed, outward-oriented mesh (checked).
 pub fn describe(mesh: &TriMesh, opts: &DescribeOptions) -> Result<Descriptors> {
+    opts.check()?;
     let mp = mass_properties(mesh)?;
     let (dims, hull) = dimensions::dimensions(mesh, &mp)?;
     let v_hull = crate::geometry::mass::integrate(&hull).volume;

@@ -4,8 +4,9 @@
 
 use super::stats::ks_2samp;
 use super::{describe, DescribeOptions, Descriptors};
-use crate::error::Result;
+use crate::error::{GkError, Result};
 use crate::mesh::io::read_mesh;
+use crate::mesh::TriMesh;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -115,6 +116,52 @@ pub fn describe_files(
         .collect()
 }
 
+/// Describes every mesh in parallel, in input order; `done` is called once per mesh. The
+/// first mesh that cannot be described is an error naming it (`name(i)`).
+pub fn describe_meshes(
+    meshes: &[TriMesh],
+    options: &DescribeOptions,
+    name: &(dyn Fn(usize) -> String + Sync),
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<Descriptors>> {
+    options.check()?;
+    meshes
+        .par_iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let d = describe(m, options).map_err(|e| match e {
+                GkError::InvalidMesh(m) => GkError::InvalidMesh(format!("{}: {m}", name(i))),
+                GkError::Degenerate(m) => GkError::Degenerate(format!("{}: {m}", name(i))),
+                e => e,
+            });
+            done();
+            d
+        })
+        .collect()
+}
+
+/// [`ks_table`] of two populations of meshes: each described ([`describe_meshes`], meshes
+/// named `a[i]` and `b[i]`), then every scalar descriptor both have compared.
+pub fn compare_meshes(
+    a: &[TriMesh],
+    b: &[TriMesh],
+    options: &DescribeOptions,
+) -> Result<Vec<KsRow>> {
+    let rows = |meshes: &[TriMesh], side: &'static str| -> Result<Vec<DescribedFile>> {
+        Ok(
+            describe_meshes(meshes, options, &|i| format!("{side}[{i}]"), &|| {})?
+                .into_iter()
+                .enumerate()
+                .map(|(i, d)| DescribedFile {
+                    file: format!("{side}[{i}]"),
+                    outcome: Outcome::Described(d),
+                })
+                .collect(),
+        )
+    };
+    ks_table(&rows(a, "a")?, &rows(b, "b")?)
+}
+
 /// The values of the scalar descriptor `name` over the described files (failed files and
 /// skipped descriptors left out).
 pub fn column(rows: &[DescribedFile], name: &str) -> Vec<f64> {
@@ -156,4 +203,52 @@ pub fn ks_table(a: &[DescribedFile], b: &[DescribedFile]) -> Result<Vec<KsRow>> 
         });
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::primitives::cuboid;
+
+    #[test]
+    fn separated_populations_differ_and_a_bad_mesh_is_named() {
+        let boxes = |s: f64| -> Vec<TriMesh> {
+            (0..6)
+                .map(|i| cuboid(s + i as f64, 1.0 + 0.1 * i as f64, 0.7))
+                .collect()
+        };
+        let fast = DescribeOptions {
+            skip_faces: true,
+            ..Default::default()
+        };
+        let (small, large) = (boxes(1.0), boxes(20.0));
+        let rows = compare_meshes(&small, &large, &fast).unwrap();
+        let volume = rows.iter().find(|r| r.descriptor == "volume").unwrap();
+        // Every small box is smaller than every large one: D = 1, and the exact two-sided
+        // p-value of a complete separation of 6 and 6 values is 2 / C(12, 6).
+        assert_eq!((volume.statistic, volume.n_a, volume.n_b), (1.0, 6, 6));
+        assert!(
+            (volume.pvalue - 2.0 / 924.0).abs() < 1e-12,
+            "{}",
+            volume.pvalue
+        );
+        let same = compare_meshes(&small, &small, &fast).unwrap();
+        assert!(same.iter().all(|r| r.statistic == 0.0 && r.pvalue == 1.0));
+        // No faces skipped-out descriptors without values: large_faces is left out.
+        assert!(rows.iter().all(|r| r.descriptor != "large_faces"));
+        let open = TriMesh::new(
+            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            vec![[0, 1, 2]],
+        )
+        .unwrap();
+        let mut bad = small.clone();
+        bad[3] = open;
+        let e = compare_meshes(&small, &bad, &fast).unwrap_err();
+        assert!(e.to_string().contains("b[3]"), "{e}");
+        let k = DescribeOptions { k: 2, ..fast };
+        assert!(matches!(
+            compare_meshes(&small, &large, &k),
+            Err(GkError::InvalidArgument(_))
+        ));
+    }
 }

@@ -7,12 +7,11 @@ use super::args::{deref, deref_mut, optional, path, put};
 use super::boundary::{boundary, free_handle, new_handle};
 use super::mesh::gk_mesh;
 use super::status::{gk_status, invalid, FfiError};
-use crate::dem::body::{normalized, Polyhedron, Pose};
+use crate::dem::body::{Polyhedron, Pose};
 use crate::dem::broad::PeriodicCell;
-use crate::dem::contact::{contact, contact_plane, Contact, ContactClass, Placed};
+use crate::dem::contact::{try_contact, try_contact_plane, Contact, ContactClass, Placed};
 use crate::dem::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
 use crate::dem::solver::NlgsParams;
-use nalgebra::Quaternion;
 use std::ffi::c_char;
 
 /// No contact within the alert distance.
@@ -104,27 +103,10 @@ fn class_code(c: ContactClass) -> u32 {
 
 unsafe fn pose(p: *const gk_pose, name: &'static str) -> Result<Pose, FfiError> {
     let p = deref(p, name)?;
-    let q = p.orientation;
-    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
-    if !p.position.iter().chain(q.iter()).all(|x| x.is_finite()) || n.is_nan() || n <= 1e-12 {
-        return Err(invalid(format!(
-            "{name}: a finite position and a non-zero finite quaternion are needed"
-        )));
-    }
-    Ok(Pose {
-        position: p.position.into(),
-        orientation: normalized(&Quaternion::new(q[0], q[1], q[2], q[3])),
+    Pose::try_new(p.position, p.orientation).map_err(|e| match e {
+        crate::GkError::InvalidArgument(m) => invalid(format!("{name}: {m}")),
+        e => e.into(),
     })
-}
-
-fn alert_ok(alert: f64) -> Result<(), FfiError> {
-    if alert.is_finite() && alert >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(format!(
-            "alert distance {alert} must be finite and ≥ 0"
-        )))
-    }
 }
 
 /// A rigid body from a closed, outward, convex mesh (checked) with mass density
@@ -185,10 +167,9 @@ pub unsafe extern "C" fn gk_contact_polyhedra(
     out: *mut gk_contact,
 ) -> gk_status {
     boundary(|| {
-        alert_ok(alert)?;
         let pa = Placed::new(&deref(a, "a")?.inner, &pose(pose_a, "pose_a")?);
         let pb = Placed::new(&deref(b, "b")?.inner, &pose(pose_b, "pose_b")?);
-        put(out, contact(&pa, &pb, alert).into(), "out")
+        put(out, try_contact(&pa, &pb, alert)?.into(), "out")
     })
 }
 
@@ -204,19 +185,10 @@ pub unsafe extern "C" fn gk_contact_plane(
     out: *mut gk_contact,
 ) -> gk_status {
     boundary(|| {
-        alert_ok(alert)?;
         let o = *deref(origin, "origin")?;
         let n = *deref(normal, "normal")?;
-        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-        if !o.iter().chain(n.iter()).all(|x| x.is_finite()) || len.is_nan() || len <= 0.0 {
-            return Err(invalid("origin and a non-zero normal must be finite"));
-        }
         let pb = Placed::new(&deref(b, "b")?.inner, &pose(pose_b, "pose_b")?);
-        put(
-            out,
-            contact_plane(o.into(), n.into(), &pb, alert).into(),
-            "out",
-        )
+        put(out, try_contact_plane(o, n, &pb, alert)?.into(), "out")
     })
 }
 

@@ -1,14 +1,16 @@
 //! Shape descriptors across the C boundary: all descriptors of a mesh, local features and
 //! face detection on a point set, and the two-sample KS test.
 
-use super::args::{deref, optional_slice_mut, put, put_optional, slice};
+use super::args::{copy_out, deref, optional_slice_mut, put, put_optional, slice, slice_mut};
 use super::boundary::boundary;
 use super::mesh::gk_mesh;
 use super::status::{gk_status, invalid, FfiError};
 use crate::descriptors::faces::{detect_faces, FaceOptions};
 use crate::descriptors::local::local_features;
+use crate::descriptors::population::{compare_meshes, describe_meshes, SCALARS};
 use crate::descriptors::stats::{ks_2samp, KsMethod};
-use crate::descriptors::{describe, DescribeOptions};
+use crate::descriptors::{describe, DescribeOptions, Descriptors};
+use std::ffi::c_char;
 
 /// Options of the descriptors; fill with `gk_descriptor_options_default` first.
 #[allow(non_camel_case_types)]
@@ -56,18 +58,9 @@ pub struct gk_descriptors {
 }
 
 impl gk_descriptor_options {
-    fn to_rust(self) -> Result<DescribeOptions, FfiError> {
-        if self.k < 3
-            || self.k > 1000
-            || self.epsilon.is_nan()
-            || self.epsilon < 0.0
-            || !self.edge_sigma.is_finite()
-        {
-            return Err(invalid(
-                "descriptor options out of range (k in 3..=1000, epsilon ≥ 0)",
-            ));
-        }
-        Ok(DescribeOptions {
+    /// The library's options (which `describe` checks).
+    fn to_rust(self) -> DescribeOptions {
+        DescribeOptions {
             k: self.k,
             faces: FaceOptions {
                 epsilon: self.epsilon,
@@ -76,8 +69,38 @@ impl gk_descriptor_options {
                 edge_sigma: self.edge_sigma,
             },
             skip_faces: self.skip_faces,
-        })
+        }
     }
+}
+
+impl From<&Descriptors> for gk_descriptors {
+    fn from(d: &Descriptors) -> Self {
+        gk_descriptors {
+            volume: d.volume,
+            area: d.area,
+            mean_radius: d.mean_radius,
+            sphericity: d.sphericity,
+            convexity: d.convexity,
+            equivalent_diameter: d.equivalent_diameter,
+            dims_pca: d.dims.pca,
+            dims_obb: d.dims.obb,
+            dims_caliper: d.dims.caliper,
+            flatness: d.flatness,
+            elongation: d.elongation,
+            aspect_ratio: d.aspect_ratio,
+            obb_ac: d.obb_ac,
+            obb_bc: d.obb_bc,
+            large_faces: d.large_faces.map_or(-1, |x| x as i64),
+            zeta_lf: d.zeta_lf.unwrap_or(f64::NAN),
+        }
+    }
+}
+
+/// The library's options from the C ones (NULL: the defaults), checked by the library.
+unsafe fn describe_options(o: *const gk_descriptor_options) -> Result<DescribeOptions, FfiError> {
+    let opts = super::args::optional(o).map_or_else(DescribeOptions::default, |o| o.to_rust());
+    opts.check()?;
+    Ok(opts)
 }
 
 /// Fills `*out` with the default options (seed 000's values).
@@ -112,33 +135,8 @@ pub unsafe extern "C" fn gk_mesh_descriptors(
 ) -> gk_status {
     boundary(|| {
         let m = deref(mesh, "mesh")?;
-        let opts = match super::args::optional(options) {
-            Some(o) => o.to_rust()?,
-            None => DescribeOptions::default(),
-        };
-        let d = describe(&m.inner, &opts)?;
-        put(
-            out,
-            gk_descriptors {
-                volume: d.volume,
-                area: d.area,
-                mean_radius: d.mean_radius,
-                sphericity: d.sphericity,
-                convexity: d.convexity,
-                equivalent_diameter: d.equivalent_diameter,
-                dims_pca: d.dims.pca,
-                dims_obb: d.dims.obb,
-                dims_caliper: d.dims.caliper,
-                flatness: d.flatness,
-                elongation: d.elongation,
-                aspect_ratio: d.aspect_ratio,
-                obb_ac: d.obb_ac,
-                obb_bc: d.obb_bc,
-                large_faces: d.large_faces.map_or(-1, |x| x as i64),
-                zeta_lf: d.zeta_lf.unwrap_or(f64::NAN),
-            },
-            "out",
-        )
+        let opts = describe_options(options)?;
+        put(out, (&describe(&m.inner, &opts)?).into(), "out")
     })
 }
 
@@ -171,10 +169,7 @@ pub unsafe extern "C" fn gk_points_local_features(
             return Err(invalid("non-finite coordinate"));
         }
         let pts: Vec<[f64; 3]> = p.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        let opts = match super::args::optional(options) {
-            Some(o) => o.to_rust()?,
-            None => DescribeOptions::default(),
-        };
+        let opts = describe_options(options)?;
         let c = if center.is_null() {
             let mut c = [0.0; 3];
             for q in &pts {
@@ -229,5 +224,109 @@ pub unsafe extern "C" fn gk_ks_2samp(
             put(exact, r.method == KsMethod::Exact, "exact")?;
         }
         Ok(())
+    })
+}
+
+/// The most rows `gk_population_ks` gives: one per scalar descriptor.
+pub const GK_KS_ROWS_MAX: usize = 12;
+
+// One row per scalar descriptor, and every name fits `gk_ks_row::descriptor` with its NUL.
+const _: () = {
+    assert!(GK_KS_ROWS_MAX == SCALARS.len());
+    let mut i = 0;
+    while i < SCALARS.len() {
+        assert!(SCALARS[i].len() < 32);
+        i += 1;
+    }
+};
+
+/// Meshes given as an array of handles, copied (a population's members).
+unsafe fn meshes(
+    m: *const *const gk_mesh,
+    n: usize,
+    name: &'static str,
+) -> Result<Vec<crate::mesh::TriMesh>, FfiError> {
+    slice(m, n, name)?
+        .iter()
+        .map(|&h| deref(h, name).map(|h| h.inner.clone()))
+        .collect()
+}
+
+/// Every descriptor of `count` closed meshes (`options` NULL: the defaults), described in
+/// parallel, into `out` (`count` structs, in input order). The first mesh that cannot be
+/// described fails the call, named in `gk_last_error()` (`mesh[i]: …`).
+#[no_mangle]
+pub unsafe extern "C" fn gk_population_describe(
+    meshes: *const *const gk_mesh,
+    count: usize,
+    options: *const gk_descriptor_options,
+    out: *mut gk_descriptors,
+) -> gk_status {
+    boundary(|| {
+        let opts = describe_options(options)?;
+        let m = self::meshes(meshes, count, "meshes")?;
+        let o = slice_mut(out, count, "out")?;
+        let d = describe_meshes(&m, &opts, &|i| format!("mesh[{i}]"), &|| {})?;
+        for (slot, d) in o.iter_mut().zip(&d) {
+            *slot = d.into();
+        }
+        Ok(())
+    })
+}
+
+/// One row of a KS comparison of two populations.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct gk_ks_row {
+    /// The descriptor's name (NUL-terminated): volume, area, mean_radius, sphericity,
+    /// convexity, flatness, elongation, aspect_ratio, obb_ac, obb_bc, large_faces, zeta_lf.
+    pub descriptor: [c_char; 32],
+    /// The two-sample KS statistic D and its p-value (scipy's `ks_2samp`).
+    pub statistic: f64,
+    pub pvalue: f64,
+    /// The values compared on each side.
+    pub n_a: usize,
+    pub n_b: usize,
+}
+
+/// Seed 000's comparison of two populations of grains: every mesh of `a` and `b` described
+/// (as `gk_population_describe`; `a[i]` or `b[i]` names a mesh that fails), then the
+/// two-sample Kolmogorov–Smirnov test of each scalar descriptor both have. Rows go to `rows`
+/// (room for `capacity`; NULL: only `*count` is set) and their number to `*count`, at most
+/// `GK_KS_ROWS_MAX`, so a buffer of that size always suffices.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)] // two populations, options and a caller buffer
+pub unsafe extern "C" fn gk_population_ks(
+    a: *const *const gk_mesh,
+    n_a: usize,
+    b: *const *const gk_mesh,
+    n_b: usize,
+    options: *const gk_descriptor_options,
+    rows: *mut gk_ks_row,
+    capacity: usize,
+    count: *mut usize,
+) -> gk_status {
+    boundary(|| {
+        let opts = describe_options(options)?;
+        let (ma, mb) = (meshes(a, n_a, "a")?, meshes(b, n_b, "b")?);
+        deref(count, "count")?;
+        let table: Vec<gk_ks_row> = compare_meshes(&ma, &mb, &opts)?
+            .iter()
+            .map(|r| {
+                let mut name = [0 as c_char; 32];
+                for (d, s) in name.iter_mut().zip(r.descriptor.bytes()) {
+                    *d = s as c_char;
+                }
+                gk_ks_row {
+                    descriptor: name,
+                    statistic: r.statistic,
+                    pvalue: r.pvalue,
+                    n_a: r.n_a,
+                    n_b: r.n_b,
+                }
+            })
+            .collect();
+        copy_out(&table, rows, capacity, count)
     })
 }

@@ -55,7 +55,7 @@ pub unsafe extern "C" fn gk_pod_fit(
         let r = slice(radii, total, "radii")?;
         let d = slice(directions, 3 * n_directions, "directions")?;
         let w = if weights.is_null() {
-            vec![4.0 * std::f64::consts::PI / n_directions.max(1) as f64; n_directions]
+            crate::sphere::quadrature::uniform_weights(n_directions)?
         } else {
             slice(weights, n_directions, "weights")?.to_vec()
         };

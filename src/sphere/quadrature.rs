@@ -20,6 +20,17 @@ pub struct Quadrature {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// Equal weights 4π/n on `n` directions (n ≥ 1): the quadrature of a set that is uniform
+/// on the sphere, when its Voronoi weights are not wanted.
+pub fn uniform_weights(n: usize) -> Result<Vec<f64>> {
+    if n == 0 {
+        return Err(GkError::InvalidArgument(
+            "uniform weights need at least one direction".into(),
+        ));
+    }
+    Ok(vec![4.0 * std::f64::consts::PI / n as f64; n])
+}
+
 /// The triangulation and Voronoi weights of unit `directions` (every direction must be a
 /// vertex of their hull, as for any set of distinct unit vectors not all in a hemisphere).
 pub fn voronoi_quadrature(directions: &[Point3]) -> Result<Quadrature> {
@@ -80,4 +91,17 @@ pub fn voronoi_quadrature(directions: &[Point3]) -> Result<Quadrature> {
         weights,
         triangles: tri,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_weights_tile_the_sphere() {
+        let w = uniform_weights(800).unwrap();
+        assert_eq!(w.len(), 800);
+        assert!((w.iter().sum::<f64>() - 4.0 * std::f64::consts::PI).abs() < 1e-12);
+        assert!(uniform_weights(0).is_err());
+    }
 }

@@ -1,7 +1,9 @@
-/* C11 test of the descriptor API: a box, a sampled cube, and the KS test. */
+/* C11 test of the descriptor API: a box, a sampled cube, the KS test, and two populations of
+ * boxes described and compared (gk_population_describe, gk_population_ks). */
 #include "check.h"
 
 #include <math.h>
+#include <string.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -65,6 +67,51 @@ int main(void) {
   CHECK(fabs(p - 0.474025974025974) < 1e-12);
   CHECK(gk_ks_2samp(a, 0, b, 6, &D, &p, NULL) == GK_ERR_INVALID_ARGUMENT);
   CHECK(gk_mesh_descriptors(NULL, NULL, &d) == GK_ERR_NULL);
+
+  /* Populations: six boxes of 1-6 and six of 20-25 in length (the box above scaled). */
+  gk_mesh *small[6], *big[6];
+  for (int m = 0; m < 6; ++m) {
+    double sx[24], lx[24];
+    for (int i = 0; i < 24; ++i) {
+      sx[i] = xyz[i] * (i % 3 == 2 ? 1.0 : (1.0 + m) / 3.0);
+      lx[i] = xyz[i] * (i % 3 == 2 ? 1.0 : (20.0 + m) / 3.0);
+    }
+    CHECK(gk_mesh_from_arrays(sx, 8, tri, 12, &small[m]) == GK_OK);
+    CHECK(gk_mesh_from_arrays(lx, 8, tri, 12, &big[m]) == GK_OK);
+  }
+  const gk_mesh *const *pa = (const gk_mesh *const *)small, *const *pb = (const gk_mesh *const *)big;
+  opts.skip_faces = true;
+  gk_descriptors each[6];
+  CHECK(gk_population_describe(pa, 6, &opts, each) == GK_OK);
+  for (int m = 0; m < 6; ++m) {
+    CHECK(gk_mesh_descriptors(small[m], &opts, &d) == GK_OK);
+    CHECK(each[m].volume == d.volume && each[m].sphericity == d.sphericity);
+  }
+  size_t rows = 0;
+  CHECK(gk_population_ks(pa, 6, pb, 6, &opts, NULL, 0, &rows) == GK_OK && rows >= 1 && rows <= GK_KS_ROWS_MAX);
+  gk_ks_row table[GK_KS_ROWS_MAX];
+  CHECK(gk_population_ks(pa, 6, pb, 6, &opts, table, 1, &rows) == GK_ERR_BUFFER_TOO_SMALL);
+  CHECK(gk_population_ks(pa, 6, pb, 6, &opts, table, GK_KS_ROWS_MAX, &rows) == GK_OK);
+  int volumes = 0;
+  for (size_t r = 0; r < rows; ++r) {
+    CHECK(table[r].n_a == 6 && table[r].n_b == 6 && strcmp(table[r].descriptor, "large_faces") != 0);
+    if (strcmp(table[r].descriptor, "volume") == 0) {
+      /* Complete separation: D = 1, exact two-sided p = 2 / C(12, 6) (scipy: 0.0021645). */
+      CHECK(table[r].statistic == 1.0 && fabs(table[r].pvalue - 2.0 / 924.0) < 1e-12);
+      volumes++;
+    }
+  }
+  CHECK(volumes == 1);
+  /* Bad options are the library's error; a NULL member is named. */
+  gk_descriptor_options bad = opts;
+  bad.k = 2;
+  CHECK(gk_population_ks(pa, 6, pb, 6, &bad, table, GK_KS_ROWS_MAX, &rows) == GK_ERR_INVALID_ARGUMENT);
+  const gk_mesh *holes[2] = {small[0], NULL};
+  CHECK(gk_population_describe(holes, 2, &opts, each) == GK_ERR_NULL);
+  for (int m = 0; m < 6; ++m) {
+    gk_mesh_free(small[m]);
+    gk_mesh_free(big[m]);
+  }
 
   free(normals);
   free(sigma);

@@ -13,7 +13,8 @@ __all__ = [
     "Error", "Mesh", "PodModel", "Sampler", "Polyhedron", "version", "convex_hull", "alpha_shape",
     "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
     "contact", "contact_plane", "prepare_grain", "compression_options", "compress", "export_lmgc90",
-    "Scene", "deposit", "lmgc90_settings", "read_lmgc90", "run_lmgc90", "CONSTANTS",
+    "Scene", "deposit", "lmgc90_settings", "read_lmgc90", "run_lmgc90", "describe_population", "ks_table",
+    "CONSTANTS",
 ]
 
 
@@ -159,10 +160,7 @@ class Mesh:
         o = _descriptor_options(skip_faces=skip_faces, **options)
         d = ffi.new("gk_descriptors *")
         _check(lib.gk_mesh_descriptors(self._h, o, d))
-        d = _struct(d[0])
-        if d["large_faces"] < 0:
-            d["large_faces"] = None
-        return d
+        return _descriptors(d[0])
 
     def subdivide_loop(self, iterations=1, threshold=0.0):
         """Loop subdivision with MeshLab's masks; threshold > 0 splits only longer edges."""
@@ -200,6 +198,41 @@ class Mesh:
         r = np.empty(len(d))
         _check(lib.gk_mesh_principal_radii(self._h, _ptr(d), len(d), _ptr(r), ffi.NULL))
         return r
+
+
+def _descriptors(c):
+    d = _struct(c)
+    if d["large_faces"] < 0:
+        d["large_faces"] = None
+    return d
+
+
+def _meshes(meshes):
+    meshes = list(meshes)
+    return meshes, ffi.new("gk_mesh *[]", [m._h for m in meshes])
+
+
+def describe_population(meshes, skip_faces=False, **options):
+    """Every descriptor of each mesh (as Mesh.descriptors), described in parallel: a list of
+    dicts in input order. The first mesh that fails raises grainkit.Error naming it
+    ("mesh[i]")."""
+    keep, handles = _meshes(meshes)
+    out = ffi.new("gk_descriptors[]", max(len(keep), 1))
+    _check(lib.gk_population_describe(handles, len(keep), _descriptor_options(skip_faces, **options), out))
+    return [_descriptors(out[i]) for i in range(len(keep))]
+
+
+def ks_table(a, b, skip_faces=False, **options):
+    """Seed 000's comparison of two populations of meshes: each described, then the two-sample
+    Kolmogorov–Smirnov test of every scalar descriptor both have. A dict: descriptor name →
+    {"D", "p", "n_a", "n_b"} (scipy's ks_2samp on the descriptor columns)."""
+    (ka, ha), (kb, hb) = _meshes(a), _meshes(b)
+    cap = CONSTANTS["GK_KS_ROWS_MAX"]
+    rows, count = ffi.new("gk_ks_row[]", cap), ffi.new("size_t *")
+    _check(lib.gk_population_ks(ha, len(ka), hb, len(kb), _descriptor_options(skip_faces, **options), rows, cap,
+                                count))
+    return {ffi.string(r.descriptor).decode(): {"D": r.statistic, "p": r.pvalue, "n_a": r.n_a, "n_b": r.n_b}
+            for r in (rows[i] for i in range(count[0]))}
 
 
 def _descriptor_options(skip_faces=False, **options):

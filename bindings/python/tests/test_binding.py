@@ -383,3 +383,27 @@ def test_deposit_is_the_state_compress_starts_from(tmp_path):
     assert r["equilibrium"] and final.packing() == r["last"]
     scene.write_paraview(tmp_path)
     assert (tmp_path / "grains.pvd").exists()
+
+
+def test_populations_are_described_and_compared_as_scipy_compares_them():
+    rng = np.random.default_rng(4)
+    def ellipsoids(scale, n):
+        out = []
+        for a in rng.uniform(1.0, 1.6, size=(n, 3)) * scale:
+            d, _ = gk.sphere_directions(200)
+            out.append(gk.convex_hull(d * a))
+        return out
+    small, large = ellipsoids(1.0, 8), ellipsoids(1.3, 9)
+    each = gk.describe_population(small, skip_faces=True)
+    assert [e["volume"] for e in each] == [m.descriptors(skip_faces=True)["volume"] for m in small]
+    table = gk.ks_table(small, large, skip_faces=True)
+    assert "large_faces" not in table and len(table) <= gk.CONSTANTS["GK_KS_ROWS_MAX"]
+    for name in ("volume", "sphericity", "flatness"):
+        x = [e[name] for e in each]
+        y = [e[name] for e in gk.describe_population(large, skip_faces=True)]
+        ref = scipy.stats.ks_2samp(x, y)
+        assert table[name]["D"] == pytest.approx(ref.statistic, abs=1e-12)
+        assert table[name]["p"] == pytest.approx(ref.pvalue, rel=1e-9)
+        assert (table[name]["n_a"], table[name]["n_b"]) == (8, 9)
+    with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+        gk.ks_table(small, large, k=2)

@@ -24,11 +24,7 @@ pub fn describe_command(a: DescribeArgs) -> Result<(), GkError> {
         ..Default::default()
     };
     opts.faces.epsilon = epsilon;
-    if !(3..=1000).contains(&k) || epsilon.is_nan() || epsilon < 0.0 {
-        return Err(GkError::InvalidArgument(
-            "--k must be in 3..=1000 and --epsilon ≥ 0".into(),
-        ));
-    }
+    opts.check()?;
     let rows = describe_all(&meshes, &opts);
     let failed = rows.iter().filter(|r| r.error().is_some()).count();
     if csv {
