@@ -807,6 +807,25 @@ typedef struct {
 } gk_decimate_result;
 
 /**
+ * What `gk_meshing_chain` reports besides its meshes.
+ */
+typedef struct {
+  /**
+   * The α of the grain boundary (the smallest giving one closed genus-0 surface).
+   */
+  double alpha;
+  /**
+   * Symmetric Hausdorff distance of the last decimated mesh to the subdivided one,
+   * relative to the bounding-box diagonal.
+   */
+  double hausdorff;
+  /**
+   * Targets reached exactly (of `n_targets`).
+   */
+  size_t reached;
+} gk_meshing_chain_report;
+
+/**
  * How a grain mesh becomes a DEM body (`gk_grain_options_default`: 100 faces, mm, 2700
  * kg/m³).
  */
@@ -1576,6 +1595,25 @@ gk_status gk_mesh_decimate(const gk_mesh *mesh,
                            size_t quality_len,
                            gk_mesh **out,
                            gk_decimate_result *result);
+
+/**
+ * Seed 000's meshing chain on the cloud's points (a scan, or a generated grain's
+ * vertices): Delaunay → the α-shape's closed grain boundary → one Loop subdivision →
+ * quadric decimation (topology preserved) to each of the `n_targets` face counts in
+ * `targets` (each ≥ 4) → the convex hull of the last, the DEM polyhedron. Each mesh output
+ * may be NULL (not wanted) and otherwise receives a new `gk_mesh` (free with
+ * `gk_mesh_free`): `alpha`, `subdivided`, `decimated` (an array of `n_targets` slots, in
+ * the order of `targets`) and `hull`; `*report` (may be NULL) the α, the Hausdorff error
+ * and the targets reached. On failure every output is NULL.
+ */
+gk_status gk_meshing_chain(const gk_cloud *cloud,
+                           const size_t *targets,
+                           size_t n_targets,
+                           gk_mesh **alpha,
+                           gk_mesh **subdivided,
+                           gk_mesh **decimated,
+                           gk_mesh **hull,
+                           gk_meshing_chain_report *report);
 
 /**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

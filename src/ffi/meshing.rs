@@ -1,8 +1,8 @@
 //! `gk_delaunay` (3D Delaunay tetrahedralisations), `gk_alpha_shape`, Loop subdivision, quadric
 //! decimation and Hausdorff distances across the C boundary.
 
-use super::args::{copy_out, deref, put};
-use super::boundary::{boundary, free_handle, new_handle};
+use super::args::{copy_out, deref, optional_slice_mut, put, put_optional, slice};
+use super::boundary::{boundary, free_handle, new_handle, store_handle};
 use super::cloud::gk_cloud;
 use super::mesh::{gk_mesh, out_mesh};
 use super::status::{gk_status, invalid};
@@ -415,5 +415,73 @@ pub unsafe extern "C" fn gk_mesh_decimate(
             )?;
         }
         Ok(d.mesh)
+    })
+}
+
+/// What `gk_meshing_chain` reports besides its meshes.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct gk_meshing_chain_report {
+    /// The α of the grain boundary (the smallest giving one closed genus-0 surface).
+    pub alpha: f64,
+    /// Symmetric Hausdorff distance of the last decimated mesh to the subdivided one,
+    /// relative to the bounding-box diagonal.
+    pub hausdorff: f64,
+    /// Targets reached exactly (of `n_targets`).
+    pub reached: usize,
+}
+
+/// Seed 000's meshing chain on the cloud's points (a scan, or a generated grain's
+/// vertices): Delaunay → the α-shape's closed grain boundary → one Loop subdivision →
+/// quadric decimation (topology preserved) to each of the `n_targets` face counts in
+/// `targets` (each ≥ 4) → the convex hull of the last, the DEM polyhedron. Each mesh output
+/// may be NULL (not wanted) and otherwise receives a new `gk_mesh` (free with
+/// `gk_mesh_free`): `alpha`, `subdivided`, `decimated` (an array of `n_targets` slots, in
+/// the order of `targets`) and `hull`; `*report` (may be NULL) the α, the Hausdorff error
+/// and the targets reached. On failure every output is NULL.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)] // one call for the whole chain, every output optional
+pub unsafe extern "C" fn gk_meshing_chain(
+    cloud: *const gk_cloud,
+    targets: *const usize,
+    n_targets: usize,
+    alpha: *mut *mut gk_mesh,
+    subdivided: *mut *mut gk_mesh,
+    decimated: *mut *mut gk_mesh,
+    hull: *mut *mut gk_mesh,
+    report: *mut gk_meshing_chain_report,
+) -> gk_status {
+    for out in [alpha, subdivided, hull] {
+        put_optional(out, std::ptr::null_mut());
+    }
+    let slots = optional_slice_mut(decimated, n_targets, "decimated")
+        .ok()
+        .flatten();
+    if let Some(s) = slots {
+        s.fill(std::ptr::null_mut());
+    }
+    boundary(|| {
+        let t = slice(targets, n_targets, "targets")?;
+        let c = crate::protocols::meshing_chain(deref(cloud, "cloud")?.inner.points(), t)?;
+        if !report.is_null() {
+            let r = gk_meshing_chain_report {
+                alpha: c.alpha_value,
+                hausdorff: c.hausdorff_last,
+                reached: n_targets - c.missed.len(),
+            };
+            put(report, r, "report")?;
+        }
+        for (out, m) in [(alpha, c.alpha), (subdivided, c.subdivided), (hull, c.hull)] {
+            if !out.is_null() {
+                store_handle(out, gk_mesh { inner: m })?;
+            }
+        }
+        if let Some(s) = optional_slice_mut(decimated, n_targets, "decimated")? {
+            for (slot, (_, m)) in s.iter_mut().zip(c.decimated) {
+                store_handle(slot, gk_mesh { inner: m })?;
+            }
+        }
+        Ok(())
     })
 }

@@ -362,7 +362,8 @@ impl<'a> AlphaShape<'a> {
 
     /// The grain-aware α: the smallest α on a geometric ladder from
     /// [`AlphaShape::alpha_surface`] (steps of 2^¼) whose solid, its voids filled by facets
-    /// ([`AlphaShape::wrapped_interior`]), is one closed, manifold, genus-0 surface; the smallest
+    /// ([`AlphaShape::wrapped_interior`]), holds every point (on its surface or inside) and is
+    /// bounded by one closed, manifold, genus-0 surface; the smallest
     /// such α keeps the most detail, i.e. the least shape error against the points (seed
     /// 000's criterion). The ladder is searched by doubling, then bisection, which finds the
     /// smallest such α when the property, once reached, holds for larger α (the usual case;
@@ -402,9 +403,29 @@ impl<'a> AlphaShape<'a> {
         }
         let last = rungs as i32;
         let at = |k: i32| base * step.powi(k);
+        // Every vertex of the triangulation is on the solid or inside it: a solid that leaves
+        // points out (one small tetrahedron of a hollow shell of surface points is a closed
+        // sphere too) has lost them.
+        let (tets, alive) = self.dt.slots();
+        let vertices = |keep: &dyn Fn(usize) -> bool| {
+            let mut seen = vec![false; self.dt.points().len()];
+            for (i, t) in tets.iter().enumerate() {
+                if alive[i] && !t.is_infinite() && keep(i) {
+                    for v in t.v {
+                        seen[v.index()] = true;
+                    }
+                }
+            }
+            seen
+        };
+        let used = vertices(&|_| true);
         let sphere = |k: i32| -> Result<bool> {
             let inside = self.wrapped_interior(&facets, at(k));
             if !inside.iter().any(|&i| i) {
+                return Ok(false);
+            }
+            let covered = vertices(&|i| inside[i]);
+            if used.iter().zip(&covered).any(|(&u, &c)| u && !c) {
                 return Ok(false);
             }
             Ok(boundary_topology(self.dt, &inside)?.is_embedded_sphere())
@@ -439,6 +460,27 @@ impl<'a> AlphaShape<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_grain_alpha_of_a_shell_of_surface_points_keeps_every_point() {
+        // 600 points on an ellipsoid (semi-axes 3, 2, 1.5), none inside: a single small
+        // tetrahedron is also one closed genus-0 surface, but it leaves 596 points out. The
+        // grain surface passes through every point: a sphere's triangulation, 2n − 4 faces.
+        let n = 600;
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        let pts: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+                let r = (1.0 - z * z).sqrt();
+                let t = golden * i as f64;
+                [3.0 * r * t.cos(), 2.0 * r * t.sin(), 1.5 * z]
+            })
+            .collect();
+        let dt = Delaunay::new(&pts).unwrap();
+        let (_, b) = AlphaShape::new(&dt).grain_boundary().unwrap();
+        assert_eq!(b.mesh.vertex_count(), n);
+        assert_eq!(b.mesh.face_count(), 2 * n - 4);
+    }
 
     #[test]
     fn circumradius_of_a_regular_tetrahedron() {

@@ -7,15 +7,19 @@
 //!   modelling and optimization through proper orthogonal decomposition", Granular Matter
 //!   2017, §4), watched by an [`Observer`]; the same initial state as an LMGC90 deck
 //!   ([`lmgc90_deck`]); the initial state alone ([`deposit`]).
+//! - [`meshing_chain()`]: a grain's points → α-shape → Loop subdivision → quadric decimation
+//!   to each target → convex hull (seed 000's §3 chain, the pipeline's meshing stage).
 //! - [`run_deck`]: an LMGC90 deck ([`read_deck`]: a DATBOX, and the state an LMGC90 run
 //!   reached) run in grainkit's solver under the energy audit, watched by a
 //!   [`DeckObserver`], with the packing statistics of a compression deck.
 
 pub mod compression_test;
 pub mod deck_run;
+pub mod meshing_chain;
 
 pub use compression_test::{
     compression_test, deposit, lmgc90_deck, prepare_grain, prepare_grains, CompressionSetup,
     CompressionTest, Deposition, GrainPreparation, Observer,
 };
 pub use deck_run::{read_deck, run_deck, DeckObserver, DeckRun, DeckSample};
+pub use meshing_chain::{meshing_chain, MeshingChain};

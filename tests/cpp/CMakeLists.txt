@@ -42,7 +42,7 @@ set(DATA_DIR "${GRAINKIT_ROOT}/tests/data")
 
 add_executable(c_smoke c_smoke.c)
 target_compile_options(c_smoke PRIVATE ${WARN_C})
-target_link_libraries(c_smoke PRIVATE grainkit)
+target_link_libraries(c_smoke PRIVATE grainkit m)
 
 add_executable(c_misuse c_misuse.c)
 target_compile_options(c_misuse PRIVATE ${WARN_C})

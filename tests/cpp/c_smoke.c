@@ -1,5 +1,5 @@
 /* Plain C11 smoke test of the grainkit C API: read, report, mass properties, two-call
- * arrays, write, hull. Usage: c_smoke DATA_DIR */
+ * arrays, write, hull, seed 000's meshing chain. Usage: c_smoke DATA_DIR */
 #include "check.h"
 
 #include <math.h>
@@ -107,6 +107,46 @@ int main(int argc, char **argv) {
   CHECK(gk_repair_options_default(&opts) == GK_OK && opts.orient && opts.weld_tolerance > 0);
   gk_repair_summary s;
   CHECK(gk_mesh_repair(back, &opts, &s) == GK_OK && s.welded_vertices == 0);
+
+  /* Seed 000's meshing chain on 600 points of an ellipsoid (semi-axes 3, 2, 1.5). */
+  enum { NP = 600 };
+  static double ell[3 * NP];
+  const double golden = 3.14159265358979323846 * (3.0 - sqrt(5.0));
+  for (int i = 0; i < NP; ++i) {
+    double z = 1.0 - 2.0 * (i + 0.5) / NP, r = sqrt(1.0 - z * z);
+    ell[3 * i] = 3.0 * r * cos(golden * i);
+    ell[3 * i + 1] = 2.0 * r * sin(golden * i);
+    ell[3 * i + 2] = 1.5 * z;
+  }
+  gk_cloud *grain = NULL;
+  CHECK(gk_cloud_from_arrays(ell, NP, &grain) == GK_OK);
+  const size_t targets[2] = {200, 100};
+  gk_mesh *alpha = NULL, *loop = NULL, *stage[2] = {NULL, NULL}, *dem = NULL;
+  gk_meshing_chain_report cr;
+  CHECK(gk_meshing_chain(grain, targets, 2, &alpha, &loop, stage, &dem, &cr) == GK_OK);
+  CHECK(cr.reached == 2 && cr.alpha > 0.0 && cr.hausdorff > 0.0 && cr.hausdorff < 0.02);
+  size_t faces = 0;
+  CHECK(gk_mesh_face_count(stage[0], &faces) == GK_OK && faces == 200);
+  CHECK(gk_mesh_face_count(stage[1], &faces) == GK_OK && faces == 100);
+  /* The grain α-shape passes through every point (a sphere's triangulation of NP vertices:
+   * 2 NP − 4 faces), inside the ellipsoid: 1.0 % below its volume 4π·3·2·1.5/3 (2 % allowed). */
+  CHECK(gk_mesh_face_count(alpha, &faces) == GK_OK && faces == 2 * NP - 4);
+  CHECK(gk_mesh_mass_properties(alpha, &mp2) == GK_OK && mp2.volume < 4.0 * 3.14159265358979323846 * 3.0 &&
+        mp2.volume > 0.98 * 4.0 * 3.14159265358979323846 * 3.0);
+  gk_mass_properties mp_dem;
+  CHECK(gk_mesh_mass_properties(dem, &mp_dem) == GK_OK && mp_dem.volume > 0.9 * mp2.volume && mp_dem.volume < mp2.volume);
+  gk_mesh_free(alpha);
+  gk_mesh_free(loop);
+  gk_mesh_free(stage[0]);
+  gk_mesh_free(stage[1]);
+  gk_mesh_free(dem);
+  /* Only the hull wanted; a bad target: nothing made. */
+  CHECK(gk_meshing_chain(grain, targets + 1, 1, NULL, NULL, NULL, &dem, NULL) == GK_OK && dem != NULL);
+  gk_mesh_free(dem);
+  const size_t three = 3;
+  CHECK(gk_meshing_chain(grain, &three, 1, &alpha, NULL, stage, &dem, NULL) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(alpha == NULL && dem == NULL && stage[0] == NULL);
+  gk_cloud_free(grain);
 
   free(xyz);
   free(tri);

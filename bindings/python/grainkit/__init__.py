@@ -14,7 +14,7 @@ __all__ = [
     "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
     "contact", "contact_plane", "prepare_grain", "compression_options", "compress", "export_lmgc90",
     "Scene", "deposit", "lmgc90_settings", "read_lmgc90", "run_lmgc90", "describe_population", "ks_table",
-    "CONSTANTS",
+    "meshing_chain", "CONSTANTS",
 ]
 
 
@@ -268,6 +268,24 @@ def alpha_shape(points, alpha=None, grain=False):
     used = ffi.new("double *")
     _check(lib.gk_alpha_shape(_Cloud(points)._h, a, out, used))
     return Mesh(out[0]), used[0]
+
+
+def meshing_chain(points, targets=(1000, 200, 100)):
+    """Seed 000's meshing chain on a grain's (n, 3) points: Delaunay → the α-shape's closed
+    grain boundary → one Loop subdivision → quadric decimation (topology preserved) to each
+    target face count → the convex hull of the last (the DEM polyhedron). Returns a dict:
+    alpha (Mesh), loop (Mesh), decimated ({faces: Mesh}), hull (Mesh), alpha_value,
+    hausdorff (last decimation to the subdivided surface, relative to the bounding-box
+    diagonal), reached (targets met exactly)."""
+    t = ffi.new("size_t[]", [int(f) for f in targets])
+    n = len(targets)
+    a, loop, hull = ffi.new("gk_mesh **"), ffi.new("gk_mesh **"), ffi.new("gk_mesh **")
+    dec = ffi.new("gk_mesh *[]", max(n, 1))
+    r = ffi.new("gk_meshing_chain_report *")
+    _check(lib.gk_meshing_chain(_Cloud(points)._h, t, n, a, loop, dec, hull, r))
+    return {"alpha": Mesh(a[0]), "loop": Mesh(loop[0]),
+            "decimated": {int(f): Mesh(dec[i]) for i, f in enumerate(targets)}, "hull": Mesh(hull[0]),
+            "alpha_value": r.alpha, "hausdorff": r.hausdorff, "reached": r.reached}
 
 
 def delaunay(points):

@@ -407,3 +407,20 @@ def test_populations_are_described_and_compared_as_scipy_compares_them():
         assert (table[name]["n_a"], table[name]["n_b"]) == (8, 9)
     with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
         gk.ks_table(small, large, k=2)
+
+
+def test_the_meshing_chain_makes_each_stage_of_a_grain():
+    # 600 points of an ellipsoid (semi-axes 3, 2, 1.5): the grain α-shape passes through every
+    # point (a sphere's triangulation: 2n − 4 faces), within 0.1 % of their hull's volume
+    # (0.035 %: it leaves out flat slivers the hull has).
+    d, _ = gk.sphere_directions(600)
+    pts = d * [3.0, 2.0, 1.5]
+    c = gk.meshing_chain(pts, targets=(200, 100))
+    assert c["reached"] == 2 and sorted(c["decimated"]) == [100, 200]
+    assert len(c["decimated"][100]) == 100 and len(c["decimated"][200]) == 200
+    hull = scipy.spatial.ConvexHull(pts)
+    assert len(c["alpha"]) == len(hull.simplices)
+    assert 0.999 * hull.volume < c["alpha"].mass_properties()["volume"] <= hull.volume * (1 + 1e-12)
+    assert 0 < c["hausdorff"] < 0.02 and c["hull"].mass_properties()["volume"] < hull.volume
+    with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+        gk.meshing_chain(pts, targets=(3,))

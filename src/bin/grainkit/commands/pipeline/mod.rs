@@ -17,28 +17,20 @@ use grainkit::descriptors::DescribeOptions;
 use grainkit::generate::{GenerateOptions, Generator};
 use grainkit::geometry::mass::mass_properties;
 use grainkit::mesh::io::{write_atomic, write_cloud, write_mesh, WriteOptions};
-use grainkit::meshing::{
-    alpha_shape::AlphaShape,
-    decimate::{decimate, DecimateOptions},
-    delaunay::Delaunay,
-    hausdorff::{hausdorff, Sampling},
-    subdivide::loop_subdivide,
-};
 use grainkit::pod::{file, radii::principal_radii, PodModel};
+use grainkit::protocols::meshing_chain::{meshing_chain, MeshingChain, DECIMATION_TARGETS};
 use grainkit::sphere::{directions::repulsion, quadrature::voronoi_quadrature};
 use grainkit::study::generation::Summary;
-use grainkit::{convex_hull, GkError, TriMesh};
+use grainkit::{GkError, TriMesh};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-mod chain;
 mod report;
 mod report_dem;
 mod stages;
 mod warnings;
-use chain::*;
 use report::{column, document, mean, ReportData};
 use stages::*;
 use warnings::run_warnings;
@@ -245,7 +237,7 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
     let m_grains = dem_grains.min(n_gen);
     let (chains, unmeshed) = meshing_stage(&generated[..m_grains], &out)?;
     let shown = &chains[0];
-    let chain_error: Vec<f64> = chains.iter().map(|c| c.hausdorff_100).collect();
+    let chain_error: Vec<f64> = chains.iter().map(|c| c.hausdorff_last).collect();
     st.end();
 
     // 6. DEM compression and the LMGC90 deck.
@@ -320,7 +312,7 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
         "large_faces_mean": {"scanned": faces_mean(&rows_s), "scanned_k": faces_mean(&rows_k),
                              "generated": faces_mean(&rows_g)},
         "meshing": {"grains": chains.len(), "faces": shown.stages().iter().map(|(n, m)| json!({"stage": n, "faces": m.face_count()})).collect::<Vec<_>>(),
-                    "hausdorff_100_mean": mean(&chain_error)},
+                    "hausdorff_last_mean": mean(&chain_error)},
         "dem": dem,
         "warnings": warnings,
     });

@@ -44,7 +44,7 @@ pub(super) struct ReportData<'a> {
     pub(super) ks_all: &'a [KsRow],
     /// The study's four generators on this model and k.
     pub(super) generators: &'a [Summary],
-    pub(super) chains: &'a [Chain],
+    pub(super) chains: &'a [MeshingChain],
     pub(super) samples: &'a [Sample],
     pub(super) result: &'a compression::CompressionResult,
     pub(super) options: &'a CompressionOptions,

@@ -16,7 +16,13 @@ pub(super) fn meshing_section(d: &ReportData) -> Result<Section, GkError> {
              within {:.2} % of the bounding-box diagonal of the subdivided one on average \
              (symmetric Hausdorff).",
             d.chains.len(),
-            100.0 * mean(&d.chains.iter().map(|c| c.hausdorff_100).collect::<Vec<_>>())
+            100.0
+                * mean(
+                    &d.chains
+                        .iter()
+                        .map(|c| c.hausdorff_last)
+                        .collect::<Vec<_>>()
+                )
         )],
         ..Default::default()
     };

@@ -106,13 +106,13 @@ pub(super) fn scanned_surfaces(a: &Args, out: &Path) -> Result<Surfaces, GkError
 pub(super) fn meshing_stage(
     generated: &[TriMesh],
     out: &Path,
-) -> Result<(Vec<Chain>, Vec<String>), GkError> {
+) -> Result<(Vec<MeshingChain>, Vec<String>), GkError> {
     let mesh_dir = mkdir(&out.join("meshing"))?;
     let b = bar(generated.len(), "meshes");
-    let results: Vec<Result<Chain, GkError>> = generated
+    let results: Vec<Result<MeshingChain, GkError>> = generated
         .par_iter()
         .map(|m| {
-            let c = mesh_chain(m);
+            let c = meshing_chain(m.vertices(), &DECIMATION_TARGETS);
             b.inc(1);
             c
         })
@@ -191,7 +191,7 @@ impl Observer for Stage6 {
 /// Stage 6: the meshed grains' hulls (mm) as DEM bodies, deposited, exported as an LMGC90
 /// deck and compressed; VTK snapshots and the time series written.
 pub(super) fn dem_stage(
-    chains: &[Chain],
+    chains: &[MeshingChain],
     friction: f64,
     max_time: f64,
     out: &Path,
@@ -327,5 +327,37 @@ pub(super) fn generators_table(g: &[Summary], k: usize, n: usize) -> Table {
         ),
         header,
         rows,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grain_the_meshing_chain_fails_on_is_left_out_and_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let ball = grainkit::mesh::primitives::icosphere(3, 10.0);
+        // Coplanar points: no tetrahedron, so no α-shape.
+        let flat = TriMesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [1.0, 1.0, 0.0],
+            ],
+            vec![[0, 1, 2], [1, 3, 2]],
+        )
+        .unwrap();
+        let (chains, failed) =
+            meshing_stage(&[ball.clone(), flat.clone(), ball.clone()], dir.path()).unwrap();
+        assert_eq!(chains.len(), 2);
+        assert_eq!(failed.len(), 1);
+        assert!(failed[0].starts_with("generated grain 1: "), "{failed:?}");
+        // Fewer than two meshed grains: an error that says why.
+        let Err(e) = meshing_stage(&[ball, flat], dir.path()) else {
+            panic!("one meshed grain is not a DEM sample");
+        };
+        assert!(e.to_string().contains("failed on 1 of 2"), "{e}");
     }
 }

@@ -7,7 +7,7 @@ use super::*;
 pub(super) fn run_warnings(
     skipped: usize,
     inputs: usize,
-    chains: &[Chain],
+    chains: &[MeshingChain],
     deposition: Option<&grainkit::dem::deposition::Deposit>,
     r: &compression::CompressionResult,
     force: f64,
