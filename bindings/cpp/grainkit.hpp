@@ -13,6 +13,7 @@
 
 #include <grainkit.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -345,11 +346,11 @@ inline std::vector<const gk_polyhedron*> handles(const std::vector<Polyhedron>& 
 
 /// Runs a C++ callable as the C progress callback: true stops the run; an exception stops it
 /// too and is rethrown by compress().
-template <typename F>
+template <typename F, typename S = gk_compression_sample>
 struct ProgressCall {
   F* f;
   std::exception_ptr error;
-  static int32_t call(const gk_compression_sample* s, void* user) noexcept {
+  static int32_t call(const S* s, void* user) noexcept {
     auto* self = static_cast<ProgressCall*>(user);
     try {
       return (*self->f)(*s) ? 1 : 0;
@@ -391,6 +392,111 @@ inline void export_lmgc90(const std::vector<Polyhedron>& grains, const gk_compre
                           const std::string& datbox) {
   const std::vector<const gk_polyhedron*> h = detail::handles(grains);
   check(gk_compression_export_lmgc90(h.data(), h.size(), &o, datbox.c_str()));
+}
+
+/// Owning handle to a gk_dem: a DEM scene (grains first, then walls) to step and query.
+class Scene {
+ public:
+  /// An empty scene with `params` (gk_dem_params_default: LMGC90's reference settings).
+  explicit Scene(const gk_dem_params& params) { check(gk_dem_new(&params, &h_)); }
+  /// Takes ownership of a handle from the C API.
+  explicit Scene(gk_dem* handle) noexcept : h_(handle) {}
+  /// An LMGC90 deck (a DATBOX folder, optionally started from a DOF file such as an LMGC90
+  /// run's OUTBOX/DOF.LAST) as a scene (`settings` nullptr: gk_lmgc90_settings_default).
+  static Scene read_lmgc90(const std::string& datbox, const std::string& dof = "",
+                           const gk_lmgc90_settings* settings = nullptr) {
+    gk_dem* h = nullptr;
+    check(gk_lmgc90_read(datbox.c_str(), dof.empty() ? nullptr : dof.c_str(), settings, &h));
+    return Scene(h);
+  }
+  /// The compression test's initial state of `grains` (the deposited sample between the
+  /// plates); `report` (may be nullptr) gets the cell and the deposition.
+  static Scene deposit(const std::vector<Polyhedron>& grains, const gk_compression_options& o,
+                       gk_deposition_result* report = nullptr) {
+    const std::vector<const gk_polyhedron*> g = detail::handles(grains);
+    gk_dem* h = nullptr;
+    check(gk_compression_deposit(g.data(), g.size(), &o, report, &h));
+    return Scene(h);
+  }
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+  Scene(Scene&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
+  Scene& operator=(Scene&& o) noexcept {
+    std::swap(h_, o.h_);
+    return *this;
+  }
+  ~Scene() { gk_dem_free(h_); }
+  std::size_t add_grain(const Polyhedron& body, const gk_pose& pose) {
+    std::size_t i = 0;
+    check(gk_dem_add_grain(h_, body.get(), &pose, nullptr, nullptr, &i));
+    return i;
+  }
+  /// A plane wall: fixed (`mass` 0) or moving along its normal under `force`.
+  std::size_t add_wall(const double (&origin)[3], const double (&normal)[3], double mass = 0.0,
+                       double force = 0.0, double friction = 0.0) {
+    std::size_t k = 0;
+    check(gk_dem_add_wall(h_, &origin, &normal, mass, force, friction, &k));
+    return k;
+  }
+  /// Advances `steps` steps (0: none) and returns where the scene stands.
+  gk_dem_stats step(std::size_t steps = 1) {
+    gk_dem_stats st{};
+    check(gk_dem_step(h_, steps, &st));
+    return st;
+  }
+  std::size_t grains() const { return counts()[0]; }
+  std::size_t walls() const { return counts()[1]; }
+  std::size_t contacts() const { return counts()[2]; }
+  gk_pose grain_pose(std::size_t i) const {
+    gk_pose p{};
+    check(gk_dem_grain_state(h_, i, &p, nullptr, nullptr));
+    return p;
+  }
+  /// Wall `k`'s origin (its contact plane) and the force the grains put on it last step.
+  std::pair<std::array<double, 3>, double> wall(std::size_t k) const {
+    double o[3], f = 0.0;
+    check(gk_dem_wall_state(h_, k, &o, nullptr, &f));
+    return {{o[0], o[1], o[2]}, f};
+  }
+  gk_dem_contact contact(std::size_t i) const {
+    gk_dem_contact c{};
+    check(gk_dem_get_contact(h_, i, &c));
+    return c;
+  }
+  /// Seed 000's packing statistics (grains between a bottom plate, wall 0, and an upper one).
+  gk_packing packing() const {
+    gk_packing p{};
+    check(gk_dem_packing(h_, &p));
+    return p;
+  }
+  void write_paraview(const std::string& dir) { check(gk_dem_write_paraview(h_, dir.c_str())); }
+  gk_dem* get() const noexcept { return h_; }
+
+ private:
+  std::array<std::size_t, 3> counts() const {
+    std::array<std::size_t, 3> n{};
+    check(gk_dem_counts(h_, &n[0], &n[1], &n[2]));
+    return n;
+  }
+  gk_dem* h_ = nullptr;
+};
+
+/// Runs an LMGC90 deck for `steps` steps under the energy audit, as `grainkit dem run`;
+/// `progress(const gk_lmgc90_sample&)` is called after every step and returns true to stop
+/// (grainkit::error with GK_ERR_CANCELLED). Returns the result and the final scene.
+template <typename F>
+std::pair<gk_lmgc90_result, Scene> run_lmgc90(const std::string& datbox, std::uint64_t steps, F&& progress,
+                                              const std::string& dof = "",
+                                              const gk_lmgc90_settings* settings = nullptr) {
+  using Fn = std::remove_reference_t<F>;
+  detail::ProgressCall<Fn, gk_lmgc90_sample> call{&progress, nullptr};
+  gk_lmgc90_result r{};
+  gk_dem* h = nullptr;
+  const gk_status s = gk_lmgc90_run(datbox.c_str(), dof.empty() ? nullptr : dof.c_str(), settings, steps,
+                                    &detail::ProgressCall<Fn, gk_lmgc90_sample>::call, &call, &r, &h);
+  if (call.error) std::rethrow_exception(call.error);
+  check(s);
+  return {r, Scene(h)};
 }
 
 }  // namespace grainkit

@@ -82,6 +82,54 @@ int main(int argc, char** argv) {
   for (auto& th : threads) th.join();
   CHECK(bad == 0);
 
+  // Scenes: LMGC90's reference deck (its own pre-processor wrote it) run as `dem run` runs it:
+  // the upper plate comes to rest where LMGC90 put it (run_golden.out: centre at
+  // 0.024999940684864146 m, its contact face 5e-3 m below), within 1e-6 m.
+  {
+    const std::string datbox = dir + "/lmgc90-datbox/DATBOX";
+    std::uint64_t seen = 0;
+    auto run = grainkit::run_lmgc90(datbox, 2000, [&](const gk_lmgc90_sample& s) {
+      seen = s.step;
+      return false;
+    });
+    CHECK(seen == 2000 && run.first.steps == 2000 && run.first.energy_excess <= 1e-12);
+    CHECK(std::fabs(run.second.wall(1).first[2] + 5e-3 - 0.024999940684864146) < 1e-6);
+    grainkit::Scene deck = grainkit::Scene::read_lmgc90(datbox);
+    CHECK(deck.grains() == 2 && deck.walls() == 2);
+    deck.step(2000);
+    CHECK(deck.wall(1).first[2] == run.second.wall(1).first[2]);
+    bool stopped = false;
+    try {
+      grainkit::run_lmgc90(datbox, 100, [](const gk_lmgc90_sample& s) { return s.step >= 3; });
+    } catch (const grainkit::error& e) {
+      stopped = e.status() == GK_ERR_CANCELLED;
+    }
+    CHECK(stopped);
+    // A cube resting on a fixed floor under gravity carries its weight.
+    gk_dem_params p{};
+    CHECK(gk_dem_params_default(&p) == GK_OK);
+    p.gravity[2] = -9.81;
+    grainkit::Scene scene(p);
+    const double origin[3] = {0, 0, 0}, up[3] = {0, 0, 1};
+    scene.add_wall(origin, up);
+    const std::vector<double> xyz = {-0.5, -0.5, -0.5, 0.5, -0.5, -0.5, 0.5, 0.5, -0.5, -0.5, 0.5, -0.5,
+                                     -0.5, -0.5, 0.5,  0.5, -0.5, 0.5,  0.5, 0.5, 0.5,  -0.5, 0.5, 0.5};
+    const std::vector<std::uint32_t> tri = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+    grainkit::Polyhedron cube(grainkit::Mesh(xyz, tri), 2000.0);
+    scene.add_grain(cube, gk_pose{{0, 0, 0.5 + 1e-4}, {1, 0, 0, 0}});
+    scene.step(300);
+    const double weight = 2000.0 * 9.81;
+    CHECK(std::fabs(scene.wall(0).second - weight) < 1e-6 * weight && scene.contacts() == 1);
+    bool not_plates = false;
+    try {
+      scene.packing();
+    } catch (const grainkit::error& e) {
+      not_plates = e.status() == GK_ERR_INVALID_ARGUMENT;
+    }
+    CHECK(not_plates);
+  }
+
   if (failures) {
     std::fprintf(stderr, "cpp_wrapper: %d failure(s)\n", failures);
     return 1;
