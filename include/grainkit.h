@@ -1278,13 +1278,14 @@ gk_status gk_dem_wall_state(const gk_dem *d,
 gk_status gk_dem_get_contact(const gk_dem *d, size_t i, gk_dem_contact *out);
 
 /**
- * Seed 000's packing statistics of the scene by its last step's contact loads (solid
+ * The packing statistics (Ouhbi et al. 2017, §4) of the scene by its last step's contact loads (solid
  * fraction between the plates, z1–z3 by three point rules, x0): for grains between a bottom
  * plate (wall 0, normal up) and an upper plate above it (wall 1, normal down), as
  * `gk_compression_deposit` and `gk_lmgc90_read` of a compression deck make them; an error
  * for any other scene.
  */
-gk_status gk_dem_packing(const gk_dem *d, gk_packing *out);
+gk_status gk_dem_packing(const gk_dem *d,
+                         gk_packing *out);
 
 /**
  * Fills `*out` with the default options (seed 000's values).
@@ -1340,7 +1341,7 @@ gk_status gk_population_describe(const gk_mesh *const *meshes,
                                  gk_descriptors *out);
 
 /**
- * Seed 000's comparison of two populations of grains: every mesh of `a` and `b` described
+ * The comparison of two populations of grains (Ouhbi et al. 2017): every mesh of `a` and `b` described
  * (as `gk_population_describe`; `a[i]` or `b[i]` names a mesh that fails), then the
  * two-sample Kolmogorov–Smirnov test of each scalar descriptor both have. Rows go to `rows`
  * (room for `capacity`; NULL: only `*count` is set) and their number to `*count`, at most
@@ -1597,7 +1598,7 @@ gk_status gk_mesh_decimate(const gk_mesh *mesh,
                            gk_decimate_result *result);
 
 /**
- * Seed 000's meshing chain on the cloud's points (a scan, or a generated grain's
+ * The meshing chain of Ouhbi et al. (2017, §3) on the cloud's points (a scan, or a generated grain's
  * vertices): Delaunay → the α-shape's closed grain boundary → one Loop subdivision →
  * quadric decimation (topology preserved) to each of the `n_targets` face counts in
  * `targets` (each ≥ 4) → the convex hull of the last, the DEM polyhedron. Each mesh output

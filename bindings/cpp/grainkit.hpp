@@ -463,7 +463,7 @@ class Scene {
     check(gk_dem_get_contact(h_, i, &c));
     return c;
   }
-  /// Seed 000's packing statistics (grains between a bottom plate, wall 0, and an upper one).
+  /// The packing statistics of Ouhbi et al. (2017) (grains between a bottom plate, wall 0, and an upper one).
   gk_packing packing() const {
     gk_packing p{};
     check(gk_dem_packing(h_, &p));

@@ -603,7 +603,7 @@ pub unsafe extern "C" fn gk_dem_get_contact(
     })
 }
 
-/// Seed 000's packing statistics of the scene by its last step's contact loads (solid
+/// The packing statistics (Ouhbi et al. 2017, §4) of the scene by its last step's contact loads (solid
 /// fraction between the plates, z1–z3 by three point rules, x0): for grains between a bottom
 /// plate (wall 0, normal up) and an upper plate above it (wall 1, normal down), as
 /// `gk_compression_deposit` and `gk_lmgc90_read` of a compression deck make them; an error

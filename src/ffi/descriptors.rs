@@ -290,7 +290,7 @@ pub struct gk_ks_row {
     pub n_b: usize,
 }
 
-/// Seed 000's comparison of two populations of grains: every mesh of `a` and `b` described
+/// The comparison of two populations of grains (Ouhbi et al. 2017): every mesh of `a` and `b` described
 /// (as `gk_population_describe`; `a[i]` or `b[i]` names a mesh that fails), then the
 /// two-sample Kolmogorov–Smirnov test of each scalar descriptor both have. Rows go to `rows`
 /// (room for `capacity`; NULL: only `*count` is set) and their number to `*count`, at most

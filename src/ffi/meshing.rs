@@ -432,7 +432,7 @@ pub struct gk_meshing_chain_report {
     pub reached: usize,
 }
 
-/// Seed 000's meshing chain on the cloud's points (a scan, or a generated grain's
+/// The meshing chain of Ouhbi et al. (2017, §3) on the cloud's points (a scan, or a generated grain's
 /// vertices): Delaunay → the α-shape's closed grain boundary → one Loop subdivision →
 /// quadric decimation (topology preserved) to each of the `n_targets` face counts in
 /// `targets` (each ≥ 4) → the convex hull of the last, the DEM polyhedron. Each mesh output

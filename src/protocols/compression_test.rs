@@ -168,7 +168,7 @@ pub struct Deposition {
     pub seconds: f64,
 }
 
-/// The cell for `bodies` and the initial state [`compression_test`] compresses (seed 000's
+/// The cell for `bodies` and the initial state [`compression_test`] compresses (the paper's
 /// circumscribed spheres deposited under gravity, each replaced by its grain).
 pub fn deposit(bodies: Vec<Polyhedron>, setup: &CompressionSetup) -> Result<Deposition> {
     let clock = Instant::now();

@@ -2,7 +2,7 @@
 //! grainkit's NSCD solver (Jean, "The non-smooth contact dynamics method", CMAME 1999; the
 //! Moreau–Jean scheme and NLGS as LMGC90 runs them) under the energy audit: [`read_deck`],
 //! then [`run_deck`] for a number of steps, each shown to a [`DeckObserver`]. A deck with a
-//! bottom and an upper plate (a compression deck) also gets seed 000's packing statistics,
+//! bottom and an upper plate (a compression deck) also gets the packing statistics of Ouhbi et al. (2017, §4),
 //! from the last step's contact loads and from the loads over the last 0.02 s.
 
 use crate::dem::compression::{self, Packing, FORCE_WINDOW};

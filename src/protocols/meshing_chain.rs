@@ -1,7 +1,7 @@
-//! Seed 000's meshing chain for one grain (Ouhbi et al., "3D particle shape modelling and
+//! The meshing chain for one grain (Ouhbi et al., "3D particle shape modelling and
 //! optimization through proper orthogonal decomposition", Granular Matter 2017, §3): the 3D
 //! Delaunay triangulation of its points, the α-shape's closed grain boundary (the smallest α
-//! that gives one closed genus-0 surface), one Loop subdivision, quadric edge collapse to each
+//! that gives one closed genus-0 surface holding every point), one Loop subdivision, quadric edge collapse to each
 //! target face count (topology preserved, as MeshLab's filter with that option), and the
 //! convex hull of the last, the DEM polyhedron; with the symmetric Hausdorff distance of the
 //! last decimation to the subdivided surface.
@@ -15,7 +15,7 @@ use crate::meshing::delaunay::Delaunay;
 use crate::meshing::hausdorff::{hausdorff, Sampling};
 use crate::meshing::subdivide::loop_subdivide;
 
-/// The decimation targets of seed 000's chain (the last is the DEM grain's 100 faces).
+/// The decimation targets of the paper's chain (the last is the DEM grain's 100 faces).
 pub const DECIMATION_TARGETS: [usize; 3] = [1000, 200, 100];
 
 /// Every stage of the chain for one grain.

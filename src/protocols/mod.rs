@@ -8,7 +8,7 @@
 //!   2017, §4), watched by an [`Observer`]; the same initial state as an LMGC90 deck
 //!   ([`lmgc90_deck`]); the initial state alone ([`deposit`]).
 //! - [`meshing_chain()`]: a grain's points → α-shape → Loop subdivision → quadric decimation
-//!   to each target → convex hull (seed 000's §3 chain, the pipeline's meshing stage).
+//!   to each target → convex hull (Ouhbi et al. 2017, §3; the pipeline's meshing stage).
 //! - [`run_deck`]: an LMGC90 deck ([`read_deck`]: a DATBOX, and the state an LMGC90 run
 //!   reached) run in grainkit's solver under the energy audit, watched by a
 //!   [`DeckObserver`], with the packing statistics of a compression deck.

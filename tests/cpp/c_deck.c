@@ -3,7 +3,7 @@
  * + gk_dem_step, reaches the upper plate's height LMGC90 printed for the same 2000 steps
  * (run_golden.out), with LMGC90's 11 grain-plate contact points, under the energy audit; the
  * progress callback sees every step and cancels. Then gk_compression_deposit: the initial
- * state of the compression test, its cell at seed 000's stress, grains between the plates,
+ * state of the compression test, its cell at the paper's stress, grains between the plates,
  * and gk_dem_packing on it; misuse. Usage: c_deck DATA_DIR */
 #include "check.h"
 
@@ -113,7 +113,7 @@ int main(int argc, char **argv) {
   gk_dem *dep = NULL;
   CHECK(gk_compression_deposit(six, 6, &o, &d, &dep) == GK_OK && dep != NULL);
   CHECK(d.grains == 6 && d.settled && d.steps > 0 && d.section > 0.0);
-  /* Seed 000's stress: 500 N on 0.3 m x 0.3 m. */
+  /* Ouhbi et al. (2017)'s stress: 500 N on 0.3 m x 0.3 m. */
   CHECK(fabs(d.force - 500.0 * d.section * d.section / 0.09) < 1e-9 * d.force);
   /* The cube's volume-equivalent diameter: (6 V / π)^(1/3). */
   CHECK(fabs(d.mean_diameter - cbrt(6e-6 / 3.14159265358979323846)) < 1e-12);

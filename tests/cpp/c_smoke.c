@@ -1,5 +1,5 @@
 /* Plain C11 smoke test of the grainkit C API: read, report, mass properties, two-call
- * arrays, write, hull, seed 000's meshing chain. Usage: c_smoke DATA_DIR */
+ * arrays, write, hull, the meshing chain of Ouhbi et al. (2017). Usage: c_smoke DATA_DIR */
 #include "check.h"
 
 #include <math.h>
@@ -108,7 +108,7 @@ int main(int argc, char **argv) {
   gk_repair_summary s;
   CHECK(gk_mesh_repair(back, &opts, &s) == GK_OK && s.welded_vertices == 0);
 
-  /* Seed 000's meshing chain on 600 points of an ellipsoid (semi-axes 3, 2, 1.5). */
+  /* The meshing chain on 600 points of an ellipsoid (semi-axes 3, 2, 1.5). */
   enum { NP = 600 };
   static double ell[3 * NP];
   const double golden = 3.14159265358979323846 * (3.0 - sqrt(5.0));

@@ -223,7 +223,7 @@ def describe_population(meshes, skip_faces=False, **options):
 
 
 def ks_table(a, b, skip_faces=False, **options):
-    """Seed 000's comparison of two populations of meshes: each described, then the two-sample
+    """The comparison of two populations of meshes (Ouhbi et al. 2017): each described, then the two-sample
     Kolmogorov–Smirnov test of every scalar descriptor both have. A dict: descriptor name →
     {"D", "p", "n_a", "n_b"} (scipy's ks_2samp on the descriptor columns)."""
     (ka, ha), (kb, hb) = _meshes(a), _meshes(b)
@@ -271,7 +271,7 @@ def alpha_shape(points, alpha=None, grain=False):
 
 
 def meshing_chain(points, targets=(1000, 200, 100)):
-    """Seed 000's meshing chain on a grain's (n, 3) points: Delaunay → the α-shape's closed
+    """The meshing chain of Ouhbi et al. (2017) on a grain's (n, 3) points: Delaunay → the α-shape's closed
     grain boundary → one Loop subdivision → quadric decimation (topology preserved) to each
     target face count → the convex hull of the last (the DEM polyhedron). Returns a dict:
     alpha (Mesh), loop (Mesh), decimated ({faces: Mesh}), hull (Mesh), alpha_value,
@@ -762,7 +762,7 @@ class Scene(_Owned):
         return out
 
     def packing(self):
-        """Seed 000's packing statistics by the last step's loads (solid_fraction, z, z_lmgc90,
+        """The packing statistics of Ouhbi et al. (2017) by the last step's loads (solid_fraction, z, z_lmgc90,
         z_loaded, rattler_fraction, rattler_fraction_below_two), for grains between a bottom
         plate (wall 0) and an upper plate (wall 1)."""
         p = ffi.new("gk_packing *")

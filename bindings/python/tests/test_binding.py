@@ -370,7 +370,7 @@ def test_deposit_is_the_state_compress_starts_from(tmp_path):
     grains = [gk.prepare_grain(m) for m in frozen_grains(12)]
     scene, d = gk.deposit(grains)
     assert d["grains"] == 12 and d["settled"] and d["steps"] > 0
-    # Seed 000's stress (500 N on 0.3 m × 0.3 m) on the cell; M = F T²/2H0.
+    # The paper's stress (500 N on 0.3 m × 0.3 m) on the cell; M = F T²/2H0.
     assert d["force"] == pytest.approx(500 * d["section"] ** 2 / 0.09, rel=1e-12)
     assert d["plate_mass"] == pytest.approx(d["force"] * 1.2 ** 2 / (2 * d["height"]), rel=1e-12)
     volume = sum(g.info()["volume"] for g in grains)
