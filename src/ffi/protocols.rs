@@ -427,11 +427,10 @@ pub unsafe extern "C" fn gk_compression_deposit(
         let d = protocols::deposit(copy_grains(grains, count)?, &setup)?;
         if !out.is_null() {
             let s = &d.scene;
-            let (mass, height) = match s.walls[1].motion {
-                WallMotion::Pushed { mass, .. } => {
-                    (mass, s.walls[1].origin[2] - s.walls[0].origin[2])
-                }
-                WallMotion::Fixed => (0.0, s.walls[1].origin[2] - s.walls[0].origin[2]),
+            let height = s.walls[1].origin[2] - s.walls[0].origin[2];
+            let mass = match s.walls[1].motion {
+                WallMotion::Pushed { mass, .. } => mass,
+                WallMotion::Fixed => 0.0,
             };
             let dep = d.deposit.iter().next();
             put(

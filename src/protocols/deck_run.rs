@@ -100,7 +100,8 @@ pub fn run_deck(
     let clock = Instant::now();
     for _ in 0..steps {
         let r: StepReport = d.scene.step()?;
-        audit.record(&d.scene)?;
+        // The audit has just summed the kinetic energy: K = excess + K0 + W.
+        let kinetic = audit.record(&d.scene)? + audit.initial + audit.work;
         if plates {
             loads.push(&d.scene);
         }
@@ -112,7 +113,7 @@ pub fn run_deck(
             &DeckSample {
                 step: d.scene.steps,
                 time: d.scene.time,
-                kinetic_energy: kinetic_energy(&d.scene),
+                kinetic_energy: kinetic,
                 work: audit.work,
                 grain_grain_points: gg,
                 grain_wall_points: gw,

@@ -64,8 +64,9 @@ int main(int argc, char **argv) {
   CHECK(gk_dem_wall_state(ran, 1, &origin, NULL, NULL) == GK_OK);
   double top = origin[2] + PLATE_HALF_THICKNESS;
   /* grainkit's plate rests 1.7e-7 m below LMGC90's (the two solvers' residual overlaps at
-   * rest under the plate's weight); 1e-6 m is 5e-5 of the 2 cm cube. The plate fell 15 mm. */
-  CHECK(fabs(top - LMGC90_TOP_CENTRE) < 1e-6);
+   * rest under the plate's weight) after a 15 mm fall; the run is deterministic, so the bound
+   * is the measured gap with a margin: 3e-7 m. */
+  CHECK(fabs(top - LMGC90_TOP_CENTRE) < 3e-7);
   printf("upper plate centre %.12f m (LMGC90 %.12f), %.1f contact points per step\n", top,
          LMGC90_TOP_CENTRE, r.contact_points_per_step);
 

@@ -129,10 +129,10 @@ int main(int argc, char **argv) {
   CHECK(gk_mesh_face_count(stage[0], &faces) == GK_OK && faces == 200);
   CHECK(gk_mesh_face_count(stage[1], &faces) == GK_OK && faces == 100);
   /* The grain α-shape passes through every point (a sphere's triangulation of NP vertices:
-   * 2 NP − 4 faces), inside the ellipsoid: 1.0 % below its volume 4π·3·2·1.5/3 (2 % allowed). */
+   * 2 NP − 4 faces), inside the ellipsoid: 1.02 % below its volume 4π·3·2·1.5/3 (1.5 % allowed). */
   CHECK(gk_mesh_face_count(alpha, &faces) == GK_OK && faces == 2 * NP - 4);
   CHECK(gk_mesh_mass_properties(alpha, &mp2) == GK_OK && mp2.volume < 4.0 * 3.14159265358979323846 * 3.0 &&
-        mp2.volume > 0.98 * 4.0 * 3.14159265358979323846 * 3.0);
+        mp2.volume > 0.985 * 4.0 * 3.14159265358979323846 * 3.0);
   gk_mass_properties mp_dem;
   CHECK(gk_mesh_mass_properties(dem, &mp_dem) == GK_OK && mp_dem.volume > 0.9 * mp2.volume && mp_dem.volume < mp2.volume);
   gk_mesh_free(alpha);

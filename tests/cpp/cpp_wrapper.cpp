@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
 
   // Scenes: LMGC90's reference deck (its own pre-processor wrote it) run as `dem run` runs it:
   // the upper plate comes to rest where LMGC90 put it (run_golden.out: centre at
-  // 0.024999940684864146 m, its contact face 5e-3 m below), within 1e-6 m.
+  // 0.024999940684864146 m, its contact face 5e-3 m below): grainkit 1.7e-7 m below, 3e-7 allowed.
   {
     const std::string datbox = dir + "/lmgc90-datbox/DATBOX";
     std::uint64_t seen = 0;
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
       return false;
     });
     CHECK(seen == 2000 && run.first.steps == 2000 && run.first.energy_excess <= 1e-12);
-    CHECK(std::fabs(run.second.wall(1).first[2] + 5e-3 - 0.024999940684864146) < 1e-6);
+    CHECK(std::fabs(run.second.wall(1).first[2] + 5e-3 - 0.024999940684864146) < 3e-7);
     grainkit::Scene deck = grainkit::Scene::read_lmgc90(datbox);
     CHECK(deck.grains() == 2 && deck.walls() == 2);
     deck.step(2000);

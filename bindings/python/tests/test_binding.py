@@ -312,9 +312,9 @@ def test_run_lmgc90_reaches_the_state_lmgc90_reached():
     assert all(points == 11 for s, points in seen if s >= 500)
     assert r["energy_excess"] <= 1e-12 and r["external_work"] > 0
     # 1.7e-7 m below LMGC90's after a 15 mm fall (the residual overlaps at rest differ);
-    # 1e-6 m is 5e-5 of the 2 cm cube.
+    # The run is deterministic: the measured gap with a margin, 3e-7 m.
     top = scene.walls()[1]["origin"][2] + 5e-3
-    assert abs(top - LMGC90_TOP_CENTRE) < 1e-6
+    assert abs(top - LMGC90_TOP_CENTRE) < 3e-7
     # Read and stepped by hand: the same state.
     again = gk.read_lmgc90(GOLDEN)
     assert again.step(2000)["steps"] == 2000
