@@ -13,7 +13,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 lib = C.CDLL(str(ROOT / "target" / "release" / "libgrainkit.so"))
 D = C.POINTER(C.c_double)
 lib.gk_pod_fit.argtypes = [D, C.c_size_t, D, D, C.c_size_t, C.POINTER(C.c_void_p)]
-lib.gk_pod_free.argtypes = [C.c_void_p]
+lib.gk_pod_model_free.argtypes = [C.c_void_p]
 n, d = 1000, 800
 rng = np.random.default_rng(0)
 i = np.arange(d) + 0.5
@@ -26,7 +26,7 @@ radii = np.ascontiguousarray(10 + rng.normal(0, 1, (n, d)) @ np.diag(np.linspace
 def gk():
     m = C.c_void_p()
     assert lib.gk_pod_fit(radii.ctypes.data_as(D), n, dirs.ctypes.data_as(D), None, d, C.byref(m)) == 0
-    lib.gk_pod_free(m)
+    lib.gk_pod_model_free(m)
 
 
 def np_svd():

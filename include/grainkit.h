@@ -8,10 +8,10 @@
  *    gk_version, gk_abi_version, gk_last_error and gk_status_name. On failure,
  *    gk_last_error() returns the calling thread's message; output handles are set to NULL.
  *  - Handles are opaque: gk_mesh, gk_cloud, gk_delaunay, gk_polyhedron, gk_dem,
- *    gk_pod_model, gk_sampler and gk_sh. Each function that creates one says so; the caller
- *    owns it and releases it with its *_free (gk_pod_free for gk_pod_model; NULL is
- *    accepted). Distinct handles may be used from distinct threads concurrently; a handle
- *    must not be modified while another thread uses it.
+ *    gk_pod_model, gk_sampler, gk_generation_study and gk_sh. Each function that creates one
+ *    says so; the caller owns it and releases it with its *_free (NULL is accepted).
+ *    Distinct handles may be used from distinct threads concurrently; a handle must not be
+ *    modified while another thread uses it.
  *  - Callbacks (gk_compression_progress) are called on the calling thread, with the user
  *    pointer given beside them; a non-zero return asks the computation to stop
  *    (GK_ERR_CANCELLED). They must not unwind (throw) into grainkit.
@@ -237,6 +237,13 @@ typedef struct gk_delaunay gk_delaunay;
  * threads at once; distinct scenes are independent.
  */
 typedef struct gk_dem gk_dem;
+
+/**
+ * Opaque prepared population: a copy of the model, its star-mesh triangulation and the
+ * descriptors of its training grains (at all modes, and at each k a cell asked for).
+ * Cells may be computed from several threads at once on one handle.
+ */
+typedef struct gk_generation_study gk_generation_study;
 
 /**
  * Opaque triangle mesh: f64 vertices, uint32 counter-clockwise (outward) triangles.
@@ -1075,6 +1082,107 @@ typedef struct {
   double volume;
 } gk_scan_report;
 
+/**
+ * One descriptor's comparison in a generation cell.
+ */
+typedef struct {
+  /**
+   * The descriptor's name (NUL-terminated), as `gk_ks_row::descriptor`.
+   */
+  char descriptor[32];
+  /**
+   * KS D and p: generated grains against the scanned grains reconstructed at k modes.
+   */
+  double d_k;
+  double p_k;
+  /**
+   * KS D and p: generated grains against the scanned grains with every mode.
+   */
+  double d_all;
+  double p_all;
+  /**
+   * Generated / scanned-at-k mean and standard deviation.
+   */
+  double mean_ratio;
+  double sd_ratio;
+} gk_generation_row;
+
+/**
+ * How far the generated grains lie from the scanned ones (Euclidean distances between k
+ * POD coefficients, the quadrature-weighted L² distance of the radius functions).
+ */
+typedef struct {
+  /**
+   * Median over scanned grains of the distance to the nearest other scanned grain.
+   */
+  double scanned_median;
+  /**
+   * Smallest and median over generated grains of the distance to the nearest scanned one.
+   */
+  double generated_min;
+  double generated_median;
+  /**
+   * Share of generated grains nearer a scanned grain than half `scanned_median` (copies);
+   * in a summary, the largest share over the seeds.
+   */
+  double copies;
+} gk_generation_distinctness;
+
+/**
+ * One cell of the study: a population, k, a generator and a seed.
+ */
+typedef struct {
+  /**
+   * Training grains N, modes k, generated grains.
+   */
+  size_t grains;
+  size_t modes;
+  size_t generated;
+  /**
+   * The generator, a `GK_KERNEL_*` value.
+   */
+  uint32_t kernel;
+  uint64_t seed;
+  /**
+   * The twelve descriptors, in `gk_descriptors`' order.
+   */
+  gk_generation_row rows[GK_KS_ROWS_MAX];
+  gk_generation_distinctness distinctness;
+} gk_generation_cell;
+
+/**
+ * The verdict on a group of cells (one population, k and generator, several seeds): the
+ * medians over the seeds, and the bar every descriptor must clear.
+ */
+typedef struct {
+  size_t grains;
+  size_t modes;
+  uint32_t kernel;
+  size_t seeds;
+  /**
+   * Per descriptor, the median of each statistic over the seeds.
+   */
+  gk_generation_row rows[GK_KS_ROWS_MAX];
+  /**
+   * Medians of the distances; `copies` the largest share over the seeds.
+   */
+  gk_generation_distinctness distinctness;
+  /**
+   * Descriptors whose median p against the scanned grains at k exceeds 0.05.
+   */
+  size_t passing;
+  /**
+   * Median sd ratios of convexity and of the large-face count.
+   */
+  double convexity_sd;
+  double large_faces_sd;
+  /**
+   * 1 when every descriptor passes, both sd ratios are within a factor 1.25 and no seed
+   * drew a copy; else 0.
+   */
+  uint32_t holds;
+} gk_generation_summary;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -1640,6 +1748,11 @@ gk_status gk_pod_save(const gk_pod_model *model, const char *file);
 /**
  * Releases a model. NULL is ignored.
  */
+void gk_pod_model_free(gk_pod_model *model);
+
+/**
+ * The former name of `gk_pod_model_free`, kept for programs linked against it.
+ */
 void gk_pod_free(gk_pod_model *model);
 
 /**
@@ -1852,6 +1965,41 @@ const char *gk_last_error(void);
  * outside the enumeration). Never NULL; never freed.
  */
 const char *gk_status_name(int32_t status);
+
+/**
+ * Prepares the study of `model`'s training grains (the scanned grains): copies the model
+ * and describes every training grain as a star mesh over the directions' triangulation.
+ * Free with `gk_generation_study_free`.
+ */
+gk_status gk_generation_study_new(const gk_pod_model *model, gk_generation_study **out);
+
+/**
+ * Releases a prepared study. NULL is ignored.
+ */
+void gk_generation_study_free(gk_generation_study *study);
+
+/**
+ * One cell into `*out`: `generated` grains (≥ 2) drawn at `modes` = k modes (1 ≤ k ≤ the
+ * model's) by `kernel` (`GK_KERNEL_*`, default bandwidth, PLoM at its defaults and only for
+ * k < N − 1) from population `seed`, described and compared with the training grains at k
+ * and at all modes. The same arguments give the same cell, whatever the thread count.
+ */
+gk_status gk_generation_study_cell(const gk_generation_study *study,
+                                   size_t modes,
+                                   uint32_t kernel,
+                                   size_t generated,
+                                   uint64_t seed,
+                                   gk_generation_cell *out);
+
+/**
+ * The verdict over `count` cells (≥ 1) of one group (the same training grains N, k and
+ * kernel; typically several seeds): medians per statistic, the largest share of copies, and
+ * the bar (every descriptor's median p_k > 0.05, convexity's and the large-face count's sd
+ * ratios within a factor 1.25, no copies).
+ */
+gk_status gk_generation_summarize(const gk_generation_cell *cells,
+                                  size_t count,
+                                  gk_generation_summary *out);
 
 /**
  * The library version, e.g. "0.1.0". Static; never freed.

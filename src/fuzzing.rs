@@ -463,7 +463,7 @@ unsafe fn ffi_pod_calls(data: &[u8]) {
         );
         generate::gk_sampler_free(s);
     }
-    pod::gk_pod_free(m);
+    pod::gk_pod_model_free(m);
 }
 
 /// A small DEM scene from arbitrary parameters, bodies, poses and walls, stepped a few times.

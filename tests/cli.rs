@@ -1616,3 +1616,69 @@ fn dem_run_continues_lmgc90s_final_state() {
     assert!((rho - 0.5424343).abs() < 1e-6, "{rho}");
     assert!(v["window"]["rattler_fraction"].as_f64().is_some());
 }
+
+/// The other commands' numeric defaults are the library's too: `scan clean` (outliers,
+/// α-shape and radial meshers), `decimate`, `describe`, `generate`, `pipeline` and `dem
+/// compress --cundall-neighbor`, each `[default: …]` of `--help` against the `Default` of the
+/// options it fills.
+#[test]
+fn every_commands_help_defaults_are_the_librarys() {
+    use grainkit::scan::{
+        alpha_mesh::AlphaOptions, outliers::OutlierOptions, radial::RadialOptions,
+    };
+    let help = |args: &[&str]| String::from_utf8(grainkit(args).stdout).unwrap();
+    let (out, alpha, radial) = (
+        OutlierOptions::default(),
+        AlphaOptions::default(),
+        RadialOptions::default(),
+    );
+    let dec = grainkit::meshing::decimate::DecimateOptions::default();
+    let desc = grainkit::descriptors::DescribeOptions::default();
+    let gen = grainkit::generate::GenerateOptions::default();
+    let nu = grainkit::dem::contact::PointRule::LMGC90.parameter();
+    let friction = grainkit::dem::compression::CompressionOptions::default().friction;
+    // (the command's --help, its flags and the library's value of each)
+    type Case<'a> = (&'a [&'a str], &'a [(&'a str, f64)]);
+    let cases: [Case; 6] = [
+        (
+            &["scan", "clean", "--help"],
+            &[
+                ("outlier-neighbours", out.neighbours as f64),
+                ("outlier-std-ratio", out.std_ratio),
+                ("smoothing-neighbours", alpha.smoothing_neighbours as f64),
+                ("points-per-bin", radial.points_per_bin),
+                ("max-hole-fraction", alpha.max_hole_fraction),
+            ],
+        ),
+        (
+            &["decimate", "--help"],
+            &[
+                ("boundary-weight", dec.boundary_weight),
+                ("quality-threshold", dec.quality_threshold),
+                ("planar-weight", dec.planar_weight),
+                ("fit-iterations", dec.fit_iterations as f64),
+            ],
+        ),
+        (
+            &["describe", "--help"],
+            &[("k", desc.k as f64), ("epsilon", desc.faces.epsilon)],
+        ),
+        (
+            &["generate", "--help"],
+            &[
+                ("modes", gen.modes as f64),
+                ("min-radius-fraction", gen.min_radius_fraction),
+            ],
+        ),
+        (&["pipeline", "--help"], &[("friction", friction)]),
+        (&["dem", "compress", "--help"], &[("cundall-neighbor", nu)]),
+    ];
+    for (args, flags) in cases {
+        let h = help(args);
+        for &(flag, library) in flags {
+            assert_eq!(help_default(&h, flag), library, "{} --{flag}", args[0]);
+        }
+    }
+    // The radial mesher's hole limit is the α-shape mesher's: one flag serves both.
+    assert_eq!(alpha.max_hole_fraction, radial.max_hole_fraction);
+}

@@ -132,6 +132,6 @@ unsafe fn eight_threads() {
     });
     assert_eq!(seq, par);
     gk_sampler_free(sampler);
-    gk_pod_free(pod);
+    gk_pod_model_free(pod);
     gk_mesh_free(mesh);
 }

@@ -124,6 +124,11 @@ fn the_preamble_names_the_exceptions_and_every_handle() {
                     preamble.contains(name),
                     "the preamble omits the handle {name}"
                 );
+                // "releases it with its *_free": the handle's own name, then _free.
+                assert!(
+                    header.contains(&format!("void {name}_free({name} *")),
+                    "no {name}_free({name} *)"
+                );
             }
         }
     }

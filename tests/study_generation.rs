@@ -188,3 +188,61 @@ fn the_bar_case_as_measured() {
     // PLoM's samples stay nearer the data than the KDE's.
     assert!(plom.distinctness.generated_median < 0.7 * kde.distinctness.generated_median);
 }
+
+#[test]
+fn a_prepared_study_gives_each_cell_on_its_own_as_the_whole_study_gives_it() {
+    use grainkit::study::generation::{model_of_meshes, study_model, GenerationStudy};
+    // Sixteen ellipsoids (semi-axes 8–16 mm), as hulls of 200 points.
+    let u = grainkit::sphere::directions::fibonacci(200);
+    let meshes: Vec<_> = (0..16)
+        .map(|i| {
+            let a = [
+                12.0 + (i % 4) as f64,
+                9.0 + (i % 3) as f64,
+                6.0 + (i % 5) as f64 * 0.5,
+            ];
+            let p: Vec<_> = u
+                .iter()
+                .map(|d| std::array::from_fn(|c| d[c] * a[c]))
+                .collect();
+            grainkit::geometry::hull::convex_hull(&p).unwrap().mesh
+        })
+        .collect();
+    // 150 directions: star meshes of more than EDGE_PAIR_LIMIT hull edges, quick to box.
+    let (model, q) = model_of_meshes(&meshes, 150).unwrap();
+    let o = StudyOptions {
+        modes: vec![3, 15, 40],
+        methods: vec![Method::Kde, Method::Gaussian],
+        generated: 10,
+        directions: 150,
+        plom: Default::default(),
+    };
+    let whole = study_model(&model, &q.triangles, &o, 5).unwrap();
+    // k = 40 exceeds the 16 grains' modes; PLoM runs at k = 3 only (k < N − 1).
+    let cells: Vec<(usize, Method)> = whole.iter().map(|c| (c.modes, c.method)).collect();
+    assert_eq!(
+        cells,
+        [
+            (3, Method::Kde),
+            (3, Method::Gaussian),
+            (15, Method::Kde),
+            (15, Method::Gaussian)
+        ]
+    );
+    let study = GenerationStudy::new(model, q.triangles).unwrap();
+    for c in &whole {
+        let one = study
+            .cell(c.modes, c.method, 10, Default::default(), 5)
+            .unwrap();
+        // Debug text: equal cells carry the same NaN sd ratios (no large faces here).
+        assert_eq!(format!("{one:?}"), format!("{c:?}"));
+    }
+    assert_eq!(study.scanned().len(), 16);
+    for (k, m) in [(0, Method::Kde), (17, Method::Kde), (15, Method::Plom)] {
+        let e = study.cell(k, m, 10, Default::default(), 5).unwrap_err();
+        assert!(matches!(e, grainkit::GkError::InvalidArgument(_)), "{e}");
+    }
+    assert!(study
+        .cell(3, Method::Kde, 1, Default::default(), 5)
+        .is_err());
+}

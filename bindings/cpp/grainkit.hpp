@@ -274,7 +274,7 @@ class PodModel {
     std::swap(h_, o.h_);
     return *this;
   }
-  ~PodModel() { gk_pod_free(h_); }
+  ~PodModel() { gk_pod_model_free(h_); }
   void save(const std::string& path) const { check(gk_pod_save(h_, path.c_str())); }
   std::size_t directions() const {
     std::size_t g = 0, d = 0, m = 0;

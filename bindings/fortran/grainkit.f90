@@ -208,10 +208,10 @@ module grainkit
        integer(c_int32_t) :: s
      end function gk_pod_load
 
-     subroutine gk_pod_free(model) bind(c, name="gk_pod_free")
+     subroutine gk_pod_model_free(model) bind(c, name="gk_pod_model_free")
        import :: c_ptr
        type(c_ptr), value :: model
-     end subroutine gk_pod_free
+     end subroutine gk_pod_model_free
 
      function gk_pod_info(model, grains, directions, modes, delta1) bind(c, name="gk_pod_info") result(s)
        import :: c_ptr, c_size_t, c_double, c_int32_t

@@ -201,12 +201,17 @@ impl PointRule {
     /// LMGC90's default (`cundall_neighbor = 0.1`), what the exported `command.py` runs.
     pub const LMGC90: PointRule = PointRule::Cundall { neighbor: 0.1 };
 
-    /// Whether the rule's parameter is usable (finite, ≥ 0).
-    pub fn is_valid(&self) -> bool {
-        let x = match *self {
+    /// The rule's one parameter: the relative tolerance, or Cundall's ν.
+    pub fn parameter(&self) -> f64 {
+        match *self {
             PointRule::Tolerance(t) => t,
             PointRule::Cundall { neighbor } => neighbor,
-        };
+        }
+    }
+
+    /// Whether the rule's parameter is usable (finite, ≥ 0).
+    pub fn is_valid(&self) -> bool {
+        let x = self.parameter();
         x.is_finite() && x >= 0.0
     }
 

@@ -3,6 +3,12 @@
 //! caller's, as the header documents them for each argument; each checks what it can (NULL,
 //! lengths against [`crate::limits`]) and is called inside `boundary::boundary`.
 
+// The pointer work itself: every unsafe operation in an explicit block with its SAFETY
+// reason, even inside these `unsafe fn`s. (The entry points' files only call these helpers
+// and may not write `unsafe {`, tests/ffi_boundary.rs; their `unsafe fn` bodies are the
+// unsafe context that makes the calls, with the contracts the header states.)
+#![deny(unsafe_op_in_unsafe_fn)]
+
 use super::status::{invalid, FfiError};
 use std::ffi::{c_char, CStr};
 use std::path::PathBuf;
@@ -109,7 +115,8 @@ pub(crate) unsafe fn path(p: *const c_char, name: &'static str) -> Result<PathBu
 /// # Safety
 /// `out` is NULL or points to a writable `T`.
 pub(crate) unsafe fn put<T>(out: *mut T, value: T, name: &'static str) -> Result<(), FfiError> {
-    *deref_mut(out, name)? = value;
+    // SAFETY: `out` is NULL (an error) or writable, this function's own contract.
+    *unsafe { deref_mut(out, name) }? = value;
     Ok(())
 }
 
@@ -128,7 +135,8 @@ pub(crate) unsafe fn optional_slice_mut<'a, T>(
     if p.is_null() {
         Ok(None)
     } else {
-        slice_mut(p, len, name).map(Some)
+        // SAFETY: as this function's contract (`p` non-null here).
+        unsafe { slice_mut(p, len, name) }.map(Some)
     }
 }
 
@@ -185,7 +193,8 @@ pub(crate) unsafe fn copy_out<T: Copy>(
     capacity: usize,
     count: *mut usize,
 ) -> Result<(), FfiError> {
-    put(count, data.len(), "count")?;
+    // SAFETY: `count` is NULL (an error) or writable, this function's contract.
+    unsafe { put(count, data.len(), "count") }?;
     if buf.is_null() {
         return Ok(());
     }

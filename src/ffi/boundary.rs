@@ -3,6 +3,12 @@
 //! `catch_unwind`; its error or panic becomes a status code plus the thread's last error.
 //! Handles are made and freed here too.
 
+// The pointer work itself: every unsafe operation in an explicit block with its SAFETY
+// reason, even inside these `unsafe fn`s. (The entry points' files only call these helpers
+// and may not write `unsafe {`, tests/ffi_boundary.rs; their `unsafe fn` bodies are the
+// unsafe context that makes the calls, with the contracts the header states.)
+#![deny(unsafe_op_in_unsafe_fn)]
+
 use super::args::deref_mut;
 use super::status::{gk_status, set_last_error, FfiError};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -37,7 +43,8 @@ pub(crate) unsafe fn new_handle<T>(
     make: impl FnOnce() -> Result<T, FfiError>,
 ) -> gk_status {
     boundary(|| {
-        let slot = deref_mut(out, "out")?;
+        // SAFETY: `out` is NULL (an error) or writable, this function's contract.
+        let slot = unsafe { deref_mut(out, "out") }?;
         *slot = std::ptr::null_mut();
         *slot = Box::into_raw(Box::new(make()?));
         Ok(())
@@ -50,7 +57,8 @@ pub(crate) unsafe fn new_handle<T>(
 /// # Safety
 /// `out` is NULL or points to a writable `*mut T`.
 pub(crate) unsafe fn store_handle<T>(out: *mut *mut T, value: T) -> Result<(), FfiError> {
-    *deref_mut(out, "out")? = Box::into_raw(Box::new(value));
+    // SAFETY: `out` is NULL (an error) or writable, this function's contract.
+    *unsafe { deref_mut(out, "out") }? = Box::into_raw(Box::new(value));
     Ok(())
 }
 

@@ -240,6 +240,15 @@ const _: () = {
     }
 };
 
+/// A scalar descriptor's name as a NUL-terminated C string (every name fits, checked above).
+pub(crate) fn descriptor_name(name: &str) -> [c_char; 32] {
+    let mut out = [0 as c_char; 32];
+    for (d, s) in out.iter_mut().zip(name.bytes().take(31)) {
+        *d = s as c_char;
+    }
+    out
+}
+
 /// Meshes given as an array of handles, copied (a population's members).
 unsafe fn meshes(
     m: *const *const gk_mesh,
@@ -313,18 +322,12 @@ pub unsafe extern "C" fn gk_population_ks(
         deref(count, "count")?;
         let table: Vec<gk_ks_row> = compare_meshes(&ma, &mb, &opts)?
             .iter()
-            .map(|r| {
-                let mut name = [0 as c_char; 32];
-                for (d, s) in name.iter_mut().zip(r.descriptor.bytes()) {
-                    *d = s as c_char;
-                }
-                gk_ks_row {
-                    descriptor: name,
-                    statistic: r.statistic,
-                    pvalue: r.pvalue,
-                    n_a: r.n_a,
-                    n_b: r.n_b,
-                }
+            .map(|r| gk_ks_row {
+                descriptor: descriptor_name(r.descriptor),
+                statistic: r.statistic,
+                pvalue: r.pvalue,
+                n_a: r.n_a,
+                n_b: r.n_b,
             })
             .collect();
         copy_out(&table, rows, capacity, count)

@@ -356,6 +356,7 @@ mod tests {
     fn handles_are_send_and_sync() {
         assert_send_sync::<super::super::sh::gk_sh>();
         assert_send_sync::<super::super::pod::gk_pod_model>();
+        assert_send_sync::<super::super::study::gk_generation_study>();
         assert_send_sync::<gk_mesh>();
         assert_send_sync::<super::super::cloud::gk_cloud>();
     }

@@ -34,4 +34,5 @@ pub mod protocols;
 pub mod scan;
 pub mod sh;
 pub mod status;
+pub mod study;
 pub mod version;

@@ -20,8 +20,8 @@ impl gk_pod_model {
         if let Some(t) = self.triangles.get() {
             return Ok(t);
         }
-        let q = crate::sphere::quadrature::voronoi_quadrature(&self.inner.directions)?;
-        Ok(self.triangles.get_or_init(|| q.triangles))
+        let t = self.inner.star_triangles()?;
+        Ok(self.triangles.get_or_init(|| t))
     }
 }
 
@@ -89,6 +89,12 @@ pub unsafe extern "C" fn gk_pod_save(model: *const gk_pod_model, file: *const c_
 }
 
 /// Releases a model. NULL is ignored.
+#[no_mangle]
+pub unsafe extern "C" fn gk_pod_model_free(model: *mut gk_pod_model) {
+    free_handle(model)
+}
+
+/// The former name of `gk_pod_model_free`, kept for programs linked against it.
 #[no_mangle]
 pub unsafe extern "C" fn gk_pod_free(model: *mut gk_pod_model) {
     free_handle(model)

@@ -186,6 +186,13 @@ impl PodModel {
             .collect())
     }
 
+    /// The connectivity of the model's star meshes: the spherical Delaunay triangulation of
+    /// its directions (their convex hull), the `triangles` of [`PodModel::mesh`]. Computed
+    /// anew on each call; a caller that meshes many grains keeps it.
+    pub fn star_triangles(&self) -> Result<Vec<[u32; 3]>> {
+        Ok(crate::sphere::quadrature::voronoi_quadrature(&self.directions)?.triangles)
+    }
+
     /// The star-shaped mesh r_j·u_j over the directions' triangulation `triangles`.
     pub fn mesh(&self, radii: &[f64], triangles: &[[u32; 3]]) -> Result<TriMesh> {
         if let Some(j) = radii.iter().position(|&r| r.is_nan() || r <= 0.0) {

@@ -212,33 +212,60 @@ pub struct StudyOptions {
     pub plom: crate::generate::plom::PlomOptions,
 }
 
-/// The cells of one population: for each k (at most the model's modes) and method,
-/// `o.generated` grains drawn with `seed` compared with the scanned grains. `scanned` are
-/// the descriptor rows of the scanned grains at all modes (their own radii).
-pub fn study_population(
+/// One cell: `generated` grains drawn by `method` with `seed` at k modes, compared with the
+/// scanned grains' rows at all modes (`scanned`) and at k modes (`at_k`, training grain
+/// order). `None` where the method cannot run at this k (PLoM needs k < N − 1).
+#[allow(clippy::too_many_arguments)] // a population, its two row sets and one cell's choices
+fn cell_at(
     model: &PodModel,
     triangles: &[[u32; 3]],
-    scanned: &[[f64; 12]],
-    o: &StudyOptions,
+    (scanned, at_k): (&[[f64; 12]], &[[f64; 12]]),
+    k: usize,
+    method: Method,
+    generated: usize,
+    plom: crate::generate::plom::PlomOptions,
     seed: u64,
-) -> Result<Vec<Cell>> {
-    let generated = o.generated;
-    if generated < 2 {
-        return Err(GkError::InvalidArgument(
-            "the generation study needs at least 2 generated grains".into(),
-        ));
-    }
+) -> Result<Option<Cell>> {
     let n = model.grains();
-    let mut cells = Vec::new();
-    for &k in &o.modes {
-        if k == 0 || k > model.singular_values.len() {
-            continue;
-        }
-        let rec: Vec<Vec<f64>> = (0..n).map(|i| model.reconstruct_grain(i, k)).collect();
-        let at_k = describe_radii(model, triangles, &rec)?;
-        cells.extend(study_at(model, triangles, scanned, &at_k, k, o, seed)?);
+    if generated < 2 || at_k.len() != n || scanned.len() != n {
+        return Err(GkError::InvalidArgument(format!(
+            "the generation study needs at least 2 generated grains and one row per training \
+             grain ({n}; got {} and {})",
+            scanned.len(),
+            at_k.len()
+        )));
     }
-    Ok(cells)
+    if method == Method::Plom && k + 2 > n {
+        return Ok(None);
+    }
+    let g = Generator::new(
+        model,
+        &GenerateOptions {
+            modes: k,
+            kernel: match method {
+                Method::Kde => Kernel::Soize,
+                Method::Gaussian => Kernel::Gaussian,
+                Method::Plom => Kernel::Plom,
+                Method::KdeFaces => Kernel::SoizeFaces,
+            },
+            bandwidth: Bandwidth::KernelDefault,
+            plom,
+            ..Default::default()
+        },
+    )?;
+    let own: Vec<Vec<f64>> = model.coefficients.iter().map(|c| c[..k].to_vec()).collect();
+    let drawn = g.draw_many(seed, 0, generated)?;
+    let coefficients: Vec<Vec<f64>> = drawn.iter().map(|x| x.coefficients.clone()).collect();
+    let radii: Vec<Vec<f64>> = drawn.into_iter().map(|x| x.radii).collect();
+    let rows = describe_radii(model, triangles, &radii)?;
+    Ok(Some(Cell {
+        grains: n,
+        modes: k,
+        method,
+        generated,
+        rows: compare(&rows, at_k, scanned)?,
+        distinctness: distinctness(&coefficients, &own)?,
+    }))
 }
 
 /// The cells of one k: each method of `o` against the scanned grains' rows at all modes
@@ -252,50 +279,132 @@ pub fn study_at(
     o: &StudyOptions,
     seed: u64,
 ) -> Result<Vec<Cell>> {
-    let (n, generated) = (model.grains(), o.generated);
-    if generated < 2 || at_k.len() != n || scanned.len() != n {
-        return Err(GkError::InvalidArgument(format!(
-            "the generation study needs at least 2 generated grains and one row per training \
-             grain ({n}; got {} and {})",
-            scanned.len(),
-            at_k.len()
-        )));
-    }
-    let own: Vec<Vec<f64>> = model.coefficients.iter().map(|c| c[..k].to_vec()).collect();
     let mut cells = Vec::new();
     for &method in &o.methods {
-        if method == Method::Plom && k + 2 > n {
-            continue;
-        }
-        let g = Generator::new(
+        let c = cell_at(
             model,
-            &GenerateOptions {
-                modes: k,
-                kernel: match method {
-                    Method::Kde => Kernel::Soize,
-                    Method::Gaussian => Kernel::Gaussian,
-                    Method::Plom => Kernel::Plom,
-                    Method::KdeFaces => Kernel::SoizeFaces,
-                },
-                bandwidth: Bandwidth::KernelDefault,
-                plom: o.plom,
-                ..Default::default()
-            },
-        )?;
-        let drawn = g.draw_many(seed, 0, generated)?;
-        let coefficients: Vec<Vec<f64>> = drawn.iter().map(|x| x.coefficients.clone()).collect();
-        let radii: Vec<Vec<f64>> = drawn.into_iter().map(|x| x.radii).collect();
-        let rows = describe_radii(model, triangles, &radii)?;
-        cells.push(Cell {
-            grains: n,
-            modes: k,
+            triangles,
+            (scanned, at_k),
+            k,
             method,
-            generated,
-            rows: compare(&rows, at_k, scanned)?,
-            distinctness: distinctness(&coefficients, &own)?,
-        });
+            o.generated,
+            o.plom,
+            seed,
+        )?;
+        cells.extend(c);
     }
     Ok(cells)
+}
+
+/// A population ready for the study: its POD model, the directions' spherical
+/// triangulation, and its grains' descriptor rows at all modes (described once, on
+/// construction); the rows at k modes are described the first time a cell asks for that k.
+/// Cells are independent calls, so a caller (the C ABI, Python) runs the seeds, k and
+/// methods it wants, in any order, and gets the same cell for the same arguments.
+#[derive(Debug)]
+pub struct GenerationStudy {
+    model: PodModel,
+    triangles: Vec<[u32; 3]>,
+    scanned: Vec<[f64; 12]>,
+    at_k: Vec<std::sync::OnceLock<Vec<[f64; 12]>>>,
+}
+
+impl GenerationStudy {
+    /// Describes the training grains of `model` as star meshes over `triangles` (the
+    /// triangulation of the model's directions).
+    pub fn new(model: PodModel, triangles: Vec<[u32; 3]>) -> Result<Self> {
+        let modes = model.singular_values.len();
+        let own: Vec<Vec<f64>> = (0..model.grains())
+            .map(|i| model.reconstruct_grain(i, modes))
+            .collect();
+        let scanned = describe_radii(&model, &triangles, &own)?;
+        Ok(GenerationStudy {
+            at_k: (0..=modes).map(|_| std::sync::OnceLock::new()).collect(),
+            model,
+            triangles,
+            scanned,
+        })
+    }
+
+    pub fn model(&self) -> &PodModel {
+        &self.model
+    }
+
+    /// The training grains' descriptor rows with every mode.
+    pub fn scanned(&self) -> &[[f64; 12]] {
+        &self.scanned
+    }
+
+    /// The training grains' descriptor rows reconstructed with k modes (1 ≤ k ≤ the model's
+    /// modes).
+    pub fn at_modes(&self, k: usize) -> Result<&[[f64; 12]]> {
+        let slot = self.at_k.get(k).filter(|_| k > 0).ok_or_else(|| {
+            GkError::InvalidArgument(format!(
+                "k = {k} modes: the model has 1..={}",
+                self.at_k.len() - 1
+            ))
+        })?;
+        if let Some(rows) = slot.get() {
+            return Ok(rows);
+        }
+        let rec: Vec<Vec<f64>> = (0..self.model.grains())
+            .map(|i| self.model.reconstruct_grain(i, k))
+            .collect();
+        let rows = describe_radii(&self.model, &self.triangles, &rec)?;
+        // Two threads may describe the same k; both results are equal, the first is kept.
+        Ok(slot.get_or_init(|| rows))
+    }
+
+    /// One cell: `generated` grains (≥ 2) drawn by `method` with `seed` at k modes, against
+    /// the training grains at k modes and at all modes. PLoM needs k < N − 1.
+    pub fn cell(
+        &self,
+        k: usize,
+        method: Method,
+        generated: usize,
+        plom: crate::generate::plom::PlomOptions,
+        seed: u64,
+    ) -> Result<Cell> {
+        let at_k = self.at_modes(k)?;
+        cell_at(
+            &self.model,
+            &self.triangles,
+            (&self.scanned, at_k),
+            k,
+            method,
+            generated,
+            plom,
+            seed,
+        )?
+        .ok_or_else(|| {
+            GkError::InvalidArgument(format!(
+                "PLoM needs k < N − 1 (k = {k}, N = {})",
+                self.model.grains()
+            ))
+        })
+    }
+
+    /// The cells of `o` for one seed: each k (those above the model's modes skipped) and
+    /// method (PLoM skipped where k ≥ N − 1).
+    pub fn cells(&self, o: &StudyOptions, seed: u64) -> Result<Vec<Cell>> {
+        let mut cells = Vec::new();
+        for &k in &o.modes {
+            if k == 0 || k >= self.at_k.len() {
+                continue;
+            }
+            let at_k = self.at_modes(k)?;
+            cells.extend(study_at(
+                &self.model,
+                &self.triangles,
+                &self.scanned,
+                at_k,
+                k,
+                o,
+                seed,
+            )?);
+        }
+        Ok(cells)
+    }
 }
 
 /// The POD model of `meshes` (each centred on its centre of mass and turned to its principal
@@ -341,7 +450,7 @@ pub fn study_meshes(
     seed: u64,
 ) -> Result<Vec<Cell>> {
     let (model, q) = model_of_meshes(meshes, o.directions)?;
-    study_model(&model, &q.triangles, o, seed)
+    GenerationStudy::new(model, q.triangles)?.cells(o, seed)
 }
 
 /// The study on a fitted model (its training grains the scanned ones, described as star
@@ -352,11 +461,7 @@ pub fn study_model(
     o: &StudyOptions,
     seed: u64,
 ) -> Result<Vec<Cell>> {
-    let own: Vec<Vec<f64>> = (0..model.grains())
-        .map(|i| model.reconstruct_grain(i, model.singular_values.len()))
-        .collect();
-    let scanned = describe_radii(model, triangles, &own)?;
-    study_population(model, triangles, &scanned, o, seed)
+    GenerationStudy::new(model.clone(), triangles.to_vec())?.cells(o, seed)
 }
 
 /// The bar a generator must clear on a group of cells (one population, n, k and method,

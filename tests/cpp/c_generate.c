@@ -1,5 +1,8 @@
 /* C11 test of gk_sampler: a model of grains made of three known modes, then generated grains
- * (determinism across ranges, coefficient statistics, star meshes) and misuse. */
+ * (determinism across ranges, coefficient statistics, star meshes) and misuse; and the
+ * generation study on a small model: its volume row is the KS test of the sampler's grains'
+ * volumes against the training grains' at k modes, its cells are reproducible, its summary
+ * is the median over seeds. */
 #include "check.h"
 
 #include <math.h>
@@ -59,7 +62,7 @@ int main(void) {
   CHECK(gk_mesh_mass_properties(mesh, &mp) == GK_OK && mp.volume > 3000 && mp.volume < 5500);
   gk_mesh_free(mesh);
   /* The sampler outlives its model. */
-  gk_pod_free(m);
+  gk_pod_model_free(m);
   CHECK(gk_sampler_draw(smp, 5, 10, again, NULL) == GK_OK);
   CHECK(memcmp(again, gen + 5 * D, sizeof again) == 0);
   gk_sampler_free(smp);
@@ -78,9 +81,81 @@ int main(void) {
   CHECK(gk_sampler_draw(smp, 0, 4, NULL, NULL) == GK_ERR_NULL);
   CHECK(gk_sampler_draw(smp, 0, (size_t)-1, gen, NULL) == GK_ERR_INVALID_ARGUMENT);
   CHECK(gk_sampler_draw(NULL, 0, 1, gen, NULL) == GK_ERR_NULL);
+  const double keep = radii[3];
   radii[3] = -1;
   CHECK(gk_pod_mesh(m, radii, &mesh) == GK_ERR_DEGENERATE && mesh == NULL);
+  radii[3] = keep;
   gk_sampler_free(smp);
-  gk_pod_free(m);
+  gk_pod_model_free(m);
+
+  /* The generation study: 24 training grains, k = 3, 12 grains drawn by Soize's KDE. */
+  enum { NS = 24, G = 12, K = 3 };
+  CHECK(gk_pod_fit(radii, NS, dirs, w, D, &m) == GK_OK);
+  gk_generation_study *st = (gk_generation_study *)0x1;
+  CHECK(gk_generation_study_new(NULL, &st) == GK_ERR_NULL && st == NULL);
+  CHECK(gk_generation_study_new(m, &st) == GK_OK);
+  gk_generation_cell cell, same;
+  CHECK(gk_generation_study_cell(st, K, GK_KERNEL_SOIZE, G, 5, &cell) == GK_OK);
+  CHECK(cell.grains == NS && cell.modes == K && cell.generated == G && cell.seed == 5);
+  CHECK(cell.kernel == GK_KERNEL_SOIZE && strcmp(cell.rows[0].descriptor, "volume") == 0);
+  for (int r = 0; r < GK_KS_ROWS_MAX; ++r)
+    CHECK(cell.rows[r].p_k >= 0 && cell.rows[r].p_k <= 1 && cell.rows[r].d_k >= 0 && cell.rows[r].d_k <= 1);
+  CHECK(cell.distinctness.copies >= 0 && cell.distinctness.copies <= 1);
+  CHECK(cell.distinctness.generated_min <= cell.distinctness.generated_median);
+  /* The volume row from the sampler's grains and the reconstructions, measured here. */
+  static double star[NS * D], vg[G], vk[NS];
+  o.modes = K;
+  o.kernel = GK_KERNEL_SOIZE;
+  CHECK(gk_sampler_new(m, &o, 5, &smp) == GK_OK);
+  CHECK(gk_sampler_draw(smp, 0, G, star, NULL) == GK_OK);
+  for (int i = 0; i < NS; ++i) {
+    if (i < G) {
+      CHECK(gk_pod_mesh(m, star + i * D, &mesh) == GK_OK);
+      CHECK(gk_mesh_mass_properties(mesh, &mp) == GK_OK);
+      vg[i] = mp.volume;
+      gk_mesh_free(mesh);
+    }
+    CHECK(gk_pod_reconstruct(m, i, K, c) == GK_OK);
+    CHECK(gk_pod_mesh(m, c, &mesh) == GK_OK);
+    CHECK(gk_mesh_mass_properties(mesh, &mp) == GK_OK);
+    vk[i] = mp.volume;
+    gk_mesh_free(mesh);
+  }
+  double ks_d = 0, ks_p = 0;
+  CHECK(gk_ks_2samp(vg, G, vk, NS, &ks_d, &ks_p, NULL) == GK_OK);
+  CHECK(fabs(cell.rows[0].d_k - ks_d) < 1e-12 && fabs(cell.rows[0].p_k - ks_p) < 1e-9);
+  gk_sampler_free(smp);
+  /* Reproducible, and independent of the model handle once prepared. */
+  gk_pod_model_free(m);
+  CHECK(gk_generation_study_cell(st, K, GK_KERNEL_SOIZE, G, 5, &same) == GK_OK);
+  /* Field by field: the struct's padding after `kernel` is not written. */
+  CHECK(memcmp(cell.rows, same.rows, sizeof cell.rows) == 0);
+  CHECK(memcmp(&cell.distinctness, &same.distinctness, sizeof cell.distinctness) == 0);
+  CHECK(same.modes == K && same.kernel == GK_KERNEL_SOIZE && same.seed == 5);
+  gk_generation_cell cells[2] = {cell, cell};
+  CHECK(gk_generation_study_cell(st, K, GK_KERNEL_SOIZE, G, 6, &cells[1]) == GK_OK);
+  gk_generation_summary sum;
+  CHECK(gk_generation_summarize(cells, 2, &sum) == GK_OK && sum.seeds == 2 && sum.modes == K);
+  int passing = 0;
+  for (int r = 0; r < GK_KS_ROWS_MAX; ++r) {
+    double med = 0.5 * (cells[0].rows[r].p_k + cells[1].rows[r].p_k);
+    CHECK(fabs(sum.rows[r].p_k - med) < 1e-15);
+    passing += med > 0.05;
+  }
+  CHECK((int)sum.passing == passing && (sum.holds == 0 || sum.holds == 1));
+  /* Misuse: a clear error, nothing written. */
+  CHECK(gk_generation_study_cell(st, 0, GK_KERNEL_SOIZE, G, 5, &same) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_generation_study_cell(st, NS + 1, GK_KERNEL_SOIZE, G, 5, &same) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_generation_study_cell(st, K, 9, G, 5, &same) == GK_ERR_INVALID_ARGUMENT &&
+        strstr(gk_last_error(), "kernel"));
+  CHECK(gk_generation_study_cell(st, K, GK_KERNEL_SOIZE, 1, 5, &same) == GK_ERR_INVALID_ARGUMENT);
+  CHECK(gk_generation_study_cell(st, K, GK_KERNEL_SOIZE, G, 5, NULL) == GK_ERR_NULL);
+  CHECK(gk_generation_summarize(cells, 0, &sum) == GK_ERR_INVALID_ARGUMENT);
+  cells[1].modes = K + 1;
+  CHECK(gk_generation_summarize(cells, 2, &sum) == GK_ERR_INVALID_ARGUMENT &&
+        strstr(gk_last_error(), "cells[1]"));
+  CHECK(gk_generation_summarize(NULL, 2, &sum) == GK_ERR_NULL);
+  gk_generation_study_free(st);
+  gk_generation_study_free(NULL);
   return finish("c_generate");
 }

@@ -29,7 +29,7 @@ int main(void) {
   gk_polyhedron_free(NULL);
   gk_dem_free(NULL);
   gk_sampler_free(NULL);
-  gk_pod_free(NULL);
+  gk_pod_model_free(NULL);
   gk_delaunay_free(NULL);
   gk_sh_free(NULL);
 

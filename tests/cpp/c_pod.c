@@ -51,8 +51,8 @@ int main(void) {
   CHECK(gk_pod_load("c_pod.gkpod", &bad) == GK_ERR_PARSE && strstr(gk_last_error(), "checksum") != NULL);
   CHECK(gk_pod_load("/nonexistent.gkpod", &bad) == GK_ERR_IO);
   remove("c_pod.gkpod");
-  gk_pod_free(m);
-  gk_pod_free(back);
-  gk_pod_free(NULL);
+  gk_pod_model_free(m);
+  gk_pod_model_free(back);
+  gk_pod_model_free(NULL);
   return finish("c_pod");
 }

@@ -78,7 +78,7 @@ int main(void) {
   CHECK(gk_pod_fit(radii, G, dirs, w, D, &m) == GK_OK);
   double eps = 1;
   CHECK(gk_pod_epsilon(m, 1, &eps) == GK_OK && eps < 0.05); /* one size mode dominates */
-  gk_pod_free(m);
+  gk_pod_model_free(m);
 
   /* Misuse. */
   gk_mesh *bad = (gk_mesh *)0x1;

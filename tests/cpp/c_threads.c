@@ -117,7 +117,7 @@ static void work(int t, result *r) {
   OK(gk_sampler_draw(shared_sampler, (uint64_t)t, 1, r->radii + 2 * DIRS, NULL));
 #undef OK
   gk_sampler_free(smp);
-  gk_pod_free(pod);
+  gk_pod_model_free(pod);
   gk_polyhedron_free(p);
   gk_mesh_free(sub);
   gk_mesh_free(dec);
@@ -176,7 +176,7 @@ int main(void) {
     }
   }
   gk_sampler_free(shared_sampler);
-  gk_pod_free(pod);
+  gk_pod_model_free(pod);
   gk_mesh_free(shared_mesh);
   if (failures) return 1;
   printf("%d threads: every result bit-identical to the sequential run (%zu values + %d radii each)\n", THREADS,

@@ -1,6 +1,7 @@
 """The chain in Python, typed (mypy --strict checks it against the package's stub): radii
 of 40 random ellipsoidal grains (mm) along 800 isotropic directions → POD → 10 new grains
-from the kernel density estimate of 8 modes → each decimated to 100 faces → DEM polyhedra
+from the kernel density estimate of 8 modes (and 40 more, compared with the 40 on twelve
+descriptors) → each decimated to 100 faces → DEM polyhedra
 (density 2700 kg/m³ in mesh units) resting on a plane; then the same grains as the
 compression test prepares them (metres), seed 000's sample of them written as an LMGC90 deck
 (DATBOX, command.py) in OUT_DIR (default: a temporary folder), deposited in memory and the
@@ -32,6 +33,10 @@ def main() -> int:
     sampler = grainkit.Sampler(model, seed=3, modes=8)
     print(sampler)
     drawn = sampler.draw(10)
+    # Are the sampler's grains equivalent to the 40? Twelve KS tests at k = 8 and a copy test.
+    cell = grainkit.GenerationStudy(model).cell(8, kernel="kde", generated=40, seed=3)
+    passing = [name for name, row in cell.descriptors.items() if row["p_k"] > 0.05]
+    print(cell, f"(passing: {', '.join(passing)})")
     bodies = []
     for r in drawn:
         mesh = model.mesh(r)

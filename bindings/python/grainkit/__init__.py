@@ -2,7 +2,7 @@
 
 Arrays are numpy: points and vertices (n, 3) float64, faces (m, 3) uint32, radii (n, d)
 float64; lengths are in the mesh's own units throughout (the built-in grains are in mm). Every failure raises `grainkit.Error` with the library's message and status name.
-Handles (`Mesh`, `PodModel`, `Sampler`, `Polyhedron`, `Scene`) free their C object when collected."""
+Handles (`Mesh`, `PodModel`, `Sampler`, `GenerationStudy`, `Polyhedron`, `Scene`) free their C object when collected."""
 import os
 
 import numpy as np
@@ -14,7 +14,7 @@ __all__ = [
     "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
     "contact", "contact_plane", "prepare_grain", "compression_options", "compress", "export_lmgc90",
     "Scene", "deposit", "lmgc90_settings", "read_lmgc90", "run_lmgc90", "describe_population", "ks_table",
-    "meshing_chain", "CONSTANTS",
+    "meshing_chain", "GenerationStudy", "GenerationCell", "CONSTANTS",
 ]
 
 
@@ -350,7 +350,7 @@ class PodModel:
     """The POD shape model (seed 000): mean grain, modes, singular values, coefficients."""
 
     def __init__(self, handle):
-        self._h = ffi.gc(handle, lib.gk_pod_free)
+        self._h = ffi.gc(handle, lib.gk_pod_model_free)
 
     @classmethod
     def fit(cls, radii, directions, weights=None):
@@ -426,6 +426,10 @@ class PodModel:
         return Mesh(out[0])
 
 
+_KERNELS = {"soize": "GK_KERNEL_SOIZE", "kde": "GK_KERNEL_SOIZE", "gaussian": "GK_KERNEL_GAUSSIAN",
+            "plom": "GK_KERNEL_PLOM", "kde-faces": "GK_KERNEL_SOIZE_FACES"}
+
+
 class Sampler:
     """New grains from a kernel density estimate of the first `modes` POD coefficients
     (kernel 'soize' or 'kde' keeps the data's covariance; 'gaussian' is the baseline; 'plom'
@@ -438,12 +442,9 @@ class Sampler:
         o = ffi.new("gk_sampler_options *")
         _check(lib.gk_sampler_options_default(o))
         o.modes = min(modes, model.info()["modes"])
-        kernels = {"soize": "GK_KERNEL_SOIZE", "kde": "GK_KERNEL_SOIZE",
-                   "gaussian": "GK_KERNEL_GAUSSIAN", "plom": "GK_KERNEL_PLOM",
-                   "kde-faces": "GK_KERNEL_SOIZE_FACES"}
-        if kernel not in kernels:
-            raise ValueError(f"kernel must be one of {sorted(kernels)} (got {kernel!r})")
-        o.kernel = CONSTANTS[kernels[kernel]]
+        if kernel not in _KERNELS:
+            raise ValueError(f"kernel must be one of {sorted(_KERNELS)} (got {kernel!r})")
+        o.kernel = CONSTANTS[_KERNELS[kernel]]
         if bandwidth is None:
             bandwidth = 1.7 if kernel == "kde-faces" else 1.0
         o.bandwidth = 0.0 if bandwidth == "loo" else float(bandwidth)
@@ -464,6 +465,77 @@ class Sampler:
         r = np.empty((count, self._d))
         _check(lib.gk_sampler_draw(self._h, first, count, _ptr(r), ffi.NULL))
         return r
+
+
+def _kernel_name(k):
+    return next(n for n, c in _KERNELS.items() if CONSTANTS[c] == k and n != "soize")
+
+
+def _generation_rows(rows):
+    return {ffi.string(r.descriptor).decode(): {"D_k": r.d_k, "p_k": r.p_k, "D_all": r.d_all, "p_all": r.p_all,
+                                                "mean_ratio": r.mean_ratio, "sd_ratio": r.sd_ratio}
+            for r in rows}
+
+
+class GenerationCell:
+    """One cell of the generation study: grains drawn at k modes by one generator and seed,
+    their twelve descriptors compared (two-sample KS) with the scanned grains at k modes
+    (`p_k`) and with every mode (`p_all`), and the nearest-neighbour test for copies."""
+
+    def __init__(self, p):
+        # `p` owns the struct's memory (cffi's `p[0]` does not keep it alive).
+        self._p, c = p, p[0]
+        self._c = c
+        self.grains, self.modes, self.generated, self.seed = c.grains, c.modes, c.generated, c.seed
+        self.kernel = _kernel_name(c.kernel)
+        self.descriptors = _generation_rows(c.rows)
+        self.distinctness = _struct(c.distinctness)
+
+    def __repr__(self):
+        passing = sum(r["p_k"] > 0.05 for r in self.descriptors.values())
+        return (f"<grainkit.GenerationCell: N {self.grains}, k {self.modes}, {self.kernel!r}, seed {self.seed}: "
+                f"{passing}/12 p_k > 0.05, copies {self.distinctness['copies']:.3f}>")
+
+
+class GenerationStudy:
+    """The generation study of a POD model's training grains (the scanned grains; Ouhbi et
+    al. 2017, Table 2, extended to every descriptor): the training grains are described once;
+    `cell` draws `generated` grains at k modes and compares them; `summary` gives the medians
+    over seeds and the bar (every median p_k > 0.05, convexity and large-face sd ratios
+    within 1.25, no copies)."""
+
+    def __init__(self, model):
+        out = ffi.new("gk_generation_study **")
+        _check(lib.gk_generation_study_new(model._h, out))
+        self._h = ffi.gc(out[0], lib.gk_generation_study_free)
+        self.model = model
+
+    def cell(self, modes, kernel="kde-faces", generated=None, seed=1):
+        """One cell: `generated` grains (default: as many as the training grains) drawn at
+        `modes` modes by `kernel` ('kde', 'kde-faces', 'gaussian', 'plom') from population
+        `seed`."""
+        if kernel not in _KERNELS:
+            raise ValueError(f"kernel must be one of {sorted(_KERNELS)} (got {kernel!r})")
+        if generated is None:
+            generated = self.model.info()["grains"]
+        c = ffi.new("gk_generation_cell *")
+        _check(lib.gk_generation_study_cell(self._h, modes, CONSTANTS[_KERNELS[kernel]], generated, seed, c))
+        return GenerationCell(c)
+
+    @staticmethod
+    def summary(cells):
+        """The verdict over cells of one group (the same N, k and kernel; several seeds): a
+        dict of the medians per descriptor, the distinctness, `passing` and `holds`."""
+        cells = list(cells)
+        arr = ffi.new("gk_generation_cell[]", max(len(cells), 1))
+        for i, c in enumerate(cells):
+            arr[i] = c._c
+        s = ffi.new("gk_generation_summary *")
+        _check(lib.gk_generation_summarize(arr, len(cells), s))
+        return {"grains": s.grains, "modes": s.modes, "kernel": _kernel_name(s.kernel), "seeds": s.seeds,
+                "descriptors": _generation_rows(s.rows), "distinctness": _struct(s.distinctness),
+                "passing": s.passing, "convexity_sd": s.convexity_sd, "large_faces_sd": s.large_faces_sd,
+                "holds": bool(s.holds)}
 
 
 class _Owned:

@@ -92,6 +92,29 @@ class Sampler:
     ) -> None: ...
     def draw(self, count: int, first: int = ...) -> Floats: ...
 
+class GenerationCell:
+    grains: int
+    modes: int
+    generated: int
+    seed: int
+    kernel: str
+    descriptors: Dict[str, Dict[str, float]]
+    distinctness: Dict[str, float]
+    def __init__(self, p: Any) -> None: ...
+
+class GenerationStudy:
+    model: PodModel
+    def __init__(self, model: PodModel) -> None: ...
+    def cell(
+        self,
+        modes: int,
+        kernel: Kernel = ...,
+        generated: Optional[int] = ...,
+        seed: int = ...,
+    ) -> GenerationCell: ...
+    @staticmethod
+    def summary(cells: Iterable[GenerationCell]) -> Dict[str, Any]: ...
+
 class Polyhedron:
     def __init__(self, mesh: Mesh, density: float = ...) -> None: ...
     def info(self) -> Dict[str, Any]: ...

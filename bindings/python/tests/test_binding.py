@@ -28,6 +28,15 @@ def ellipsoid_radii(d, a, b, c):
     return 1.0 / np.sqrt((d[:, 0] / a) ** 2 + (d[:, 1] / b) ** 2 + (d[:, 2] / c) ** 2)
 
 
+def ellipsoid_model(directions, grains, seed, spread):
+    """A POD model of `grains` ellipsoids, semi-axes (15, 10, 6) mm each scaled by 1 ± spread."""
+    dirs, w = gk.sphere_directions(directions)
+    rng = np.random.default_rng(seed)
+    radii = np.array([ellipsoid_radii(dirs, *(np.array([15, 10, 6]) * rng.uniform(1 - spread, 1 + spread, 3)))
+                      for _ in range(grains)])
+    return gk.PodModel.fit(radii, dirs, w), radii
+
+
 def test_version_and_constants():
     assert gk.version().count(".") == 2
     assert gk.CONSTANTS["GK_ABI_VERSION"] >= 1
@@ -148,11 +157,7 @@ def test_pod_matches_numpys_svd_and_reconstructs_exactly(tmp_path):
 
 
 def test_sampler_is_deterministic_and_centred_on_the_data():
-    dirs, w = gk.sphere_directions(150)
-    rng = np.random.default_rng(4)
-    radii = np.array([ellipsoid_radii(dirs, *(np.array([15, 10, 6]) * rng.uniform(0.85, 1.15, 3)))
-                      for _ in range(40)])
-    model = gk.PodModel.fit(radii, dirs, w)
+    model, radii = ellipsoid_model(150, 40, seed=4, spread=0.15)
     s = gk.Sampler(model, seed=11, modes=10)
     many = s.draw(400)
     assert many.shape == (400, 150) and (many > 0).all()
@@ -424,3 +429,51 @@ def test_the_meshing_chain_makes_each_stage_of_a_grain():
     assert 0 < c["hausdorff"] < 0.02 and c["hull"].mass_properties()["volume"] < hull.volume
     with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
         gk.meshing_chain(pts, targets=(3,))
+
+
+def test_the_generation_study_is_scipys_ks_on_the_sampler_s_grains():
+    model, _ = ellipsoid_model(150, 24, seed=9, spread=0.2)
+    study = gk.GenerationStudy(model)
+    k, n = 4, 20
+    cell = study.cell(k, kernel="kde", generated=n, seed=3)
+    assert (cell.grains, cell.modes, cell.generated, cell.kernel, cell.seed) == (24, k, n, "kde", 3)
+    assert len(cell.descriptors) == gk.CONSTANTS["GK_KS_ROWS_MAX"]
+    # The same grains the sampler draws, described and compared here with scipy.
+    drawn = gk.Sampler(model, seed=3, modes=k, kernel="kde").draw(n)
+    gen = gk.describe_population([model.mesh(r) for r in drawn])
+    at_k = gk.describe_population([model.mesh(model.reconstruct(i, k)) for i in range(24)])
+    full = gk.describe_population([model.mesh(model.reconstruct(i, 24)) for i in range(24)])
+    col = lambda rows, name: [r[name] or 0.0 for r in rows]  # noqa: E731 (no faces: 0, as the study)
+    for name, row in cell.descriptors.items():
+        ref_k = scipy.stats.ks_2samp(col(gen, name), col(at_k, name))
+        ref_all = scipy.stats.ks_2samp(col(gen, name), col(full, name))
+        assert row["D_k"] == pytest.approx(ref_k.statistic, abs=1e-12), name
+        assert row["p_k"] == pytest.approx(ref_k.pvalue, rel=1e-9, abs=1e-15), name
+        assert row["p_all"] == pytest.approx(ref_all.pvalue, rel=1e-9, abs=1e-15), name
+        with np.errstate(invalid="ignore"):  # smooth ellipsoids: no large faces on either side
+            ratio = np.mean(col(gen, name)) / np.mean(col(at_k, name))
+        assert row["mean_ratio"] == pytest.approx(ratio, rel=1e-9, nan_ok=True), name
+    # Copies: nearest-neighbour distances of the k coefficients, as numpy measures them.
+    own = np.array([model.project(model.reconstruct(i, 24))[:k] for i in range(24)])
+    new = np.array([model.project(r)[:k] for r in drawn])
+    dd = np.linalg.norm(own[:, None] - own[None], axis=2) + np.diag(np.full(24, np.inf))
+    nearest = np.linalg.norm(new[:, None] - own[None], axis=2).min(1)
+    assert cell.distinctness["scanned_median"] == pytest.approx(np.median(dd.min(1)), rel=1e-6)
+    assert cell.distinctness["generated_median"] == pytest.approx(np.median(nearest), rel=1e-6)
+    assert cell.distinctness["copies"] == pytest.approx(np.mean(nearest < 0.5 * np.median(dd.min(1))))
+    # The verdict over seeds: medians, and the bar's count of passing descriptors.
+    cells = [cell] + [study.cell(k, kernel="kde", generated=n, seed=s) for s in (4, 5)]
+    np.testing.assert_equal(study.cell(k, kernel="kde", generated=n, seed=4).descriptors, cells[1].descriptors)
+    s = gk.GenerationStudy.summary(cells)
+    assert s["seeds"] == 3 and s["kernel"] == "kde" and isinstance(s["holds"], bool)
+    med = {d: np.median([c.descriptors[d]["p_k"] for c in cells]) for d in cell.descriptors}
+    assert {d: r["p_k"] for d, r in s["descriptors"].items()} == pytest.approx(med)
+    assert s["passing"] == sum(p > 0.05 for p in med.values())
+    assert s["distinctness"]["copies"] == max(c.distinctness["copies"] for c in cells)
+    for bad in (lambda: study.cell(0), lambda: study.cell(25), lambda: study.cell(k, generated=1),
+                lambda: study.cell(23, kernel="plom"), lambda: gk.GenerationStudy.summary([]),
+                lambda: gk.GenerationStudy.summary([cell, study.cell(3, kernel="kde", generated=n)])):
+        with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
+            bad()
+    with pytest.raises(ValueError):
+        study.cell(k, kernel="nope")

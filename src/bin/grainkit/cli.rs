@@ -2,8 +2,13 @@
 
 use clap::{Parser, Subcommand};
 use grainkit::dem::compression::CompressionOptions;
+use grainkit::dem::contact::PointRule;
 use grainkit::dem::lmgc90::convert::RunSettings;
+use grainkit::descriptors::DescribeOptions;
+use grainkit::generate::GenerateOptions;
+use grainkit::meshing::decimate::DecimateOptions;
 use grainkit::protocols::GrainPreparation;
+use grainkit::scan::{alpha_mesh::AlphaOptions, outliers::OutlierOptions, radial::RadialOptions};
 use std::path::PathBuf;
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -199,7 +204,7 @@ pub struct PointArgs {
     #[arg(long, value_enum, default_value_t = PointChoice::Grainkit)]
     pub contact_points: PointChoice,
     /// ν of `--contact-points lmgc90` (PRPRx_SetCundallNeighbor; LMGC90's default 0.1).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = PointRule::LMGC90.parameter())]
     pub cundall_neighbor: f64,
 }
 
@@ -317,10 +322,10 @@ pub enum ShCommand {
 #[derive(clap::Args, Clone)]
 pub struct ScanArgs {
     /// Neighbours of the statistical outlier rule (k-NN mean distance).
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = OutlierOptions::default().neighbours)]
     pub outlier_neighbours: usize,
     /// Points whose mean neighbour distance exceeds μ + RATIO·σ are outliers.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = OutlierOptions::default().std_ratio)]
     pub outlier_std_ratio: f64,
     /// Skip outlier removal.
     #[arg(long)]
@@ -331,14 +336,14 @@ pub struct ScanArgs {
     pub mesher: MesherArg,
     /// α-shape mesher: neighbours of the local-plane projection that denoises the points
     /// (0: none).
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = AlphaOptions::default().smoothing_neighbours)]
     pub smoothing_neighbours: usize,
     /// Radial mesher: target points per bin (sets the reconstruction's resolution).
-    #[arg(long, default_value_t = 4.0)]
+    #[arg(long, default_value_t = RadialOptions::default().points_per_bin)]
     pub points_per_bin: f64,
     /// Largest unseen region (connected empty bins) to fill, as a fraction of the bins; a
     /// larger one rejects the scan as partial.
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = AlphaOptions::default().max_hole_fraction)]
     pub max_hole_fraction: f64,
 }
 
@@ -506,7 +511,7 @@ pub struct DecimateArgs {
     /// Never move boundary vertices.
     #[arg(long)]
     pub preserve_boundary: bool,
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = DecimateOptions::default().boundary_weight)]
     pub boundary_weight: f64,
     /// Penalise collapses that turn a face normal by more than 45°.
     #[arg(long)]
@@ -515,15 +520,15 @@ pub struct DecimateArgs {
     #[arg(long)]
     pub no_optimal_placement: bool,
     /// Penalise collapses whose worst triangle quality is below Q (0 disables).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = DecimateOptions::default().quality_threshold)]
     pub quality_threshold: f64,
     /// Add edge-orthogonal planes on every edge (keeps flat regions well shaped).
     #[arg(long)]
     pub planar_quadric: bool,
-    #[arg(long, default_value_t = 0.001)]
+    #[arg(long, default_value_t = DecimateOptions::default().planar_weight)]
     pub planar_weight: f64,
     /// Rounds of fitting the result to the input surface (0: MeshLab's algorithm alone).
-    #[arg(long, default_value_t = grainkit::meshing::decimate::DecimateOptions::default().fit_iterations)]
+    #[arg(long, default_value_t = DecimateOptions::default().fit_iterations)]
     pub fit_iterations: usize,
     #[arg(long, short)]
     pub out: PathBuf,
@@ -583,10 +588,10 @@ pub struct DescribeArgs {
     #[arg(long)]
     pub csv: bool,
     /// Neighbours for normals and surface variation (the point included).
-    #[arg(long, default_value_t = 9)]
+    #[arg(long, default_value_t = DescribeOptions::default().k)]
     pub k: usize,
     /// DBSCAN threshold on normal differences.
-    #[arg(long, default_value_t = 0.116)]
+    #[arg(long, default_value_t = DescribeOptions::default().faces.epsilon)]
     pub epsilon: f64,
     /// Skip local features and faces.
     #[arg(long)]
@@ -629,7 +634,7 @@ pub struct GenerateArgs {
     #[arg(long, default_value_t = 1000)]
     pub count: usize,
     /// Retained modes k.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = GenerateOptions::default().modes)]
     pub modes: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -646,7 +651,7 @@ pub struct GenerateArgs {
     #[arg(long, default_value = "auto")]
     pub bandwidth: String,
     /// Reject grains with a radius at or below this fraction of the mean radius.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = GenerateOptions::default().min_radius_fraction)]
     pub min_radius_fraction: f64,
     /// PLoM: diffusion-maps vectors kept (default k + 1; the grain count lifts the
     /// restriction to the manifold).

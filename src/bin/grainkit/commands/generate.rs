@@ -81,7 +81,7 @@ pub fn write_generated(
     let t = std::time::Instant::now();
     let m = grainkit::pod::file::load(model)?;
     let g = Generator::new(&m, o)?;
-    let tri = grainkit::sphere::quadrature::voronoi_quadrature(&m.directions)?.triangles;
+    let tri = m.star_triangles()?;
     create_dir(out)?;
     let grains = write_drawn(&g, &m, &tri, seed, count, out, format, |gr, _| gr)?;
     if write_radii {

@@ -97,9 +97,9 @@ pub fn run(cmd: PodCommand) -> Result<(), GkError> {
             format,
         } => {
             let m = file::load(&model)?;
-            let q = voronoi_quadrature(&m.directions)?;
+            let triangles = m.star_triangles()?;
             create_dir(&out)?;
-            write_reconstructed(&m, modes, &q.triangles, &out, &format)?;
+            write_reconstructed(&m, modes, &triangles, &out, &format)?;
             eprintln!(
                 "{} grains with {modes} modes -> {}",
                 m.grains(),

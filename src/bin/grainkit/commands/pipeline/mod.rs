@@ -70,7 +70,7 @@ pub struct Args {
     #[arg(long)]
     pub dem_grains: Option<usize>,
     /// Grain–grain friction coefficient of the compression.
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = grainkit::dem::compression::CompressionOptions::default().friction)]
     pub friction: f64,
     /// Simulated time limit of the compression (s).
     #[arg(long, default_value_t = 3.0)]
