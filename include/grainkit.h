@@ -8,13 +8,14 @@
  *    gk_version, gk_abi_version, gk_last_error and gk_status_name. On failure,
  *    gk_last_error() returns the calling thread's message; output handles are set to NULL.
  *  - Handles are opaque: gk_mesh, gk_cloud, gk_delaunay, gk_polyhedron, gk_dem,
- *    gk_pod_model, gk_sampler, gk_generation_study and gk_sh. Each function that creates one
- *    says so; the caller owns it and releases it with its *_free (NULL is accepted).
- *    Distinct handles may be used from distinct threads concurrently; a handle must not be
- *    modified while another thread uses it.
- *  - Callbacks (gk_compression_progress) are called on the calling thread, with the user
- *    pointer given beside them; a non-zero return asks the computation to stop
- *    (GK_ERR_CANCELLED). They must not unwind (throw) into grainkit.
+ *    gk_pod_model, gk_sampler, gk_generation_study, gk_pipeline and gk_sh. Each function
+ *    that creates one says so; the caller owns it and releases it with its *_free (NULL is
+ *    accepted). Distinct handles may be used from distinct threads concurrently; a handle
+ *    must not be modified while another thread uses it.
+ *  - Callbacks (gk_compression_progress, gk_lmgc90_progress, gk_pipeline_progress) are
+ *    called on the calling thread, with the user pointer given beside them; a non-zero return
+ *    asks the computation to stop (GK_ERR_CANCELLED). They must not unwind (throw) into
+ *    grainkit.
  *  - Pointer arguments may be NULL only where a function says so, and must point to as many
  *    valid elements as it states: grainkit checks NULL and lengths, not validity.
  *  - Input arrays are copied; the caller keeps ownership. Array outputs use the two-call
@@ -103,6 +104,46 @@
 #define GK_WRITE_ASCII 1
 
 /**
+ * `gk_pipeline_event::stage` values, in the order the stages run.
+ */
+#define GK_PIPELINE_STAGE_SURFACES 0
+
+#define GK_PIPELINE_STAGE_POD 1
+
+#define GK_PIPELINE_STAGE_GENERATION 2
+
+#define GK_PIPELINE_STAGE_DESCRIPTORS 3
+
+#define GK_PIPELINE_STAGE_GENERATORS 4
+
+#define GK_PIPELINE_STAGE_MESHING 5
+
+#define GK_PIPELINE_STAGE_DEM 6
+
+/**
+ * `gk_pipeline_mesh` populations.
+ * The input grains' closed surfaces in their principal frames (mesh units).
+ */
+#define GK_PIPELINE_SURFACES 0
+
+/**
+ * The scanned grains' star meshes at every mode, and at the k modes generation used.
+ */
+#define GK_PIPELINE_SCANNED 1
+
+#define GK_PIPELINE_SCANNED_K 2
+
+/**
+ * The generated grains' star meshes.
+ */
+#define GK_PIPELINE_GENERATED 3
+
+/**
+ * The DEM grains: each meshed generated grain's convex hull (mesh units, not metres).
+ */
+#define GK_PIPELINE_DEM_GRAINS 4
+
+/**
  * Seed 000's initial state: the circumscribed spheres deposited under gravity, each replaced
  * by its grain at a random orientation.
  */
@@ -152,6 +193,11 @@
  * Isotropic directions of a POD model or a radii query.
  */
 #define GK_MAX_DIRECTIONS 100000
+
+/**
+ * Grains a population (scanned or generated) may hold in one run.
+ */
+#define MAX_GRAINS 100000
 
 /**
  * Elements of any one array passed to the C ABI (2³¹, 16 GiB of doubles): a length above
@@ -249,6 +295,12 @@ typedef struct gk_generation_study gk_generation_study;
  * Opaque triangle mesh: f64 vertices, uint32 counter-clockwise (outward) triangles.
  */
 typedef struct gk_mesh gk_mesh;
+
+/**
+ * Opaque result of a pipeline run: every stage's output. Read-only once made; the getters
+ * may be called from several threads at once.
+ */
+typedef struct gk_pipeline gk_pipeline;
 
 /**
  * Opaque POD shape model (seed 000 §2).
@@ -833,25 +885,6 @@ typedef struct {
 } gk_meshing_chain_report;
 
 /**
- * How a grain mesh becomes a DEM body (`gk_grain_options_default`: 100 faces, mm, 2700
- * kg/m³).
- */
-typedef struct {
-  /**
-   * Faces after decimation of the convex hull (≥ 4), which is then made convex again.
-   */
-  size_t faces;
-  /**
-   * Metres per mesh unit (1e-3: meshes in millimetres).
-   */
-  double unit;
-  /**
-   * Density (kg/m³).
-   */
-  double density;
-} gk_grain_options;
-
-/**
  * Seed 000's compression test (Ouhbi et al. 2017, §4). `gk_compression_options_default`
  * fills the library's defaults.
  */
@@ -910,34 +943,61 @@ typedef struct {
 } gk_compression_options;
 
 /**
- * One step of the compression, as the progress callback sees it.
+ * The pipeline's settings (`gk_pipeline_options_default` fills the library's defaults).
  */
 typedef struct {
-  uint64_t step;
-  double time;
-  double solid_fraction;
   /**
-   * K = E_c/(σD³).
+   * Isotropic directions of the radii (Ouhbi et al. 2017: d ≈ 800).
    */
-  double kinetic_ratio;
+  size_t directions;
   /**
-   * This step's plate forces (N).
+   * Generation uses the fewest modes k with ε(k) at most this, in (0, 1).
    */
-  double bottom_force;
-  double top_force;
+  double error_level;
   /**
-   * Distance between the plates (m).
+   * Grains generated; 0: as many as usable inputs, and at least `dem_grains`.
    */
-  double height;
-  size_t points;
-  size_t iterations;
-} gk_compression_sample;
+  size_t generated;
+  /**
+   * Generated grains meshed and compressed (≥ 2).
+   */
+  size_t dem_grains;
+  uint64_t seed;
+  /**
+   * Non-zero: run the four generators side by side on the model.
+   */
+  int32_t compare_generators;
+  /**
+   * A time-series row is kept every this many DEM steps.
+   */
+  uint64_t sample_every;
+  /**
+   * The compression test; its `section` and `force` must be 0 (the cell is sized to the
+   * meshed grains). `progress_every` sets how often the callback sees a DEM step.
+   */
+  gk_compression_options compression;
+} gk_pipeline_options;
 
 /**
- * A progress callback: called with a step's sample and the caller's `user` pointer; a
- * non-zero return stops the run (`GK_ERR_CANCELLED`). The sample is valid during the call.
+ * What the progress callback sees: a stage starting (`step` 0, `items` its grains), or a
+ * step of the DEM stage (`step` > 0, the simulated `time`).
  */
-typedef int32_t (*gk_compression_progress)(const gk_compression_sample *sample, void *user);
+typedef struct {
+  /**
+   * A `GK_PIPELINE_STAGE_*` value.
+   */
+  uint32_t stage;
+  size_t items;
+  uint64_t step;
+  double time;
+} gk_pipeline_event;
+
+/**
+ * A progress callback: called on the calling thread with an event and the caller's `user`
+ * pointer; a non-zero return stops the run (`GK_ERR_CANCELLED`). The event is valid during
+ * the call.
+ */
+typedef int32_t (*gk_pipeline_progress)(const gk_pipeline_event *event, void *user);
 
 /**
  * What `gk_compression_run` gives.
@@ -981,6 +1041,93 @@ typedef struct {
   double contact_points_per_step;
   double nlgs_iterations_per_step;
 } gk_compression_result;
+
+/**
+ * What a pipeline run gave, in numbers.
+ */
+typedef struct {
+  /**
+   * Inputs given, inputs whose surface failed (left out), and the grains the POD holds.
+   */
+  size_t inputs;
+  size_t skipped;
+  size_t grains;
+  /**
+   * The POD: its directions, δ1 (the first mode's share), the modes k generation used
+   * and ε(k), the kernel bandwidth multiplier.
+   */
+  size_t directions;
+  double delta1;
+  size_t modes;
+  double epsilon_k;
+  double multiplier;
+  /**
+   * Grains generated; DEM grains meshed and compressed, generated grains the meshing
+   * chain failed on; the meshing chain's mean relative Hausdorff distance (last
+   * decimation to the subdivided surface).
+   */
+  size_t generated;
+  size_t dem_grains;
+  size_t unmeshed;
+  double hausdorff_mean;
+  /**
+   * Warnings (`gk_pipeline_warning` reads them).
+   */
+  size_t warnings;
+  /**
+   * The compression test.
+   */
+  gk_compression_result compression;
+} gk_pipeline_result;
+
+/**
+ * How a grain mesh becomes a DEM body (`gk_grain_options_default`: 100 faces, mm, 2700
+ * kg/m³).
+ */
+typedef struct {
+  /**
+   * Faces after decimation of the convex hull (≥ 4), which is then made convex again.
+   */
+  size_t faces;
+  /**
+   * Metres per mesh unit (1e-3: meshes in millimetres).
+   */
+  double unit;
+  /**
+   * Density (kg/m³).
+   */
+  double density;
+} gk_grain_options;
+
+/**
+ * One step of the compression, as the progress callback sees it.
+ */
+typedef struct {
+  uint64_t step;
+  double time;
+  double solid_fraction;
+  /**
+   * K = E_c/(σD³).
+   */
+  double kinetic_ratio;
+  /**
+   * This step's plate forces (N).
+   */
+  double bottom_force;
+  double top_force;
+  /**
+   * Distance between the plates (m).
+   */
+  double height;
+  size_t points;
+  size_t iterations;
+} gk_compression_sample;
+
+/**
+ * A progress callback: called with a step's sample and the caller's `user` pointer; a
+ * non-zero return stops the run (`GK_ERR_CANCELLED`). The sample is valid during the call.
+ */
+typedef int32_t (*gk_compression_progress)(const gk_compression_sample *sample, void *user);
 
 /**
  * What `gk_compression_deposit` gives: the cell and the deposition.
@@ -1723,6 +1870,95 @@ gk_status gk_meshing_chain(const gk_cloud *cloud,
                            gk_mesh **decimated,
                            gk_mesh **hull,
                            gk_meshing_chain_report *report);
+
+/**
+ * The library's defaults: 800 directions, ε ≤ 5 %, 40 DEM grains, seed 1, the generators
+ * compared, a time-series row every 10 steps, `gk_compression_options_default`'s test with
+ * a 3 s time limit and progress every 100 steps.
+ */
+gk_status gk_pipeline_options_default(gk_pipeline_options *out);
+
+/**
+ * Ouhbi et al. (2017)'s whole chain on `n_scans` scans (point clouds: outliers removed,
+ * surfaces reconstructed) followed by `n_surfaces` closed surfaces (used as they are), in
+ * that order as the inputs: surfaces in their principal frames → POD → generation →
+ * descriptors and KS → the meshing chain → the compression test. Either array may be NULL
+ * when its count is 0; at least 3 inputs must give surfaces (the others are left out, and
+ * counted in `gk_pipeline_result::skipped`). `progress` (NULL: none) is called with `user`
+ * as each stage starts and every `options->compression.progress_every` DEM steps, and may
+ * stop the run (`GK_ERR_CANCELLED`). On success `*out` receives a new `gk_pipeline` the
+ * caller owns (free with `gk_pipeline_free`); the inputs are copied, the caller keeps them.
+ */
+gk_status gk_pipeline_run(const gk_cloud *const *scans,
+                          size_t n_scans,
+                          const gk_mesh *const *surfaces,
+                          size_t n_surfaces,
+                          const gk_pipeline_options *options,
+                          gk_pipeline_progress progress,
+                          void *user,
+                          gk_pipeline **out);
+
+/**
+ * The run's numbers and its compression test.
+ */
+gk_status gk_pipeline_info(const gk_pipeline *p, gk_pipeline_result *out);
+
+/**
+ * A copy of the run's POD model as a new `gk_pod_model` (free with `gk_pod_model_free`).
+ */
+gk_status gk_pipeline_model(const gk_pipeline *p, gk_pod_model **out);
+
+/**
+ * The number of meshes of a population (a `GK_PIPELINE_*` value) in `*count`.
+ */
+gk_status gk_pipeline_mesh_count(const gk_pipeline *p, uint32_t population, size_t *count);
+
+/**
+ * Mesh `index` of a population (a `GK_PIPELINE_*` value) as a new `gk_mesh` (free with
+ * `gk_mesh_free`).
+ */
+gk_status gk_pipeline_mesh(const gk_pipeline *p, uint32_t population, size_t index, gk_mesh **out);
+
+/**
+ * The KS table of the generated grains against the scanned grains at k modes
+ * (`all_modes` 0: the population the estimate models) or with every mode (non-zero: the
+ * truncation included). Rows go to `rows` (room for `capacity`; NULL: only `*count` is
+ * set), their number to `*count`, at most `GK_KS_ROWS_MAX`.
+ */
+gk_status gk_pipeline_ks(const gk_pipeline *p,
+                         int32_t all_modes,
+                         gk_ks_row *rows,
+                         size_t capacity,
+                         size_t *count);
+
+/**
+ * Warning `index` (< `gk_pipeline_result::warnings`) as a NUL-terminated UTF-8 sentence in
+ * `buf` (room for `capacity` bytes; NULL: only `*length` is set); `*length` is its size in
+ * bytes with the NUL.
+ */
+gk_status gk_pipeline_warning(const gk_pipeline *p,
+                              size_t index,
+                              char *buf,
+                              size_t capacity,
+                              size_t *length);
+
+/**
+ * The DEM scene as a new `gk_dem` (free with `gk_dem_free`): the initial state before the
+ * compression (`initial` non-zero; the LMGC90 deck's) or the final one. Grains first
+ * (metres), then the bottom and upper plates.
+ */
+gk_status gk_pipeline_scene(const gk_pipeline *p, int32_t initial, gk_dem **out);
+
+/**
+ * The DEM initial state as an LMGC90 deck: the DATBOX folder `datbox` (created), with
+ * `command.py` (the same compression in LMGC90) and `gen_sample.py` beside it.
+ */
+gk_status gk_pipeline_export_lmgc90(const gk_pipeline *p, const char *datbox);
+
+/**
+ * Releases a pipeline run (NULL is accepted).
+ */
+void gk_pipeline_free(gk_pipeline *p);
 
 /**
  * Fits a model to `n_grains` × `n_directions` radii (row-major, grain by grain) on the unit

@@ -64,11 +64,12 @@
 //! 7. [`dem`] (convex polyhedra, contacts, NSCD, compression, LMGC90 decks), [`scan`] (scan
 //!    cleaning and surfaces), [`generate`] (KDE, face-preserving KDE, Gaussian, PLoM
 //!    generators).
-//! 8. [`study`] (the simplification and generation studies), [`protocols`] (seed 000's
-//!    compression test from meshes to statistics, and its LMGC90 deck: what the CLI, the C ABI
+//! 8. [`study`] (the simplification and generation studies).
+//! 9. [`protocols`] (Ouhbi et al. 2017's protocols: the whole pipeline, the meshing chain,
+//!    the compression test from meshes to statistics, LMGC90 decks: what the CLI, the C ABI
 //!    and Python run).
-//! 9. [`ffi`] (the C ABI, thin wrappers that hold no algorithms).
-//! 10. `fuzzing` (feature `fuzzing`): the fuzz targets' bodies.
+//! 10. [`ffi`] (the C ABI, thin wrappers that hold no algorithms).
+//! 11. `fuzzing` (feature `fuzzing`): the fuzz targets' bodies.
 
 // Numerical kernels index several arrays with one loop variable; iterator chains would hide
 // the indices the algorithms are written in.

@@ -11,6 +11,8 @@ pub const MAX_VERTICES: usize = 200_000_000;
 pub const MAX_FACES: usize = 200_000_000;
 /// Isotropic directions of a POD model or a radii query.
 pub const MAX_DIRECTIONS: usize = 100_000;
+/// Grains a population (scanned or generated) may hold in one run.
+pub const MAX_GRAINS: usize = 100_000;
 /// Largest coordinate magnitude of a vertex or point: the exact insphere predicate takes
 /// fifth powers of coordinate differences and volumes third powers, which overflow f64 near
 /// 1e61 and 1e102; 1e50 leaves the predicates exact and every derived quantity finite.

@@ -255,6 +255,18 @@ impl Cell {
     pub fn fewer_layers(&self) -> bool {
         self.grains_per_d2 < 0.9 * seed000_grains_per_d2()
     }
+
+    /// What [`Cell::fewer_layers`] means for the sample, in a sentence.
+    pub fn periodic_minimum_warning(&self) -> String {
+        format!(
+            "the cell is the smallest periodic one the largest grain allows ({:.4} m), so it \
+             holds {:.2} grains per D² of section, not Ouhbi et al. (2017)'s {:.2}: use more \
+             grains for the paper's number of layers",
+            self.side,
+            self.grains_per_d2,
+            seed000_grains_per_d2()
+        )
+    }
 }
 
 /// Seed 000's stress on the upper wall, σ₀ = F₀/S₀ (Pa).

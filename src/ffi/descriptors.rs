@@ -299,6 +299,20 @@ pub struct gk_ks_row {
     pub n_b: usize,
 }
 
+/// A KS table as C rows.
+pub(crate) fn ks_rows(table: &[crate::descriptors::population::KsRow]) -> Vec<gk_ks_row> {
+    table
+        .iter()
+        .map(|r| gk_ks_row {
+            descriptor: descriptor_name(r.descriptor),
+            statistic: r.statistic,
+            pvalue: r.pvalue,
+            n_a: r.n_a,
+            n_b: r.n_b,
+        })
+        .collect()
+}
+
 /// The comparison of two populations of grains (Ouhbi et al. 2017): every mesh of `a` and `b` described
 /// (as `gk_population_describe`; `a[i]` or `b[i]` names a mesh that fails), then the
 /// two-sample Kolmogorov–Smirnov test of each scalar descriptor both have. Rows go to `rows`
@@ -320,16 +334,11 @@ pub unsafe extern "C" fn gk_population_ks(
         let opts = describe_options(options)?;
         let (ma, mb) = (meshes(a, n_a, "a")?, meshes(b, n_b, "b")?);
         deref(count, "count")?;
-        let table: Vec<gk_ks_row> = compare_meshes(&ma, &mb, &opts)?
-            .iter()
-            .map(|r| gk_ks_row {
-                descriptor: descriptor_name(r.descriptor),
-                statistic: r.statistic,
-                pvalue: r.pvalue,
-                n_a: r.n_a,
-                n_b: r.n_b,
-            })
-            .collect();
-        copy_out(&table, rows, capacity, count)
+        copy_out(
+            &ks_rows(&compare_meshes(&ma, &mb, &opts)?),
+            rows,
+            capacity,
+            count,
+        )
     })
 }

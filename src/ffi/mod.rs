@@ -29,6 +29,7 @@ pub mod descriptors;
 pub mod generate;
 pub mod mesh;
 pub mod meshing;
+pub mod pipeline;
 pub mod pod;
 pub mod protocols;
 pub mod scan;

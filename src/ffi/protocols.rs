@@ -153,7 +153,7 @@ pub unsafe extern "C" fn gk_compression_options_default(
 }
 
 /// The library's setup from the C options (the library checks the values).
-fn setup(o: &gk_compression_options) -> Result<CompressionSetup, FfiError> {
+pub(crate) fn setup(o: &gk_compression_options) -> Result<CompressionSetup, FfiError> {
     let initial = match o.initial {
         GK_INITIAL_SPHERES => InitialState::DepositedSpheres,
         GK_INITIAL_LATTICE => InitialState::Lattice,
@@ -287,6 +287,30 @@ pub struct gk_compression_result {
     pub nlgs_iterations_per_step: f64,
 }
 
+/// The C result of a compression test.
+pub(crate) fn compression_result(t: &protocols::CompressionTest) -> gk_compression_result {
+    let r = &t.result;
+    let steps = r.steps.max(1) as f64;
+    gk_compression_result {
+        grains: r.grains,
+        equilibrium: r.equilibrium,
+        steps: r.steps,
+        time: r.time,
+        section: t.options.section[0],
+        force: t.options.force,
+        mean_diameter: r.mean_diameter,
+        wall_forces: r.wall_forces,
+        last: (&r.packing).into(),
+        window: (&r.window_packing).into(),
+        energy_excess: r.energy_excess,
+        energy_budget: r.energy_budget,
+        deposition_seconds: t.deposition_seconds,
+        compression_seconds: t.compression_seconds,
+        contact_points_per_step: t.contact_points as f64 / steps,
+        nlgs_iterations_per_step: t.nlgs_iterations as f64 / steps,
+    }
+}
+
 /// The C callback as an observer of the library's test.
 struct Progress {
     callback: Callback<gk_compression_sample>,
@@ -346,30 +370,7 @@ pub unsafe extern "C" fn gk_compression_run(
             every: o.progress_every,
         };
         let t = protocols::compression_test(bodies, &setup, &mut observer)?;
-        let r = &t.result;
-        let steps = r.steps.max(1) as f64;
-        put(
-            out,
-            gk_compression_result {
-                grains: r.grains,
-                equilibrium: r.equilibrium,
-                steps: r.steps,
-                time: r.time,
-                section: t.options.section[0],
-                force: t.options.force,
-                mean_diameter: r.mean_diameter,
-                wall_forces: r.wall_forces,
-                last: (&r.packing).into(),
-                window: (&r.window_packing).into(),
-                energy_excess: r.energy_excess,
-                energy_budget: r.energy_budget,
-                deposition_seconds: t.deposition_seconds,
-                compression_seconds: t.compression_seconds,
-                contact_points_per_step: t.contact_points as f64 / steps,
-                nlgs_iterations_per_step: t.nlgs_iterations as f64 / steps,
-            },
-            "out",
-        )?;
+        put(out, compression_result(&t), "out")?;
         if !scene.is_null() {
             let final_scene = gk_dem {
                 inner: t.scene,

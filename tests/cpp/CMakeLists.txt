@@ -100,6 +100,10 @@ list(SORT FROZEN_30)
 list(SUBLIST FROZEN_30 0 12 FROZEN_12)
 add_test(NAME example_grains_to_lmgc90 COMMAND grains_to_lmgc90 ${FROZEN_12} "${CMAKE_CURRENT_BINARY_DIR}/lmgc90_deck")
 add_test(NAME example_compress_sample COMMAND compress_sample ${FROZEN_12})
+add_executable(c_pipeline c_pipeline.c)
+target_compile_options(c_pipeline PRIVATE ${WARN_C})
+target_link_libraries(c_pipeline PRIVATE grainkit m)
+add_test(NAME c_pipeline COMMAND c_pipeline ${FROZEN_12})
 
 # The Fortran binding (bindings/fortran) and its test program, strict Fortran 2018.
 add_executable(fortran_binding "${GRAINKIT_ROOT}/bindings/fortran/grainkit.f90"

@@ -70,6 +70,16 @@ def main() -> int:
     assert abs(v - 2 * report["height"] * t / 1.2**2) < 1e-6 * v, v
     print(f"deposited: ρ {rho:.4f} in a {side * 1e3:.1f} mm cell; in the deck read back the upper plate "
           f"moves at {v * 1e3:.4f} mm/s after {t} s")
+
+    # Or the whole chain as one call, as `grainkit pipeline` runs it: the generated grains'
+    # surfaces in, a run with every stage's output back (a short compression here).
+    run = grainkit.pipeline(surfaces=[model.mesh(r) for r in drawn], directions=200, dem_grains=8,
+                            compare_generators=False, compression={"max_time": 0.05})
+    result = run.result
+    print(f"pipeline: {result['grains']} grains, k = {result['modes']}, {result['generated']} generated, "
+          f"{result['dem_grains']} DEM grains; KS p of the volume vs the grains at k modes "
+          f"{run.ks_table()['volume']['p']:.3f}")
+    run.export_lmgc90(out / "pipeline" / "DATBOX")
     return 0
 
 

@@ -2,7 +2,8 @@
 
 Arrays are numpy: points and vertices (n, 3) float64, faces (m, 3) uint32, radii (n, d)
 float64; lengths are in the mesh's own units throughout (the built-in grains are in mm). Every failure raises `grainkit.Error` with the library's message and status name.
-Handles (`Mesh`, `PodModel`, `Sampler`, `GenerationStudy`, `Polyhedron`, `Scene`) free their C object when collected."""
+Handles (`Mesh`, `PodModel`, `Sampler`, `GenerationStudy`, `Polyhedron`, `Scene`,
+`PipelineRun`) free their C object when collected."""
 import os
 
 import numpy as np
@@ -14,7 +15,8 @@ __all__ = [
     "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
     "contact", "contact_plane", "prepare_grain", "compression_options", "compress", "export_lmgc90",
     "Scene", "deposit", "lmgc90_settings", "read_lmgc90", "run_lmgc90", "describe_population", "ks_table",
-    "meshing_chain", "GenerationStudy", "GenerationCell", "CONSTANTS",
+    "meshing_chain", "GenerationStudy", "GenerationCell", "pipeline", "pipeline_options", "PipelineRun",
+    "CONSTANTS",
 ]
 
 
@@ -231,8 +233,13 @@ def ks_table(a, b, skip_faces=False, **options):
     rows, count = ffi.new("gk_ks_row[]", cap), ffi.new("size_t *")
     _check(lib.gk_population_ks(ha, len(ka), hb, len(kb), _descriptor_options(skip_faces, **options), rows, cap,
                                 count))
+    return _ks_dict(rows, count[0])
+
+
+def _ks_dict(rows, n):
+    """gk_ks_row rows as descriptor name → {"D", "p", "n_a", "n_b"}."""
     return {ffi.string(r.descriptor).decode(): {"D": r.statistic, "p": r.pvalue, "n_a": r.n_a, "n_b": r.n_b}
-            for r in (rows[i] for i in range(count[0]))}
+            for r in (rows[i] for i in range(n))}
 
 
 def _descriptor_options(skip_faces=False, **options):
@@ -925,3 +932,136 @@ def run_lmgc90(datbox, steps, dof=None, progress=None, **settings):
     result = _struct(r[0])
     result["has_packing"] = bool(result["has_packing"])
     return result, Scene._own(out[0])
+
+
+_PIPELINE_STAGES = ("surfaces", "pod", "generation", "descriptors", "generators", "meshing", "dem")
+_PIPELINE_MESHES = {"surfaces": 0, "scanned": 1, "scanned_k": 2, "generated": 3, "dem_grains": 4}
+
+
+def pipeline_options():
+    """The pipeline's defaults (gk_pipeline_options_default) as a dict: directions,
+    error_level, generated (0: as many as the inputs, at least dem_grains), dem_grains, seed,
+    compare_generators, sample_every, and "compression" (as compression_options(); section
+    and force stay 0, the cell is sized to the grains)."""
+    o = ffi.new("gk_pipeline_options *")
+    _check(lib.gk_pipeline_options_default(o))
+    d = _struct(o[0])
+    d["compare_generators"] = bool(d["compare_generators"])
+    d["compression"]["initial"] = {v: k for k, v in _INITIAL.items()}[d["compression"]["initial"]]
+    return d
+
+
+def _pipeline_options(options):
+    def convert(o, name, v):
+        if name == "compression":
+            c = _compression_options(dict(v))
+            o.compression = c[0]
+            return None
+        if name == "compare_generators":
+            return 1 if v else 0
+        return v
+    return _filled("gk_pipeline_options", lib.gk_pipeline_options_default, options, "pipeline option", convert)
+
+
+class PipelineRun(_Owned):
+    """What pipeline() gave: every stage's output (gk_pipeline). `result` is a dict of the
+    run's numbers (inputs, skipped, grains, directions, delta1, modes, epsilon_k, multiplier,
+    generated, dem_grains, unmeshed, hausdorff_mean, warnings, and "compression" as
+    compress() returns it)."""
+
+    _FREE = "gk_pipeline_free"
+
+    @property
+    def result(self):
+        r = ffi.new("gk_pipeline_result *")
+        _check(lib.gk_pipeline_info(self._h, r))
+        out = _struct(r[0])
+        out["compression"]["wall_forces"] = np.array(out["compression"]["wall_forces"])
+        return out
+
+    def model(self):
+        """A copy of the run's POD model."""
+        out = ffi.new("gk_pod_model **")
+        _check(lib.gk_pipeline_model(self._h, out))
+        return PodModel(out[0])
+
+    def meshes(self, population):
+        """Every mesh of a population: "surfaces" (the inputs' closed surfaces in their
+        principal frames), "scanned" and "scanned_k" (star meshes at every mode and at k),
+        "generated", "dem_grains" (the meshed grains' convex hulls, mesh units)."""
+        which = _choice("population", population, _PIPELINE_MESHES)
+        n = ffi.new("size_t *")
+        _check(lib.gk_pipeline_mesh_count(self._h, which, n))
+        out = []
+        for i in range(n[0]):
+            m = ffi.new("gk_mesh **")
+            _check(lib.gk_pipeline_mesh(self._h, which, i, m))
+            out.append(Mesh(m[0]))
+        return out
+
+    def ks_table(self, all_modes=False):
+        """The KS table of the generated grains against the scanned grains at k modes (or with
+        every mode): descriptor → {"D", "p", "n_a", "n_b"}, as ks_table()."""
+        cap = CONSTANTS["GK_KS_ROWS_MAX"]
+        rows, count = ffi.new("gk_ks_row[]", cap), ffi.new("size_t *")
+        _check(lib.gk_pipeline_ks(self._h, 1 if all_modes else 0, rows, cap, count))
+        return _ks_dict(rows, count[0])
+
+    @property
+    def warnings(self):
+        """What did not converge or was left out, one sentence each."""
+        out = []
+        for i in range(self.result["warnings"]):
+            n = ffi.new("size_t *")
+            _check(lib.gk_pipeline_warning(self._h, i, ffi.NULL, 0, n))
+            buf = ffi.new("char[]", n[0])
+            _check(lib.gk_pipeline_warning(self._h, i, buf, n[0], n))
+            out.append(ffi.string(buf).decode())
+        return out
+
+    def scene(self, initial=False):
+        """The DEM scene at the end of the compression, or its initial state (the deck's)."""
+        out = ffi.new("gk_dem **")
+        _check(lib.gk_pipeline_scene(self._h, 1 if initial else 0, out))
+        return Scene._own(out[0])
+
+    def export_lmgc90(self, datbox):
+        """The DEM initial state as an LMGC90 deck: the DATBOX folder `datbox` (created), with
+        command.py and gen_sample.py beside it."""
+        _check(lib.gk_pipeline_export_lmgc90(self._h, _path(datbox)))
+
+    def __repr__(self):
+        r = self.result
+        c = r["compression"]
+        return (f"<grainkit.PipelineRun: {r['grains']} grains, k {r['modes']}, {r['generated']} generated, "
+                f"{r['dem_grains']} DEM grains: ρ {c['last']['solid_fraction']:.3f}, "
+                f"{'equilibrium' if c['equilibrium'] else 'time limit'} at t = {c['time']:.3f} s>")
+
+
+def pipeline(scans=(), surfaces=(), progress=None, **options):
+    """Ouhbi et al. (2017)'s whole chain as one library call: `scans` ((n, 3) point arrays:
+    outliers removed, surfaces reconstructed) then `surfaces` (closed Meshes) → surfaces in
+    their principal frames → POD → generation → descriptors and KS → the meshing chain → the
+    compression test. At least 3 inputs must give surfaces (the others are left out and
+    counted). `progress(event)` (a dict: stage (a name), items, step, time) is called as each
+    stage starts and every compression["progress_every"] DEM steps; a true return stops the
+    run (grainkit.Error GK_ERR_CANCELLED). Options as pipeline_options(). Returns a
+    PipelineRun."""
+    clouds = [_Cloud(s) for s in scans]
+    meshes = list(surfaces)
+    ch = ffi.new("gk_cloud *[]", [c._h for c in clouds]) if clouds else ffi.NULL
+    mh = ffi.new("gk_mesh *[]", [m._h for m in meshes]) if meshes else ffi.NULL
+    o = _pipeline_options(options)
+    errors = []
+
+    def named(e):
+        e = dict(e)
+        e["stage"] = _PIPELINE_STAGES[e["stage"]]
+        return progress(e)
+    callback = _progress_callback("gk_pipeline_progress", named if progress else None, errors)
+    out = ffi.new("gk_pipeline **")
+    status = lib.gk_pipeline_run(ch, len(clouds), mh, len(meshes), o, callback, ffi.NULL, out)
+    if errors:
+        raise errors[0]
+    _check(status)
+    return PipelineRun._own(out[0])

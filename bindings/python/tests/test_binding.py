@@ -477,3 +477,51 @@ def test_the_generation_study_is_scipys_ks_on_the_sampler_s_grains():
             bad()
     with pytest.raises(ValueError):
         study.cell(k, kernel="nope")
+
+
+def test_the_pipeline_is_its_parts_and_scipys_ks(tmp_path):
+    # 12 closed grain meshes and one "scan" of five points, which cannot give a surface.
+    grains = frozen_grains(12)
+    events = []
+    run = gk.pipeline(scans=[sphere_points(5)], surfaces=grains, progress=events.append, directions=400,
+                      generated=16, dem_grains=16, compare_generators=False,
+                      compression={"progress_every": 200})
+    r = run.result
+    assert (r["inputs"], r["skipped"], r["grains"], r["generated"]) == (13, 1, 12, 16)
+    # Stages seen in order, the DEM's steps after its start.
+    stages = [e["stage"] for e in events if e["step"] == 0]
+    assert stages == ["surfaces", "pod", "generation", "descriptors", "meshing", "dem"]
+    assert any(e["stage"] == "dem" and e["step"] > 0 for e in events)
+    # k: the fewest modes with ε(k) ≤ 5 % of the model handed out.
+    model, k = run.model(), r["modes"]
+    assert model.epsilon(k) == r["epsilon_k"] <= 0.05 and (k == 1 or model.epsilon(k - 1) > 0.05)
+    # The KS table is scipy's on the descriptors of the meshes it hands out.
+    at_k = gk.describe_population(run.meshes("scanned_k"))
+    gen = gk.describe_population(run.meshes("generated"))
+    table = run.ks_table()
+    for name in ("volume", "sphericity", "convexity", "flatness"):
+        ref = scipy.stats.ks_2samp([e[name] for e in at_k], [e[name] for e in gen])
+        assert table[name]["D"] == pytest.approx(ref.statistic, abs=1e-12), name
+        assert table[name]["p"] == pytest.approx(ref.pvalue, rel=1e-9), name
+    assert set(run.ks_table(all_modes=True)) == set(table)
+    # The compression: equilibrium with both plates carrying the force, no energy from nowhere.
+    c = r["compression"]
+    assert c["equilibrium"] and c["grains"] == r["dem_grains"] == len(run.meshes("dem_grains"))
+    assert c["wall_forces"] == pytest.approx([c["force"], c["force"]], rel=0.02)
+    assert c["energy_excess"] <= 1e-9 * c["energy_budget"]
+    assert any("left out" in w for w in run.warnings)
+    # The deck of the initial state: every grain and both plates.
+    run.export_lmgc90(tmp_path / "DATBOX")
+    assert (tmp_path / "DATBOX" / "BODIES.DAT").read_text().count("$bdyty") == r["dem_grains"] + 2
+    assert len(run.scene(initial=True).grains()["position"]) == r["dem_grains"]
+    # An exception in the callback stops the run and is raised here; bad options are named.
+    def stop(e):
+        if e["stage"] == "meshing":
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        gk.pipeline(surfaces=grains, progress=stop, directions=400, generated=16, dem_grains=16,
+                    compare_generators=False)
+    with pytest.raises(gk.Error, match="error_level"):
+        gk.pipeline(surfaces=grains, error_level=2.0)
+    with pytest.raises(TypeError, match="pipeline option"):
+        gk.pipeline(surfaces=grains, grains=3)

@@ -46,18 +46,6 @@ pub fn load(g: &Grains, files: &[PathBuf]) -> Result<Vec<Polyhedron>, GkError> {
     prepared
 }
 
-/// What a user is told when the grains are too few for seed 000's layers.
-pub fn periodic_minimum_warning(c: &compression::Cell) -> String {
-    format!(
-        "the cell is the smallest periodic one the largest grain allows ({:.4} m), so it holds \
-         {:.2} grains per D² of section, not seed 000's {:.2}: use more grains for seed 000's \
-         number of layers",
-        c.side,
-        c.grains_per_d2,
-        compression::seed000_grains_per_d2()
-    )
-}
-
 pub struct CompressArgs {
     pub grains: Grains,
     pub options: CompressionOptions,
@@ -84,7 +72,7 @@ impl Observer for Files {
         cell: &compression::Cell,
     ) -> grainkit::Result<()> {
         if cell.fewer_layers() {
-            eprintln!("grainkit: warning: {}", periodic_minimum_warning(cell));
+            eprintln!("grainkit: warning: {}", cell.periodic_minimum_warning());
         }
         self.bar = progress((o.max_time / o.dt).ceil() as usize, "steps");
         self.series.write(scene)
@@ -237,7 +225,7 @@ pub fn export_lmgc90(
     };
     let (_, cell, scene) = protocols::lmgc90_deck(bodies, &setup, out)?;
     if cell.fewer_layers() {
-        eprintln!("grainkit: warning: {}", periodic_minimum_warning(&cell));
+        eprintln!("grainkit: warning: {}", cell.periodic_minimum_warning());
     }
     eprintln!(
         "{} grains + 2 plates -> {} (and command.py, gen_sample.py beside it)",

@@ -3,23 +3,18 @@
 //! quadric decimation → hull) → DEM compression → LMGC90 deck, and a self-contained
 //! `report.html` with the papers' plots.
 
-use crate::commands::describe::{describe_all, ks_json};
-use crate::commands::scan::grain_surface;
+use crate::commands::describe::ks_json;
 use crate::common::{mesh_files, progress as bar};
 use crate::report::mesh_view::{mesh_svg, View};
 use crate::report::svg::{Chart, Series, SeriesKind};
 use crate::report::{Document, Figure, Section, Table};
-use grainkit::dem::body::Polyhedron;
 use grainkit::dem::compression::{self, CompressionOptions, Sample};
-use grainkit::descriptors::population::{ks_table, DescribedFile, KsRow};
+use grainkit::descriptors::population::{DescribedFile, KsRow};
 use grainkit::descriptors::stats::density_histogram;
-use grainkit::descriptors::DescribeOptions;
-use grainkit::generate::{GenerateOptions, Generator};
-use grainkit::geometry::mass::mass_properties;
 use grainkit::mesh::io::{write_atomic, write_cloud, write_mesh, WriteOptions};
-use grainkit::pod::{file, radii::principal_radii, PodModel};
-use grainkit::protocols::meshing_chain::{meshing_chain, MeshingChain, DECIMATION_TARGETS};
-use grainkit::sphere::{directions::repulsion, quadrature::voronoi_quadrature};
+use grainkit::pod::{file, PodModel};
+use grainkit::protocols::pipeline::{pipeline, PipelineOptions, Stage, Surface};
+use grainkit::protocols::MeshingChain;
 use grainkit::study::generation::Summary;
 use grainkit::{GkError, TriMesh};
 use rayon::prelude::*;
@@ -30,10 +25,8 @@ use std::time::Instant;
 mod report;
 mod report_dem;
 mod stages;
-mod warnings;
 use report::{column, document, mean, ReportData};
 use stages::*;
-use warnings::run_warnings;
 
 /// `grainkit pipeline`'s options.
 #[derive(clap::Args)]
@@ -106,191 +99,100 @@ fn example_input(e: Example, out: &Path) -> Result<PathBuf, GkError> {
     Ok(dir)
 }
 
-struct Stages {
-    start: Instant,
-    last: Instant,
-    times: Vec<(String, f64)>,
-    total: usize,
-}
-
-impl Stages {
-    fn begin(&mut self, name: &str) {
-        eprintln!("[{}/{}] {name}", self.times.len() + 1, self.total);
-        self.last = Instant::now();
-        self.times.push((name.to_string(), 0.0));
-    }
-    fn end(&mut self) {
-        if let Some(t) = self.times.last_mut() {
-            t.1 = self.last.elapsed().as_secs_f64();
-        }
-    }
-}
-
 /// Grain i's files in a directory.
 fn grain_path(dir: &Path, i: usize, ext: &str) -> PathBuf {
     dir.join(format!("grain_{i:05}.{ext}"))
 }
 
 pub fn run(mut a: Args) -> Result<(), GkError> {
-    if a.grains < 3 || a.grains > 100_000 {
-        return Err(GkError::InvalidArgument(
-            "--grains must be in 3..=100000".into(),
-        ));
-    }
-    let positive = |x: f64| x.is_finite() && x > 0.0;
-    if a.dem_grains.is_some_and(|g| g < 2)
-        || !positive(a.max_time)
-        || !(a.friction.is_finite() && a.friction >= 0.0)
-    {
-        return Err(GkError::InvalidArgument(
-            "--dem-grains must be ≥ 2, --max-time > 0 and --friction ≥ 0".into(),
-        ));
-    }
-    if !positive(a.error_level) || a.error_level >= 1.0 {
-        return Err(GkError::InvalidArgument(
-            "--error-level must be in (0, 1)".into(),
-        ));
-    }
-    if a.generate.is_some_and(|g| !(2..=100_000).contains(&g)) {
-        return Err(GkError::InvalidArgument(
-            "--generate must be in 2..=100000".into(),
-        ));
+    if a.grains < 3 || a.grains > grainkit::limits::MAX_GRAINS {
+        return Err(GkError::InvalidArgument(format!(
+            "--grains must be in 3..={}",
+            grainkit::limits::MAX_GRAINS
+        )));
     }
     let out = mkdir(&a.out)?;
     if let Some(e) = a.example {
         a.input = Some(example_input(e, &out)?);
         a.dem_grains = a.dem_grains.or(Some(64));
     }
-    let dem_grains = a.dem_grains.unwrap_or(40);
-    let mut st = Stages {
-        start: Instant::now(),
-        last: Instant::now(),
-        times: Vec::new(),
-        total: 8,
-    };
-
-    // 1. Scans → closed surfaces in their principal frames.
-    st.begin("scans → surfaces (outliers, α-shape, centre of mass, principal axes)");
-    let Surfaces {
-        scans_dir,
-        q,
-        surfaces,
-        skipped,
-    } = scanned_surfaces(&a, &out)?;
-    st.end();
-
-    // 2. POD.
-    st.begin("POD shape model (SVD of the radii)");
-    let n = surfaces.len();
-    let n_gen = a.generate.unwrap_or(n.max(dem_grains));
-    let radii: Vec<Vec<f64>> = surfaces.iter().map(|s| s.1.clone()).collect();
-    let model = PodModel::fit(&radii, q.directions.clone(), q.weights.clone())?;
-    file::save(out.join("model.gkpod"), &model)?;
-    let k = model.modes_for_error(a.error_level).clamp(1, n - 1);
-    let scanned_dir = mkdir(&out.join("scanned_star"))?;
-    let truncated_dir = mkdir(&out.join("scanned_k"))?;
-    for (dir, modes) in [(&scanned_dir, n), (&truncated_dir, k)] {
-        crate::commands::pod::write_reconstructed(&model, modes, &q.triangles, dir, "ply")?;
-    }
-    st.end();
-
-    // 3. Generation.
-    st.begin("generation (covariance-preserving kernel density estimate, faces kept planar)");
-    let gen_dir = mkdir(&out.join("generated"))?;
-    let g = Generator::new(
-        &model,
-        &GenerateOptions {
-            modes: k,
-            kernel: grainkit::generate::kde::Kernel::SoizeFaces,
-            ..Default::default()
+    let defaults = PipelineOptions::default();
+    let o = PipelineOptions {
+        directions: a.directions,
+        error_level: a.error_level,
+        generated: a.generate,
+        dem_grains: a.dem_grains.unwrap_or(defaults.dem_grains),
+        seed: a.seed,
+        compression: CompressionOptions {
+            friction: a.friction,
+            max_time: a.max_time,
+            ..defaults.compression
         },
-    )?;
-    let generated: Vec<TriMesh> = crate::commands::generate::write_drawn(
-        &g,
-        &model,
-        &q.triangles,
-        a.seed,
-        n_gen,
-        &gen_dir,
-        "ply",
-        |_, mesh| mesh,
-    )?;
-    st.end();
-
-    // 4. Descriptors and KS.
-    st.begin("descriptors and Kolmogorov–Smirnov comparison");
-    let dopts = DescribeOptions::default();
-    let rows_s = describe_all(&mesh_files(&scanned_dir)?, &dopts);
-    let rows_k = describe_all(&mesh_files(&truncated_dir)?, &dopts);
-    let rows_g = describe_all(&mesh_files(&gen_dir)?, &dopts);
-    let ks = ks_table(&rows_k, &rows_g)?;
-    let ks_all = ks_table(&rows_s, &rows_g)?;
-    st.end();
-
-    // 4b. The four generators side by side (issue 20's study on this model and k).
-    st.begin("generators compared (KDE, KDE with faces, Gaussian, PLoM)");
-    let generators = generators_compared(&model, &q.triangles, (&rows_s, &rows_k), k, n, a.seed)?;
-    st.end();
-
-    // 5. Meshing chain on the generated point clouds.
-    st.begin("meshing: α-shape → Loop → decimation to 100 faces → convex hull");
-    let m_grains = dem_grains.min(n_gen);
-    let (chains, unmeshed) = meshing_stage(&generated[..m_grains], &out)?;
-    let shown = &chains[0];
-    let chain_error: Vec<f64> = chains.iter().map(|c| c.hausdorff_last).collect();
-    st.end();
-
-    // 6. DEM compression and the LMGC90 deck.
-    st.begin("DEM compression (NSCD, periodic cell) and LMGC90 export");
-    let Dem {
-        options: o,
-        result: r,
-        seconds: dem_seconds,
-        deposition,
-        cell,
-    } = dem_stage(&chains, a.friction, a.max_time, &out)?;
-    let samples = &r.samples;
-    st.end();
-
-    // What did not converge or was left out: at the top of the report, in summary.json and
-    // on stderr.
-    let mut warnings = run_warnings(
-        skipped.len(),
-        n + skipped.len(),
-        &chains,
-        deposition.as_ref(),
-        &r,
-        o.force,
+        ..defaults
+    };
+    o.check()?;
+    let start = Instant::now();
+    let input = inputs(&a, &out)?;
+    let mut progress = Progress {
+        bar: bar(0, "grains"),
+        series: grainkit::dem::paraview::Series::new(&mkdir(&out.join("dem"))?, "grains"),
+        total: Stage::ALL.len() + 1,
+    };
+    let ticks = progress.bar.clone();
+    let p = pipeline(&input.grains, &o, &mut progress, &|| ticks.inc(1)).map_err(|e| match e {
+        GkError::InvalidArgument(m) if m.contains("grains usable") => {
+            GkError::InvalidArgument(format!("{}: {m}", input.dir.display()))
+        }
+        e => e,
+    })?;
+    progress.bar.finish_and_clear();
+    write_files(&p, &mut progress.series, &out)?;
+    // Inputs left out: those that could not be read, and those the library left out.
+    let mut skipped = input.unreadable.clone();
+    skipped.extend(
+        p.skipped
+            .iter()
+            .map(|(i, e)| json!({"file": input.files[*i].display().to_string(), "error": e})),
     );
-    if !unmeshed.is_empty() {
-        warnings.push(format!(
-            "meshing: {} of {m_grains} generated grains left out of the DEM ({})",
-            unmeshed.len(),
-            unmeshed.join("; ")
-        ));
-    }
-    if cell.fewer_layers() {
-        warnings.push(crate::commands::dem::periodic_minimum_warning(&cell));
-    }
+    let warnings = p.warnings.clone();
     for w in &warnings {
         eprintln!("grainkit: warning: {w}");
     }
+    if !input.unreadable.is_empty() {
+        eprintln!(
+            "grainkit: warning: {} input files could not be read (summary.json, skipped)",
+            input.unreadable.len()
+        );
+    }
 
-    // 7. Report.
-    st.begin("report");
-    let p = &r.packing;
+    // The report.
+    eprintln!("[{}/{}] report", progress.total, progress.total);
+    let report_clock = Instant::now();
+    let n = p.surfaces.len();
+    let n_gen = p.generated.len();
+    let k = p.modes;
+    let (model, t) = (&p.model, &p.compression);
+    let r = &t.result;
+    let pk = &r.packing;
+    let (rows_s, rows_k, rows_g) = (
+        &p.described_scanned,
+        &p.described_scanned_k,
+        &p.described_generated,
+    );
+    let chain_error: Vec<f64> = p.chains.iter().map(|c| c.hausdorff_last).collect();
     // The compression's result as `dem compress` writes it, with the run's settings.
     let dem = crate::common::with_fields(
-        &r,
-        json!({"friction": o.friction, "force": o.force, "section": o.section,
-               "cell": cell, "seconds": dem_seconds}),
+        r,
+        json!({"friction": t.options.friction, "force": t.options.force,
+               "section": t.options.section, "cell": t.cell,
+               "seconds": t.compression_seconds}),
     );
     let faces_mean = |rows: &[DescribedFile]| mean(&column(rows, "large_faces"));
     let mut summary = json!({
         "out": out.display().to_string(),
         "grains": n,
         "generated": n_gen,
-        "input": scans_dir.display().to_string(),
+        "input": input.dir.display().to_string(),
         "skipped": skipped,
         "seed": a.seed,
         "directions": model.dimension(),
@@ -300,18 +202,18 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
         "epsilon_k": model.epsilon(k),
         "modes_for_error": {"0.1": model.modes_for_error(0.1), "0.05": model.modes_for_error(0.05),
                              "0.01": model.modes_for_error(0.01)},
-        "generation": {"multiplier": g.multiplier()},
-        "ks": Value::Object(ks_json(&ks)),
-        "ks_all_modes": Value::Object(ks_json(&ks_all)),
-        "generators": generators.iter().map(|g| json!({
+        "generation": {"multiplier": p.multiplier},
+        "ks": Value::Object(ks_json(&p.ks)),
+        "ks_all_modes": Value::Object(ks_json(&p.ks_all_modes)),
+        "generators": p.generators.iter().map(|g| json!({
             "method": g.method.name(),
             "p_k": g.rows.iter().map(|r| (r.descriptor.to_string(), json!(r.p_k))).collect::<serde_json::Map<_, _>>(),
             "passing": g.bar.passing, "copies": g.bar.copies,
             "nearest_scanned_median": g.distinctness.generated_median,
             "scanned_nearest_median": g.distinctness.scanned_median})).collect::<Vec<_>>(),
-        "large_faces_mean": {"scanned": faces_mean(&rows_s), "scanned_k": faces_mean(&rows_k),
-                             "generated": faces_mean(&rows_g)},
-        "meshing": {"grains": chains.len(), "faces": shown.stages().iter().map(|(n, m)| json!({"stage": n, "faces": m.face_count()})).collect::<Vec<_>>(),
+        "large_faces_mean": {"scanned": faces_mean(rows_s), "scanned_k": faces_mean(rows_k),
+                             "generated": faces_mean(rows_g)},
+        "meshing": {"grains": p.chains.len(), "faces": p.chains[0].stages().iter().map(|(n, m)| json!({"stage": n, "faces": m.face_count()})).collect::<Vec<_>>(),
                     "hausdorff_last_mean": mean(&chain_error)},
         "dem": dem,
         "warnings": warnings,
@@ -322,32 +224,33 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
         n,
         generated: n_gen,
         k,
-        model: &model,
-        triangles: &q.triangles,
-        surfaces: &surfaces,
+        model,
+        triangles: &p.quadrature.triangles,
+        surfaces: &p.surfaces,
         skipped: skipped.len(),
-        rows_s: &rows_s,
-        rows_k: &rows_k,
-        rows_g: &rows_g,
-        ks: &ks,
-        ks_all: &ks_all,
-        generators: &generators,
-        chains: &chains,
-        samples,
-        result: &r,
-        options: &o,
+        rows_s,
+        rows_k,
+        rows_g,
+        ks: &p.ks,
+        ks_all: &p.ks_all_modes,
+        generators: &p.generators,
+        chains: &p.chains,
+        samples: &r.samples,
+        result: r,
+        options: &t.options,
         warnings: &warnings,
     })?;
     write_atomic(&report, |w| w.write_all(doc.to_html().as_bytes()))?;
-    st.end();
     summary["figures"] = json!(doc.figure_count());
     summary["report"] = json!(report.display().to_string());
-    summary["stages"] = json!(st
-        .times
+    let mut stages: Vec<Value> = p
+        .stage_seconds
         .iter()
-        .map(|(n, t)| json!({"stage": n, "seconds": t}))
-        .collect::<Vec<_>>());
-    summary["seconds"] = json!(st.start.elapsed().as_secs_f64());
+        .map(|(s, t)| json!({"stage": s.describe(), "seconds": t}))
+        .collect();
+    stages.push(json!({"stage": "report", "seconds": report_clock.elapsed().as_secs_f64()}));
+    summary["stages"] = json!(stages);
+    summary["seconds"] = json!(start.elapsed().as_secs_f64());
     let text = serde_json::to_string_pretty(&summary).expect("json");
     write_atomic(&out.join("summary.json"), |w| writeln!(w, "{text}"))?;
     if a.json {
@@ -359,8 +262,8 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
             model.delta1(),
             a.error_level,
             r.grains,
-            p.solid_fraction,
-            p.z[0],
+            pk.solid_fraction,
+            pk.z[0],
             if r.equilibrium {
                 "equilibrium"
             } else {
@@ -368,7 +271,7 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
             },
             r.time,
             report.display(),
-            st.start.elapsed().as_secs_f64()
+            start.elapsed().as_secs_f64()
         );
     }
     Ok(())

@@ -31,7 +31,7 @@ pub(super) struct ReportData<'a> {
     pub(super) k: usize,
     pub(super) model: &'a PodModel,
     pub(super) triangles: &'a [[u32; 3]],
-    pub(super) surfaces: &'a [(TriMesh, Vec<f64>)],
+    pub(super) surfaces: &'a [Surface],
     /// Inputs left out (their reasons are in summary.json).
     pub(super) skipped: usize,
     /// Descriptors of the scanned grains with all modes, with k modes, and of the generated.
@@ -240,7 +240,7 @@ pub(super) fn pod_section(d: &ReportData) -> Result<Section, GkError> {
     pod.figures.push(fig(
         "fig-scan",
         "Grain 0's reconstructed surface (α-shape of the cleaned scan), principal frame.".into(),
-        mesh_svg(&d.surfaces[0].0, "grain 0 surface", &view),
+        mesh_svg(&d.surfaces[0].mesh, "grain 0 surface", &view),
     ));
     Ok(pod)
 }

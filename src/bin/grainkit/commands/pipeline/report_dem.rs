@@ -27,9 +27,9 @@ pub(super) fn meshing_section(d: &ReportData) -> Result<Section, GkError> {
         ..Default::default()
     };
     let mut rows = Vec::new();
-    let base = mass_properties(&c0.subdivided)?.volume;
+    let base = grainkit::geometry::mass::mass_properties(&c0.subdivided)?.volume;
     for (name, m) in c0.stages() {
-        let mp = mass_properties(m)?;
+        let mp = grainkit::geometry::mass::mass_properties(m)?;
         rows.push(vec![
             name,
             m.face_count().to_string(),

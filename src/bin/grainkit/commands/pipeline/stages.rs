@@ -1,41 +1,79 @@
-//! The pipeline's stage helpers: the DEM options at reduced size, the generators compared,
-//! the meshing chain of one grain.
+//! The pipeline's command-line side: the inputs read from files (or the built-in scans
+//! written), the observer that prints the stages and drives the progress bars, and the files
+//! written from the library's [`Pipeline`].
 
 use super::*;
 use grainkit::dem::scene::Scene;
-use grainkit::protocols::{self, CompressionSetup, GrainPreparation, Observer};
+use grainkit::protocols::pipeline::{GrainInput, Pipeline, PipelineObserver, Stage};
+use grainkit::protocols::Observer;
 
-/// Stage 1's results: where the inputs came from, the directions' quadrature, each usable
-/// grain's surface (principal frame) and radii, and the inputs left out with their reasons.
-pub(super) struct Surfaces {
-    pub(super) scans_dir: PathBuf,
-    pub(super) q: grainkit::sphere::quadrature::Quadrature,
-    pub(super) surfaces: Vec<(TriMesh, Vec<f64>)>,
-    pub(super) skipped: Vec<Value>,
+/// The inputs: where they came from, each grain (a file read, or a built-in scan), and
+/// the files that could not be read (with their reasons).
+pub(super) struct Inputs {
+    pub(super) dir: PathBuf,
+    pub(super) files: Vec<PathBuf>,
+    pub(super) grains: Vec<GrainInput>,
+    pub(super) unreadable: Vec<Value>,
 }
 
-/// Stage 1: scans (built-in, or the user's scans or meshes) → closed surfaces in their
-/// principal frames and their radii; a bad input is reported and left out.
-pub(super) fn scanned_surfaces(a: &Args, out: &Path) -> Result<Surfaces, GkError> {
-    let clean = mkdir(&out.join("clean"))?;
-    let so = grainkit::scan::ScanOptions::default();
-    let (sources, scans_dir): (Vec<PathBuf>, PathBuf) = match &a.input {
+/// One input file as the pipeline takes it: a spherical-harmonic grain's dense mesh, a
+/// scan's points, or a closed mesh.
+fn read_input(path: &Path) -> Result<GrainInput, GkError> {
+    use crate::commands::scan::{is_cloud_file, ANM_RESOLUTION};
+    if crate::common::is_anm(path) {
+        let s = grainkit::sh::eval::ShSurface::new(grainkit::sh::anm::read(path)?);
+        return Ok(GrainInput::Surface(grainkit::sh::mesh::dense_mesh(
+            &s,
+            ANM_RESOLUTION,
+        )?));
+    }
+    Ok(if is_cloud_file(path)? {
+        GrainInput::Scan(grainkit::mesh::io::read_cloud(path)?)
+    } else {
+        GrainInput::Surface(grainkit::mesh::io::read_mesh(path)?)
+    })
+}
+
+/// The built-in synthetic scans (written to `out/scans`) or the user's files.
+pub(super) fn inputs(a: &Args, out: &Path) -> Result<Inputs, GkError> {
+    match &a.input {
         Some(dir) => {
             // Scans when there are any (a `grainkit synth` folder holds both), else
             // spherical-harmonic grains (NIST .anm), else meshes.
-            let mut v = crate::common::scan_files(dir)
+            let mut files = crate::common::scan_files(dir)
                 .or_else(|_| crate::common::anm_files(dir))
                 .or_else(|_| mesh_files(dir))?;
-            v.truncate(a.grains);
-            (v, dir.clone())
+            files.truncate(a.grains);
+            let read: Vec<Result<GrainInput, GkError>> =
+                files.par_iter().map(|f| read_input(f)).collect();
+            let (mut kept, mut grains, mut unreadable) = (Vec::new(), Vec::new(), Vec::new());
+            for (f, r) in files.into_iter().zip(read) {
+                match r {
+                    Ok(g) => {
+                        kept.push(f);
+                        grains.push(g);
+                    }
+                    Err(e) => {
+                        eprintln!("grainkit: warning: skipped {}: {e}", f.display());
+                        unreadable
+                            .push(json!({"file": f.display().to_string(), "error": e.to_string()}));
+                    }
+                }
+            }
+            Ok(Inputs {
+                dir: dir.clone(),
+                files: kept,
+                grains,
+                unreadable,
+            })
         }
         None => {
             let dir = mkdir(&out.join("scans"))?;
             let syn = grainkit::synth::SynthOptions::default();
             let b = bar(a.grains, "synthetic scans");
-            (0..a.grains)
+            let grains = (0..a.grains)
                 .into_par_iter()
-                .try_for_each(|i| -> Result<(), GkError> {
+                .map(|i| -> Result<GrainInput, GkError> {
                     let g = grainkit::synth::grain(a.seed, i as u64, &syn)?;
                     write_cloud(
                         grain_path(&dir, i, "xyz"),
@@ -43,142 +81,39 @@ pub(super) fn scanned_surfaces(a: &Args, out: &Path) -> Result<Surfaces, GkError
                         &WriteOptions::default(),
                     )?;
                     b.inc(1);
-                    Ok(())
-                })?;
+                    Ok(GrainInput::Scan(g.scan))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
             b.finish_and_clear();
-            (
-                (0..a.grains).map(|i| grain_path(&dir, i, "xyz")).collect(),
+            Ok(Inputs {
+                files: (0..a.grains).map(|i| grain_path(&dir, i, "xyz")).collect(),
                 dir,
-            )
-        }
-    };
-    let q = voronoi_quadrature(&repulsion(a.directions, 100))?;
-    let b = bar(sources.len(), "surfaces");
-    let results: Vec<Result<(TriMesh, Vec<f64>), GkError>> = sources
-        .par_iter()
-        .enumerate()
-        .map(|(i, f)| {
-            let r = (|| {
-                let m = grain_surface(f, &so)?;
-                let mp = mass_properties(&m)?;
-                let m = grainkit::scan::align::to_frame(&m, mp.centroid, &mp.principal_axes)?;
-                write_mesh(grain_path(&clean, i, "ply"), &m, &WriteOptions::default())?;
-                let radii = principal_radii(&m, &q.directions)?.radii;
-                Ok((m, radii))
-            })();
-            b.inc(1);
-            r
-        })
-        .collect();
-    b.finish_and_clear();
-    // A bad scan (partial, not a single grain, malformed) is reported and left out; the
-    // run goes on while the POD has grains enough.
-    let mut surfaces = Vec::with_capacity(results.len());
-    let mut skipped = Vec::new();
-    for (f, r) in sources.iter().zip(results) {
-        match r {
-            Ok(s) => surfaces.push(s),
-            Err(e) => {
-                eprintln!("grainkit: warning: skipped {}: {e}", f.display());
-                skipped.push(json!({"file": f.display().to_string(), "error": e.to_string()}));
-            }
+                grains,
+                unreadable: Vec::new(),
+            })
         }
     }
-    if surfaces.len() < 3 {
-        return Err(GkError::InvalidArgument(format!(
-            "{}: {} of {} grains usable; the POD needs at least 3",
-            scans_dir.display(),
-            surfaces.len(),
-            sources.len()
-        )));
-    }
-    Ok(Surfaces {
-        scans_dir,
-        q,
-        surfaces,
-        skipped,
-    })
 }
 
-/// Stage 5: each generated grain through the meshing chain; grain 0's stages and every DEM
-/// hull written. A grain the chain fails on (no α gives one closed genus-0 surface, say) is
-/// left out and returned with its error; fewer than two meshed grains is an error.
-pub(super) fn meshing_stage(
-    generated: &[TriMesh],
-    out: &Path,
-) -> Result<(Vec<MeshingChain>, Vec<String>), GkError> {
-    let mesh_dir = mkdir(&out.join("meshing"))?;
-    let b = bar(generated.len(), "meshes");
-    let results: Vec<Result<MeshingChain, GkError>> = generated
-        .par_iter()
-        .map(|m| {
-            let c = meshing_chain(m.vertices(), &DECIMATION_TARGETS);
-            b.inc(1);
-            c
-        })
-        .collect();
-    b.finish_and_clear();
-    let mut chains = Vec::with_capacity(results.len());
-    let mut failed = Vec::new();
-    for (i, r) in results.into_iter().enumerate() {
-        match r {
-            Ok(c) => chains.push(c),
-            Err(e) => failed.push(format!("generated grain {i}: {e}")),
-        }
-    }
-    if chains.len() < 2 {
-        return Err(GkError::Degenerate(format!(
-            "the meshing chain failed on {} of {} generated grains ({})",
-            failed.len(),
-            generated.len(),
-            failed.join("; ")
-        )));
-    }
-    let shown = &chains[0];
-    for (name, m) in shown.stages() {
-        write_mesh(
-            mesh_dir.join(format!("grain_00000_{name}.ply")),
-            m,
-            &WriteOptions::default(),
-        )?;
-    }
-    let dem_meshes = mkdir(&out.join("dem_grains"))?;
-    for (i, c) in chains.iter().enumerate() {
-        write_mesh(
-            grain_path(&dem_meshes, i, "ply"),
-            &c.hull,
-            &WriteOptions::default(),
-        )?;
-    }
-    Ok((chains, failed))
+/// Prints each stage as it starts, a progress bar for its grains and for the DEM's steps,
+/// and the DEM's first ParaView snapshot.
+pub(super) struct Progress {
+    pub(super) bar: indicatif::ProgressBar,
+    pub(super) series: grainkit::dem::paraview::Series,
+    /// Stages the command runs in all (the library's and the report).
+    pub(super) total: usize,
 }
 
-/// Stage 6's results: the compression's options and result, and its wall time.
-pub(super) struct Dem {
-    pub(super) options: CompressionOptions,
-    pub(super) result: compression::CompressionResult,
-    pub(super) seconds: f64,
-    pub(super) deposition: Option<grainkit::dem::deposition::Deposit>,
-    pub(super) cell: compression::Cell,
-}
-
-/// Stage 6's observer: the deck of the initial state, the snapshots and the progress bar.
-struct Stage6 {
-    deck: PathBuf,
-    series: grainkit::dem::paraview::Series,
-    bar: indicatif::ProgressBar,
-}
-
-impl Observer for Stage6 {
+impl Observer for Progress {
     fn initial(
         &mut self,
         scene: &Scene,
         o: &CompressionOptions,
         _: &compression::Cell,
     ) -> grainkit::Result<()> {
-        let settings = compression::command_settings(scene, o);
-        grainkit::dem::lmgc90::export_compression(scene, &settings, &self.deck.join("DATBOX"))?;
-        self.bar = bar((o.max_time / o.dt).ceil() as usize, "DEM steps");
+        self.bar.reset();
+        self.bar.set_length((o.max_time / o.dt).ceil() as u64);
+        self.bar.set_prefix("DEM steps");
         self.series.write(scene)
     }
 
@@ -188,106 +123,77 @@ impl Observer for Stage6 {
     }
 }
 
-/// Stage 6: the meshed grains' hulls (mm) as DEM bodies, deposited, exported as an LMGC90
-/// deck and compressed; VTK snapshots and the time series written.
-pub(super) fn dem_stage(
-    chains: &[MeshingChain],
-    friction: f64,
-    max_time: f64,
+impl PipelineObserver for Progress {
+    fn stage(&mut self, stage: Stage, items: usize) -> grainkit::Result<()> {
+        self.bar.finish_and_clear();
+        eprintln!(
+            "[{}/{}] {}",
+            stage.index() + 1,
+            self.total,
+            stage.describe()
+        );
+        self.bar.reset();
+        self.bar.set_length(items as u64);
+        self.bar.set_prefix("grains");
+        Ok(())
+    }
+}
+
+/// Every mesh of `meshes` as `dir/grain_XXXXX.ply`, in parallel.
+fn write_all(dir: &Path, meshes: &[&TriMesh]) -> Result<(), GkError> {
+    meshes
+        .par_iter()
+        .enumerate()
+        .try_for_each(|(i, m)| write_mesh(grain_path(dir, i, "ply"), m, &WriteOptions::default()))
+}
+
+/// The run's files: the surfaces, the model, the star meshes (all modes, k modes,
+/// generated), grain 0's meshing stages and the DEM grains, the DEM's last snapshot and
+/// time series, and the LMGC90 deck of the DEM's initial state.
+pub(super) fn write_files(
+    p: &Pipeline,
+    series: &mut grainkit::dem::paraview::Series,
     out: &Path,
-) -> Result<Dem, GkError> {
-    let grain = GrainPreparation::default();
-    let bodies: Vec<Polyhedron> = chains
-        .iter()
-        .map(|c| compression::dem_body(&c.hull, grain.unit, grain.density))
-        .collect::<Result<_, _>>()?;
-    let setup = CompressionSetup {
-        options: CompressionOptions {
-            friction,
-            max_time,
-            ..Default::default()
-        },
-        section: None,
-        force: None,
-        sample_every: 10,
-    };
-    let dem_dir = mkdir(&out.join("dem"))?;
-    let mut stage = Stage6 {
-        deck: mkdir(&out.join("lmgc90"))?,
-        series: grainkit::dem::paraview::Series::new(&dem_dir, "grains"),
-        bar: indicatif::ProgressBar::hidden(),
-    };
-    let t = protocols::compression_test(bodies, &setup, &mut stage)?;
-    stage.bar.finish_and_clear();
-    stage.series.write(&t.scene)?;
-    write_atomic(&dem_dir.join("timeseries.csv"), |w| {
+) -> Result<(), GkError> {
+    write_all(
+        &mkdir(&out.join("clean"))?,
+        &p.surfaces.iter().map(|s| &s.mesh).collect::<Vec<_>>(),
+    )?;
+    file::save(out.join("model.gkpod"), &p.model)?;
+    write_all(
+        &mkdir(&out.join("scanned_star"))?,
+        &p.scanned.iter().collect::<Vec<_>>(),
+    )?;
+    write_all(
+        &mkdir(&out.join("scanned_k"))?,
+        &p.scanned_k.iter().collect::<Vec<_>>(),
+    )?;
+    write_all(
+        &mkdir(&out.join("generated"))?,
+        &p.generated.iter().collect::<Vec<_>>(),
+    )?;
+    let mesh_dir = mkdir(&out.join("meshing"))?;
+    for (name, m) in p.chains[0].stages() {
+        write_mesh(
+            mesh_dir.join(format!("grain_00000_{name}.ply")),
+            m,
+            &WriteOptions::default(),
+        )?;
+    }
+    write_all(
+        &mkdir(&out.join("dem_grains"))?,
+        &p.chains.iter().map(|c| &c.hull).collect::<Vec<_>>(),
+    )?;
+    series.write(&p.compression.scene)?;
+    write_atomic(&out.join("dem").join("timeseries.csv"), |w| {
         writeln!(w, "{}", Sample::CSV_HEADER)?;
-        for s in &t.result.samples {
+        for s in &p.compression.result.samples {
             writeln!(w, "{}", s.csv_row())?;
         }
         Ok(())
     })?;
-    Ok(Dem {
-        options: t.options,
-        result: t.result,
-        seconds: t.compression_seconds,
-        deposition: t.deposition,
-        cell: t.cell,
-    })
-}
-
-/// Issue 20's study on the pipeline's model: `n` grains from each generator (KDE, KDE with
-/// faces, Gaussian, PLoM) at k modes, compared with the scanned grains at all modes and at k
-/// modes, whose descriptors stage 4 has computed (`described`).
-pub(super) fn generators_compared(
-    model: &PodModel,
-    triangles: &[[u32; 3]],
-    described: (&[DescribedFile], &[DescribedFile]),
-    k: usize,
-    n: usize,
-    seed: u64,
-) -> Result<Vec<Summary>, GkError> {
-    use grainkit::study::generation::{descriptor_row, study_at, summarize, Method, StudyOptions};
-    let rows = |d: &[DescribedFile]| -> Result<Vec<[f64; 12]>, GkError> {
-        d.iter()
-            .map(|r| {
-                r.descriptors().map(descriptor_row).ok_or_else(|| {
-                    GkError::Numerical(format!(
-                        "{}: {}",
-                        r.file,
-                        r.error().unwrap_or("not described")
-                    ))
-                })
-            })
-            .collect()
-    };
-    let o = StudyOptions {
-        modes: vec![k],
-        methods: vec![
-            Method::Kde,
-            Method::KdeFaces,
-            Method::Gaussian,
-            Method::Plom,
-        ],
-        generated: n.max(2),
-        directions: model.dimension(),
-        plom: Default::default(),
-    };
-    let cells = study_at(
-        model,
-        triangles,
-        &rows(described.0)?,
-        &rows(described.1)?,
-        k,
-        &o,
-        seed,
-    )?;
-    Ok(summarize(
-        &cells
-            .into_iter()
-            .map(|c| ("pipeline".to_string(), seed, c))
-            .collect::<Vec<_>>(),
-    ))
+    p.write_lmgc90(&mkdir(&out.join("lmgc90"))?.join("DATBOX"))?;
+    Ok(())
 }
 
 /// KS p of every descriptor for each generator, and the issue-20 bar's other terms.
@@ -327,37 +233,5 @@ pub(super) fn generators_table(g: &[Summary], k: usize, n: usize) -> Table {
         ),
         header,
         rows,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_grain_the_meshing_chain_fails_on_is_left_out_and_named() {
-        let dir = tempfile::tempdir().unwrap();
-        let ball = grainkit::mesh::primitives::icosphere(3, 10.0);
-        // Coplanar points: no tetrahedron, so no α-shape.
-        let flat = TriMesh::new(
-            vec![
-                [0.0, 0.0, 0.0],
-                [1.0, 0.0, 0.0],
-                [0.0, 1.0, 0.0],
-                [1.0, 1.0, 0.0],
-            ],
-            vec![[0, 1, 2], [1, 3, 2]],
-        )
-        .unwrap();
-        let (chains, failed) =
-            meshing_stage(&[ball.clone(), flat.clone(), ball.clone()], dir.path()).unwrap();
-        assert_eq!(chains.len(), 2);
-        assert_eq!(failed.len(), 1);
-        assert!(failed[0].starts_with("generated grain 1: "), "{failed:?}");
-        // Fewer than two meshed grains: an error that says why.
-        let Err(e) = meshing_stage(&[ball, flat], dir.path()) else {
-            panic!("one meshed grain is not a DEM sample");
-        };
-        assert!(e.to_string().contains("failed on 1 of 2"), "{e}");
     }
 }
