@@ -25,7 +25,7 @@
  *    (or be 0): beyond them the exact predicates overflow or underflow (GK_ERR_INVALID_ARGUMENT).
  *  - Every macro is GK_-prefixed and integer (cffi and other header parsers read them);
  *    real-valued settings are documented where they apply (the DEM's force threshold,
- *    1e-9 of the impulse scale, is reported by gk_dem_stats).
+ *    1e-9 of the impulse scale, is reported by gk_dem_step_result).
  */
 
 #ifndef GRAINKIT_H
@@ -177,7 +177,7 @@
 /**
  * ABI version of this header; bumped on any incompatible change of the C interface.
  */
-#define GK_ABI_VERSION 1
+#define GK_ABI_VERSION 2
 
 /**
  * Vertices of a mesh and points of a cloud (4.8 GB of coordinates).
@@ -326,7 +326,7 @@ typedef struct gk_sh gk_sh;
 
 /**
  * How a deck is run (LMGC90 takes these from its computation script, not the DATBOX).
- * `gk_lmgc90_settings_default` fills LMGC90's reference run.
+ * `gk_lmgc90_options_default` fills LMGC90's reference run.
  */
 typedef struct {
   /**
@@ -350,7 +350,7 @@ typedef struct {
    * Periods in x and y, as chipy's SetPeriodicCondition; both 0: not periodic.
    */
   double period[2];
-} gk_lmgc90_settings;
+} gk_lmgc90_options;
 
 /**
  * One step of a deck run, as the progress callback sees it.
@@ -483,7 +483,7 @@ typedef struct {
 } gk_contact;
 
 /**
- * Settings of a `gk_dem` scene (SI units or any consistent set). `gk_dem_params_default`
+ * Settings of a `gk_dem` scene (SI units or any consistent set). `gk_dem_options_default`
  * fills LMGC90's reference values.
  */
 typedef struct {
@@ -516,7 +516,7 @@ typedef struct {
    * Periods in x and y; both 0: not periodic.
    */
   double period[2];
-} gk_dem_params;
+} gk_dem_options;
 
 /**
  * What the last `gk_dem_step` did and where the scene stands.
@@ -551,7 +551,7 @@ typedef struct {
   size_t iterations;
   double residual;
   bool converged;
-} gk_dem_stats;
+} gk_dem_step_result;
 
 /**
  * A contact of the last step (its first four points: those of the touching features, which set its class; the other vertices within the alert distance follow in the scene). Bodies are numbered grains first (0 … grains − 1), then walls
@@ -677,7 +677,7 @@ typedef struct {
 } gk_sampler_options;
 
 /**
- * What `gk_mesh_report` finds (see the Rust `MeshReport` for definitions).
+ * What `gk_mesh_check` finds (see the Rust `MeshCheck` for definitions).
  */
 typedef struct {
   size_t vertices;
@@ -704,7 +704,7 @@ typedef struct {
   bool orientable;
   double signed_volume;
   size_t inverted_components;
-} gk_report;
+} gk_mesh_check_result;
 
 /**
  * Options of `gk_mesh_repair`; fill with `gk_repair_options_default` first.
@@ -732,7 +732,7 @@ typedef struct {
   size_t reoriented_faces;
   size_t flipped_components;
   bool non_orientable;
-} gk_repair_summary;
+} gk_repair_result;
 
 /**
  * Mass properties at unit density (multiply volume-based quantities by your density).
@@ -764,14 +764,14 @@ typedef struct {
   double max;
   double mean;
   double rms;
-} gk_distance_stats;
+} gk_hausdorff_side;
 
 /**
  * What `gk_hausdorff` measures.
  */
 typedef struct {
-  gk_distance_stats a_to_b;
-  gk_distance_stats b_to_a;
+  gk_hausdorff_side a_to_b;
+  gk_hausdorff_side b_to_a;
   /**
    * The symmetric Hausdorff distance, max(a_to_b.max, b_to_a.max).
    */
@@ -882,7 +882,7 @@ typedef struct {
    * Targets reached exactly (of `n_targets`).
    */
   size_t reached;
-} gk_meshing_chain_report;
+} gk_meshing_chain_result;
 
 /**
  * Seed 000's compression test (Ouhbi et al. 2017, §4). `gk_compression_options_default`
@@ -1227,7 +1227,7 @@ typedef struct {
   double centre_of_mass[3];
   double principal_axes[9];
   double volume;
-} gk_scan_report;
+} gk_scan_result;
 
 /**
  * One descriptor's comparison in a generation cell.
@@ -1328,7 +1328,7 @@ typedef struct {
    * drew a copy; else 0.
    */
   uint32_t holds;
-} gk_generation_summary;
+} gk_generation_verdict;
 
 #ifdef __cplusplus
 extern "C" {
@@ -1375,7 +1375,7 @@ gk_status gk_cloud_convex_hull(const gk_cloud *cloud, gk_mesh **out);
  * LMGC90's reference run: dt = 1e-4 s, θ = 0.5, NLGS 1.666e-5 / 1000 iterations,
  * grainkit's contact points (ν = 0.1 for LMGC90's), the deck's gravity, no periodic cell.
  */
-gk_status gk_lmgc90_settings_default(gk_lmgc90_settings *out);
+gk_status gk_lmgc90_options_default(gk_lmgc90_options *out);
 
 /**
  * The deck in the DATBOX folder `datbox` as a scene: its POLYR bodies with no driven dofs
@@ -1387,7 +1387,7 @@ gk_status gk_lmgc90_settings_default(gk_lmgc90_settings *out);
  */
 gk_status gk_lmgc90_read(const char *datbox,
                          const char *dof,
-                         const gk_lmgc90_settings *settings,
+                         const gk_lmgc90_options *settings,
                          gk_dem **out);
 
 /**
@@ -1399,7 +1399,7 @@ gk_status gk_lmgc90_read(const char *datbox,
  */
 gk_status gk_lmgc90_run(const char *datbox,
                         const char *dof,
-                        const gk_lmgc90_settings *settings,
+                        const gk_lmgc90_options *settings,
                         uint64_t steps,
                         gk_lmgc90_progress progress,
                         void *user,
@@ -1449,12 +1449,12 @@ gk_status gk_contact_plane(const double (*origin)[3],
  * LMGC90's reference settings: dt = 2e-3, θ = 0.5, tolerance 1.666e-5, 400 iterations, no
  * overlap recovery, alert 1e-3, feature tolerance 1e-3, no friction, no gravity, no cell.
  */
-gk_status gk_dem_params_default(gk_dem_params *out);
+gk_status gk_dem_options_default(gk_dem_options *out);
 
 /**
  * An empty scene with `params` (checked). Free with `gk_dem_free`.
  */
-gk_status gk_dem_new(const gk_dem_params *params, gk_dem **out);
+gk_status gk_dem_new(const gk_dem_options *params, gk_dem **out);
 
 /**
  * Releases a scene (NULL is ignored).
@@ -1490,7 +1490,7 @@ gk_status gk_dem_add_wall(gk_dem *d,
  * On an error (e.g. a periodic cell too small for the grains) the scene keeps the state of
  * the last completed step.
  */
-gk_status gk_dem_step(gk_dem *d, size_t steps, gk_dem_stats *out);
+gk_status gk_dem_step(gk_dem *d, size_t steps, gk_dem_step_result *out);
 
 /**
  * Writes the scene as it stands as a snapshot of a ParaView time series in the existing
@@ -1716,7 +1716,7 @@ gk_status gk_mesh_get_faces(const gk_mesh *mesh,
  * Validates the mesh (default weld tolerance 1e-9 of the bounding-box diagonal) and fills
  * `*out`. Never modifies the mesh.
  */
-gk_status gk_mesh_report(const gk_mesh *mesh, gk_report *out);
+gk_status gk_mesh_check(const gk_mesh *mesh, gk_mesh_check_result *out);
 
 /**
  * Fills `*out` with the default repair options (weld 1e-9, drop degenerate and duplicate
@@ -1729,7 +1729,7 @@ gk_status gk_repair_options_default(gk_repair_options *out);
  */
 gk_status gk_mesh_repair(gk_mesh *mesh,
                          const gk_repair_options *options,
-                         gk_repair_summary *summary);
+                         gk_repair_result *summary);
 
 /**
  * Volume, area, centroid, inertia and principal frame of a closed, outward-oriented
@@ -1869,7 +1869,7 @@ gk_status gk_meshing_chain(const gk_cloud *cloud,
                            gk_mesh **subdivided,
                            gk_mesh **decimated,
                            gk_mesh **hull,
-                           gk_meshing_chain_report *report);
+                           gk_meshing_chain_result *report);
 
 /**
  * The library's defaults: 800 directions, ε ≤ 5 %, 40 DEM grains, seed 1, the generators
@@ -2102,7 +2102,7 @@ gk_status gk_scan_options_default(gk_scan_options *out);
 gk_status gk_cloud_reconstruct(const gk_cloud *cloud,
                                const gk_scan_options *options,
                                gk_mesh **out,
-                               gk_scan_report *report);
+                               gk_scan_result *report);
 
 /**
  * `n` isotropic unit directions by Riesz-energy repulsion (deterministic; seed 000 uses
@@ -2235,7 +2235,7 @@ gk_status gk_generation_study_cell(const gk_generation_study *study,
  */
 gk_status gk_generation_summarize(const gk_generation_cell *cells,
                                   size_t count,
-                                  gk_generation_summary *out);
+                                  gk_generation_verdict *out);
 
 /**
  * The library version, e.g. "0.1.0". Static; never freed.

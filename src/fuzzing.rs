@@ -6,7 +6,7 @@
 //! Sizes drawn from the bytes are kept small so that every input runs in milliseconds.
 
 use crate::ffi::cloud::gk_cloud;
-use crate::ffi::dem::{gk_dem, gk_dem_params, gk_pose};
+use crate::ffi::dem::{gk_dem, gk_dem_options, gk_pose};
 use crate::ffi::mesh::gk_mesh;
 use crate::ffi::status::gk_status;
 use crate::ffi::*;
@@ -238,7 +238,7 @@ unsafe fn ffi_mesh_calls(data: &[u8]) {
         "get_vertices",
     );
     let mut report = unsafe { std::mem::zeroed() };
-    no_panic(mesh::gk_mesh_report(m, &mut report), "report");
+    no_panic(mesh::gk_mesh_check(m, &mut report), "report");
     let mut mp = unsafe { std::mem::zeroed() };
     no_panic(mesh::gk_mesh_mass_properties(m, &mut mp), "mass");
     let mut d = unsafe { std::mem::zeroed() };
@@ -475,8 +475,8 @@ pub fn ffi_dem(data: &[u8]) {
 
 unsafe fn ffi_dem_calls(data: &[u8]) {
     let mut b = Bytes(data);
-    let mut p: gk_dem_params = unsafe { std::mem::zeroed() };
-    dem::gk_dem_params_default(&mut p);
+    let mut p: gk_dem_options = unsafe { std::mem::zeroed() };
+    dem::gk_dem_options_default(&mut p);
     for v in [&mut p.dt, &mut p.alert, &mut p.friction] {
         if b.u8() % 4 == 0 {
             *v = b.f64();

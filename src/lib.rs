@@ -100,6 +100,6 @@ pub mod synth;
 pub use error::{GkError, Result};
 pub use geometry::hull::{convex_hull, ConvexHull};
 pub use geometry::mass::{mass_properties, MassProperties};
-pub use mesh::repair::{repair, RepairOptions, RepairSummary};
-pub use mesh::validate::{report, require_closed_oriented, MeshReport};
+pub use mesh::repair::{repair, RepairOptions, RepairResult};
+pub use mesh::validate::{report, require_closed_oriented, MeshCheck};
 pub use mesh::{PointCloud, TriMesh};

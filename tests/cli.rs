@@ -1570,12 +1570,12 @@ fn dem_compress_help_defaults_are_the_librarys() {
     }
 }
 
-/// `dem run`'s defaults are the library's `RunSettings::default()`.
+/// `dem run`'s defaults are the library's `RunOptions::default()`.
 #[test]
 fn dem_run_help_defaults_are_the_librarys() {
     let help = String::from_utf8(grainkit(&["dem", "run", "--help"]).stdout).unwrap();
     let default_of = |flag: &str| help_default(&help, flag);
-    let s = grainkit::dem::lmgc90::convert::RunSettings::default().solver;
+    let s = grainkit::dem::lmgc90::convert::RunOptions::default().solver;
     for (flag, library) in [
         ("dt", s.dt),
         ("theta", s.theta),

@@ -2,8 +2,8 @@
 //! on an incline below and above the friction angle, a free two-body impact, a loaded column.
 
 use grainkit::dem::body::{axis_angle, rotate, Polyhedron, Pose};
-use grainkit::dem::scene::{Entity, Grain, Scene, SceneParams, Wall};
-use grainkit::dem::solver::NlgsParams;
+use grainkit::dem::scene::{Entity, Grain, Scene, SceneOptions, Wall};
+use grainkit::dem::solver::NlgsOptions;
 use grainkit::mesh::primitives::cuboid;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -15,9 +15,9 @@ fn block() -> Polyhedron {
     Polyhedron::new(&cuboid(SIDE, SIDE, SIDE), RHO).unwrap()
 }
 
-fn params(gravity: [f64; 3], friction: f64) -> SceneParams {
-    SceneParams {
-        solver: NlgsParams {
+fn params(gravity: [f64; 3], friction: f64) -> SceneOptions {
+    SceneOptions {
+        solver: NlgsOptions {
             dt: 1e-3,
             theta: 0.5,
             tolerance: 1e-12,
@@ -236,7 +236,7 @@ fn a_compression_deck_reads_back_to_the_same_scene() {
     use grainkit::dem::compression::{
         command_settings, deposit, prepare_grain, CompressionOptions,
     };
-    use grainkit::dem::lmgc90::convert::{scene_from_deck, RunSettings};
+    use grainkit::dem::lmgc90::convert::{scene_from_deck, RunOptions};
     use grainkit::dem::lmgc90::{export_compression, read::read_datbox, Contactor};
     use grainkit::dem::scene::WallMotion;
     use grainkit::mesh::TriMesh;
@@ -291,7 +291,7 @@ fn a_compression_deck_reads_back_to_the_same_scene() {
     // The plates: their contact faces on the wall planes, the upper one as heavy as the wall.
     let back = scene_from_deck(
         &deck,
-        &RunSettings {
+        &RunOptions {
             solver: scene.params.solver,
             points: scene.params.points,
             gravity: None,

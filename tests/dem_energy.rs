@@ -5,8 +5,8 @@
 use grainkit::dem::body::{axis_angle, Polyhedron, Pose};
 use grainkit::dem::compression::{deposit, prepare_grain, CompressionOptions};
 use grainkit::dem::energy::Audit;
-use grainkit::dem::scene::{Grain, Scene, SceneParams, Wall, WallMotion};
-use grainkit::dem::solver::NlgsParams;
+use grainkit::dem::scene::{Grain, Scene, SceneOptions, Wall, WallMotion};
+use grainkit::dem::solver::NlgsOptions;
 use grainkit::mesh::TriMesh;
 use nalgebra::Vector3;
 
@@ -96,9 +96,9 @@ fn a_sparse_monolayer_under_a_pushed_wall_gains_no_energy_and_settles() {
     );
 }
 
-fn params(dt: f64, gravity: f64) -> SceneParams {
-    SceneParams {
-        solver: NlgsParams {
+fn params(dt: f64, gravity: f64) -> SceneOptions {
+    SceneOptions {
+        solver: NlgsOptions {
             dt,
             ..Default::default()
         },

@@ -2,14 +2,14 @@
 //! (tests/data/lmgc90-datbox: pylmgc90.pre.writeDatbox on make_golden.py) and against what
 //! LMGC90 computed on it (run_golden.out).
 
-use grainkit::dem::lmgc90::convert::{scene_from_deck, Placement, RunSettings};
+use grainkit::dem::lmgc90::convert::{scene_from_deck, Placement, RunOptions};
 use grainkit::dem::lmgc90::format::{parse_real, real, Exp};
 use grainkit::dem::lmgc90::read::read_datbox;
 use grainkit::dem::lmgc90::write::{write_datbox, FILES};
 use grainkit::dem::lmgc90::{
     ContactLaw, Contactor, Deck, DeckBody, DrivenDof, DrivenKind, Material, SeeTable,
 };
-use grainkit::dem::solver::NlgsParams;
+use grainkit::dem::solver::NlgsOptions;
 use grainkit::mesh::TriMesh;
 use std::path::{Path, PathBuf};
 
@@ -289,7 +289,7 @@ fn the_reference_deck_runs_to_the_state_lmgc90_reached() {
     // tetrahedron–floor 3).
     let deck = read_datbox(&reference()).unwrap();
     // The library's default run is run_golden.py's.
-    let settings = RunSettings::default();
+    let settings = RunOptions::default();
     let s = settings.solver;
     assert_eq!(
         (s.dt, s.theta, s.tolerance, s.max_iterations),
@@ -327,8 +327,8 @@ fn the_reference_deck_runs_to_the_state_lmgc90_reached() {
 #[test]
 fn a_deck_grainkit_cannot_represent_is_refused_not_approximated() {
     let deck = read_datbox(&reference()).unwrap();
-    let settings = RunSettings {
-        solver: NlgsParams::default(),
+    let settings = RunOptions {
+        solver: NlgsOptions::default(),
         points: grainkit::dem::contact::PointRule::Tolerance(1e-3),
         gravity: None,
         cell: None,
@@ -404,12 +404,12 @@ fn lmgc90s_final_state_reads_back_with_its_plate_gaps() {
     grainkit::dem::lmgc90::read::read_dof_into(&mut deck, &dir.join("OUTBOX/DOF.LAST")).unwrap();
     assert!(deck.bodies[0].frame[0][0] < 0.8, "grain 1 turned by LMGC90");
     let l = 0.11700158136861565;
-    let settings = RunSettings {
-        solver: NlgsParams {
+    let settings = RunOptions {
+        solver: NlgsOptions {
             dt: 2e-4,
             tolerance: 1.666e-5,
             max_iterations: 400,
-            ..NlgsParams::default()
+            ..NlgsOptions::default()
         },
         points: grainkit::dem::contact::PointRule::LMGC90,
         gravity: Some([0.0; 3]),

@@ -1,4 +1,4 @@
-//! Validation (MeshReport) and repair on meshes with known defects.
+//! Validation (MeshCheck) and repair on meshes with known defects.
 
 use grainkit::mesh::primitives::{cuboid, icosphere, unit_cube};
 use grainkit::mesh::repair::{repair, RepairOptions};

@@ -98,14 +98,14 @@ class Mesh {
   }
   std::vector<double> vertices() const { return detail::two_call<double>(h_, gk_mesh_get_vertices); }
   std::vector<std::uint32_t> faces() const { return detail::two_call<std::uint32_t>(h_, gk_mesh_get_faces); }
-  gk_report report() const {
-    gk_report r{};
-    check(gk_mesh_report(h_, &r));
+  gk_mesh_check_result report() const {
+    gk_mesh_check_result r{};
+    check(gk_mesh_check(h_, &r));
     return r;
   }
   /// Repairs in place (default options when `options` is null).
-  gk_repair_summary repair(const gk_repair_options* options = nullptr) {
-    gk_repair_summary s{};
+  gk_repair_result repair(const gk_repair_options* options = nullptr) {
+    gk_repair_result s{};
     check(gk_mesh_repair(h_, options, &s));
     return s;
   }
@@ -397,14 +397,14 @@ inline void export_lmgc90(const std::vector<Polyhedron>& grains, const gk_compre
 /// Owning handle to a gk_dem: a DEM scene (grains first, then walls) to step and query.
 class Scene {
  public:
-  /// An empty scene with `params` (gk_dem_params_default: LMGC90's reference settings).
-  explicit Scene(const gk_dem_params& params) { check(gk_dem_new(&params, &h_)); }
+  /// An empty scene with `params` (gk_dem_options_default: LMGC90's reference settings).
+  explicit Scene(const gk_dem_options& params) { check(gk_dem_new(&params, &h_)); }
   /// Takes ownership of a handle from the C API.
   explicit Scene(gk_dem* handle) noexcept : h_(handle) {}
   /// An LMGC90 deck (a DATBOX folder, optionally started from a DOF file such as an LMGC90
-  /// run's OUTBOX/DOF.LAST) as a scene (`settings` nullptr: gk_lmgc90_settings_default).
+  /// run's OUTBOX/DOF.LAST) as a scene (`settings` nullptr: gk_lmgc90_options_default).
   static Scene read_lmgc90(const std::string& datbox, const std::string& dof = "",
-                           const gk_lmgc90_settings* settings = nullptr) {
+                           const gk_lmgc90_options* settings = nullptr) {
     gk_dem* h = nullptr;
     check(gk_lmgc90_read(datbox.c_str(), dof.empty() ? nullptr : dof.c_str(), settings, &h));
     return Scene(h);
@@ -439,8 +439,8 @@ class Scene {
     return k;
   }
   /// Advances `steps` steps (0: none) and returns where the scene stands.
-  gk_dem_stats step(std::size_t steps = 1) {
-    gk_dem_stats st{};
+  gk_dem_step_result step(std::size_t steps = 1) {
+    gk_dem_step_result st{};
     check(gk_dem_step(h_, steps, &st));
     return st;
   }
@@ -487,7 +487,7 @@ class Scene {
 template <typename F>
 std::pair<gk_lmgc90_result, Scene> run_lmgc90(const std::string& datbox, std::uint64_t steps, F&& progress,
                                               const std::string& dof = "",
-                                              const gk_lmgc90_settings* settings = nullptr) {
+                                              const gk_lmgc90_options* settings = nullptr) {
   using Fn = std::remove_reference_t<F>;
   detail::ProgressCall<Fn, gk_lmgc90_sample> call{&progress, nullptr};
   gk_lmgc90_result r{};

@@ -25,8 +25,8 @@ use super::body::{Polyhedron, Pose};
 use super::broad::PeriodicCell;
 use super::contact::PointRule;
 use super::contact_loads::{class_counts, step_loads, ContactLoad, LoadWindow};
-use super::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
-use super::solver::NlgsParams;
+use super::scene::{Entity, Grain, Scene, SceneOptions, Wall, WallMotion};
+use super::solver::NlgsOptions;
 use crate::error::{GkError, Result};
 use crate::geometry::hull::convex_hull;
 use crate::mesh::TriMesh;
@@ -58,14 +58,14 @@ pub struct CompressionOptions {
     /// Largest overlap recovered per step, relative to the mean grain radius (by positions
     /// only: see `solver::recover`).
     pub max_correction: f64,
-    /// Recover overlaps by a velocity push-out (see `NlgsParams::velocity_recovery`; not
+    /// Recover overlaps by a velocity push-out (see `NlgsOptions::velocity_recovery`; not
     /// energy-safe, off by default since issue 19: positions-only recovery and every vertex
     /// within the alert distance held keep the deepest transient overlap of the reduced test
     /// (lattice start) at 1.3–4.5 % of D, where the push-out let it reach 37 %).
     pub velocity_recovery: bool,
     /// Alert distance relative to the mean grain diameter.
     pub alert: f64,
-    /// Which vertices make up a contact's touching features (see [`SceneParams`]): grainkit's
+    /// Which vertices make up a contact's touching features (see [`SceneOptions`]): grainkit's
     /// 1e-3 of the bounding radius, or LMGC90's PRPRx rule.
     pub points: PointRule,
     /// Equilibrium: K below this and both wall forces within `force_tolerance` × F0.
@@ -163,7 +163,7 @@ impl Sample {
 pub struct Packing {
     pub solid_fraction: f64,
     /// z1, z2, z3 over the non-rattlers: force-carrying grain–grain contacts classed by
-    /// their detected points under the scene's point rule (`SceneParams::points`).
+    /// their detected points under the scene's point rule (`SceneOptions::points`).
     pub z: [f64; 3],
     /// The same contacts classed as LMGC90's default PRPRx detection classes them
     /// ([`PointRule::LMGC90`], what the exported `command.py` runs): comparable with
@@ -424,8 +424,8 @@ pub fn initial_state(
         },
     ];
     let d = mean_diameter(&grains);
-    let params = SceneParams {
-        solver: NlgsParams {
+    let params = SceneOptions {
+        solver: NlgsOptions {
             dt: o.dt,
             theta: 0.5,
             tolerance: o.tolerance,
@@ -639,7 +639,7 @@ fn carrying(n: usize, loads: &[ContactLoad], threshold: f64) -> (Vec<usize>, Vec
 }
 
 /// The state of the run as a time-series row.
-pub fn sample(scene: &Scene, o: &CompressionOptions, report: &super::scene::StepReport) -> Sample {
+pub fn sample(scene: &Scene, o: &CompressionOptions, report: &super::scene::StepResult) -> Sample {
     let p = packing(scene);
     let f = scene.wall_forces();
     let d = mean_diameter(&scene.grains);
@@ -667,8 +667,8 @@ pub use super::scene::FORCE_THRESHOLD;
 pub fn command_settings(
     scene: &Scene,
     o: &CompressionOptions,
-) -> super::lmgc90::scripts::CommandSettings {
-    super::lmgc90::scripts::CommandSettings {
+) -> super::lmgc90::scripts::CommandOptions {
+    super::lmgc90::scripts::CommandOptions {
         dt: o.dt,
         theta: scene.params.solver.theta,
         tolerance: o.tolerance,

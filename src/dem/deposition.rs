@@ -16,7 +16,7 @@
 use super::body::{normalized, Polyhedron};
 use super::broad::{candidate_pairs, PeriodicCell};
 use super::scene::Grain;
-use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsParams};
+use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsOptions};
 use crate::error::{GkError, Result};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -124,7 +124,7 @@ impl Spheres {
     fn step(
         &mut self,
         cell: PeriodicCell,
-        p: &NlgsParams,
+        p: &NlgsOptions,
         alert: f64,
         friction: f64,
         gravity: f64,
@@ -325,7 +325,7 @@ pub fn deposit_spheres(
         r: radii,
     };
     let d = 2.0 * s.r.iter().sum::<f64>() / n as f64;
-    let params = NlgsParams {
+    let params = NlgsOptions {
         dt: o.dt,
         max_correction: 1e-3 * 0.5 * d,
         ..Default::default()

@@ -13,7 +13,7 @@ use super::contact::{
     contact_by_hinted, contact_plane_by, points_by, with_near_points, Axis, Contact, ContactClass,
     Placed, PointRule,
 };
-use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsParams, NlgsReport};
+use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsOptions, NlgsResult};
 use crate::error::{GkError, Result};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
@@ -117,8 +117,8 @@ impl Wall {
 
 /// What a step needs besides the bodies.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SceneParams {
-    pub solver: NlgsParams,
+pub struct SceneOptions {
+    pub solver: NlgsOptions,
     /// Contacts are detected up to this gap.
     pub alert: f64,
     /// Which vertices make up a contact's touching features (grain–grain and grain–wall):
@@ -129,16 +129,16 @@ pub struct SceneParams {
     pub gravity: Vector3<f64>,
 }
 
-impl SceneParams {
-    /// LMGC90's reference settings, what `gk_dem_params_default` gives C callers: dt = 2e-3 s,
+impl SceneOptions {
+    /// LMGC90's reference settings, what `gk_dem_options_default` gives C callers: dt = 2e-3 s,
     /// θ = 0.5, NLGS tolerance 1.666e-5 and 400 iterations, no overlap recovery (IQS_CLB),
     /// alert 1e-3, grainkit's feature tolerance 1e-3, no friction, no gravity.
     pub fn lmgc90_reference() -> Self {
-        SceneParams {
-            solver: NlgsParams {
+        SceneOptions {
+            solver: NlgsOptions {
                 dt: 2e-3,
                 max_correction: 0.0,
-                ..NlgsParams::default()
+                ..NlgsOptions::default()
             },
             alert: 1e-3,
             points: PointRule::GRAINKIT,
@@ -150,7 +150,7 @@ impl SceneParams {
 
 /// A contact point carries force when its normal impulse exceeds this fraction of the
 /// scene's impulse scale (F0·dt in the compression test; `Scene::impulse_scale`): one
-/// threshold for every statistic (compression, `gk_dem_stats`, `command.py`).
+/// threshold for every statistic (compression, `gk_dem_step_result`, `command.py`).
 pub const FORCE_THRESHOLD: f64 = 1e-9;
 
 /// A detected contact: A, B, the periodic shift of B, the contact, and its points under
@@ -178,7 +178,7 @@ pub struct ContactRecord {
     pub gaps: Vec<f64>,
     /// Impulse on B at each point in the world frame (−impulse on A).
     pub impulses: Vec<Vector3<f64>>,
-    /// The class of the detected contact (its detected points, under `SceneParams::points`).
+    /// The class of the detected contact (its detected points, under `SceneOptions::points`).
     pub class: ContactClass,
     /// The points LMGC90's PRPRx detection gives the same pair on the same axis, with the
     /// `command.py` that `grainkit export lmgc90` writes for this scene: the scene's rule when
@@ -201,11 +201,11 @@ impl ContactRecord {
 
 /// What one step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct StepReport {
+pub struct StepResult {
     pub time: f64,
     pub contacts: usize,
     pub points: usize,
-    pub nlgs: NlgsReport,
+    pub nlgs: NlgsResult,
 }
 
 /// A scene and its clock.
@@ -214,7 +214,7 @@ pub struct Scene {
     pub grains: Vec<Grain>,
     pub walls: Vec<Wall>,
     pub cell: Option<PeriodicCell>,
-    pub params: SceneParams,
+    pub params: SceneOptions,
     pub time: f64,
     pub steps: u64,
     /// Wall-clock seconds spent in each phase of [`Scene::step`] since the scene was made
@@ -250,7 +250,7 @@ impl Scene {
         grains: Vec<Grain>,
         walls: Vec<Wall>,
         cell: Option<PeriodicCell>,
-        params: SceneParams,
+        params: SceneOptions,
     ) -> Result<Self> {
         let s = &params.solver;
         let positive = |x: f64| x.is_finite() && x > 0.0;
@@ -376,7 +376,7 @@ impl Scene {
     }
 
     /// The loaded contacts of the last step (a point's normal impulse above
-    /// [`Scene::force_threshold`]) counted by class: the one count behind `gk_dem_stats` (all
+    /// [`Scene::force_threshold`]) counted by class: the one count behind `gk_dem_step_result` (all
     /// contacts, walls included) and the compression's coordination numbers (`grains_only`).
     pub fn class_counts(&self, grains_only: bool) -> ClassCounts {
         super::contact_loads::class_counts(
@@ -547,7 +547,7 @@ impl Scene {
 
     /// Advance one time step. On an error (a periodic cell too small for the grains, a
     /// non-finite solution) the scene is left as it was.
-    pub fn step(&mut self) -> Result<StepReport> {
+    pub fn step(&mut self) -> Result<StepResult> {
         let p = self.params;
         let h = p.solver.dt;
         let theta = p.solver.theta;
@@ -746,7 +746,7 @@ impl Scene {
         t.assembly += assembled - detected;
         t.solver += solved - assembled;
         t.update += clock.elapsed().as_secs_f64() - solved;
-        Ok(StepReport {
+        Ok(StepResult {
             time: self.time,
             contacts: self.contacts.len(),
             points: points.len(),

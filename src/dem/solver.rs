@@ -81,7 +81,7 @@ pub struct ContactPoint {
 /// NLGS settings: LMGC90's reference example uses θ = 0.5, a tolerance 1.666e-5 and 400
 /// iterations.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NlgsParams {
+pub struct NlgsOptions {
     pub dt: f64,
     pub theta: f64,
     pub tolerance: f64,
@@ -95,9 +95,9 @@ pub struct NlgsParams {
     pub velocity_recovery: bool,
 }
 
-impl Default for NlgsParams {
+impl Default for NlgsOptions {
     fn default() -> Self {
-        NlgsParams {
+        NlgsOptions {
             dt: 1e-3,
             theta: 0.5,
             tolerance: 1.666e-5,
@@ -110,7 +110,7 @@ impl Default for NlgsParams {
 
 /// How a solve went.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct NlgsReport {
+pub struct NlgsResult {
     pub iterations: usize,
     /// Relative change of the contacts' resultant impulses over the last sweep,
     /// Σ‖ΔR‖ / Σ‖R‖.
@@ -127,7 +127,7 @@ pub fn local_frame(n: Vector3<f64>) -> Matrix3<f64> {
 /// Solve the contact impulses of one step. On entry `dofs` hold the free velocities and
 /// `points` their warm-start impulses; on return the velocities are v⁺ and the impulses
 /// satisfy the contact laws to the tolerance.
-pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> NlgsReport {
+pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsOptions) -> NlgsResult {
     sweeps(dofs, points, p, true).0
 }
 
@@ -136,9 +136,9 @@ pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsParams) -> N
 fn sweeps(
     dofs: &mut [Dof],
     points: &mut [ContactPoint],
-    p: &NlgsParams,
+    p: &NlgsOptions,
     bounded: bool,
-) -> (NlgsReport, usize) {
+) -> (NlgsResult, usize) {
     let h = p.dt;
     // Delassus blocks and the gap terms.
     let mut w_loc = Vec::with_capacity(points.len());
@@ -168,7 +168,7 @@ fn sweeps(
         dofs[c.b].push(&imp, &c.rb);
         dofs[c.a].push(&-imp, &c.ra);
     }
-    let mut report = NlgsReport::default();
+    let mut report = NlgsResult::default();
     if points.is_empty() {
         report.converged = true;
         return (report, 0);
@@ -379,7 +379,7 @@ fn push(d: &mut Dof, m: Motion, p: &Vector3<f64>, r: &Vector3<f64>) {
 pub fn recover(
     dofs: &[Dof],
     points: &[ContactPoint],
-    p: &NlgsParams,
+    p: &NlgsOptions,
 ) -> Option<Vec<(Vector3<f64>, Vector3<f64>)>> {
     let h = p.dt;
     if p.max_correction <= 0.0 || p.velocity_recovery {
@@ -607,7 +607,7 @@ mod tests {
                 c
             })
             .collect();
-        let p = NlgsParams {
+        let p = NlgsOptions {
             tolerance: 1e-12,
             ..Default::default()
         };
@@ -669,7 +669,7 @@ mod tests {
 
     #[test]
     fn the_overlap_recovery_moves_by_at_most_delta_and_never_changes_velocities() {
-        let p = NlgsParams {
+        let p = NlgsOptions {
             max_correction: 1e-4,
             ..Default::default()
         };
@@ -684,7 +684,7 @@ mod tests {
         assert!((p.dt * p.theta * shallow[1].0.z - 3e-5).abs() < 1e-12);
         // Open, or recovery off: nothing to do.
         assert!(recover(&at_rest, &[point(0, 1, 1e-5, 0.0, 0.3)], &p).is_none());
-        let off = NlgsParams::default();
+        let off = NlgsOptions::default();
         assert!(recover(&at_rest, &[point(0, 1, -1e-3, 0.0, 0.3)], &off).is_none());
     }
 
@@ -694,7 +694,7 @@ mod tests {
         // is exactly zero: g + h(u⁻ + u⁺)/2 = 0 gives u⁺ = −2g/h − u⁻ = 0.
         let mut dofs = vec![fixed(), ball(3.0, Vector3::new(0.0, 0.0, -2.0))];
         let mut pts = vec![point(0, 1, 1e-3, -2.0, 0.0)];
-        let p = NlgsParams::default();
+        let p = NlgsOptions::default();
         let rep = solve(&mut dofs, &mut pts, &p);
         assert!(rep.converged);
         assert!(dofs[1].v.norm() < 1e-12, "{:?}", dofs[1].v);

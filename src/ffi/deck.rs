@@ -10,9 +10,9 @@ use super::protocols::gk_packing;
 use super::status::{gk_status, invalid, FfiError};
 use crate::dem::broad::PeriodicCell;
 use crate::dem::contact::PointRule;
-use crate::dem::lmgc90::convert::{scene_from_deck, RunSettings};
+use crate::dem::lmgc90::convert::{scene_from_deck, RunOptions};
 use crate::dem::scene::Scene;
-use crate::dem::solver::NlgsParams;
+use crate::dem::solver::NlgsOptions;
 use crate::error::GkError;
 use crate::protocols::{self, DeckObserver, DeckSample};
 use std::ffi::{c_char, c_void};
@@ -26,11 +26,11 @@ pub const GK_POINTS_GRAINKIT: u32 = 0;
 pub const GK_POINTS_LMGC90: u32 = 1;
 
 /// How a deck is run (LMGC90 takes these from its computation script, not the DATBOX).
-/// `gk_lmgc90_settings_default` fills LMGC90's reference run.
+/// `gk_lmgc90_options_default` fills LMGC90's reference run.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
-pub struct gk_lmgc90_settings {
+pub struct gk_lmgc90_options {
     /// Time step (s), θ of the Moreau–Jean scheme, NLGS tolerance and iteration cap.
     pub dt: f64,
     pub theta: f64,
@@ -49,15 +49,15 @@ pub struct gk_lmgc90_settings {
 /// LMGC90's reference run: dt = 1e-4 s, θ = 0.5, NLGS 1.666e-5 / 1000 iterations,
 /// grainkit's contact points (ν = 0.1 for LMGC90's), the deck's gravity, no periodic cell.
 #[no_mangle]
-pub unsafe extern "C" fn gk_lmgc90_settings_default(out: *mut gk_lmgc90_settings) -> gk_status {
+pub unsafe extern "C" fn gk_lmgc90_options_default(out: *mut gk_lmgc90_options) -> gk_status {
     boundary(|| {
-        let s = RunSettings::default();
+        let s = RunOptions::default();
         let PointRule::Cundall { neighbor } = PointRule::LMGC90 else {
             return Err(invalid("LMGC90's point rule has no neighbour distance"));
         };
         put(
             out,
-            gk_lmgc90_settings {
+            gk_lmgc90_options {
                 dt: s.solver.dt,
                 theta: s.solver.theta,
                 tolerance: s.solver.tolerance,
@@ -74,9 +74,9 @@ pub unsafe extern "C" fn gk_lmgc90_settings_default(out: *mut gk_lmgc90_settings
 }
 
 /// The library's settings from the C ones (NULL: the defaults; the library checks values).
-unsafe fn settings(s: *const gk_lmgc90_settings) -> Result<RunSettings, FfiError> {
+unsafe fn settings(s: *const gk_lmgc90_options) -> Result<RunOptions, FfiError> {
     let Some(s) = optional(s) else {
-        return Ok(RunSettings::default());
+        return Ok(RunOptions::default());
     };
     let points = match s.contact_points {
         GK_POINTS_GRAINKIT => PointRule::GRAINKIT,
@@ -89,13 +89,13 @@ unsafe fn settings(s: *const gk_lmgc90_settings) -> Result<RunSettings, FfiError
             )))
         }
     };
-    Ok(RunSettings {
-        solver: NlgsParams {
+    Ok(RunOptions {
+        solver: NlgsOptions {
             dt: s.dt,
             theta: s.theta,
             tolerance: s.tolerance,
             max_iterations: s.max_iterations,
-            ..RunSettings::default().solver
+            ..RunOptions::default().solver
         },
         points,
         gravity: (s.override_gravity != 0).then_some(s.gravity),
@@ -126,7 +126,7 @@ unsafe fn deck_paths(
 pub unsafe extern "C" fn gk_lmgc90_read(
     datbox: *const c_char,
     dof: *const c_char,
-    settings: *const gk_lmgc90_settings,
+    settings: *const gk_lmgc90_options,
     out: *mut *mut gk_dem,
 ) -> gk_status {
     new_handle(out, || {
@@ -228,7 +228,7 @@ impl DeckObserver for Progress {
 pub unsafe extern "C" fn gk_lmgc90_run(
     datbox: *const c_char,
     dof: *const c_char,
-    settings: *const gk_lmgc90_settings,
+    settings: *const gk_lmgc90_options,
     steps: u64,
     progress: gk_lmgc90_progress,
     user: *mut c_void,

@@ -10,8 +10,8 @@ use super::status::{gk_status, invalid, FfiError};
 use crate::dem::body::{Polyhedron, Pose};
 use crate::dem::broad::PeriodicCell;
 use crate::dem::contact::{try_contact, try_contact_plane, Contact, ContactClass, Placed};
-use crate::dem::scene::{Entity, Grain, Scene, SceneParams, Wall, WallMotion};
-use crate::dem::solver::NlgsParams;
+use crate::dem::scene::{Entity, Grain, Scene, SceneOptions, Wall, WallMotion};
+use crate::dem::solver::NlgsOptions;
 use std::ffi::c_char;
 
 /// No contact within the alert distance.
@@ -192,12 +192,12 @@ pub unsafe extern "C" fn gk_contact_plane(
     })
 }
 
-/// Settings of a `gk_dem` scene (SI units or any consistent set). `gk_dem_params_default`
+/// Settings of a `gk_dem` scene (SI units or any consistent set). `gk_dem_options_default`
 /// fills LMGC90's reference values.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
-pub struct gk_dem_params {
+pub struct gk_dem_options {
     /// Time step, θ of the Moreau–Jean scheme (0.5), NLGS tolerance and iteration cap.
     pub dt: f64,
     pub theta: f64,
@@ -217,10 +217,10 @@ pub struct gk_dem_params {
     pub period: [f64; 2],
 }
 
-impl From<&gk_dem_params> for SceneParams {
-    fn from(p: &gk_dem_params) -> Self {
-        SceneParams {
-            solver: NlgsParams {
+impl From<&gk_dem_options> for SceneOptions {
+    fn from(p: &gk_dem_options) -> Self {
+        SceneOptions {
+            solver: NlgsOptions {
                 dt: p.dt,
                 theta: p.theta,
                 tolerance: p.tolerance,
@@ -249,7 +249,7 @@ pub struct gk_dem {
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct gk_dem_stats {
+pub struct gk_dem_step_result {
     pub time: f64,
     pub steps: u64,
     pub kinetic_energy: f64,
@@ -291,15 +291,15 @@ pub struct gk_dem_contact {
 /// LMGC90's reference settings: dt = 2e-3, θ = 0.5, tolerance 1.666e-5, 400 iterations, no
 /// overlap recovery, alert 1e-3, feature tolerance 1e-3, no friction, no gravity, no cell.
 #[no_mangle]
-pub unsafe extern "C" fn gk_dem_params_default(out: *mut gk_dem_params) -> gk_status {
+pub unsafe extern "C" fn gk_dem_options_default(out: *mut gk_dem_options) -> gk_status {
     boundary(|| {
-        let p = SceneParams::lmgc90_reference();
+        let p = SceneOptions::lmgc90_reference();
         let crate::dem::contact::PointRule::Tolerance(feature_tolerance) = p.points else {
             return Err(invalid("the reference settings have no feature tolerance"));
         };
         put(
             out,
-            gk_dem_params {
+            gk_dem_options {
                 dt: p.solver.dt,
                 theta: p.solver.theta,
                 tolerance: p.solver.tolerance,
@@ -319,7 +319,7 @@ pub unsafe extern "C" fn gk_dem_params_default(out: *mut gk_dem_params) -> gk_st
 /// An empty scene with `params` (checked). Free with `gk_dem_free`.
 #[no_mangle]
 pub unsafe extern "C" fn gk_dem_new(
-    params: *const gk_dem_params,
+    params: *const gk_dem_options,
     out: *mut *mut gk_dem,
 ) -> gk_status {
     new_handle(out, || {
@@ -410,9 +410,9 @@ pub unsafe extern "C" fn gk_dem_add_wall(
     })
 }
 
-fn stats(scene: &Scene, last: &crate::dem::scene::StepReport) -> gk_dem_stats {
+fn stats(scene: &Scene, last: &crate::dem::scene::StepResult) -> gk_dem_step_result {
     let classes = scene.class_counts(false);
-    gk_dem_stats {
+    gk_dem_step_result {
         time: scene.time,
         steps: scene.steps,
         kinetic_energy: scene.kinetic_energy(),
@@ -434,11 +434,11 @@ fn stats(scene: &Scene, last: &crate::dem::scene::StepReport) -> gk_dem_stats {
 pub unsafe extern "C" fn gk_dem_step(
     d: *mut gk_dem,
     steps: usize,
-    out: *mut gk_dem_stats,
+    out: *mut gk_dem_step_result,
 ) -> gk_status {
     boundary(|| {
         let scene = &mut deref_mut(d, "dem")?.inner;
-        let mut last = crate::dem::scene::StepReport::default();
+        let mut last = crate::dem::scene::StepResult::default();
         for _ in 0..steps {
             // A failed step leaves the scene unchanged.
             last = scene.step()?;

@@ -21,11 +21,11 @@ pub struct gk_mesh {
 /// `gk_mesh_write` flag: write PLY and STL as ASCII instead of binary.
 pub const GK_WRITE_ASCII: u32 = 1;
 
-/// What `gk_mesh_report` finds (see the Rust `MeshReport` for definitions).
+/// What `gk_mesh_check` finds (see the Rust `MeshCheck` for definitions).
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct gk_report {
+pub struct gk_mesh_check_result {
     pub vertices: usize,
     pub faces: usize,
     pub edges: usize,
@@ -67,7 +67,7 @@ pub struct gk_repair_options {
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct gk_repair_summary {
+pub struct gk_repair_result {
     pub welded_vertices: usize,
     pub dropped_repeated_index_faces: usize,
     pub dropped_zero_area_faces: usize,
@@ -225,12 +225,15 @@ pub unsafe extern "C" fn gk_mesh_get_faces(
 /// Validates the mesh (default weld tolerance 1e-9 of the bounding-box diagonal) and fills
 /// `*out`. Never modifies the mesh.
 #[no_mangle]
-pub unsafe extern "C" fn gk_mesh_report(mesh: *const gk_mesh, out: *mut gk_report) -> gk_status {
+pub unsafe extern "C" fn gk_mesh_check(
+    mesh: *const gk_mesh,
+    out: *mut gk_mesh_check_result,
+) -> gk_status {
     boundary(|| {
         let r = report(&deref(mesh, "mesh")?.inner);
         put(
             out,
-            gk_report {
+            gk_mesh_check_result {
                 vertices: r.vertices,
                 faces: r.faces,
                 edges: r.edges,
@@ -270,7 +273,7 @@ pub unsafe extern "C" fn gk_repair_options_default(out: *mut gk_repair_options) 
 pub unsafe extern "C" fn gk_mesh_repair(
     mesh: *mut gk_mesh,
     options: *const gk_repair_options,
-    summary: *mut gk_repair_summary,
+    summary: *mut gk_repair_result,
 ) -> gk_status {
     boundary(|| {
         let m = deref_mut(mesh, "mesh")?;
@@ -294,7 +297,7 @@ pub unsafe extern "C" fn gk_mesh_repair(
         if !summary.is_null() {
             put(
                 summary,
-                gk_repair_summary {
+                gk_repair_result {
                     welded_vertices: s.welded_vertices,
                     dropped_repeated_index_faces: s.dropped_repeated_index_faces,
                     dropped_zero_area_faces: s.dropped_zero_area_faces,

@@ -202,7 +202,7 @@ pub unsafe extern "C" fn gk_mesh_subdivide_loop_threshold(
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct gk_distance_stats {
+pub struct gk_hausdorff_side {
     pub samples: usize,
     pub min: f64,
     pub max: f64,
@@ -215,17 +215,17 @@ pub struct gk_distance_stats {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct gk_hausdorff_result {
-    pub a_to_b: gk_distance_stats,
-    pub b_to_a: gk_distance_stats,
+    pub a_to_b: gk_hausdorff_side,
+    pub b_to_a: gk_hausdorff_side,
     /// The symmetric Hausdorff distance, max(a_to_b.max, b_to_a.max).
     pub symmetric: f64,
     /// Bounding-box diagonal of `b`.
     pub diagonal: f64,
 }
 
-impl From<crate::meshing::hausdorff::OneSided> for gk_distance_stats {
+impl From<crate::meshing::hausdorff::OneSided> for gk_hausdorff_side {
     fn from(o: crate::meshing::hausdorff::OneSided) -> Self {
-        gk_distance_stats {
+        gk_hausdorff_side {
             samples: o.samples,
             min: o.min,
             max: o.max,
@@ -422,7 +422,7 @@ pub unsafe extern "C" fn gk_mesh_decimate(
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct gk_meshing_chain_report {
+pub struct gk_meshing_chain_result {
     /// The α of the grain boundary (the smallest giving one closed genus-0 surface).
     pub alpha: f64,
     /// Symmetric Hausdorff distance of the last decimated mesh to the subdivided one,
@@ -450,7 +450,7 @@ pub unsafe extern "C" fn gk_meshing_chain(
     subdivided: *mut *mut gk_mesh,
     decimated: *mut *mut gk_mesh,
     hull: *mut *mut gk_mesh,
-    report: *mut gk_meshing_chain_report,
+    report: *mut gk_meshing_chain_result,
 ) -> gk_status {
     for out in [alpha, subdivided, hull] {
         put_optional(out, std::ptr::null_mut());
@@ -465,7 +465,7 @@ pub unsafe extern "C" fn gk_meshing_chain(
         let t = slice(targets, n_targets, "targets")?;
         let c = crate::protocols::meshing_chain(deref(cloud, "cloud")?.inner.points(), t)?;
         if !report.is_null() {
-            let r = gk_meshing_chain_report {
+            let r = gk_meshing_chain_result {
                 alpha: c.alpha_value,
                 hausdorff: c.hausdorff_last,
                 reached: n_targets - c.missed.len(),

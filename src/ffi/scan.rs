@@ -47,7 +47,7 @@ pub struct gk_scan_options {
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct gk_scan_report {
+pub struct gk_scan_result {
     pub points_in: usize,
     pub outliers_removed: usize,
     /// The mesher used, and for the α-shape mesher the α (a squared radius; 0 for radial).
@@ -141,7 +141,7 @@ pub unsafe extern "C" fn gk_cloud_reconstruct(
     cloud: *const gk_cloud,
     options: *const gk_scan_options,
     out: *mut *mut gk_mesh,
-    report: *mut gk_scan_report,
+    report: *mut gk_scan_result,
 ) -> gk_status {
     out_mesh(out, || {
         let c = &deref(cloud, "cloud")?.inner;
@@ -155,7 +155,7 @@ pub unsafe extern "C" fn gk_cloud_reconstruct(
         if !report.is_null() {
             put(
                 report,
-                gk_scan_report {
+                gk_scan_result {
                     points_in: p.points_in,
                     outliers_removed: p.outliers_removed,
                     mesher: match radial {

@@ -79,7 +79,7 @@ pub struct gk_generation_cell {
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
-pub struct gk_generation_summary {
+pub struct gk_generation_verdict {
     pub grains: usize,
     pub modes: usize,
     pub kernel: u32,
@@ -236,7 +236,7 @@ pub unsafe extern "C" fn gk_generation_study_cell(
 pub unsafe extern "C" fn gk_generation_summarize(
     cells: *const gk_generation_cell,
     count: usize,
-    out: *mut gk_generation_summary,
+    out: *mut gk_generation_verdict,
 ) -> gk_status {
     boundary(|| {
         let c = slice(cells, count, "cells")?;
@@ -258,7 +258,7 @@ pub unsafe extern "C" fn gk_generation_summarize(
         let s = summarize(&group)
             .pop()
             .ok_or_else(|| invalid("an empty group"))?;
-        let summary = gk_generation_summary {
+        let summary = gk_generation_verdict {
             grains: s.grains,
             modes: s.modes,
             kernel: kernel(s.method),

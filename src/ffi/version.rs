@@ -3,7 +3,7 @@
 use std::ffi::c_char;
 
 /// ABI version of this header; bumped on any incompatible change of the C interface.
-pub const GK_ABI_VERSION: u32 = 1;
+pub const GK_ABI_VERSION: u32 = 2;
 
 /// The library version, e.g. "0.1.0". Static; never freed.
 #[no_mangle]

@@ -1,6 +1,6 @@
 //! Mesh repair: weld duplicate vertices, drop faces with repeated indices or zero area, drop
 //! repeated faces, remove unreferenced vertices, orient every component consistently and flip
-//! wholly inverted closed components. Each step is counted in a [`RepairSummary`]; what cannot
+//! wholly inverted closed components. Each step is counted in a [`RepairResult`]; what cannot
 //! be repaired (holes, non-manifold edges, non-orientable components) is left and reported.
 
 use super::topology::{consistent_orientation, EdgeTable};
@@ -37,7 +37,7 @@ impl Default for RepairOptions {
 /// What [`repair`] changed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
-pub struct RepairSummary {
+pub struct RepairResult {
     pub welded_vertices: usize,
     pub dropped_repeated_index_faces: usize,
     pub dropped_zero_area_faces: usize,
@@ -51,7 +51,7 @@ pub struct RepairSummary {
     pub non_orientable: bool,
 }
 
-impl RepairSummary {
+impl RepairResult {
     /// True when nothing was changed.
     pub fn is_noop(&self) -> bool {
         self.welded_vertices
@@ -66,8 +66,8 @@ impl RepairSummary {
 }
 
 /// Repairs `mesh` as `options` say and returns the new mesh with a summary of the changes.
-pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> (TriMesh, RepairSummary) {
-    let mut s = RepairSummary::default();
+pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> (TriMesh, RepairResult) {
+    let mut s = RepairResult::default();
     let (mut vertices, mut faces) = mesh.clone().into_parts();
 
     if options.weld_tolerance >= 0.0 {

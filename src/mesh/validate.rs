@@ -1,5 +1,5 @@
 //! Mesh validation: everything a consumer needs to know before trusting a mesh, gathered in a
-//! [`MeshReport`], and the [`require_closed_oriented`] gate of every computation that needs a
+//! [`MeshCheck`], and the [`require_closed_oriented`] gate of every computation that needs a
 //! closed, outward-oriented 2-manifold (mass properties, descriptors, DEM bodies).
 
 use super::halfedge::{closed_manifold_check, components, VertexStar};
@@ -15,7 +15,7 @@ use crate::kernel::vector::{cross, dot};
 /// What [`report`] finds in a mesh. Counts are of faces, edges or vertices as named.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
-pub struct MeshReport {
+pub struct MeshCheck {
     pub vertices: usize,
     pub faces: usize,
     /// Undirected edges of the faces that have three distinct indices.
@@ -60,7 +60,7 @@ pub struct MeshReport {
     pub inverted_components: usize,
 }
 
-impl MeshReport {
+impl MeshCheck {
     /// True when the mesh is a closed, consistently and outwardly oriented 2-manifold.
     pub fn is_closed_oriented_manifold(&self) -> bool {
         self.closed && self.manifold && self.oriented && self.inverted_components == 0
@@ -132,12 +132,12 @@ pub(crate) fn component_volumes(mesh: &TriMesh, component_of_face: &[u32], n: us
 }
 
 /// Full validation of a mesh with the default relative weld tolerance.
-pub fn report(mesh: &TriMesh) -> MeshReport {
+pub fn report(mesh: &TriMesh) -> MeshCheck {
     report_with_tolerance(mesh, DEFAULT_WELD_TOLERANCE)
 }
 
 /// Full validation; `weld_tolerance` is relative to the bounding-box diagonal.
-pub fn report_with_tolerance(mesh: &TriMesh, weld_tolerance: f64) -> MeshReport {
+pub fn report_with_tolerance(mesh: &TriMesh, weld_tolerance: f64) -> MeshCheck {
     let topo = topology(mesh);
     let nv = mesh.vertex_count();
     let mut referenced = vec![false; nv];
@@ -186,7 +186,7 @@ pub fn report_with_tolerance(mesh: &TriMesh, weld_tolerance: f64) -> MeshReport 
     let genus = (closed && manifold && orientable && (2 * topo.components as i64 - chi) >= 0)
         .then(|| ((2 * topo.components as i64 - chi) / 2) as u64);
     let vols = component_volumes(mesh, &topo.component_of_face, topo.components);
-    MeshReport {
+    MeshCheck {
         vertices: nv,
         faces: mesh.face_count(),
         edges: topo.edges.len(),

@@ -8,10 +8,10 @@
 use crate::dem::compression::{self, Packing, FORCE_WINDOW};
 use crate::dem::contact_loads::LoadWindow;
 use crate::dem::energy::{kinetic_energy, Audit};
-use crate::dem::lmgc90::convert::{scene_from_deck, DeckScene, Placement, RunSettings};
+use crate::dem::lmgc90::convert::{scene_from_deck, DeckScene, Placement, RunOptions};
 use crate::dem::lmgc90::read::{read_datbox, read_dof_into};
 use crate::dem::lmgc90::Deck;
-use crate::dem::scene::{Scene, StepReport};
+use crate::dem::scene::{Scene, StepResult};
 use crate::error::{GkError, Result};
 use crate::mesh::Point3;
 use std::path::Path;
@@ -81,7 +81,7 @@ pub struct DeckRun {
 /// kinetic energy grows beyond the work done), each step shown to `observer`.
 pub fn run_deck(
     deck: &Deck,
-    settings: &RunSettings,
+    settings: &RunOptions,
     steps: u64,
     observer: &mut dyn DeckObserver,
 ) -> Result<DeckRun> {
@@ -99,7 +99,7 @@ pub fn run_deck(
     let (mut points, mut iterations) = (0, 0);
     let clock = Instant::now();
     for _ in 0..steps {
-        let r: StepReport = d.scene.step()?;
+        let r: StepResult = d.scene.step()?;
         // The audit has just summed the kinetic energy: K = excess + K0 + W.
         let kinetic = audit.record(&d.scene)? + audit.initial + audit.work;
         if plates {
@@ -179,18 +179,18 @@ mod tests {
     fn the_observer_sees_every_step_and_can_stop_the_run() {
         let deck = golden();
         let mut stop = StopAt(3, Vec::new());
-        let e = run_deck(&deck, &RunSettings::default(), 10, &mut stop).unwrap_err();
+        let e = run_deck(&deck, &RunOptions::default(), 10, &mut stop).unwrap_err();
         assert!(matches!(e, GkError::Cancelled(_)), "{e}");
         assert_eq!(stop.1.iter().map(|s| s.step).collect::<Vec<_>>(), [1, 2, 3]);
-        let r = run_deck(&deck, &RunSettings::default(), 2, &mut ()).unwrap();
+        let r = run_deck(&deck, &RunOptions::default(), 2, &mut ()).unwrap();
         assert_eq!(r.scene.scene.steps, 2);
         assert_eq!(r.centres.len(), deck.bodies.len());
-        let bad = RunSettings {
-            solver: crate::dem::solver::NlgsParams {
+        let bad = RunOptions {
+            solver: crate::dem::solver::NlgsOptions {
                 dt: 0.0,
-                ..RunSettings::default().solver
+                ..RunOptions::default().solver
             },
-            ..RunSettings::default()
+            ..RunOptions::default()
         };
         assert!(run_deck(&deck, &bad, 1, &mut ()).is_err());
     }

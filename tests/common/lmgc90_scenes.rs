@@ -6,8 +6,8 @@
 #![allow(dead_code)] // each includer uses a part
 
 use grainkit::dem::body::{axis_angle, rotate, Polyhedron, Pose};
-use grainkit::dem::scene::{Grain, Scene, SceneParams, Wall, WallMotion};
-use grainkit::dem::solver::NlgsParams;
+use grainkit::dem::scene::{Grain, Scene, SceneOptions, Wall, WallMotion};
+use grainkit::dem::solver::NlgsOptions;
 use grainkit::kernel::vector::{normalize, sub};
 use grainkit::mesh::{Point3, TriMesh};
 use nalgebra::Vector3;
@@ -178,8 +178,8 @@ pub fn grainkit_scene(
             }]
         })
         .unwrap_or_default();
-    let params = SceneParams {
-        solver: NlgsParams {
+    let params = SceneOptions {
+        solver: NlgsOptions {
             dt: DT,
             theta: 0.5,
             tolerance: 1.666e-5,

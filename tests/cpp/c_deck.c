@@ -45,8 +45,8 @@ int main(int argc, char **argv) {
   char datbox[4096];
   snprintf(datbox, sizeof datbox, "%s/lmgc90-datbox/DATBOX", argv[1]);
 
-  gk_lmgc90_settings settings;
-  CHECK(gk_lmgc90_settings_default(&settings) == GK_OK);
+  gk_lmgc90_options settings;
+  CHECK(gk_lmgc90_options_default(&settings) == GK_OK);
   CHECK(settings.dt == 1e-4 && settings.theta == 0.5 && settings.contact_points == GK_POINTS_GRAINKIT);
 
   /* The whole run, watched. */
@@ -75,7 +75,7 @@ int main(int argc, char **argv) {
   CHECK(gk_lmgc90_read(datbox, NULL, NULL, &read) == GK_OK && read != NULL);
   size_t grains = 0, walls = 0;
   CHECK(gk_dem_counts(read, &grains, &walls, NULL) == GK_OK && grains == 2 && walls == 2);
-  gk_dem_stats st;
+  gk_dem_step_result st;
   CHECK(gk_dem_step(read, 2000, &st) == GK_OK && st.steps == 2000);
   double again[3];
   CHECK(gk_dem_wall_state(read, 1, &again, NULL, NULL) == GK_OK);
@@ -92,7 +92,7 @@ int main(int argc, char **argv) {
   /* A deck that is not there; a bad setting. */
   CHECK(gk_lmgc90_read("/nonexistent/DATBOX", NULL, NULL, &read) != GK_OK && read == NULL);
   CHECK(gk_lmgc90_run(datbox, NULL, NULL, 1, NULL, NULL, NULL, NULL) == GK_ERR_NULL);
-  gk_lmgc90_settings bad = settings;
+  gk_lmgc90_options bad = settings;
   bad.contact_points = 7;
   CHECK(gk_lmgc90_read(datbox, NULL, &bad, &read) == GK_ERR_INVALID_ARGUMENT && read == NULL);
   bad = settings;
@@ -141,8 +141,8 @@ int main(int argc, char **argv) {
   gk_dem_free(dep);
 
   /* Packing statistics need the two plates; deposition needs grains and an out pointer. */
-  gk_dem_params params;
-  CHECK(gk_dem_params_default(&params) == GK_OK);
+  gk_dem_options params;
+  CHECK(gk_dem_options_default(&params) == GK_OK);
   gk_dem *empty = NULL;
   CHECK(gk_dem_new(&params, &empty) == GK_OK);
   CHECK(gk_dem_packing(empty, &pk) == GK_ERR_INVALID_ARGUMENT);

@@ -64,9 +64,9 @@ int main(void) {
   gk_mesh_free(dm);
 
   /* A scene: the cube (m = 2000 kg) resting on a fixed floor under gravity. */
-  gk_dem_params prm;
-  /* LMGC90's reference settings (SceneParams::lmgc90_reference). */
-  CHECK(gk_dem_params_default(&prm) == GK_OK && prm.max_iterations == 400 && prm.dt == 2e-3 &&
+  gk_dem_options prm;
+  /* LMGC90's reference settings (SceneOptions::lmgc90_reference). */
+  CHECK(gk_dem_options_default(&prm) == GK_OK && prm.max_iterations == 400 && prm.dt == 2e-3 &&
         prm.theta == 0.5 && prm.tolerance == 1.666e-5 && prm.max_correction == 0 && prm.alert == 1e-3 &&
         prm.feature_tolerance == 1e-3 && prm.friction == 0 && prm.period[0] == 0 && prm.gravity[2] == 0);
   prm.dt = 1e-3;
@@ -80,7 +80,7 @@ int main(void) {
   CHECK(gk_dem_add_wall(dem, &zero, &zup, 0.0, 0.0, 0.5, &wi) == GK_OK && wi == 0);
   gk_pose rest = {{0, 0, 0.5}, {1, 0, 0, 0}};
   CHECK(gk_dem_add_grain(dem, cube, &rest, NULL, NULL, &gi) == GK_OK && gi == 0);
-  gk_dem_stats st;
+  gk_dem_step_result st;
   CHECK(gk_dem_step(dem, 200, &st) == GK_OK);
   CHECK(st.steps == 200 && fabs(st.time - 0.2) < 1e-12 && st.converged);
   CHECK(st.contacts == 1 && st.points == 4 && st.active[2] == 1 && st.active_lmgc90[2] == 1);
@@ -136,7 +136,7 @@ int main(void) {
   CHECK(gk_dem_add_wall(dem, &zero, &zero, 0.0, 0.0, 0.0, NULL) == GK_ERR_INVALID_ARGUMENT);
   CHECK(gk_dem_step(NULL, 1, NULL) == GK_ERR_NULL);
   gk_dem_free(dem);
-  gk_dem_params badp = prm;
+  gk_dem_options badp = prm;
   badp.dt = -1;
   gk_dem *bd = NULL;
   CHECK(gk_dem_new(&badp, &bd) == GK_ERR_INVALID_ARGUMENT && bd == NULL);

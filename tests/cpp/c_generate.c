@@ -134,7 +134,7 @@ int main(void) {
   CHECK(same.modes == K && same.kernel == GK_KERNEL_SOIZE && same.seed == 5);
   gk_generation_cell cells[2] = {cell, cell};
   CHECK(gk_generation_study_cell(st, K, GK_KERNEL_SOIZE, G, 6, &cells[1]) == GK_OK);
-  gk_generation_summary sum;
+  gk_generation_verdict sum;
   CHECK(gk_generation_summarize(cells, 2, &sum) == GK_OK && sum.seeds == 2 && sum.modes == K);
   int passing = 0;
   for (int r = 0; r < GK_KS_ROWS_MAX; ++r) {

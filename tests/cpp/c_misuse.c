@@ -38,7 +38,7 @@ int main(int argc, char **argv) {
   gk_cloud *c = (gk_cloud *)0x1;
   size_t n = 0;
   gk_mass_properties mp;
-  gk_report rep;
+  gk_mesh_check_result rep;
 
   /* NULL arguments. */
   expect("mesh_read(NULL path)", gk_mesh_read(NULL, &m), GK_ERR_NULL, "'path' is NULL");
@@ -47,7 +47,7 @@ int main(int argc, char **argv) {
   expect("vertex_count(NULL mesh)", gk_mesh_vertex_count(NULL, &n), GK_ERR_NULL, "'mesh'");
   expect("vertex_count(NULL count)", gk_mesh_vertex_count(NULL, NULL), GK_ERR_NULL, "NULL");
   expect("mass_properties(NULL)", gk_mesh_mass_properties(NULL, &mp), GK_ERR_NULL, "'mesh'");
-  expect("report(NULL)", gk_mesh_report(NULL, &rep), GK_ERR_NULL, "'mesh'");
+  expect("report(NULL)", gk_mesh_check(NULL, &rep), GK_ERR_NULL, "'mesh'");
   expect("repair(NULL)", gk_mesh_repair(NULL, NULL, NULL), GK_ERR_NULL, "'mesh'");
   expect("convex_hull(NULL)", gk_mesh_convex_hull(NULL, &m), GK_ERR_NULL, "'mesh'");
   expect("subdivide(NULL)", gk_mesh_subdivide_loop(NULL, 1, &m), GK_ERR_NULL, "'mesh'");

@@ -56,8 +56,8 @@ int main(void) {
   CHECK(gk_pod_fit(r1, 1, dirs, NULL, 2, &pm) != GK_OK && pm == NULL); /* one grain */
   gk_sampler *s = (gk_sampler *)0x1;
   CHECK(gk_sampler_new(NULL, NULL, 1, &s) == GK_ERR_NULL && s == NULL);
-  gk_dem_params dp;
-  CHECK(gk_dem_params_default(&dp) == GK_OK);
+  gk_dem_options dp;
+  CHECK(gk_dem_options_default(&dp) == GK_OK);
   dp.dt = -1;
   gk_dem *d = (gk_dem *)0x1;
   CHECK(gk_dem_new(&dp, &d) == GK_ERR_INVALID_ARGUMENT && d == NULL);
@@ -115,7 +115,7 @@ int main(void) {
   size_t idx = 99;
   CHECK(gk_dem_add_grain(d, p, &pose, NULL, NULL, &idx) == GK_OK && idx == 0);
   gk_polyhedron_free(p);
-  gk_dem_stats st;
+  gk_dem_step_result st;
   CHECK(gk_dem_step(d, 2, &st) == GK_OK && st.steps == 2);
   gk_dem_free(d);
   gk_mesh_free(h);

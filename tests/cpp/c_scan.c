@@ -50,7 +50,7 @@ int main(void) {
     gk_cloud *cloud = NULL;
     gk_mesh *mesh = NULL;
     CHECK(gk_cloud_from_arrays(xyz, P + STRAYS, &cloud) == GK_OK);
-    gk_scan_report rep;
+    gk_scan_result rep;
     memset(&rep, 0, sizeof rep);
     CHECK(gk_cloud_reconstruct(cloud, &o, &mesh, &rep) == GK_OK && mesh != NULL);
     CHECK(rep.points_in == P + STRAYS && rep.outliers_removed >= STRAYS);

@@ -51,8 +51,8 @@ int main(int argc, char **argv) {
   size_t nf = 0;
   CHECK(gk_mesh_face_count(grid, &nf) == GK_OK && nf == 180);
   CHECK(gk_mesh_face_count(arc, &nf) == GK_OK && nf == 84);
-  gk_report rep;
-  CHECK(gk_mesh_report(arc, &rep) == GK_OK && rep.closed && rep.oriented && rep.genus == 0);
+  gk_mesh_check_result rep;
+  CHECK(gk_mesh_check(arc, &rep) == GK_OK && rep.closed && rep.oriented && rep.genus == 0);
 
   /* Misuse. */
   gk_sh *bad = (gk_sh *)0x1;

@@ -28,10 +28,10 @@ int main(int argc, char **argv) {
   /* Loop subdivision: 16 times the faces after two rounds, still closed and oriented. */
   gk_mesh *sub = NULL;
   size_t sf = 0;
-  gk_report srep;
+  gk_mesh_check_result srep;
   CHECK(gk_mesh_subdivide_loop(box, 2, &sub) == GK_OK && sub != NULL);
   CHECK(gk_mesh_face_count(sub, &sf) == GK_OK && sf == 16 * nf);
-  CHECK(gk_mesh_report(sub, &srep) == GK_OK && srep.closed && srep.oriented);
+  CHECK(gk_mesh_check(sub, &srep) == GK_OK && srep.closed && srep.oriented);
   /* Hausdorff: the box to itself is 0; the subdivided (shrunk, rounded) box is inside it. */
   gk_hausdorff_result h;
   CHECK(gk_hausdorff(box, box, 0, 0, &h) == GK_OK && h.symmetric == 0 && h.a_to_b.samples == 8);
@@ -54,13 +54,13 @@ int main(int argc, char **argv) {
   size_t df = 0;
   CHECK(gk_mesh_face_count(dec, &df) == GK_OK && df == 12 && dres.faces == 12 && dres.reached);
   CHECK(dres.topology_checked && dres.hausdorff <= dres.hausdorff_before_fit);
-  gk_report drep;
-  CHECK(gk_mesh_report(dec, &drep) == GK_OK && drep.closed && drep.oriented && drep.genus == 0);
+  gk_mesh_check_result drep;
+  CHECK(gk_mesh_check(dec, &drep) == GK_OK && drep.closed && drep.oriented && drep.genus == 0);
   gk_mesh_free(dec);
   gk_mesh_free(sub);
 
-  gk_report r;
-  CHECK(gk_mesh_report(box, &r) == GK_OK);
+  gk_mesh_check_result r;
+  CHECK(gk_mesh_check(box, &r) == GK_OK);
   CHECK(r.closed && r.manifold && r.oriented && r.genus == 0 && r.components == 1);
   CHECK(r.euler_characteristic == 2);
 
@@ -105,7 +105,7 @@ int main(int argc, char **argv) {
 
   gk_repair_options opts;
   CHECK(gk_repair_options_default(&opts) == GK_OK && opts.orient && opts.weld_tolerance > 0);
-  gk_repair_summary s;
+  gk_repair_result s;
   CHECK(gk_mesh_repair(back, &opts, &s) == GK_OK && s.welded_vertices == 0);
 
   /* The meshing chain on 600 points of an ellipsoid (semi-axes 3, 2, 1.5). */
@@ -122,7 +122,7 @@ int main(int argc, char **argv) {
   CHECK(gk_cloud_from_arrays(ell, NP, &grain) == GK_OK);
   const size_t targets[2] = {200, 100};
   gk_mesh *alpha = NULL, *loop = NULL, *stage[2] = {NULL, NULL}, *dem = NULL;
-  gk_meshing_chain_report cr;
+  gk_meshing_chain_result cr;
   CHECK(gk_meshing_chain(grain, targets, 2, &alpha, &loop, stage, &dem, &cr) == GK_OK);
   CHECK(cr.reached == 2 && cr.alpha > 0.0 && cr.hausdorff > 0.0 && cr.hausdorff < 0.02);
   size_t faces = 0;

@@ -41,9 +41,9 @@ static std::set<Tri> ours(const std::vector<double>& xyz, double alpha, double* 
     return out;
   }
   grainkit::Mesh mesh(m), surface(resolved);
-  gk_report rep;
+  gk_mesh_check_result rep;
   std::size_t nf = surface.faces().size() / 3;
-  if (gk_mesh_report(resolved, &rep) != GK_OK || !rep.closed || !rep.manifold || !rep.oriented ||
+  if (gk_mesh_check(resolved, &rep) != GK_OK || !rep.closed || !rep.manifold || !rep.oriented ||
       nf < mesh.faces().size() / 3) {
     std::printf("FAIL resolved boundary not a closed oriented manifold (%zu faces)\n", nf);
     ++failures;

@@ -106,8 +106,8 @@ int main(int argc, char** argv) {
     }
     CHECK(stopped);
     // A cube resting on a fixed floor under gravity carries its weight.
-    gk_dem_params p{};
-    CHECK(gk_dem_params_default(&p) == GK_OK);
+    gk_dem_options p{};
+    CHECK(gk_dem_options_default(&p) == GK_OK);
     p.gravity[2] = -9.81;
     grainkit::Scene scene(p);
     const double origin[3] = {0, 0, 0}, up[3] = {0, 0, 1};

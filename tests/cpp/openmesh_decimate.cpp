@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
       grainkit::Mesh om_out = from_openmesh(om);
       gk_decimate_result r{};
       grainkit::Mesh gk_out = dense.decimate(faces, nullptr, &r);
-      gk_report rep = gk_out.report();
+      gk_mesh_check_result rep = gk_out.report();
       bool ok = gk_out.face_count() == faces && r.reached && rep.closed && rep.manifold && rep.genus == 0;
       auto hg = gk_out.hausdorff(dense, 20000, 1);
       auto ho = om_out.hausdorff(dense, 20000, 1);

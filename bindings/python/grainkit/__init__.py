@@ -14,7 +14,7 @@ __all__ = [
     "Error", "Mesh", "PodModel", "Sampler", "Polyhedron", "version", "convex_hull", "alpha_shape",
     "delaunay", "reconstruct_scan", "sphere_directions", "local_features", "ks_2samp",
     "contact", "contact_plane", "prepare_grain", "compression_options", "compress", "export_lmgc90",
-    "Scene", "deposit", "lmgc90_settings", "read_lmgc90", "run_lmgc90", "describe_population", "ks_table",
+    "Scene", "deposit", "lmgc90_options", "read_lmgc90", "run_lmgc90", "describe_population", "ks_table",
     "meshing_chain", "GenerationStudy", "GenerationCell", "pipeline", "pipeline_options", "PipelineRun",
     "CONSTANTS",
 ]
@@ -124,8 +124,8 @@ class Mesh:
 
     def report(self):
         """Topology: closed, manifold, oriented, components, genus, defects (a dict)."""
-        r = ffi.new("gk_report *")
-        _check(lib.gk_mesh_report(self._h, r))
+        r = ffi.new("gk_mesh_check_result *")
+        _check(lib.gk_mesh_check(self._h, r))
         return _struct(r[0])
 
     def repair(self, weld_tolerance=None):
@@ -134,7 +134,7 @@ class Mesh:
         _check(lib.gk_repair_options_default(o))
         if weld_tolerance is not None:
             o.weld_tolerance = weld_tolerance
-        s = ffi.new("gk_repair_summary *")
+        s = ffi.new("gk_repair_result *")
         _check(lib.gk_mesh_repair(self._h, o, s))
         return _struct(s[0])
 
@@ -288,7 +288,7 @@ def meshing_chain(points, targets=(1000, 200, 100)):
     n = len(targets)
     a, loop, hull = ffi.new("gk_mesh **"), ffi.new("gk_mesh **"), ffi.new("gk_mesh **")
     dec = ffi.new("gk_mesh *[]", max(n, 1))
-    r = ffi.new("gk_meshing_chain_report *")
+    r = ffi.new("gk_meshing_chain_result *")
     _check(lib.gk_meshing_chain(_Cloud(points)._h, t, n, a, loop, dec, hull, r))
     return {"alpha": Mesh(a[0]), "loop": Mesh(loop[0]),
             "decimated": {int(f): Mesh(dec[i]) for i, f in enumerate(targets)}, "hull": Mesh(hull[0]),
@@ -314,7 +314,7 @@ def reconstruct_scan(points, mesher="alpha"):
     _check(lib.gk_scan_options_default(o))
     o.mesher = CONSTANTS["GK_MESHER_RADIAL"] if mesher == "radial" else CONSTANTS["GK_MESHER_ALPHA"]
     out = ffi.new("gk_mesh **")
-    r = ffi.new("gk_scan_report *")
+    r = ffi.new("gk_scan_result *")
     _check(lib.gk_cloud_reconstruct(_Cloud(points)._h, o, out, r))
     rep = _struct(r[0])
     rep["principal_axes"] = np.array(rep["principal_axes"]).reshape(3, 3)
@@ -537,7 +537,7 @@ class GenerationStudy:
         arr = ffi.new("gk_generation_cell[]", max(len(cells), 1))
         for i, c in enumerate(cells):
             arr[i] = c._c
-        s = ffi.new("gk_generation_summary *")
+        s = ffi.new("gk_generation_verdict *")
         _check(lib.gk_generation_summarize(arr, len(cells), s))
         return {"grains": s.grains, "modes": s.modes, "kernel": _kernel_name(s.kernel), "seeds": s.seeds,
                 "descriptors": _generation_rows(s.rows), "distinctness": _struct(s.distinctness),
@@ -737,10 +737,10 @@ class Scene(_Owned):
 
     def __init__(self, dt=None, theta=None, tolerance=None, max_iterations=None, alert=None,
                  friction=None, gravity=None, period=None):
-        """An empty scene; None keeps LMGC90's reference value (gk_dem_params_default:
+        """An empty scene; None keeps LMGC90's reference value (gk_dem_options_default:
         dt 2e-3, θ 0.5, NLGS 1.666e-5 / 400, alert 1e-3, no friction, no gravity, no cell)."""
-        p = ffi.new("gk_dem_params *")
-        _check(lib.gk_dem_params_default(p))
+        p = ffi.new("gk_dem_options *")
+        _check(lib.gk_dem_options_default(p))
         for name, v in (("dt", dt), ("theta", theta), ("tolerance", tolerance),
                         ("max_iterations", max_iterations), ("alert", alert), ("friction", friction)):
             if v is not None:
@@ -783,7 +783,7 @@ class Scene(_Owned):
 
     def step(self, steps=1):
         """Advances `steps` time steps; returns stats() after the last."""
-        st = ffi.new("gk_dem_stats *")
+        st = ffi.new("gk_dem_step_result *")
         _check(lib.gk_dem_step(self._h, steps, st))
         return _struct(st[0])
 
@@ -871,19 +871,19 @@ def deposit(grains, **options):
 _POINTS = {"grainkit": 0, "lmgc90": 1}
 
 
-def lmgc90_settings():
-    """How a deck is run by default (gk_lmgc90_settings_default: LMGC90's reference run) as a
+def lmgc90_options():
+    """How a deck is run by default (gk_lmgc90_options_default: LMGC90's reference run) as a
     dict: dt, theta, tolerance, max_iterations, contact_points ("grainkit" or "lmgc90"),
     cundall_neighbor, gravity (None: the deck's), period ((0, 0): no cell)."""
-    s = ffi.new("gk_lmgc90_settings *")
-    _check(lib.gk_lmgc90_settings_default(s))
+    s = ffi.new("gk_lmgc90_options *")
+    _check(lib.gk_lmgc90_options_default(s))
     d = _struct(s[0])
     d["contact_points"] = {v: k for k, v in _POINTS.items()}[d["contact_points"]]
     d["gravity"] = d["gravity"] if d.pop("override_gravity") else None
     return d
 
 
-def _lmgc90_settings(settings):
+def _lmgc90_options(settings):
     def convert(o, name, v):
         if name == "override_gravity":
             raise TypeError("unknown deck setting 'override_gravity' (give gravity=...)")
@@ -895,7 +895,7 @@ def _lmgc90_settings(settings):
                 o.gravity = list(map(float, v))
             return None
         return list(map(float, v)) if name == "period" else v
-    return _filled("gk_lmgc90_settings", lib.gk_lmgc90_settings_default, settings, "deck setting", convert)
+    return _filled("gk_lmgc90_options", lib.gk_lmgc90_options_default, settings, "deck setting", convert)
 
 
 def _dof(dof):
@@ -906,9 +906,9 @@ def read_lmgc90(datbox, dof=None, **settings):
     """An LMGC90 deck (a DATBOX folder) as a Scene: its POLYR bodies the grains (in the deck's
     order), its PLANx plates the walls. `dof`: a DOF file to start from instead of DOF.INI
     (LMGC90's OUTBOX/DOF.LAST: the state an LMGC90 run reached). Settings as
-    lmgc90_settings()."""
+    lmgc90_options()."""
     out = ffi.new("gk_dem **")
-    _check(lib.gk_lmgc90_read(_path(datbox), _dof(dof), _lmgc90_settings(settings), out))
+    _check(lib.gk_lmgc90_read(_path(datbox), _dof(dof), _lmgc90_options(settings), out))
     return Scene._own(out[0])
 
 
@@ -924,7 +924,7 @@ def run_lmgc90(datbox, steps, dof=None, progress=None, **settings):
     callback = _progress_callback("gk_lmgc90_progress", progress, errors)
     r = ffi.new("gk_lmgc90_result *")
     out = ffi.new("gk_dem **")
-    status = lib.gk_lmgc90_run(_path(datbox), _dof(dof), _lmgc90_settings(settings), steps, callback,
+    status = lib.gk_lmgc90_run(_path(datbox), _dof(dof), _lmgc90_options(settings), steps, callback,
                                ffi.NULL, r, out)
     if errors:
         raise errors[0]

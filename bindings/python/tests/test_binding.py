@@ -333,7 +333,7 @@ def test_run_lmgc90_reaches_the_state_lmgc90_reached():
         gk.read_lmgc90(GOLDEN, contact_points="cgal")
     with pytest.raises(gk.Error, match="GK_ERR_INVALID_ARGUMENT"):
         gk.read_lmgc90(GOLDEN, period=(0.1, 0.0))
-    assert gk.lmgc90_settings()["gravity"] is None
+    assert gk.lmgc90_options()["gravity"] is None
 
 
 def test_read_lmgc90_continues_the_state_an_lmgc90_run_reached():

@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use grainkit::dem::compression::CompressionOptions;
 use grainkit::dem::contact::PointRule;
-use grainkit::dem::lmgc90::convert::RunSettings;
+use grainkit::dem::lmgc90::convert::RunOptions;
 use grainkit::descriptors::DescribeOptions;
 use grainkit::generate::GenerateOptions;
 use grainkit::meshing::decimate::DecimateOptions;
@@ -239,14 +239,14 @@ pub struct DeckRunArgs {
     #[arg(long, default_value_t = 2000)]
     pub steps: u64,
     /// Time step (s) and θ of the Moreau–Jean scheme.
-    #[arg(long, default_value_t = RunSettings::default().solver.dt)]
+    #[arg(long, default_value_t = RunOptions::default().solver.dt)]
     pub dt: f64,
-    #[arg(long, default_value_t = RunSettings::default().solver.theta)]
+    #[arg(long, default_value_t = RunOptions::default().solver.theta)]
     pub theta: f64,
     /// NLGS tolerance and iteration cap.
-    #[arg(long, default_value_t = RunSettings::default().solver.tolerance)]
+    #[arg(long, default_value_t = RunOptions::default().solver.tolerance)]
     pub tolerance: f64,
-    #[arg(long, default_value_t = RunSettings::default().solver.max_iterations)]
+    #[arg(long, default_value_t = RunOptions::default().solver.max_iterations)]
     pub iterations: usize,
     /// Gravity "gx,gy,gz" (m/s²) instead of the deck's (BULK_BEHAV.DAT).
     #[arg(long, value_parser = parse_vec3)]

@@ -19,8 +19,8 @@ use super::{ContactLaw, Contactor, Deck, DeckBody, DrivenDof, DrivenKind, Materi
 use crate::dem::body::{from_rotation_rows, normalized, rotate, Polyhedron, Pose};
 use crate::dem::broad::PeriodicCell;
 use crate::dem::contact::PointRule;
-use crate::dem::scene::{Grain, Scene, SceneParams, Wall, WallMotion};
-use crate::dem::solver::NlgsParams;
+use crate::dem::scene::{Grain, Scene, SceneOptions, Wall, WallMotion};
+use crate::dem::solver::NlgsOptions;
 use crate::error::{GkError, Result};
 use crate::kernel::vector::{dot, sub};
 use crate::mesh::{Point3, TriMesh};
@@ -236,8 +236,8 @@ pub struct DeckScene {
 /// How to run a deck that the deck itself does not say (LMGC90 takes these from the
 /// computation script).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RunSettings {
-    pub solver: NlgsParams,
+pub struct RunOptions {
+    pub solver: NlgsOptions,
     /// Which vertices make up a contact (LMGC90's choice is the script's detection).
     pub points: PointRule,
     /// Replaces the deck's gravity when set.
@@ -245,12 +245,12 @@ pub struct RunSettings {
     pub cell: Option<PeriodicCell>,
 }
 
-impl Default for RunSettings {
+impl Default for RunOptions {
     /// LMGC90's reference run of a deck: dt = 1e-4 s, θ = 0.5, NLGS to 1.666e-5 in at most
     /// 1000 iterations, grainkit's contact points, the deck's gravity, no periodic cell.
     fn default() -> Self {
-        RunSettings {
-            solver: NlgsParams {
+        RunOptions {
+            solver: NlgsOptions {
                 dt: 1e-4,
                 theta: 0.5,
                 tolerance: 1.666e-5,
@@ -275,7 +275,7 @@ fn rows_of(f: &[Point3; 3]) -> [[f64; 3]; 3] {
 }
 
 /// The scene of a deck (see the module's documentation).
-pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
+pub fn scene_from_deck(deck: &Deck, s: &RunOptions) -> Result<DeckScene> {
     let density = |b: &DeckBody| -> Result<f64> {
         deck.material(&b.material)
             .map(|m| m.density)
@@ -367,7 +367,7 @@ pub fn scene_from_deck(deck: &Deck, s: &RunSettings) -> Result<DeckScene> {
         });
         plate_offsets.push(axes[2]);
     }
-    let params = SceneParams {
+    let params = SceneOptions {
         solver: s.solver,
         alert,
         points: s.points,

@@ -36,7 +36,7 @@ use std::path::Path;
 /// `gen_sample.py` beside it; the deck.
 pub fn export_compression(
     scene: &crate::dem::scene::Scene,
-    settings: &scripts::CommandSettings,
+    settings: &scripts::CommandOptions,
     datbox: &Path,
 ) -> Result<Deck> {
     let deck = convert::compression_deck(scene)?;

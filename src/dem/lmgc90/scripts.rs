@@ -15,7 +15,7 @@ use std::io::Write;
 
 /// What `command.py` needs beyond the deck.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CommandSettings {
+pub struct CommandOptions {
     pub dt: f64,
     pub theta: f64,
     pub tolerance: f64,
@@ -42,7 +42,7 @@ const COMMAND_BODY: &str = include_str!("command.py");
 
 /// `command.py` for `deck` (grains first, then the bottom and the upper plate): the deck's
 /// settings as Python constants, then the chipy loop (`command.py` in this module's folder).
-pub fn write_command(w: &mut dyn Write, deck: &Deck, s: &CommandSettings) -> std::io::Result<()> {
+pub fn write_command(w: &mut dyn Write, deck: &Deck, s: &CommandOptions) -> std::io::Result<()> {
     let n = deck.bodies.len();
     let grains = n.saturating_sub(2);
     let iter_check = 50.min(s.max_iterations.max(1));

@@ -13,7 +13,7 @@ pub struct DeckRun {
     pub datbox: PathBuf,
     pub dof: Option<PathBuf>,
     pub steps: u64,
-    pub settings: grainkit::dem::lmgc90::convert::RunSettings,
+    pub settings: grainkit::dem::lmgc90::convert::RunOptions,
     pub out: Option<PathBuf>,
     pub json: bool,
 }
@@ -137,8 +137,8 @@ pub fn run_command(a: DeckRunArgs) -> Result<(), GkError> {
         datbox: a.datbox,
         dof: a.dof,
         steps: a.steps,
-        settings: grainkit::dem::lmgc90::convert::RunSettings {
-            solver: grainkit::dem::solver::NlgsParams {
+        settings: grainkit::dem::lmgc90::convert::RunOptions {
+            solver: grainkit::dem::solver::NlgsOptions {
                 dt: a.dt,
                 theta: a.theta,
                 tolerance: a.tolerance,
