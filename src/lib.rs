@@ -11,37 +11,35 @@
 //! convex polyhedron ready for the DEM:
 //!
 //! ```
-//! use grainkit::{convex_hull, dem, generate, meshing, pod, scan, sphere, synth};
+//! use grainkit::{
+//!     convex_hull, decimate, preprocess, principal_radii, repulsion, synth, voronoi_quadrature,
+//!     DecimateOptions, GenerateOptions, Generator, GrainPreparation, PodModel, ScanOptions,
+//!     SynthOptions,
+//! };
 //!
 //! # fn main() -> grainkit::Result<()> {
 //! // Scans → surfaces (outliers removed, α-shape) → radii along 200 directions.
-//! let synth_options = synth::SynthOptions { points: 10_000, ..Default::default() };
-//! let directions = sphere::directions::repulsion(200, 50);
-//! let q = sphere::quadrature::voronoi_quadrature(&directions)?;
+//! let synth_options = SynthOptions { points: 10_000, ..Default::default() };
+//! let q = voronoi_quadrature(&repulsion(200, 50))?;
 //! let mut radii = Vec::new();
 //! for i in 0..6 {
 //!     let g = synth::grain(1, i, &synth_options)?;
-//!     let surface = scan::preprocess(&g.scan, &scan::ScanOptions::default())?.mesh;
-//!     radii.push(pod::radii::principal_radii(&surface, &q.directions)?.radii);
+//!     let surface = preprocess(&g.scan, &ScanOptions::default())?.mesh;
+//!     radii.push(principal_radii(&surface, &q.directions)?.radii);
 //! }
-//! // The POD shape model (SVD of the radii, seed 000 §2).
-//! let model = pod::PodModel::fit(&radii, q.directions.clone(), q.weights.clone())?;
+//! // The POD shape model (the SVD of the radii: Ouhbi et al. 2017, §2).
+//! let model = PodModel::fit(&radii, q.directions.clone(), q.weights.clone())?;
 //! assert!(model.delta1() > 0.0 && model.delta1() < 1.0);
 //! // A new grain from the kernel density estimate of 3 modes' coefficients.
-//! let g = generate::Generator::new(
-//!     &model,
-//!     &generate::GenerateOptions { modes: 3, ..Default::default() },
-//! )?;
+//! let g = Generator::new(&model, &GenerateOptions { modes: 3, ..Default::default() })?;
 //! let grain = model.mesh(&g.draw(7, 0)?.radii, &q.triangles)?;
 //! // Its convex hull decimated to 50 faces (MeshLab's quadric edge collapse and a fit)…
 //! let hull = convex_hull(grain.vertices())?.mesh;
-//! let coarse = meshing::decimate::decimate(
-//!     &hull,
-//!     &meshing::decimate::DecimateOptions::to_faces(50),
-//! )?;
+//! let coarse = decimate(&hull, &DecimateOptions::to_faces(50))?;
 //! assert_eq!(coarse.mesh.face_count(), 50);
-//! // …and a DEM body in SI units (mm → m, granite's 2700 kg/m³).
-//! let body = dem::compression::dem_body(&convex_hull(coarse.mesh.vertices())?.mesh, 1e-3, 2700.0)?;
+//! // …and a DEM body as the compression test makes one: hull, 100 faces at most, mm → m,
+//! // granite's 2700 kg/m³.
+//! let body = grainkit::prepare_grain(&coarse.mesh, &GrainPreparation::default())?;
 //! assert!(body.mass > 0.0 && body.radius > 0.0);
 //! # Ok(())
 //! # }
@@ -78,6 +76,8 @@
 pub mod dem;
 pub mod descriptors;
 pub mod error;
+// The C ABI's entry points: Rust callers use the Rust API above them.
+#[doc(hidden)]
 pub mod ffi;
 #[cfg(feature = "fuzzing")]
 #[doc(hidden)]
@@ -97,9 +97,42 @@ pub mod sphere;
 pub mod study;
 pub mod synth;
 
+// The front door: what a user of the chain needs, by stage. Paths below these stay free to
+// move; `tests/public_api.rs` runs the whole chain through these names alone.
 pub use error::{GkError, Result};
+// Scans → surfaces, directions, POD.
+pub use pod::{radii::principal_radii, PodModel};
+pub use scan::{preprocess, ScanOptions};
+pub use sphere::{
+    directions::repulsion,
+    quadrature::{voronoi_quadrature, Quadrature},
+};
+// Generation and descriptors.
+pub use descriptors::population::{
+    compare_meshes, describe_files, describe_meshes, ks_table, DescribedFile, KsRow, Outcome,
+};
+pub use descriptors::{describe, DescribeOptions, Descriptors};
+pub use generate::{GenerateOptions, GeneratedGrain, Generator};
+// Meshing.
+pub use meshing::alpha_shape::AlphaShape;
+pub use meshing::decimate::{decimate, DecimateOptions, Decimation};
+pub use meshing::delaunay::Delaunay;
+pub use meshing::hausdorff::{hausdorff, Sampling};
+pub use meshing::subdivide::loop_subdivide;
+// DEM.
+pub use dem::body::{Polyhedron, Pose};
+pub use dem::compression::{CompressionOptions, CompressionResult, Packing};
+pub use dem::scene::{Scene, SceneOptions};
+// The protocols: the whole chain, the meshing chain, the compression test, LMGC90 decks.
 pub use geometry::hull::{convex_hull, ConvexHull};
 pub use geometry::mass::{mass_properties, MassProperties};
+pub use mesh::io::{read_cloud, read_mesh, write_cloud, write_mesh, WriteOptions};
 pub use mesh::repair::{repair, RepairOptions, RepairResult};
 pub use mesh::validate::{report, require_closed_oriented, MeshCheck};
 pub use mesh::{PointCloud, TriMesh};
+pub use protocols::{
+    compression_test, deposit, lmgc90_deck, meshing_chain, pipeline, prepare_grain, prepare_grains,
+    read_deck, run_deck, CompressionSetup, CompressionTest, GrainInput, GrainPreparation,
+    MeshingChain, Pipeline, PipelineObserver, PipelineOptions,
+};
+pub use synth::SynthOptions;
