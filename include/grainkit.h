@@ -93,10 +93,16 @@
 /**
  * `gk_sampler_options.kernel`: Soize's kernel with each draw's parent's planar regions made
  * planar again and the grain projected back onto the k modes (keeps the flat faces of
- * crushed rock; use `bandwidth` 1.7, the multiplier at which the generation study finds no
- * copies of the training grains).
+ * crushed rock; its default bandwidth multiplier is 1.7, the one at which the generation
+ * study finds no copies of the training grains).
  */
 #define GK_KERNEL_SOIZE_FACES 3
+
+/**
+ * `gk_sampler_options.bandwidth`: the kernel's own multiplier (1, the paper's, for every
+ * kernel but `GK_KERNEL_SOIZE_FACES`, 1.7).
+ */
+#define GK_BANDWIDTH_KERNEL_DEFAULT -1
 
 /**
  * `gk_mesh_write` flag: write PLY and STL as ASCII instead of binary.
@@ -662,7 +668,8 @@ typedef struct {
    */
   uint32_t kernel;
   /**
-   * Multiplier of Silverman's width (> 0), or 0 to choose it by leave-one-out likelihood.
+   * Multiplier of Silverman's width (> 0), 0 to choose it by leave-one-out likelihood, or
+   * `GK_BANDWIDTH_KERNEL_DEFAULT` for the kernel's own.
    */
   double bandwidth;
   /**
@@ -1612,8 +1619,8 @@ gk_status gk_population_ks(const gk_mesh *const *a,
                            size_t *count);
 
 /**
- * Fills `*out` with the defaults: 100 modes, Soize kernel, multiplier 1, positive radii,
- * 1000 draws per grain.
+ * Fills `*out` with the defaults: 100 modes, Soize kernel, the kernel's own bandwidth
+ * multiplier, positive radii, 1000 draws per grain.
  */
 gk_status gk_sampler_options_default(gk_sampler_options *out);
 

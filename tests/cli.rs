@@ -1636,7 +1636,7 @@ fn every_commands_help_defaults_are_the_librarys() {
     let desc = grainkit::descriptors::DescribeOptions::default();
     let gen = grainkit::generate::GenerateOptions::default();
     let nu = grainkit::dem::contact::PointRule::LMGC90.parameter();
-    let friction = grainkit::dem::compression::CompressionOptions::default().friction;
+    let pipe = grainkit::PipelineOptions::default();
     // (the command's --help, its flags and the library's value of each)
     type Case<'a> = (&'a [&'a str], &'a [(&'a str, f64)]);
     let cases: [Case; 6] = [
@@ -1670,7 +1670,16 @@ fn every_commands_help_defaults_are_the_librarys() {
                 ("min-radius-fraction", gen.min_radius_fraction),
             ],
         ),
-        (&["pipeline", "--help"], &[("friction", friction)]),
+        (
+            &["pipeline", "--help"],
+            &[
+                ("friction", pipe.compression.friction),
+                ("max-time", pipe.compression.max_time),
+                ("directions", pipe.directions as f64),
+                ("error-level", pipe.error_level),
+                ("seed", pipe.seed as f64),
+            ],
+        ),
         (&["dem", "compress", "--help"], &[("cundall-neighbor", nu)]),
     ];
     for (args, flags) in cases {

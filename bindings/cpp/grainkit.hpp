@@ -262,6 +262,8 @@ class PodModel {
     check(gk_pod_fit(radii.data(), n_grains, directions.data(), weights.empty() ? nullptr : weights.data(),
                      directions.size() / 3, &h_));
   }
+  /// Takes ownership of a handle from the C API.
+  explicit PodModel(gk_pod_model* handle) noexcept : h_(handle) {}
   static PodModel load(const std::string& path) {
     PodModel m;
     check(gk_pod_load(path.c_str(), &m.h_));
@@ -479,6 +481,107 @@ class Scene {
     return n;
   }
   gk_dem* h_ = nullptr;
+};
+
+/// Owning handle to a gk_pipeline: the whole chain (Ouhbi et al. 2017) run on scans and
+/// closed surfaces, every stage's output kept (gk_pipeline_run).
+class Pipeline {
+ public:
+  /// gk_pipeline_options_default.
+  static gk_pipeline_options options() {
+    gk_pipeline_options o{};
+    check(gk_pipeline_options_default(&o));
+    return o;
+  }
+  /// Runs the chain on `scans` then `surfaces`; `progress(const gk_pipeline_event&)` sees each
+  /// stage start and every `o.compression.progress_every` DEM steps and returns true to stop
+  /// (grainkit::error with GK_ERR_CANCELLED; an exception it throws is rethrown here).
+  template <typename F>
+  static Pipeline run(const std::vector<Cloud>& scans, const std::vector<Mesh>& surfaces,
+                      const gk_pipeline_options& o, F&& progress) {
+    std::vector<const gk_cloud*> c;
+    for (const Cloud& s : scans) c.push_back(s.get());
+    std::vector<const gk_mesh*> m;
+    for (const Mesh& s : surfaces) m.push_back(s.get());
+    using Fn = std::remove_reference_t<F>;
+    detail::ProgressCall<Fn, gk_pipeline_event> call{&progress, nullptr};
+    gk_pipeline* h = nullptr;
+    const gk_status s = gk_pipeline_run(c.data(), c.size(), m.data(), m.size(), &o,
+                                        &detail::ProgressCall<Fn, gk_pipeline_event>::call, &call, &h);
+    if (call.error) std::rethrow_exception(call.error);
+    check(s);
+    return Pipeline(h);
+  }
+  static Pipeline run(const std::vector<Cloud>& scans, const std::vector<Mesh>& surfaces,
+                      const gk_pipeline_options& o) {
+    return run(scans, surfaces, o, [](const gk_pipeline_event&) { return false; });
+  }
+  /// Takes ownership of a handle from the C API.
+  explicit Pipeline(gk_pipeline* handle) noexcept : h_(handle) {}
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+  Pipeline(Pipeline&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
+  Pipeline& operator=(Pipeline&& o) noexcept {
+    std::swap(h_, o.h_);
+    return *this;
+  }
+  ~Pipeline() { gk_pipeline_free(h_); }
+  /// The run's numbers and its compression test.
+  gk_pipeline_result result() const {
+    gk_pipeline_result r{};
+    check(gk_pipeline_info(h_, &r));
+    return r;
+  }
+  PodModel model() const {
+    gk_pod_model* m = nullptr;
+    check(gk_pipeline_model(h_, &m));
+    return PodModel(m);
+  }
+  /// Every mesh of a population (GK_PIPELINE_SURFACES, _SCANNED, _SCANNED_K, _GENERATED,
+  /// _DEM_GRAINS).
+  std::vector<Mesh> meshes(uint32_t population) const {
+    std::size_t n = 0;
+    check(gk_pipeline_mesh_count(h_, population, &n));
+    std::vector<Mesh> out;
+    for (std::size_t i = 0; i < n; ++i) {
+      gk_mesh* m = nullptr;
+      check(gk_pipeline_mesh(h_, population, i, &m));
+      out.emplace_back(m);
+    }
+    return out;
+  }
+  /// The KS table against the scanned grains at k modes (or with every mode).
+  std::vector<gk_ks_row> ks(bool all_modes = false) const {
+    std::vector<gk_ks_row> rows(GK_KS_ROWS_MAX);
+    std::size_t n = 0;
+    check(gk_pipeline_ks(h_, all_modes ? 1 : 0, rows.data(), rows.size(), &n));
+    rows.resize(n);
+    return rows;
+  }
+  std::vector<std::string> warnings() const {
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < result().warnings; ++i) {
+      std::size_t n = 0;
+      check(gk_pipeline_warning(h_, i, nullptr, 0, &n));
+      std::string text(n, '\0');
+      check(gk_pipeline_warning(h_, i, text.data(), n, &n));
+      text.resize(n - 1);
+      out.push_back(text);
+    }
+    return out;
+  }
+  /// The DEM scene after the compression, or its initial state (the deck's).
+  Scene scene(bool initial = false) const {
+    gk_dem* d = nullptr;
+    check(gk_pipeline_scene(h_, initial ? 1 : 0, &d));
+    return Scene(d);
+  }
+  /// The initial state as an LMGC90 deck: the DATBOX folder, command.py and gen_sample.py.
+  void export_lmgc90(const std::string& datbox) const { check(gk_pipeline_export_lmgc90(h_, datbox.c_str())); }
+  gk_pipeline* get() const noexcept { return h_; }
+
+ private:
+  gk_pipeline* h_ = nullptr;
 };
 
 /// Runs an LMGC90 deck for `steps` steps under the energy audit, as `grainkit dem run`;

@@ -18,9 +18,12 @@ pub const GK_KERNEL_GAUSSIAN: u32 = 1;
 pub const GK_KERNEL_PLOM: u32 = 2;
 /// `gk_sampler_options.kernel`: Soize's kernel with each draw's parent's planar regions made
 /// planar again and the grain projected back onto the k modes (keeps the flat faces of
-/// crushed rock; use `bandwidth` 1.7, the multiplier at which the generation study finds no
-/// copies of the training grains).
+/// crushed rock; its default bandwidth multiplier is 1.7, the one at which the generation
+/// study finds no copies of the training grains).
 pub const GK_KERNEL_SOIZE_FACES: u32 = 3;
+/// `gk_sampler_options.bandwidth`: the kernel's own multiplier (1, the paper's, for every
+/// kernel but `GK_KERNEL_SOIZE_FACES`, 1.7).
+pub const GK_BANDWIDTH_KERNEL_DEFAULT: i32 = -1;
 
 /// Sampler options (`gk_sampler_options_default` fills the defaults).
 #[allow(non_camel_case_types)]
@@ -31,7 +34,8 @@ pub struct gk_sampler_options {
     pub modes: usize,
     /// `GK_KERNEL_SOIZE`, `GK_KERNEL_GAUSSIAN`, `GK_KERNEL_PLOM` or `GK_KERNEL_SOIZE_FACES`.
     pub kernel: u32,
-    /// Multiplier of Silverman's width (> 0), or 0 to choose it by leave-one-out likelihood.
+    /// Multiplier of Silverman's width (> 0), 0 to choose it by leave-one-out likelihood, or
+    /// `GK_BANDWIDTH_KERNEL_DEFAULT` for the kernel's own.
     pub bandwidth: f64,
     /// Draws with a radius at or below this fraction of the mean grain's mean radius are
     /// rejected and drawn again (0: radii must be positive).
@@ -49,8 +53,8 @@ pub struct gk_sampler {
     dimension: usize,
 }
 
-/// Fills `*out` with the defaults: 100 modes, Soize kernel, multiplier 1, positive radii,
-/// 1000 draws per grain.
+/// Fills `*out` with the defaults: 100 modes, Soize kernel, the kernel's own bandwidth
+/// multiplier, positive radii, 1000 draws per grain.
 #[no_mangle]
 pub unsafe extern "C" fn gk_sampler_options_default(out: *mut gk_sampler_options) -> gk_status {
     boundary(|| {
@@ -60,7 +64,7 @@ pub unsafe extern "C" fn gk_sampler_options_default(out: *mut gk_sampler_options
             gk_sampler_options {
                 modes: o.modes,
                 kernel: GK_KERNEL_SOIZE,
-                bandwidth: 1.0,
+                bandwidth: GK_BANDWIDTH_KERNEL_DEFAULT.into(),
                 min_radius_fraction: o.min_radius_fraction,
                 max_attempts: o.max_attempts,
             },
@@ -96,7 +100,9 @@ pub unsafe extern "C" fn gk_sampler_new(
                     GK_KERNEL_SOIZE_FACES => Kernel::SoizeFaces,
                     k => return Err(invalid(format!("unknown kernel {k}"))),
                 },
-                bandwidth: if o.bandwidth == 0.0 {
+                bandwidth: if o.bandwidth == f64::from(GK_BANDWIDTH_KERNEL_DEFAULT) {
+                    Bandwidth::KernelDefault
+                } else if o.bandwidth == 0.0 {
                     Bandwidth::LeaveOneOut
                 } else {
                     Bandwidth::Fixed(o.bandwidth)

@@ -279,19 +279,15 @@ pub unsafe extern "C" fn gk_mesh_repair(
         let m = deref_mut(mesh, "mesh")?;
         let opts = match optional(options) {
             None => RepairOptions::default(),
-            Some(o) => {
-                if o.weld_tolerance.is_nan() {
-                    return Err(invalid("weld_tolerance is NaN"));
-                }
-                RepairOptions {
-                    weld_tolerance: o.weld_tolerance,
-                    drop_degenerate: o.drop_degenerate,
-                    drop_duplicate_faces: o.drop_duplicate_faces,
-                    remove_unreferenced: o.remove_unreferenced,
-                    orient: o.orient,
-                }
-            }
+            Some(o) => RepairOptions {
+                weld_tolerance: o.weld_tolerance,
+                drop_degenerate: o.drop_degenerate,
+                drop_duplicate_faces: o.drop_duplicate_faces,
+                remove_unreferenced: o.remove_unreferenced,
+                orient: o.orient,
+            },
         };
+        opts.check()?;
         let (fixed, s) = repair(&m.inner, &opts);
         m.inner = fixed;
         if !summary.is_null() {

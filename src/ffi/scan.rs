@@ -8,7 +8,7 @@ use super::mesh::{gk_mesh, out_mesh};
 use super::status::{gk_status, invalid, FfiError};
 use crate::pod::radii::principal_radii;
 use crate::scan::{preprocess, AlphaOptions, Mesher, OutlierOptions, RadialOptions, ScanOptions};
-use crate::sphere::{directions::repulsion, quadrature::voronoi_quadrature};
+use crate::sphere::quadrature::isotropic;
 
 /// `gk_scan_options.mesher`: the grain-aware α-shape of the denoised points (the default).
 pub const GK_MESHER_ALPHA: u32 = 0;
@@ -194,14 +194,8 @@ pub unsafe extern "C" fn gk_sphere_directions(
     weights: *mut f64,
 ) -> gk_status {
     boundary(|| {
-        if !(4..=crate::limits::MAX_DIRECTIONS).contains(&n) {
-            return Err(invalid(format!(
-                "direction count must be in 4..={}",
-                crate::limits::MAX_DIRECTIONS
-            )));
-        }
+        let q = isotropic(n)?;
         let d = slice_mut(directions, 3 * n, "directions")?;
-        let q = voronoi_quadrature(&repulsion(n, 100))?;
         d.copy_from_slice(q.directions.as_flattened());
         if !weights.is_null() {
             slice_mut(weights, n, "weights")?.copy_from_slice(&q.weights);

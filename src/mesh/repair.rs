@@ -22,6 +22,18 @@ pub struct RepairOptions {
     pub orient: bool,
 }
 
+impl RepairOptions {
+    /// Rejects a NaN weld tolerance (neither a tolerance nor "no welding").
+    pub fn check(&self) -> crate::error::Result<()> {
+        if self.weld_tolerance.is_nan() {
+            return Err(crate::error::GkError::InvalidArgument(
+                "weld_tolerance is NaN".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for RepairOptions {
     fn default() -> Self {
         RepairOptions {

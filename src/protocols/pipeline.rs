@@ -26,9 +26,7 @@ use crate::geometry::mass::mass_properties;
 use crate::mesh::{PointCloud, TriMesh};
 use crate::pod::{radii::principal_radii, PodModel};
 use crate::scan::{align::to_frame, preprocess, ScanOptions};
-use crate::sphere::{
-    directions::repulsion, quadrature::voronoi_quadrature, quadrature::Quadrature,
-};
+use crate::sphere::quadrature::{isotropic, Quadrature};
 use crate::study::generation::{self, Method, StudyOptions, Summary};
 use rayon::prelude::*;
 use std::path::Path;
@@ -352,7 +350,7 @@ pub fn pipeline<O: PipelineObserver + ?Sized>(
 
     // Surfaces.
     begin(Stage::Surfaces, inputs.len(), observer)?;
-    let q = voronoi_quadrature(&repulsion(o.directions, 100))?;
+    let q = isotropic(o.directions)?;
     let results: Vec<Result<(TriMesh, Vec<f64>)>> = inputs
         .par_iter()
         .map(|g| {

@@ -31,6 +31,20 @@ pub fn uniform_weights(n: usize) -> Result<Vec<f64>> {
     Ok(vec![4.0 * std::f64::consts::PI / n as f64; n])
 }
 
+/// `n` isotropic directions (Riesz repulsion from the Fibonacci lattice, 100 steps) with
+/// their Voronoi quadrature: the directions of the POD's radii (Ouhbi et al. 2017, §2:
+/// d ≈ 800). `n` must be in 4..=[`MAX_DIRECTIONS`](crate::limits::MAX_DIRECTIONS), checked
+/// before anything is allocated.
+pub fn isotropic(n: usize) -> Result<Quadrature> {
+    if !(4..=crate::limits::MAX_DIRECTIONS).contains(&n) {
+        return Err(GkError::InvalidArgument(format!(
+            "direction count must be in 4..={}, not {n}",
+            crate::limits::MAX_DIRECTIONS
+        )));
+    }
+    voronoi_quadrature(&super::directions::repulsion(n, 100))
+}
+
 /// The triangulation and Voronoi weights of unit `directions` (every direction must be a
 /// vertex of their hull, as for any set of distinct unit vectors not all in a hemisphere).
 pub fn voronoi_quadrature(directions: &[Point3]) -> Result<Quadrature> {

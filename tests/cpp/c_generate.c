@@ -39,6 +39,21 @@ int main(void) {
   double mult = 0, sw = 0, sh = 0;
   CHECK(gk_sampler_info(smp, &modes, &mult, &sw, &sh) == GK_OK && modes == 3 && mult == 1.0);
   CHECK(sh < sw && sh > 0);
+  /* The default bandwidth is the kernel's own: 1 for Soize's kernel, 1.7 with the faces kept. */
+  CHECK(o.bandwidth == GK_BANDWIDTH_KERNEL_DEFAULT);
+  {
+    gk_sampler_options f = o;
+    f.kernel = GK_KERNEL_SOIZE_FACES;
+    gk_sampler *faces = NULL;
+    double fm = 0;
+    CHECK(gk_sampler_new(m, &f, 7, &faces) == GK_OK);
+    CHECK(gk_sampler_info(faces, NULL, &fm, NULL, NULL) == GK_OK && fm == 1.7);
+    gk_sampler_free(faces);
+    f.bandwidth = 1.3;
+    CHECK(gk_sampler_new(m, &f, 7, &faces) == GK_OK);
+    CHECK(gk_sampler_info(faces, NULL, &fm, NULL, NULL) == GK_OK && fm == 1.3);
+    gk_sampler_free(faces);
+  }
   CHECK(gk_sampler_draw(smp, 0, M, gen, &attempts) == GK_OK && attempts == M);
   /* Grains 5..14 drawn alone equal the same grains of the big draw. */
   CHECK(gk_sampler_draw(smp, 5, 10, again, NULL) == GK_OK);

@@ -452,9 +452,8 @@ class Sampler:
         if kernel not in _KERNELS:
             raise ValueError(f"kernel must be one of {sorted(_KERNELS)} (got {kernel!r})")
         o.kernel = CONSTANTS[_KERNELS[kernel]]
-        if bandwidth is None:
-            bandwidth = 1.7 if kernel == "kde-faces" else 1.0
-        o.bandwidth = 0.0 if bandwidth == "loo" else float(bandwidth)
+        if bandwidth is not None:  # None: the kernel's own (gk_sampler_options_default)
+            o.bandwidth = 0.0 if bandwidth == "loo" else float(bandwidth)
         o.min_radius_fraction = min_radius_fraction
         out = ffi.new("gk_sampler **")
         _check(lib.gk_sampler_new(model._h, o, seed, out))

@@ -9,7 +9,6 @@ use serde_json::json;
 
 pub fn run(cmd: PodCommand) -> Result<(), GkError> {
     use grainkit::pod::{file, radii::principal_radii, PodModel};
-    use grainkit::sphere::{directions::repulsion, quadrature::voronoi_quadrature};
     use rayon::prelude::*;
     match cmd {
         PodCommand::Fit {
@@ -38,7 +37,7 @@ pub fn run(cmd: PodCommand) -> Result<(), GkError> {
                 }
             }
             let so = scan.options();
-            let q = voronoi_quadrature(&repulsion(directions, 100))?;
+            let q = grainkit::sphere::quadrature::isotropic(directions)?;
             let bar = progress(files.len(), "grains");
             let samples: Vec<Result<(Vec<f64>, usize), GkError>> = files
                 .par_iter()

@@ -38,7 +38,7 @@ pub struct Args {
     /// --generate says otherwise, and at least the DEM's grains).
     #[arg(long, default_value_t = 100)]
     pub grains: usize,
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = PipelineOptions::default().seed)]
     pub seed: u64,
     /// Directory of the user's scans (.xyz), spherical-harmonic grains (NIST .anm, or .dat
     /// named *anm*; meshed with 20·40² triangles) or closed grain meshes instead of the
@@ -53,20 +53,20 @@ pub struct Args {
     #[arg(long)]
     pub generate: Option<usize>,
     /// Isotropic directions of the radii (seed 000: d ≈ 800).
-    #[arg(long, default_value_t = 800)]
+    #[arg(long, default_value_t = PipelineOptions::default().directions)]
     pub directions: usize,
     /// Generate from the fewest modes with ε(k) at most this.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = PipelineOptions::default().error_level)]
     pub error_level: f64,
     /// Generated grains meshed for and compressed in the DEM [default: 40; 64 for --example
     /// nist-gravel, enough for seed 000's grains per D² in the smallest periodic cell].
     #[arg(long)]
     pub dem_grains: Option<usize>,
     /// Grain–grain friction coefficient of the compression.
-    #[arg(long, default_value_t = grainkit::dem::compression::CompressionOptions::default().friction)]
+    #[arg(long, default_value_t = PipelineOptions::default().compression.friction)]
     pub friction: f64,
     /// Simulated time limit of the compression (s).
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = PipelineOptions::default().compression.max_time)]
     pub max_time: f64,
     #[arg(long)]
     pub json: bool,
