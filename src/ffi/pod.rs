@@ -165,21 +165,11 @@ pub unsafe extern "C" fn gk_pod_reconstruct(
 ) -> gk_status {
     boundary(|| {
         let m = &deref(model, "model")?.inner;
-        if grain >= m.grains() {
-            return Err(invalid(format!(
-                "grain {grain} out of range ({} grains)",
-                m.grains()
-            )));
-        }
+        let r = m.try_reconstruct_grain(grain, k)?;
         if radii.is_null() {
             return Err(FfiError::Null("radii"));
         }
-        copy_out(
-            &m.reconstruct_grain(grain, k),
-            radii,
-            m.dimension(),
-            &mut 0usize,
-        )
+        copy_out(&r, radii, m.dimension(), &mut 0usize)
     })
 }
 

@@ -159,9 +159,17 @@ impl PodModel {
         }
     }
 
-    /// Training grain `i` reconstructed with `k` modes.
+    /// Training grain `i` reconstructed with `k` modes (`i` below [`PodModel::grains`]).
     pub fn reconstruct_grain(&self, i: usize, k: usize) -> Vec<f64> {
         self.reconstruct(&self.coefficients[i], k)
+    }
+
+    /// [`PodModel::reconstruct_grain`], with a grain out of range an error.
+    pub fn try_reconstruct_grain(&self, i: usize, k: usize) -> Result<Vec<f64>> {
+        let c = self.coefficients.get(i).ok_or_else(|| {
+            GkError::InvalidArgument(format!("grain {i} out of range ({} grains)", self.grains()))
+        })?;
+        Ok(self.reconstruct(c, k))
     }
 
     /// Coefficients of a new grain: c = Vᵀ(r − r̄).
