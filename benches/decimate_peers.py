@@ -1,6 +1,7 @@
 """Decimation against every peer a user might pick, side by side in one run, one thread each:
 MeshLab (pymeshlab's quadric edge collapse, its defaults), grainkit's default (the collapse
 and its fit to the input), grainkit with fit_iterations=0 (MeshLab's algorithm alone),
+grainkit's fast preset (collapses in passes) alone and with the default's fit,
 meshoptimizer (meshopt_simplify), fast-simplification (Fast-Quadric-Mesh-Simplification) and
 open3d (simplify_quadric_decimation) where installed. Each is given the same arrays in
 memory and timed on its call alone (best of `REPEATS`). Inputs: the dense spherical-harmonic
@@ -104,7 +105,7 @@ def main():
     ap.add_argument("--resolutions", default="32,90")
     ap.add_argument("--targets", default="100,1000")
     a = ap.parse_args()
-    methods = [("grainkit", None), ("grainkit fit 0", None)]
+    methods = [("grainkit", None), ("grainkit fit 0", None), ("grainkit fast", None), ("grainkit fast, fit 8", None)]
     methods += [(n, None) for n, mod in (("meshoptimizer", meshopt), ("fast-simplification", fast),
                                          ("open3d", o3d)) if mod is not None]
     with tempfile.TemporaryDirectory() as tmp:
@@ -129,6 +130,8 @@ def main():
                     runs = {
                         "grainkit": lambda: grainkit_decimate(m, target),
                         "grainkit fit 0": lambda: grainkit_decimate(m, target, fit_iterations=0),
+                        "grainkit fast": lambda: grainkit_decimate(m, target, preset="fast"),
+                        "grainkit fast, fit 8": lambda: grainkit_decimate(m, target, preset="fast", fit_iterations=8),
                         "meshoptimizer": lambda: meshoptimizer(v, f, target),
                         "fast-simplification": lambda: fast_simplification(v, f, target),
                         "open3d": lambda: open3d(v, f, target),

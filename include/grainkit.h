@@ -110,6 +110,17 @@
 #define GK_WRITE_ASCII 1
 
 /**
+ * `gk_decimate_options.order`: one collapse at a time, cheapest first (MeshLab's).
+ */
+#define GK_COLLAPSE_GREEDY 0
+
+/**
+ * `gk_decimate_options.order`: collapses in passes, each endpoint moved onto the other
+ * (meshoptimizer's speed; `gk_decimate_options_fast` fills the preset).
+ */
+#define GK_COLLAPSE_PASSES 1
+
+/**
  * `gk_pipeline_event::stage` values, in the order the stages run.
  */
 #define GK_PIPELINE_STAGE_SURFACES 0
@@ -846,6 +857,11 @@ typedef struct {
    * Rounds fitting the result to the input surface (8; 0: MeshLab's algorithm alone).
    */
   size_t fit_iterations;
+  /**
+   * `GK_COLLAPSE_GREEDY` (MeshLab's order, with the options above) or `GK_COLLAPSE_PASSES`
+   * (the fast preset's: closed 2-manifolds, only the target and the fit are used).
+   */
+  uint32_t order;
 } gk_decimate_options;
 
 /**
@@ -1843,6 +1859,12 @@ gk_status gk_hausdorff(const gk_mesh *a,
  * Fills `*out` with MeshLab's defaults (no target yet) and grainkit's fit.
  */
 gk_status gk_decimate_options_default(gk_decimate_options *out);
+
+/**
+ * Fills `*out` with the fast preset (no target yet): collapses in passes, no fit; for
+ * closed 2-manifolds, at meshoptimizer's speed.
+ */
+gk_status gk_decimate_options_fast(gk_decimate_options *out);
 
 /**
  * Quadric edge-collapse decimation (Garland–Heckbert with MeshLab's options) into a new

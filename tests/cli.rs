@@ -1050,6 +1050,42 @@ fn decimate_reaches_the_target_and_reports_what_it_cannot() {
     ]);
     assert_eq!(v["faces"].as_u64(), Some(320));
     assert!(v["hausdorff"].is_null());
+    // The fast preset: collapses in passes, no fit unless asked; closed meshes only.
+    let v = grainkit_json(&[
+        "decimate",
+        "tests/data/loop_meshlab.obj",
+        "--faces",
+        "200",
+        "--preset",
+        "fast",
+        "--out",
+        out_s,
+        "--json",
+    ]);
+    assert_eq!(
+        (v["faces"].as_u64(), v["reached"].as_bool()),
+        (Some(200), Some(true))
+    );
+    assert!(v["hausdorff"].is_null());
+    let info = grainkit_json(&["info", out_s, "--json"]);
+    assert_eq!(
+        (info["closed"].clone(), info["genus"].clone()),
+        (true.into(), 0.into())
+    );
+    let v = grainkit_json(&[
+        "decimate",
+        "tests/data/loop_meshlab.obj",
+        "--faces",
+        "200",
+        "--preset",
+        "fast",
+        "--fit-iterations",
+        "2",
+        "--out",
+        out_s,
+        "--json",
+    ]);
+    assert!(v["hausdorff"].as_f64().unwrap() <= v["hausdorff_before_fit"].as_f64().unwrap());
     // An odd target on a closed mesh ends one below, with a warning.
     let o = grainkit(&[
         "decimate",
@@ -1656,7 +1692,6 @@ fn every_commands_help_defaults_are_the_librarys() {
                 ("boundary-weight", dec.boundary_weight),
                 ("quality-threshold", dec.quality_threshold),
                 ("planar-weight", dec.planar_weight),
-                ("fit-iterations", dec.fit_iterations as f64),
             ],
         ),
         (

@@ -5,11 +5,11 @@ use super::args::{copy_out, deref, optional_slice_mut, put, put_optional, slice}
 use super::boundary::{boundary, free_handle, new_handle, store_handle};
 use super::cloud::gk_cloud;
 use super::mesh::{gk_mesh, out_mesh};
-use super::status::{gk_status, invalid};
+use super::status::{gk_status, invalid, FfiError};
 use crate::error::GkError;
 use crate::mesh::TriMesh;
 use crate::meshing::alpha_shape::{AlphaChoice, AlphaShape};
-use crate::meshing::decimate::DecimateOptions;
+use crate::meshing::decimate::{CollapseOrder, DecimateOptions};
 use crate::meshing::delaunay::Delaunay;
 
 /// Opaque Delaunay tetrahedralisation of a point cloud.
@@ -302,7 +302,16 @@ pub struct gk_decimate_options {
     pub quality_weight: bool,
     /// Rounds fitting the result to the input surface (8; 0: MeshLab's algorithm alone).
     pub fit_iterations: usize,
+    /// `GK_COLLAPSE_GREEDY` (MeshLab's order, with the options above) or `GK_COLLAPSE_PASSES`
+    /// (the fast preset's: closed 2-manifolds, only the target and the fit are used).
+    pub order: u32,
 }
+
+/// `gk_decimate_options.order`: one collapse at a time, cheapest first (MeshLab's).
+pub const GK_COLLAPSE_GREEDY: u32 = 0;
+/// `gk_decimate_options.order`: collapses in passes, each endpoint moved onto the other
+/// (meshoptimizer's speed; `gk_decimate_options_fast` fills the preset).
+pub const GK_COLLAPSE_PASSES: u32 = 1;
 
 /// What `gk_mesh_decimate` did.
 #[allow(non_camel_case_types)]
@@ -323,38 +332,53 @@ pub struct gk_decimate_result {
     pub hausdorff: f64,
 }
 
-/// `From` both ways between two structs of the same fields, the fields named once.
-macro_rules! same_fields {
-    ($a:ident, $b:ident, $($f:ident),+) => {
-        impl From<$a> for $b {
-            fn from(o: $a) -> $b {
-                $b { $($f: o.$f),+ }
-            }
+impl From<DecimateOptions> for gk_decimate_options {
+    fn from(o: DecimateOptions) -> Self {
+        gk_decimate_options {
+            target_faces: o.target_faces,
+            target_fraction: o.target_fraction,
+            quality_threshold: o.quality_threshold,
+            preserve_boundary: o.preserve_boundary,
+            boundary_weight: o.boundary_weight,
+            preserve_normal: o.preserve_normal,
+            preserve_topology: o.preserve_topology,
+            optimal_placement: o.optimal_placement,
+            planar_quadric: o.planar_quadric,
+            planar_weight: o.planar_weight,
+            quality_weight: o.quality_weight,
+            fit_iterations: o.fit_iterations,
+            order: match o.order {
+                CollapseOrder::Greedy => GK_COLLAPSE_GREEDY,
+                CollapseOrder::Passes => GK_COLLAPSE_PASSES,
+            },
         }
-        impl From<$b> for $a {
-            fn from(o: $b) -> $a {
-                $a { $($f: o.$f),+ }
-            }
-        }
-    };
+    }
 }
 
-same_fields!(
-    gk_decimate_options,
-    DecimateOptions,
-    target_faces,
-    target_fraction,
-    quality_threshold,
-    preserve_boundary,
-    boundary_weight,
-    preserve_normal,
-    preserve_topology,
-    optimal_placement,
-    planar_quadric,
-    planar_weight,
-    quality_weight,
-    fit_iterations
-);
+impl TryFrom<gk_decimate_options> for DecimateOptions {
+    type Error = FfiError;
+    fn try_from(o: gk_decimate_options) -> Result<Self, FfiError> {
+        Ok(DecimateOptions {
+            target_faces: o.target_faces,
+            target_fraction: o.target_fraction,
+            quality_threshold: o.quality_threshold,
+            preserve_boundary: o.preserve_boundary,
+            boundary_weight: o.boundary_weight,
+            preserve_normal: o.preserve_normal,
+            preserve_topology: o.preserve_topology,
+            optimal_placement: o.optimal_placement,
+            planar_quadric: o.planar_quadric,
+            planar_weight: o.planar_weight,
+            quality_weight: o.quality_weight,
+            fit_iterations: o.fit_iterations,
+            order: match o.order {
+                GK_COLLAPSE_GREEDY => CollapseOrder::Greedy,
+                GK_COLLAPSE_PASSES => CollapseOrder::Passes,
+                k => return Err(invalid(format!("order {k} is not a GK_COLLAPSE_ value"))),
+            },
+        })
+    }
+}
 
 /// Fills `*out` with MeshLab's defaults (no target yet) and grainkit's fit.
 #[no_mangle]
@@ -363,6 +387,19 @@ pub unsafe extern "C" fn gk_decimate_options_default(out: *mut gk_decimate_optio
         put(
             out,
             gk_decimate_options::from(DecimateOptions::default()),
+            "out",
+        )
+    })
+}
+
+/// Fills `*out` with the fast preset (no target yet): collapses in passes, no fit; for
+/// closed 2-manifolds, at meshoptimizer's speed.
+#[no_mangle]
+pub unsafe extern "C" fn gk_decimate_options_fast(out: *mut gk_decimate_options) -> gk_status {
+    boundary(|| {
+        put(
+            out,
+            gk_decimate_options::from(DecimateOptions::fast(0)),
             "out",
         )
     })
@@ -385,7 +422,7 @@ pub unsafe extern "C" fn gk_mesh_decimate(
 ) -> gk_status {
     out_mesh(out, || {
         let m = &deref(mesh, "mesh")?.inner;
-        let o = DecimateOptions::from(*deref(options, "options")?);
+        let o = DecimateOptions::try_from(*deref(options, "options")?)?;
         let q = if vertex_quality.is_null() {
             if quality_len != 0 {
                 return Err(invalid("vertex_quality is NULL but quality_len is not 0"));

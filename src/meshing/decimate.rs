@@ -69,6 +69,23 @@ pub struct DecimateOptions {
     /// ([`super::refit`]: connectivity kept, never worse in the sampled symmetric Hausdorff
     /// distance; 8 by default). 0 gives MeshLab's algorithm alone.
     pub fit_iterations: usize,
+    /// How collapses are ordered: MeshLab's one at a time, cheapest first (the default), or
+    /// in passes ([`super::fast_collapse`], closed 2-manifolds only; the MeshLab options
+    /// above other than the target are not used).
+    pub order: CollapseOrder,
+}
+
+/// The order of the edge collapses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CollapseOrder {
+    /// One collapse at a time from a priority queue, costs updated around each (MeshLab's
+    /// algorithm, with its options).
+    #[default]
+    Greedy,
+    /// Every edge costed once a pass, sorted, and collapsed cheapest first away from each
+    /// other's neighbourhoods, each endpoint moved onto the other ([`super::fast_collapse`]):
+    /// meshoptimizer's speed.
+    Passes,
 }
 
 impl Default for DecimateOptions {
@@ -86,6 +103,7 @@ impl Default for DecimateOptions {
             planar_weight: 0.001,
             quality_weight: false,
             fit_iterations: RefitOptions::default().iterations,
+            order: CollapseOrder::Greedy,
         }
     }
 }
@@ -95,6 +113,17 @@ impl DecimateOptions {
     pub fn to_faces(target_faces: usize) -> Self {
         DecimateOptions {
             target_faces,
+            ..Default::default()
+        }
+    }
+
+    /// The fast preset with a face target: collapses in passes, no fit (closed
+    /// 2-manifolds).
+    pub fn fast(target_faces: usize) -> Self {
+        DecimateOptions {
+            target_faces,
+            order: CollapseOrder::Passes,
+            fit_iterations: 0,
             ..Default::default()
         }
     }

@@ -5,6 +5,7 @@
 //! - [`cell_boundary`]: the boundary of a set of its cells as a closed manifold mesh;
 //! - [`quadric`]: Garland–Heckbert error quadrics;
 //! - [`decimate`]: quadric edge-collapse decimation with MeshLab's options;
+//! - [`fast_collapse`]: quadric edge collapse in passes (the fast preset, closed meshes);
 //! - [`simplify`]: the default decimation, MeshLab's collapse then a fit to the input;
 //! - [`refit`]: fitting a coarse mesh's vertices to the dense surface it approximates;
 //! - [`subdivide`]: Loop subdivision of triangle meshes;
@@ -14,6 +15,7 @@ pub mod alpha_shape;
 pub mod cell_boundary;
 pub mod decimate;
 pub mod delaunay;
+pub mod fast_collapse;
 pub mod hausdorff;
 pub mod quadric;
 pub mod refit;

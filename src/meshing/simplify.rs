@@ -4,7 +4,8 @@
 //! collapses run; the fit itself is parallel over samples and gives the same bits on any
 //! thread count. `fit_iterations = 0` is MeshLab's algorithm alone.
 
-use super::decimate::{DecimateOptions, Decimation, Decimator, Update};
+use super::decimate::{CollapseOrder, DecimateOptions, Decimation, Decimator, Update};
+use super::fast_collapse::fast_collapse;
 use super::refit::{refit_to, RefitOptions, Surface};
 use crate::error::Result;
 use crate::mesh::TriMesh;
@@ -21,6 +22,9 @@ pub fn decimate_weighted(
     options: &DecimateOptions,
     vertex_quality: Option<&[f64]>,
 ) -> Result<Decimation> {
+    if options.order == CollapseOrder::Passes {
+        return fast_path(mesh, options);
+    }
     let pass = || Decimator::new(mesh, options, vertex_quality)?.into_pass(Update::StarAndLink);
     if options.fit_iterations == 0 {
         return Ok(pass()?.decimation);
@@ -35,6 +39,33 @@ pub fn decimate_weighted(
         };
         let fixed = options.preserve_boundary.then_some(pass.frozen.as_slice());
         let r = refit_to(&d.mesh, &surface, fixed, &o)?;
+        d.mesh = r.mesh;
+        d.hausdorff_before_fit = Some(r.hausdorff_before);
+        d.hausdorff = Some(r.hausdorff_after);
+    }
+    Ok(d)
+}
+
+/// The collapses in passes, then the fit when asked for.
+fn fast_path(mesh: &TriMesh, options: &DecimateOptions) -> Result<Decimation> {
+    let target = if options.target_fraction != 0.0 {
+        if !(options.target_fraction > 0.0 && options.target_fraction <= 1.0) {
+            return Err(crate::error::GkError::InvalidArgument(format!(
+                "target fraction {} must be in (0, 1]",
+                options.target_fraction
+            )));
+        }
+        (mesh.face_count() as f64 * options.target_fraction) as usize
+    } else {
+        options.target_faces
+    };
+    let mut d = fast_collapse(mesh, target)?;
+    if options.fit_iterations > 0 && d.collapses > 0 {
+        let o = RefitOptions {
+            iterations: options.fit_iterations,
+            ..Default::default()
+        };
+        let r = refit_to(&d.mesh, &Surface::new(mesh), None, &o)?;
         d.mesh = r.mesh;
         d.hausdorff_before_fit = Some(r.hausdorff_before);
         d.hausdorff = Some(r.hausdorff_after);

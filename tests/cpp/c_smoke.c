@@ -57,6 +57,17 @@ int main(int argc, char **argv) {
   gk_mesh_check_result drep;
   CHECK(gk_mesh_check(dec, &drep) == GK_OK && drep.closed && drep.oriented && drep.genus == 0);
   gk_mesh_free(dec);
+  /* The fast preset: collapses in passes, no fit; the same box, still closed, genus 0. */
+  CHECK(gk_decimate_options_fast(&dopt) == GK_OK && dopt.order == GK_COLLAPSE_PASSES && dopt.fit_iterations == 0);
+  dopt.target_faces = 12;
+  CHECK(gk_mesh_decimate(sub, &dopt, NULL, 0, &dec, &dres) == GK_OK && dec != NULL);
+  CHECK(gk_mesh_face_count(dec, &df) == GK_OK && df == 12 && dres.reached && dres.topology_checked);
+  CHECK(isnan(dres.hausdorff));
+  CHECK(gk_mesh_check(dec, &drep) == GK_OK && drep.closed && drep.oriented && drep.genus == 0);
+  gk_mesh_free(dec);
+  dopt.order = 7;
+  dec = (gk_mesh *)&dopt;
+  CHECK(gk_mesh_decimate(sub, &dopt, NULL, 0, &dec, &dres) == GK_ERR_INVALID_ARGUMENT && dec == NULL);
   gk_mesh_free(sub);
 
   gk_mesh_check_result r;

@@ -170,12 +170,16 @@ class Mesh:
         _check(lib.gk_mesh_subdivide_loop_threshold(self._h, iterations, threshold, out))
         return Mesh(out[0])
 
-    def decimate(self, faces=None, fraction=None, **options):
+    def decimate(self, faces=None, fraction=None, preset="quality", **options):
         """Quadric edge collapse with MeshLab's options (quality_threshold, preserve_boundary,
         boundary_weight, preserve_normal, preserve_topology, optimal_placement,
-        planar_quadric, planar_weight, fit_iterations). Returns (mesh, result dict)."""
+        planar_quadric, planar_weight, fit_iterations). preset "quality": MeshLab's collapse
+        and the fit (the default); "fast": collapses in passes, no fit (closed meshes, at
+        meshoptimizer's speed; the MeshLab options are not used). Returns (mesh, result
+        dict)."""
         o = ffi.new("gk_decimate_options *")
-        _check(lib.gk_decimate_options_default(o))
+        _check(_choice("preset", preset, {"quality": lib.gk_decimate_options_default,
+                                          "fast": lib.gk_decimate_options_fast})(o))
         if faces is not None:
             o.target_faces = faces
         if fraction is not None:

@@ -525,3 +525,18 @@ def test_the_pipeline_is_its_parts_and_scipys_ks(tmp_path):
         gk.pipeline(surfaces=grains, error_level=2.0)
     with pytest.raises(TypeError, match="pipeline option"):
         gk.pipeline(surfaces=grains, grains=3)
+
+
+def test_the_fast_preset_reaches_the_target_as_a_closed_genus_0_surface():
+    m = gk.convex_hull(sphere_points(3000, r=10.0, seed=2))
+    d, r = m.decimate(200, preset="fast")
+    assert len(d) == 200 and r["reached"] and r["topology_checked"] and math.isnan(r["hausdorff"])
+    rep = d.report()
+    assert rep["closed"] and rep["genus"] == 0
+    # Every vertex is an input vertex, on the sphere: the polyhedron lies in its vertices'
+    # hull, inside the ball; spread over the sphere, its 102 vertices keep 90 % of it.
+    hull_volume = scipy.spatial.ConvexHull(d.vertices).volume
+    ball = 4 / 3 * math.pi * 1000
+    assert 0.9 * ball < d.mass_properties()["volume"] <= hull_volume * (1 + 1e-12) < ball
+    with pytest.raises(ValueError, match="preset"):
+        m.decimate(200, preset="sloppy")

@@ -496,6 +496,13 @@ pub struct SubdivideArgs {
     pub json: bool,
 }
 
+/// `grainkit decimate --preset`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    Quality,
+    Fast,
+}
+
 #[derive(clap::Args)]
 pub struct DecimateArgs {
     pub input: PathBuf,
@@ -527,9 +534,15 @@ pub struct DecimateArgs {
     pub planar_quadric: bool,
     #[arg(long, default_value_t = DecimateOptions::default().planar_weight)]
     pub planar_weight: f64,
-    /// Rounds of fitting the result to the input surface (0: MeshLab's algorithm alone).
-    #[arg(long, default_value_t = DecimateOptions::default().fit_iterations)]
-    pub fit_iterations: usize,
+    /// Rounds of fitting the result to the input surface (0: none) [default: the preset's,
+    /// `DecimateOptions::default()` or `DecimateOptions::fast()`].
+    #[arg(long)]
+    pub fit_iterations: Option<usize>,
+    /// quality: MeshLab's quadric edge collapse with its options, then the fit (the
+    /// default); fast: collapses in passes, each endpoint moved onto the other, no fit
+    /// (closed meshes; meshoptimizer's speed; the MeshLab options are not used).
+    #[arg(long, value_enum, default_value = "quality")]
+    pub preset: Preset,
     #[arg(long, short)]
     pub out: PathBuf,
     /// Print the result as JSON. With the fit on, `hausdorff` is the fit's sampled

@@ -42,6 +42,7 @@ pub fn decimate(a: DecimateArgs) -> Result<(), GkError> {
         planar_quadric,
         planar_weight,
         fit_iterations,
+        preset,
         out,
         json,
     } = a;
@@ -59,7 +60,14 @@ pub fn decimate(a: DecimateArgs) -> Result<(), GkError> {
         planar_quadric,
         planar_weight,
         quality_weight: false,
-        fit_iterations,
+        ..match preset {
+            crate::cli::Preset::Quality => DecimateOptions::default(),
+            crate::cli::Preset::Fast => DecimateOptions::fast(0),
+        }
+    };
+    let o = DecimateOptions {
+        fit_iterations: fit_iterations.unwrap_or(o.fit_iterations),
+        ..o
     };
     let t = std::time::Instant::now();
     let d = decimate(&m, &o)?;
