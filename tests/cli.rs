@@ -186,7 +186,22 @@ fn errors_are_one_line_with_exit_code_1() {
 fn demo_runs_on_built_in_shapes() {
     let dir = tempfile::tempdir().unwrap();
     let v = grainkit_json(&["demo", "--out", dir.path().to_str().unwrap(), "--json"]);
-    for row in v.as_array().unwrap() {
+    // Every shape's row, so that the loop below cannot pass on an empty report.
+    let rows = v.as_array().unwrap();
+    let names: Vec<&str> = rows
+        .iter()
+        .map(|r| r["quantity"].as_str().unwrap())
+        .collect();
+    for q in [
+        "ellipsoid volume",
+        "lattice hull volume",
+        "sphere volume",
+        "NIST 00005 volume",
+        "grid N=10",
+    ] {
+        assert!(names.iter().any(|n| n.contains(q)), "{q} not in {names:?}");
+    }
+    for row in rows {
         let q = row["quantity"].as_str().unwrap();
         // Parametric meshes with 200 faces lose volume by construction; the rest is exact.
         let tol = if q.contains("N=10") {

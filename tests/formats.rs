@@ -288,7 +288,7 @@ fn malformed_files_are_rejected_with_a_reason() {
     let mut bin = b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n".to_vec();
     bin.extend(std::iter::repeat_n(0u8, 72));
     bin.extend([3u8, 0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 3, 0]);
-    expect_parse_error("h.ply", &bin, "");
+    expect_parse_error("h.ply", &bin, "file truncated at byte");
     expect_parse_error(
         "a.off",
         b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",

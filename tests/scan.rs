@@ -166,8 +166,16 @@ fn bad_scans_rejected(s: &ScanOptions) {
 
 #[test]
 fn the_default_scan_options_remove_outliers() {
-    // A default that skipped outlier removal meshed the scanner's stray points as spikes.
-    let d = ScanOptions::default();
-    assert_eq!(d, ScanOptions::standard());
-    assert!(d.outliers.is_some());
+    // A default that skipped outlier removal meshed the scanner's stray points as spikes: on
+    // a scan with the generator's stray points (more than 20 of them over 2 mm off the
+    // surface, above), the default removes them, and without the removal none go.
+    let g = grain(5, 2, &opts()).unwrap();
+    let d = preprocess(&g.scan, &ScanOptions::default()).unwrap();
+    assert!(d.outliers_removed > 20, "{}", d.outliers_removed);
+    let off = ScanOptions {
+        outliers: None,
+        ..ScanOptions::default()
+    };
+    let raw = preprocess(&g.scan, &off).map(|p| p.outliers_removed);
+    assert!(matches!(raw, Ok(0) | Err(_)), "{raw:?}");
 }
