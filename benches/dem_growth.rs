@@ -1,4 +1,4 @@
-//! How grainkit's step cost grows with the number of grains (issue 22 item 3): seed 000's
+//! How grainkit's step cost grows with the number of grains: Ouhbi et al.'s
 //! compression test (`dem compress`'s defaults: μ = 0.3, dt = 2e-4 s, 100-face grains) at
 //! n = 100, 300, 1000, 3000 grains in the cell sized to them (`compression::sized`: seed
 //! 000's 2.15 grains per D² and 5.56 kPa), timed over the first `GK_BENCH_TIME` seconds
@@ -8,7 +8,7 @@
 //! (`Scene::timing`).
 //!
 //! Run: `cargo bench --bench dem_growth` (GK_BENCH_GRAINS="100 300 1000 3000",
-//! GK_BENCH_TIME=0.3, GK_BENCH_START=deposit|lattice: seed 000's deposited spheres, the
+//! GK_BENCH_TIME=0.3, GK_BENCH_START=deposit|lattice: Ouhbi et al.'s deposited spheres, the
 //! default, or the dilute lattice, whose first 0.3 s hold few contacts).
 
 use grainkit::dem::body::Polyhedron;

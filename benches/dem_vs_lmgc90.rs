@@ -1,4 +1,4 @@
-//! grainkit's NSCD against LMGC90, per time step (issue 22): the same pour run in both codes,
+//! grainkit's NSCD against LMGC90, per time step: the same pour run in both codes,
 //! side by side in one run — n grainkit grains (50 shapes cycled, 30 faces each) dropped from
 //! a lattice into a box of fixed blocks (tests/common/lmgc90_scenes.rs, the scene of the pile
 //! cross-check), with dt = 1 ms, θ = 0.5, IQS_CLB with μ = 0.3, a 5 mm alert and gravity in

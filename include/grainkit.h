@@ -182,12 +182,12 @@
 #define GK_MESHER_RADIAL 1
 
 /**
- * `gk_sh_mesh_parametric` method 2 of seed 001: uniform θ–φ grid.
+ * `gk_sh_mesh_parametric` method 2 of the simplification comparison: uniform θ–φ grid.
  */
 #define GK_SH_GRID 0
 
 /**
- * `gk_sh_mesh_parametric` method 3 of seed 001: θ chosen per meridian for equal chords.
+ * `gk_sh_mesh_parametric` method 3 of the simplification comparison: θ chosen per meridian for equal chords.
  */
 #define GK_SH_EQUAL_ARC 1
 
@@ -320,7 +320,7 @@ typedef struct gk_mesh gk_mesh;
 typedef struct gk_pipeline gk_pipeline;
 
 /**
- * Opaque POD shape model (seed 000 §2).
+ * Opaque POD shape model (Ouhbi et al. 2017, §2).
  */
 typedef struct gk_pod_model gk_pod_model;
 
@@ -393,7 +393,7 @@ typedef struct {
 typedef int32_t (*gk_lmgc90_progress)(const gk_lmgc90_sample *sample, void *user);
 
 /**
- * Coordination statistics of a packing (seed 000's Table 3 columns).
+ * Coordination statistics of a packing (Ouhbi et al.'s Table 3 columns).
  */
 typedef struct {
   double solid_fraction;
@@ -618,7 +618,7 @@ typedef struct {
 
 /**
  * Every descriptor of a closed mesh. Dimensions are [L, I, S] with L ≥ I ≥ S; flatness S/I,
- * elongation I/L, aspect ratio S/L and seed 001's A/C, B/C use the OBB dimensions.
+ * elongation I/L, aspect ratio S/L and the simplification comparison's A/C, B/C use the OBB dimensions.
  */
 typedef struct {
   double volume;
@@ -945,12 +945,12 @@ typedef struct {
    */
   uint64_t seed;
   /**
-   * Cell side (m), periodic in x and y; 0: sized to the grains (seed 000's 2.15 grains per
+   * Cell side (m), periodic in x and y; 0: sized to the grains (Ouhbi et al.'s 2.15 grains per
    * D² of section, at least the smallest periodic cell the largest grain allows).
    */
   double section;
   /**
-   * Force on the upper plate (N); 0: seed 000's stress (500 N on 0.3 × 0.3 m) on the
+   * Force on the upper plate (N); 0: Ouhbi et al.'s stress (500 N on 0.3 × 0.3 m) on the
    * section.
    */
   double force;
@@ -1566,7 +1566,7 @@ gk_status gk_dem_packing(const gk_dem *d,
                          gk_packing *out);
 
 /**
- * Fills `*out` with the default options (seed 000's values).
+ * Fills `*out` with the default options (Ouhbi et al.'s values).
  */
 gk_status gk_descriptor_options_default(gk_descriptor_options *out);
 
@@ -2054,7 +2054,7 @@ gk_status gk_pod_reconstruct(const gk_pod_model *model, size_t grain, size_t k, 
 gk_status gk_pod_project(const gk_pod_model *model, const double *radii, double *coefficients);
 
 /**
- * The library's grain preparation defaults (seed 000's 100 faces; meshes in mm; 2700 kg/m³).
+ * The library's grain preparation defaults (Ouhbi et al.'s 100 faces; meshes in mm; 2700 kg/m³).
  */
 gk_status gk_grain_options_default(gk_grain_options *out);
 
@@ -2134,7 +2134,7 @@ gk_status gk_cloud_reconstruct(const gk_cloud *cloud,
                                gk_scan_result *report);
 
 /**
- * `n` isotropic unit directions by Riesz-energy repulsion (deterministic; seed 000 uses
+ * `n` isotropic unit directions by Riesz-energy repulsion (deterministic; Ouhbi et al. (2017) uses
  * n ≈ 800) into `directions` (3n doubles), and their spherical Voronoi areas (sum 4π) into
  * `weights` (n doubles; may be NULL).
  */
@@ -2142,7 +2142,7 @@ gk_status gk_sphere_directions(size_t n, double *directions, double *weights);
 
 /**
  * Radii of a closed mesh along `n` unit `directions` of its principal frame, about its
- * centre of mass (seed 000 §2): one row of the POD radii matrix, into `radii` (n doubles).
+ * centre of mass (Ouhbi et al. 2017, §2): one row of the POD radii matrix, into `radii` (n doubles).
  * `multi_hit_rays` (may be NULL) receives the rays that crossed the surface more than once
  * (not star-shaped there; the outermost hit is kept).
  */

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Markdown table of scripts/dem-grid.sh's runs beside seed 000's Table 3.
+"""The Markdown table of scripts/dem-grid.sh's runs beside Ouhbi et al.'s Table 3.
 
 Usage: scripts/dem-grid-table.py OUT (the folder dem-grid.sh wrote)."""
 import glob

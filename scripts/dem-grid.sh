@@ -3,8 +3,8 @@
 # face-preserving KDE) from a POD of 300 built-in crushed-rock grains for N = 1, 11 and all
 # modes, each compressed at μ = 0, 0.3 and 0.8 (100 faces, deposited spheres, F = 500 N,
 # T = 1.2 s). Two runs at a time, one thread each; finished runs are kept (resumable).
-# The cell is sized to the grains (seed 000's grains per D² and stress); CELL="--section 0.3
-# --force 500" runs seed 000's literal cell (the protocol of the grid's first rows).
+# The cell is sized to the grains (Ouhbi et al.'s grains per D² and stress); CELL="--section 0.3
+# --force 500" runs Ouhbi et al.'s literal cell (the protocol of the grid's first rows).
 # Usage: scripts/dem-grid.sh OUT [GRAINKIT], then scripts/dem-grid-table.py OUT.
 set -uo pipefail
 out=${1:?usage: dem-grid.sh OUT [GRAINKIT]}
@@ -25,7 +25,7 @@ run() {
   echo "$o rc=$? $(( $(date +%s) - start )) s" >> times.log
 }
 export -f run; export G CELL
-# μ = 0.3 first (seed 000's reference friction), the slow frictionless runs last.
+# μ = 0.3 first (Ouhbi et al.'s reference friction), the slow frictionless runs last.
 printf '%s\n' "1 0.3" "11 0.3" "$modes_all 0.3" "1 0.8" "11 0.8" "$modes_all 0.8" "1 0" "11 0" \
   "$modes_all 0" | xargs -P 2 -L 1 bash -c 'run $0 $1'
 echo done >> times.log

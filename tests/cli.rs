@@ -1576,7 +1576,7 @@ fn pipeline_takes_nist_anm_files_as_input() {
     assert_eq!(m.face_count(), 32_000);
     let d = v["dem"]["cell"]["diameter"].as_f64().unwrap();
     assert!((0.008..0.016).contains(&d), "{d}");
-    // Four grains cannot fill seed 000's layers: the cell is the periodic minimum, said so.
+    // Four grains cannot fill Ouhbi et al.'s layers: the cell is the periodic minimum, said so.
     assert_eq!(v["dem"]["cell"]["periodic_minimum"], true);
     assert!(v["warnings"].as_array().unwrap().iter().any(|w| w
         .as_str()

@@ -1,5 +1,5 @@
 //! Quadric edge-collapse decimation on real NIST particles (dense SH meshes of 20,480 faces,
-//! as seed 001 uses) and synthetic grains: exact face counts, closed genus-0 manifolds, and
+//! as the simplification comparison uses) and synthetic grains: exact face counts, closed genus-0 manifolds, and
 //! the symmetric Hausdorff error against MeshLab's own decimation of the same meshes
 //! (tests/data/decimate_meshlab, made by tests/data/make_decimate_fixture.py), measured with
 //! one sampler for both.

@@ -1,4 +1,4 @@
-//! Energy audit (issue 19 item 4): in every scene the kinetic energy of grains and moving walls
+//! Energy audit: in every scene the kinetic energy of grains and moving walls
 //! stays below its initial value plus the work of gravity and of the forces pushing walls
 //! (tolerance 1e-6 of that budget, see grainkit::dem::energy). Run in release (run-all.sh).
 

@@ -1,4 +1,4 @@
-//! The C boundary's discipline (issue 21): pointers from C are dereferenced only by the
+//! The C boundary's discipline: pointers from C are dereferenced only by the
 //! `unsafe fn` helpers of `src/ffi/args.rs` and `src/ffi/boundary.rs`; no other file of the
 //! FFI opens an `unsafe` block or touches a raw pointer itself.
 

@@ -1,4 +1,4 @@
-//! Generation validated as seed 000 §3 validates it: generated coefficients keep the data's
+//! Generation validated as Ouhbi et al. 2017, §3 validates it: generated coefficients keep the data's
 //! mean and covariance; generated grains have the scanned population's descriptor
 //! distributions (two-sample KS on volume, area, mean radius, flatness, elongation, aspect
 //! ratio; large faces and ζ_LF reported); the kernel estimate beats the Gaussian baseline on
@@ -118,7 +118,7 @@ fn radii_of(g: &Generator, seed: u64, n: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Soize's formulation (Perrin, Soize & Ouhbi 2018; seed 000 §3) whitens the POD
+/// Soize's formulation (Perrin, Soize & Ouhbi 2018; Ouhbi et al. 2017, §3) whitens the POD
 /// coefficients by the retained singular values, η_l = c_l √(N − 1) / σ_l; the generator's
 /// general whitening (the covariance's eigen-decomposition) must reduce to exactly that on
 /// POD coefficients, whose covariance is diagonal.
@@ -312,7 +312,7 @@ fn generated_population_has_the_scanned_descriptors() {
         );
         results.push(r);
     }
-    // The six descriptors of seed 000: no detectable difference for the KDE.
+    // The six descriptors of Ouhbi et al. (2017): no detectable difference for the KDE.
     for (c, (p, _, _)) in results[0][..6].iter().enumerate() {
         assert!(*p > 0.05, "{}: p = {p}", NAMES[c]);
     }
@@ -362,7 +362,7 @@ fn kde_beats_the_gaussian_on_two_grain_families() {
     }
 }
 
-/// `Kernel::SoizeFaces` (issue 20): draws are grains of the k-mode model (their radii are
+/// `Kernel::SoizeFaces`: draws are grains of the k-mode model (their radii are
 /// their coefficients' reconstruction), the same whatever the thread count, and they keep the
 /// flat faces of crushed rock that Soize's kernel alone blurs (its own study, at full size, is
 /// `the_bar_case_as_measured` in tests/study_generation.rs).

@@ -1,4 +1,4 @@
-//! The import direction (issue 21): `src/lib.rs`'s module map gives each top-level module a
+//! The import direction: `src/lib.rs`'s module map gives each top-level module a
 //! layer, and a module may name (`crate::x`) only modules of lower layers. Every top-level
 //! module must be in the map exactly once.
 

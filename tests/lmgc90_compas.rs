@@ -1,4 +1,4 @@
-//! grainkit's NSCD against LMGC90 itself (issue 19 item 3): the same non-periodic scenes run
+//! grainkit's NSCD against LMGC90 itself: the same non-periodic scenes run
 //! in grainkit and in LMGC90's Fortran core (the `compas_lmgc90` wheel, driven by
 //! tests/python/compas_lmgc90_scene.py), both with θ = 0.5, IQS_CLB, the same dt, friction,
 //! alert and gravity (LMGC90's −9.81 m/s² along z).
@@ -458,7 +458,7 @@ fn lmgc90s_own_readers_read_the_decks_grainkit_writes() {
         String::from_utf8_lossy(&compiled.stderr)
     );
     // The consumer does refuse a bad file: the law name and fric= one field off (the layout
-    // grainkit wrote before issue 19), and a node value one column off.
+    // grainkit once wrote), and a node value one column off.
     let tact = std::fs::read_to_string(datbox.join("TACT_BEHAV.DAT")).unwrap();
     std::fs::write(
         datbox.join("TACT_BEHAV.DAT"),

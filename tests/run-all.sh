@@ -78,7 +78,7 @@ section "built-in crushed-rock grains against crushed aggregate's descriptors (r
 cargo test --release --locked --test synth -- --nocapture 2>&1 | grep -E 'crushed defaults|test result'
 cargo test --release --locked --test study_generation -- --nocapture 2>&1 | grep -E 'k=4|: bar |test result'
 
-section "DEM compression at reduced size (release; seed 000 §4 grid, 30 grains)"
+section "DEM compression at reduced size (release; Ouhbi et al. 2017, §4 grid, 30 grains)"
 cargo test --release --locked --test dem_compression -- --nocapture 2>&1
 
 section "DEM energy audit (release; monolayer, squeezed grain, gas of grains)"

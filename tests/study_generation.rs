@@ -1,4 +1,4 @@
-//! `study::generation` (issue 20 item 2) on a reduced case: the comparison of a sample with
+//! `study::generation` on a reduced case: the comparison of a sample with
 //! itself is exact, and on built-in crushed rock the study tells truncation from
 //! generation: at few modes the generated grains match the scanned grains reconstructed
 //! with those modes, and differ from the full scanned grains in convexity (a truncated POD

@@ -1,4 +1,4 @@
-//! The JSON documents are written from the library's types (issue 21 item 4): what each
+//! The JSON documents are written from the library's types: what each
 //! type serializes to is what the CLI prints, so the keys are pinned here against the names
 //! the documents have always used.
 

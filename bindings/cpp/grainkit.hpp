@@ -139,7 +139,7 @@ class Mesh {
     check(gk_mesh_subdivide_loop(h_, iterations, &out));
     return Mesh(out);
   }
-  /// Every shape descriptor (seed 000), with the default options when `options` is null.
+  /// Every shape descriptor (Ouhbi et al. (2017)), with the default options when `options` is null.
   gk_descriptors descriptors(const gk_descriptor_options* options = nullptr) const {
     gk_descriptors d{};
     check(gk_mesh_descriptors(h_, options, &d));

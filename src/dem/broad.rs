@@ -1,6 +1,6 @@
 //! Broad phase: the pairs of bodies whose bounding spheres come within an alert distance,
 //! through a uniform grid of cells one sphere-pair wide, with periodic images in x and y
-//! (the lateral boundaries of seed 000's compression test). A pair across a periodic boundary
+//! (the lateral boundaries of Ouhbi et al.'s compression test). A pair across a periodic boundary
 //! carries the shift to apply to its second body (the minimum image).
 
 use crate::error::{GkError, Result};

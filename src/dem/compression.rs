@@ -9,13 +9,13 @@
 //! per grain, σ = F0/S, D the mean volume-equivalent diameter) is below a threshold and both
 //! walls carry F0 to a tolerance (averaged over [`FORCE_WINDOW`]), or at a time limit.
 //!
-//! Statistics (as seed 000 reports them): solid fraction ρ = ΣV / (S·h); a contact carries
+//! Statistics (as Ouhbi et al. (2017) reports them): solid fraction ρ = ΣV / (S·h); a contact carries
 //! force when one of its points has a normal impulse above [`FORCE_THRESHOLD`]·F0·dt at the
 //! last step (and, in `window_packing`, averaged over the equilibrium test's window:
 //! [`super::contact_loads`]), and its
 //! class is the number of its detected points (1 simple, 2 double, ≥ 3 triple) under the
 //! scene's point rule, also as LMGC90's default PRPRx rule classes it (`z_lmgc90`) and by
-//! force-carrying points; rattlers are seed 000's, grains carrying no force (x0 their share;
+//! force-carrying points; rattlers are Ouhbi et al.'s, grains carrying no force (x0 their share;
 //! the grains with fewer than two force-carrying contacts, walls included, are reported
 //! beside it); z1, z2, z3 are 2 N_k / N over the N non-rattlers, with N_k the force-carrying
 //! grain–grain contacts of class k; the connectivity distribution P(Z) is the share of grains
@@ -36,11 +36,11 @@ use nalgebra::Vector3;
 /// The test's settings (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CompressionOptions {
-    /// Cell section lx × ly (m): seed 000 uses 0.3 × 0.3.
+    /// Cell section lx × ly (m): Ouhbi et al. (2017) uses 0.3 × 0.3.
     pub section: [f64; 2],
     /// Force on the upper wall (N): 500.
     pub force: f64,
-    /// Grain–grain friction (seed 000: 0, 0.3, 0.8); walls are frictionless.
+    /// Grain–grain friction (Ouhbi et al. 2017: 0, 0.3, 0.8); walls are frictionless.
     pub friction: f64,
     /// Grain density (kg/m³).
     pub density: f64,
@@ -59,7 +59,7 @@ pub struct CompressionOptions {
     /// only: see `solver::recover`).
     pub max_correction: f64,
     /// Recover overlaps by a velocity push-out (see `NlgsOptions::velocity_recovery`; not
-    /// energy-safe, off by default since issue 19: positions-only recovery and every vertex
+    /// energy-safe, off by default: positions-only recovery and every vertex
     /// within the alert distance held keep the deepest transient overlap of the reduced test
     /// (lattice start) at 1.3–4.5 % of D, where the push-out let it reach 37 %).
     pub velocity_recovery: bool,
@@ -87,7 +87,7 @@ pub enum InitialState {
     #[default]
     DepositedSpheres,
     /// The circumscribed spheres on a square lattice filling the section, layer after layer
-    /// (a dilute start, ρ ≈ 0.07–0.09, grainkit's protocol before issue 19).
+    /// (a dilute start, ρ ≈ 0.07–0.09, grainkit's earlier protocol).
     Lattice,
 }
 
@@ -172,7 +172,7 @@ pub struct Packing {
     /// The same classed by the points that carry force (a stricter count: a face resting
     /// on three of its four corners stays triple, one on two becomes double).
     pub z_loaded: [f64; 3],
-    /// x0, seed 000's rattlers (the default): grains carrying no force.
+    /// x0, Ouhbi et al.'s rattlers (the default): grains carrying no force.
     pub rattler_fraction: f64,
     /// Grains with fewer than two force-carrying contacts (walls included). Without gravity
     /// a grain held by one contact is not in equilibrium, so the two differ by grains that
@@ -230,9 +230,9 @@ const SEED000_DIMENSIONS: [f64; 3] = [0.0296, 0.0257, 0.0216];
 /// A periodic side must exceed twice the largest reach 2 r_max + alert; this much more.
 const PERIOD_MARGIN: f64 = 1.1;
 
-/// A compression cell sized to its grains (issue 24): seed 000's grains per D² of section
+/// A compression cell sized to its grains: Ouhbi et al.'s grains per D² of section
 /// (n D₀²/S₀ = 2.15: the same number of grain layers) and its stress σ₀ = F₀/S₀ = 5.56 kPa,
-/// so that K = E_c/(σD³) and ρ mean what they mean in seed 000 whatever the grains' size.
+/// so that K = E_c/(σD³) and ρ mean what they mean in Ouhbi et al. (2017) whatever the grains' size.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Cell {
@@ -245,12 +245,12 @@ pub struct Cell {
     /// Grains per D² of section (2.15 unless the periodic minimum is larger).
     pub grains_per_d2: f64,
     /// The side is the smallest periodic cell the largest grain allows (2.2 × its reach
-    /// 2 r_max + alert), not the scaled one: fewer layers than seed 000's.
+    /// 2 r_max + alert), not the scaled one: fewer layers than Ouhbi et al.'s.
     pub periodic_minimum: bool,
 }
 
 impl Cell {
-    /// Fewer than 90 % of seed 000's grains per D² (the periodic minimum won by a margin
+    /// Fewer than 90 % of Ouhbi et al.'s grains per D² (the periodic minimum won by a margin
     /// that changes the sample: fewer layers of grains between the walls).
     pub fn fewer_layers(&self) -> bool {
         self.grains_per_d2 < 0.9 * seed000_grains_per_d2()
@@ -281,7 +281,7 @@ pub fn seed000_grains_per_d2() -> f64 {
 }
 
 /// The cell for `bodies` (SI units) with an alert distance of `alert` × D: the section
-/// holds seed 000's grains per D², the force gives seed 000's stress; a section too small
+/// holds Ouhbi et al.'s grains per D², the force gives Ouhbi et al.'s stress; a section too small
 /// for the periodic images of the largest grain is widened to the smallest that works.
 pub fn cell_for(bodies: &[Polyhedron], alert: f64) -> Result<Cell> {
     if bodies.is_empty() || !(alert.is_finite() && alert >= 0.0) {
@@ -310,7 +310,7 @@ pub fn cell_for(bodies: &[Polyhedron], alert: f64) -> Result<Cell> {
 }
 
 /// `o` with the section and force set for `bodies`: the scaled cell ([`cell_for`], at `o`'s
-/// alert) unless `side` is given; a given side gets seed 000's stress unless `force` is given
+/// alert) unless `side` is given; a given side gets Ouhbi et al.'s stress unless `force` is given
 /// too. Returns the options and the cell they describe.
 pub fn sized(
     mut o: CompressionOptions,
@@ -366,7 +366,7 @@ pub(crate) const BOTTOM: usize = 0;
 pub(crate) const TOP: usize = 1;
 
 /// The test's initial scene: bodies (SI units) at rest in random orientations where
-/// `o.initial` puts them (seed 000's deposited spheres by default), the bottom wall fixed at
+/// `o.initial` puts them (Ouhbi et al.'s deposited spheres by default), the bottom wall fixed at
 /// z = 0 and the pushed top wall just above the highest grain's circumscribed sphere.
 pub fn deposit(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<Scene> {
     initial_state(bodies, o).map(|(scene, _)| scene)
@@ -538,7 +538,7 @@ fn mean_body_diameter<'a>(bodies: impl ExactSizeIterator<Item = &'a Polyhedron>)
 }
 
 /// The packing statistics of a scene of the compression test at its last step: z1–z3 over
-/// the non-rattlers of seed 000's definition ([`Rattlers::Unloaded`]).
+/// the non-rattlers of Ouhbi et al.'s definition ([`Rattlers::Unloaded`]).
 pub fn packing(scene: &Scene) -> Packing {
     packing_with(scene, Rattlers::default())
 }

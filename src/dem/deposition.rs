@@ -2,7 +2,7 @@
 //! circumscribed to the polyhedra in a cell with a constant square section". Each grain's
 //! circumscribed sphere (centred on its centre of mass, radius its bounding radius) is a true
 //! sphere here: one contact point per touching pair, on the line of centres, so a step costs
-//! a broad phase and an NLGS over as many points as pairs (before issue 22 the spheres were
+//! a broad phase and an NLGS over as many points as pairs (earlier the spheres were
 //! 80-face polyhedra run through the polyhedral narrow phase: 44 % of a 300-grain compression's
 //! time). The spheres start at rest on a loose square lattice (jittered within their lattice
 //! sites so that no column stacks them straight) and fall under gravity onto the fixed,

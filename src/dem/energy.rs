@@ -1,4 +1,4 @@
-//! The energy audit of a DEM run (issue 19): NSCD with Signorini and Coulomb (IQS_CLB) only
+//! The energy audit of a DEM run: NSCD with Signorini and Coulomb (IQS_CLB) only
 //! dissipates, so the kinetic energy of the grains and the moving walls may never exceed its
 //! initial value plus the work done on the system by external forces — gravity on the grains
 //! and the forces that push walls — accumulated step by step from the displacements

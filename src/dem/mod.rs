@@ -1,4 +1,4 @@
-//! Discrete-element building blocks (issue 9, LMGC90's conventions, DESIGN.md §5):
+//! Discrete-element building blocks (LMGC90's conventions, docs/design.md §5):
 //! - [`body`]: rigid convex polyhedra (mass, principal inertia, local frame) and poses;
 //! - [`broad`]: the broad phase (a cell grid over bounding spheres, periodic images in x, y);
 //! - [`contact`]: the narrow phase between two convex polyhedra — gap, normal, contact points
@@ -6,9 +6,9 @@
 //! - [`solver`]: Non-Smooth Contact Dynamics (Moreau–Jean θ-scheme, NLGS on Signorini and
 //!   Coulomb);
 //! - [`scene`]: grains, walls and the periodic cell stepped in time;
-//! - [`compression`]: seed 000's 1D compression test and its statistics;
+//! - [`compression`]: Ouhbi et al.'s 1D compression test and its statistics;
 //! - [`contact_loads`]: which contacts carry force, averaged over the last steps;
-//! - [`deposition`]: seed 000's initial state, the grains' circumscribed spheres deposited
+//! - [`deposition`]: Ouhbi et al.'s initial state, the grains' circumscribed spheres deposited
 //!   under gravity;
 //! - [`energy`]: the energy audit (kinetic energy against the work of external forces);
 //! - [`paraview`]: snapshots for ParaView (grains, walls and the contact network as VTK XML

@@ -4,7 +4,7 @@
 //!
 //! - Grains: every face of every grain in world coordinates, with cell fields `grain` (index),
 //!   `velocity` (m/s), `coordination` (force-carrying contacts of the grain, walls included)
-//!   and `rattler` (1 when it carries no force: seed 000's x0).
+//!   and `rattler` (1 when it carries no force: Ouhbi et al.'s x0).
 //! - Walls: each plane as a quadrilateral over the periodic cell (or the grains' extent), with
 //!   `wall` (index) and `force` (N, along its normal over the last step).
 //! - Contacts: one line per contact from grain A's centre to grain B's (B's periodic image

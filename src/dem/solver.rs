@@ -89,7 +89,7 @@ pub struct NlgsOptions {
     /// Largest overlap recovered per step (δ above, a length; 0: IQS).
     pub max_correction: f64,
     /// Recover overlaps by a velocity push-out (ũ_n = u_n⁺ + max(g_p, −δ)/(hθ) for every
-    /// point, grainkit's rule before issue 19) instead of positions only: not energy-safe
+    /// point, grainkit's earlier rule) instead of positions only: not energy-safe
     /// (it threw the lid of a sparse monolayer up); off everywhere by default, kept for
     /// comparison.
     pub velocity_recovery: bool,

@@ -1,4 +1,4 @@
-//! Faces and edges of a grain (seed 000 §3.3.2): DBSCAN (Ester et al. 1996) over the k-NN
+//! Faces and edges of a grain (Ouhbi et al. 2017, §3.3.2): DBSCAN (Ester et al. 1996) over the k-NN
 //! graph, where two neighbouring points are linked when their normals satisfy
 //! ‖n_i − n_j‖ ≤ ε (eq. 16, ε = 0.116 by default). A point with at least `min_points` linked
 //! points (itself included) is a core point; clusters grow from core points through links.
@@ -9,7 +9,7 @@
 use super::local::LocalFeatures;
 use crate::kernel::vector::{norm, sub};
 
-/// Parameters of the face detection (defaults: seed 000's values; min_points as
+/// Parameters of the face detection (defaults: Ouhbi et al.'s values; min_points as
 /// scikit-learn's DBSCAN default).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FaceOptions {
@@ -142,7 +142,7 @@ pub fn detect_faces(features: &LocalFeatures, opts: &FaceOptions) -> FaceAnalysi
     }
 }
 
-/// ε selection in the spirit of seed 000's HDBSCAN step: run the detection for every ε of
+/// ε selection in the spirit of Ouhbi et al.'s HDBSCAN step: run the detection for every ε of
 /// `candidates` (ascending) and return the ε at the middle of the longest run of consecutive
 /// candidates giving the same number of large faces (the most stable cluster set), with that
 /// count. Ties go to the run with more large faces, then to the smaller ε.

@@ -1,7 +1,7 @@
 //! Global shape descriptors of a closed grain: mean radius R̄ = 3V/S, Wadell's sphericity
 //! π^{1/3}(6V)^{2/3}/S, convexity V/V_hull, equivalent-sphere diameter (6V/π)^{1/3}; and the
-//! radial-quadrature forms of seed 000's eq. 11 for grains known by radii on directions:
-//! S_r = Σ w_j r_j², Ω = Σ w_j r_j³ / 3, R̄ = 3Ω/S_r. (S_r = ∫ r² dΩ is seed 000's "surface
+//! radial-quadrature forms of Ouhbi et al.'s eq. 11 for grains known by radii on directions:
+//! S_r = Σ w_j r_j², Ω = Σ w_j r_j³ / 3, R̄ = 3Ω/S_r. (S_r = ∫ r² dΩ is Ouhbi et al.'s "surface
 //! area"; it equals the true area for a sphere and is smaller otherwise, since it ignores the
 //! slope of the surface. Ω is the exact volume of the star-shaped grain.)
 

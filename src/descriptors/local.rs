@@ -1,4 +1,4 @@
-//! Local features of a point set (seed 000 §3.3.1, after Pauly et al. 2002): for each point,
+//! Local features of a point set (Ouhbi et al. 2017, §3.3.1, after Pauly et al. 2002): for each point,
 //! the k nearest neighbours (the point itself included, as scikit-learn's KDTree query on the
 //! same set returns it; k = 9 by default), the covariance C of the neighbourhood about its
 //! centroid (eq. 12), its eigenvalues λ0 ≤ λ1 ≤ λ2 (eq. 13), the normal as the eigenvector of

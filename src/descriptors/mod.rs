@@ -1,8 +1,8 @@
 //! Shape descriptors of grains, as both seeds use them to judge every step:
 //! - [`global`]: volume, area, mean radius, sphericity, convexity, equivalent diameter, and
-//!   seed 000's radial-quadrature forms (eq. 11);
+//!   Ouhbi et al.'s radial-quadrature forms (eq. 11);
 //! - [`dimensions`]: L ≥ I ≥ S by `pca`, `obb` and `caliper`, with flatness, elongation,
-//!   aspect ratio and seed 001's OBB ratios;
+//!   aspect ratio and the simplification comparison's OBB ratios;
 //! - [`local`]: k-NN PCA normals and surface variation; [`faces`]: DBSCAN faces and edges;
 //! - [`stats`]: two-sample Kolmogorov–Smirnov tests and histograms; [`population`]: the
 //!   descriptors of many files and the KS comparison of two populations.

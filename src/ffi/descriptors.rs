@@ -32,7 +32,7 @@ pub struct gk_descriptor_options {
 }
 
 /// Every descriptor of a closed mesh. Dimensions are [L, I, S] with L ≥ I ≥ S; flatness S/I,
-/// elongation I/L, aspect ratio S/L and seed 001's A/C, B/C use the OBB dimensions.
+/// elongation I/L, aspect ratio S/L and the simplification comparison's A/C, B/C use the OBB dimensions.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
@@ -103,7 +103,7 @@ unsafe fn describe_options(o: *const gk_descriptor_options) -> Result<DescribeOp
     Ok(opts)
 }
 
-/// Fills `*out` with the default options (seed 000's values).
+/// Fills `*out` with the default options (Ouhbi et al.'s values).
 #[no_mangle]
 pub unsafe extern "C" fn gk_descriptor_options_default(
     out: *mut gk_descriptor_options,

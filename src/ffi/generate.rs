@@ -1,4 +1,4 @@
-//! `gk_sampler`: new grains from a POD model across the C boundary (seed 000 §3).
+//! `gk_sampler`: new grains from a POD model across the C boundary (Ouhbi et al. 2017, §3).
 
 use super::args::{deref, optional, put, slice, slice_mut};
 use super::boundary::{boundary, free_handle, new_handle};

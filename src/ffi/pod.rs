@@ -6,7 +6,7 @@ use super::status::{gk_status, invalid, FfiError};
 use crate::pod::{file, PodModel};
 use std::ffi::c_char;
 
-/// Opaque POD shape model (seed 000 §2).
+/// Opaque POD shape model (Ouhbi et al. 2017, §2).
 #[allow(non_camel_case_types)]
 pub struct gk_pod_model {
     pub(crate) inner: PodModel,

@@ -55,7 +55,7 @@ impl From<&gk_grain_options> for GrainPreparation {
     }
 }
 
-/// The library's grain preparation defaults (seed 000's 100 faces; meshes in mm; 2700 kg/m³).
+/// The library's grain preparation defaults (Ouhbi et al.'s 100 faces; meshes in mm; 2700 kg/m³).
 #[no_mangle]
 pub unsafe extern "C" fn gk_grain_options_default(out: *mut gk_grain_options) -> gk_status {
     boundary(|| put(out, GrainPreparation::default().into(), "out"))
@@ -106,10 +106,10 @@ pub struct gk_compression_options {
     pub max_iterations: usize,
     /// Orientation seed of the initial state (and its deposition's jitter).
     pub seed: u64,
-    /// Cell side (m), periodic in x and y; 0: sized to the grains (seed 000's 2.15 grains per
+    /// Cell side (m), periodic in x and y; 0: sized to the grains (Ouhbi et al.'s 2.15 grains per
     /// D² of section, at least the smallest periodic cell the largest grain allows).
     pub section: f64,
-    /// Force on the upper plate (N); 0: seed 000's stress (500 N on 0.3 × 0.3 m) on the
+    /// Force on the upper plate (N); 0: Ouhbi et al.'s stress (500 N on 0.3 × 0.3 m) on the
     /// section.
     pub force: f64,
     /// `GK_INITIAL_SPHERES` or `GK_INITIAL_LATTICE`.
@@ -225,7 +225,7 @@ impl From<&Sample> for gk_compression_sample {
 pub type gk_compression_progress =
     Option<unsafe extern "C" fn(sample: *const gk_compression_sample, user: *mut c_void) -> i32>;
 
-/// Coordination statistics of a packing (seed 000's Table 3 columns).
+/// Coordination statistics of a packing (Ouhbi et al.'s Table 3 columns).
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]

@@ -184,7 +184,7 @@ pub unsafe extern "C" fn gk_cloud_reconstruct(
     })
 }
 
-/// `n` isotropic unit directions by Riesz-energy repulsion (deterministic; seed 000 uses
+/// `n` isotropic unit directions by Riesz-energy repulsion (deterministic; Ouhbi et al. (2017) uses
 /// n ≈ 800) into `directions` (3n doubles), and their spherical Voronoi areas (sum 4π) into
 /// `weights` (n doubles; may be NULL).
 #[no_mangle]
@@ -205,7 +205,7 @@ pub unsafe extern "C" fn gk_sphere_directions(
 }
 
 /// Radii of a closed mesh along `n` unit `directions` of its principal frame, about its
-/// centre of mass (seed 000 §2): one row of the POD radii matrix, into `radii` (n doubles).
+/// centre of mass (Ouhbi et al. 2017, §2): one row of the POD radii matrix, into `radii` (n doubles).
 /// `multi_hit_rays` (may be NULL) receives the rays that crossed the surface more than once
 /// (not star-shaped there; the outermost hit is kept).
 #[no_mangle]

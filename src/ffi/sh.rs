@@ -20,9 +20,9 @@ pub struct gk_sh {
     pub(crate) surface: ShSurface,
 }
 
-/// `gk_sh_mesh_parametric` method 2 of seed 001: uniform θ–φ grid.
+/// `gk_sh_mesh_parametric` method 2 of the simplification comparison: uniform θ–φ grid.
 pub const GK_SH_GRID: u32 = 0;
-/// `gk_sh_mesh_parametric` method 3 of seed 001: θ chosen per meridian for equal chords.
+/// `gk_sh_mesh_parametric` method 3 of the simplification comparison: θ chosen per meridian for equal chords.
 pub const GK_SH_EQUAL_ARC: u32 = 1;
 
 unsafe fn out_sh(

@@ -1,4 +1,4 @@
-//! Face-preserving kernel density sampling (grainkit's addition to seed 000 §3). Soize's
+//! Face-preserving kernel density sampling (grainkit's addition to Ouhbi et al. 2017, §3). Soize's
 //! kernel draws a grain as a shrunk training grain j plus Gaussian noise in all k whitened
 //! directions; on crushed rock that noise bends the flat faces, so the generated grains have
 //! fewer large faces and a smaller ζ_LF than the scanned ones, and no bandwidth fixes it (a
@@ -15,7 +15,7 @@
 //!
 //! The plane is fitted to the drawn points, so the face keeps the draw's position and tilt
 //! (the grain stays as new as the draw); only the noise across the face is removed. Measured
-//! on issue 20's case (200 built-in crushed grains, k = 50, 400 generated, five seeds; README,
+//! on the generation study's case (200 built-in crushed grains, k = 50, 400 generated, five seeds; README,
 //! `tests/study_generation.rs`): every descriptor's median KS p above 0.05 against the scanned
 //! grains at k modes (the smallest 0.057, convexity), convexity and large-face spreads ×1.12
 //! and ×0.91, and with the multiplier

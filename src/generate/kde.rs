@@ -1,5 +1,5 @@
 //! Kernel density sampling of whitened coefficients (Soize's modified Gaussian kernel; Perrin,
-//! Soize & Ouhbi 2018; seed 000 §3). With N whitened samples η_j in ν dimensions, Silverman's
+//! Soize & Ouhbi 2018; Ouhbi et al. 2017, §3). With N whitened samples η_j in ν dimensions, Silverman's
 //! width s = (4 / (N(2 + ν)))^{1/(ν+4)} (times a user multiplier), ŝ = s / √(s² + (N−1)/N),
 //! and a draw is η = (ŝ/s)·η_j + ŝ·ξ with j uniform and ξ ~ N(0, I). Shrinking the centres by
 //! ŝ/s while widening nothing keeps the mixture's mean 0 and covariance I exactly (the
@@ -37,7 +37,7 @@ pub enum Kernel {
 impl Kernel {
     /// The bandwidth multiplier used when none is given: 1 (the paper's) for Soize's kernel,
     /// the Gaussian and PLoM; 1.7 for [`Kernel::SoizeFaces`], the smallest of the multipliers
-    /// tried (1.0, 1.3, 1.5, 1.7) at which no grain of issue 20's case (200 crushed grains,
+    /// tried (1.0, 1.3, 1.5, 1.7) at which no grain of the generation study's case (200 crushed grains,
     /// k = 50, 400 generated, five seeds) was a copy.
     pub fn default_multiplier(self) -> f64 {
         match self {

@@ -1,4 +1,4 @@
-//! New grains from a POD model (seed 000 §3): the k retained coefficients of the training
+//! New grains from a POD model (Ouhbi et al. 2017, §3): the k retained coefficients of the training
 //! grains are whitened ([`whiten`]), new whitened coefficients are drawn from Soize's
 //! covariance-preserving kernel density estimate or from the Gaussian baseline ([`kde`]), or
 //! by PLoM ([`plom`]), and mapped back to radii r = r̄ + Σ_l c_l S_l; with

@@ -8,7 +8,7 @@
 //! Sums run over fixed-size chunks in parallel and are added in chunk order, so results do not
 //! depend on the number of threads.
 //!
-//! Principal frame (DESIGN.md §2): moments ascending, so axis 0 is the direction of largest
+//! Principal frame (docs/design.md §2): moments ascending, so axis 0 is the direction of largest
 //! extent; the signs of axes 0 and 1 make the third central moment ∫ (u·(x − c))³ dV positive
 //! (for a shape symmetric along an axis, the largest component of the axis is made positive
 //! instead) and axis 2 = axis 0 × axis 1, so the frame is a proper rotation.

@@ -1,5 +1,5 @@
 //! Quadric edge-collapse decimation (Garland & Heckbert 1997) with MeshLab's options
-//! (vcglib's `TriEdgeCollapseQuadric`, DESIGN.md §4), plus guarantees MeshLab does not give.
+//! (vcglib's `TriEdgeCollapseQuadric`, docs/design.md §4), plus guarantees MeshLab does not give.
 //! [`Decimator`] is the algorithm alone; [`decimate`] (from [`super::simplify`]) is the
 //! default path, which adds the fit to the input surface.
 //!

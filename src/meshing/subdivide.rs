@@ -1,4 +1,4 @@
-//! Loop subdivision (Loop 1987, the masks of DESIGN.md §5): every face splits into four; an
+//! Loop subdivision (Loop 1987, the masks of docs/design.md §5): every face splits into four; an
 //! edge's new vertex is 3/8 (a + b) + 1/8 (c + d) (c, d opposite it), or (a + b)/2 on a
 //! boundary; an old interior vertex of valence k moves to (1 − kβ) v + β Σ neighbours with
 //! β = (5/8 − (3/8 + cos(2π/k)/4)²)/k, an old boundary vertex to 3/4 v + 1/8 (n₁ + n₂) over

@@ -1,4 +1,4 @@
-//! The POD shape model of seed 000 (§2, eqs. 1–10): grains as radii on d directions about
+//! The POD shape model of Ouhbi et al. (2017) (§2, eqs. 1–10): grains as radii on d directions about
 //! their centroid in their principal frame; the mean grain r̄; the fluctuation matrix
 //! A = R − r̄ (n × d); its thin SVD A = U Σ Vᵀ; modes = columns of V; coefficients = UΣ;
 //! truncation error ε(k) = Σ_{l>k} σ_l² / Σ σ_l² and information E(k) = 1 − ε(k);

@@ -98,7 +98,7 @@ impl PodModel {
         self.directions.len()
     }
 
-    /// ε(k) = Σ_{l>k} σ_l² / Σ_l σ_l² (seed 000 eq. 10); 0 when every grain is the mean.
+    /// ε(k) = Σ_{l>k} σ_l² / Σ_l σ_l² (Ouhbi et al. 2017, eq. 10); 0 when every grain is the mean.
     pub fn epsilon(&self, k: usize) -> f64 {
         let total: f64 = self.singular_values.iter().map(|s| s * s).sum();
         if total == 0.0 {
@@ -124,7 +124,7 @@ impl PodModel {
         (a2 / (self.grains() as f64 * m2)).sqrt()
     }
 
-    /// The smallest k with ε(k) ≤ `level` (seed 000's Table 1).
+    /// The smallest k with ε(k) ≤ `level` (Ouhbi et al.'s Table 1).
     pub fn modes_for_error(&self, level: f64) -> usize {
         (0..=self.singular_values.len())
             .find(|&k| self.epsilon(k) <= level)

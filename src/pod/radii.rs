@@ -21,7 +21,7 @@ pub struct RadialSample {
 }
 
 /// Radii along `directions` (unit vectors of the principal frame) of a closed mesh, about its
-/// centroid and in its principal frame (DESIGN.md §2 sign convention).
+/// centroid and in its principal frame (docs/design.md §2 sign convention).
 pub fn principal_radii(mesh: &TriMesh, directions: &[Point3]) -> Result<RadialSample> {
     let mp = mass_properties(mesh)?;
     radii_along(mesh, mp.centroid, mp.principal_axes, directions)

@@ -21,7 +21,7 @@ use std::time::Instant;
 /// How a grain mesh becomes a DEM body.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GrainPreparation {
-    /// Faces after decimation of the convex hull (seed 000: 100), which is then made convex
+    /// Faces after decimation of the convex hull (Ouhbi et al. 2017: 100), which is then made convex
     /// again; a hull with fewer faces is kept as it is.
     pub faces: usize,
     /// Metres per mesh unit (1e-3: meshes in millimetres).
@@ -91,7 +91,7 @@ pub fn prepare_grains(
 }
 
 /// The test's settings: the compression options, and the cell when it is not sized to the
-/// grains (`section`: the side in m; `force`: the upper plate's force in N, else seed 000's
+/// grains (`section`: the side in m; `force`: the upper plate's force in N, else Ouhbi et al.'s
 /// stress on the section).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CompressionSetup {

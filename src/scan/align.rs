@@ -1,5 +1,5 @@
 //! A grain moved to its principal frame: centre of mass at the origin and the principal axes
-//! of inertia as x, y, z (ascending moments, so x is the long axis; signs by DESIGN.md §2:
+//! of inertia as x, y, z (ascending moments, so x is the long axis; signs by docs/design.md §2:
 //! positive third moment along x and y, z = x × y). The centre of mass and the inertia come
 //! from the closed surface (divergence theorem, [`crate::geometry::mass`]), never from a point
 //! average.

@@ -1,4 +1,4 @@
-//! The default scan mesher: the grain's surface as an α-shape (seed 000 §4, step 1). The
+//! The default scan mesher: the grain's surface as an α-shape (Ouhbi et al. 2017, §4, step 1). The
 //! outlier-free points are denoised by projection onto their local planes ([`super::smooth`]),
 //! tetrahedralised ([`crate::meshing::delaunay`]), and the grain-aware α is chosen: enclosed
 //! voids filled, the smallest α whose solid is one closed, manifold, genus-0 surface

@@ -1,4 +1,4 @@
-//! From a raw scan to a closed grain surface in its principal frame (seed 000 §2's input):
+//! From a raw scan to a closed grain surface in its principal frame (Ouhbi et al. 2017, §2's input):
 //! - [`outliers`]: statistical outlier removal (k-NN mean-distance rule);
 //! - [`smooth`]: denoising by projection onto local planes;
 //! - [`alpha_mesh`]: the default mesher, the grain-aware α-shape of the denoised points;

@@ -9,7 +9,7 @@
 //! biased: scanners sample the faces they see more densely).
 //!
 //! Assumes the grain is star-shaped about its centre of mass (true of ballast grains, as the
-//! POD's radial description itself assumes, seed 000 §2); a deep concavity seen from the
+//! POD's radial description itself assumes, Ouhbi et al. 2017, §2); a deep concavity seen from the
 //! centre behind another surface is averaged, not resolved.
 
 use super::coverage::{coverage, rings, Coverage};

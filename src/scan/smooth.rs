@@ -1,5 +1,5 @@
 //! Point-set denoising by projection onto local planes (the first-order moving-least-squares
-//! projection of Alexa et al. 2003, with Pauly's PCA plane of seed 000 §3.3.1): every point
+//! projection of Alexa et al. 2003, with Pauly's PCA plane of Ouhbi et al. 2017, §3.3.1): every point
 //! moves along the normal of the best-fit plane of its k nearest neighbours onto that plane.
 //! Scanner noise lies mostly along the surface normal, so the projection removes most of it
 //! and keeps the sampling along the surface; meshing the projected points gives a surface

@@ -3,7 +3,7 @@
 //! the normal equations (Cholesky; SVD when they are singular). With quadrature weights the
 //! normal matrix is close to the identity, so the fit is well conditioned.
 //!
-//! The error measure is seed 000's relative squared error (its eq. 10, for one grain):
+//! The error measure is Ouhbi et al.'s relative squared error (its eq. 10, for one grain):
 //! ε = Σ w (r − r̂)² / Σ w (r − r_ref)², with r_ref the population's mean grain where there is
 //! one, or 0 (ε relative to Σ w r²).
 

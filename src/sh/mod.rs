@@ -8,7 +8,7 @@
 //! - [`eval`]: r and its derivatives over many directions (rayon), real and complex Y_n^m.
 //! - [`anm`]: NIST `anm` files.
 //! - [`fit`]: weighted least-squares fit of coefficients to sampled radii.
-//! - [`mesh`]: dense star-shaped meshes; [`parametric`]: the θ–φ grid meshes of seed 001.
+//! - [`mesh`]: dense star-shaped meshes; [`parametric`]: the θ–φ grid meshes of the simplification comparison.
 
 pub mod anm;
 pub mod eval;

@@ -49,7 +49,7 @@ pub struct ParametricMesh {
 }
 
 impl ParametricMesh {
-    /// The face count as seed 001 counts it, zero-area pole triangles included: 2N².
+    /// The face count as the simplification comparison counts it, zero-area pole triangles included: 2N².
     pub fn paper_face_count(&self) -> usize {
         2 * self.divisions * self.divisions
     }

@@ -1,4 +1,4 @@
-//! Directions on the unit sphere for radial grain descriptions (seed 000 §2: d ≈ 800
+//! Directions on the unit sphere for radial grain descriptions (Ouhbi et al. 2017, §2: d ≈ 800
 //! isotropic directions by point repulsion):
 //! - [`directions`]: Fibonacci points and Riesz-energy (s = 1) repulsion from them;
 //! - [`quadrature`]: spherical Voronoi areas as quadrature weights (sum 4π) and the spherical

@@ -213,7 +213,7 @@ pub fn best_by_faces(summaries: &[Summary]) -> Vec<(usize, String)> {
         .collect()
 }
 
-/// The methods of seed 001 as grainkit runs them: quadric edge collapse (with and without
+/// The methods of the simplification comparison as grainkit runs them: quadric edge collapse (with and without
 /// grainkit's fit) and SH methods 2 and 3.
 pub fn standard_methods() -> Vec<Method> {
     vec![

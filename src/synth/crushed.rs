@@ -4,7 +4,7 @@
 //! first order, a convex cell bounded by a handful of planes, elongated and flattened by the
 //! size and shape of its parent block, with blunted edges, a few chipped hollows and a rough
 //! surface. The cell is written as a radius function on the unit sphere (the grain stays
-//! star-shaped about its centre, as seed 000's radial description needs):
+//! star-shaped about its centre, as Ouhbi et al.'s radial description needs):
 //! - m fracture planes n·x = d with random normals, each at a random depth of the parent
 //!   block's support, d = h(n)·U(depth), h the support function of the L × I × S ellipsoid;
 //!   six of them cut across the principal axes so that the OBB follows L, I, S;

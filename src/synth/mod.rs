@@ -1,7 +1,7 @@
 //! Synthetic grains and their scans, deterministic from a seed — the built-in data of the main
 //! job and of tests. Two grain models ([`GrainModel`]): [`crushed`], fragments of crushed rock
 //! (cells of a random plane arrangement with blunted edges and hollows; the default, with
-//! descriptors in the range of real crushed aggregate), and the ellipsoid model: an ellipsoid (seed 000's mean L, I, S = 29.6, 25.7,
+//! descriptors in the range of real crushed aggregate), and the ellipsoid model: an ellipsoid (Ouhbi et al.'s mean L, I, S = 29.6, 25.7,
 //! 21.6 mm with a relative spread) cut by 10–30 random planes (flat faces, sharp edges), with a
 //! few shallow concavities and a smooth roughness field; its radius along each direction of a
 //! geodesic sphere gives a closed, outward, star-shaped mesh. A scan samples the surface
@@ -81,7 +81,7 @@ impl SynthOptions {
         }
     }
 
-    /// The ellipsoid model: seed 000's mean L, I, S = 29.6, 25.7, 21.6 mm.
+    /// The ellipsoid model: Ouhbi et al.'s mean L, I, S = 29.6, 25.7, 21.6 mm.
     pub fn ellipsoid() -> Self {
         SynthOptions {
             model: GrainModel::Ellipsoid,

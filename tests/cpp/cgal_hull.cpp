@@ -64,7 +64,7 @@ int main() {
       ell.insert(ell.end(), {14.8 * std::sin(t) * std::cos(p), 12.85 * std::sin(t) * std::sin(p), 10.8 * std::cos(t)});
     }
   ell.insert(ell.end(), {0, 0, 10.8, 0, 0, -10.8});
-  compare("ellipsoid surface (L,I,S of seed 000)", ell);
+  compare("ellipsoid surface (L,I,S of Ouhbi et al. (2017))", ell);
   if (failures) {
     std::fprintf(stderr, "cgal_hull: %d failure(s)\n", failures);
     return 1;

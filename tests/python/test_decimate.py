@@ -1,6 +1,6 @@
 """grainkit's quadric edge collapse against MeshLab's (pymeshlab, live) on all 16 NIST
 particles (dense SH meshes, 20,480 faces) and synthetic grains at 18, 98, 200 and 1000
-faces, both measured by `grainkit hausdorff` with the same sampling; and seed 001's
+faces, both measured by `grainkit hausdorff` with the same sampling; and the simplification comparison's
 simplification study with MeshLab in it.
 
 Run by tests/run-all.sh after `cargo build --release`; GRAINKIT_BIN overrides the binary.

@@ -1,5 +1,5 @@
 // A scanned grain to a DEM body: read a mesh, repair it, describe it, decimate it to a
-// face count (seed 000: 100), take the convex hull, and rest the polyhedron on a plane.
+// face count (Ouhbi et al. 2017: 100), take the convex hull, and rest the polyhedron on a plane.
 //   grain_to_dem GRAIN.ply [FACES]        (exit status 1 on failure)
 #include <grainkit.hpp>
 

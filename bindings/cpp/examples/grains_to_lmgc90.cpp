@@ -1,7 +1,7 @@
 // Grain meshes to an LMGC90 deck of new grains: the meshes' radii along 400 isotropic
 // directions of their principal frames, the POD shape model, COUNT new grains from its
 // covariance-preserving kernel density estimate, each made a DEM polyhedron (hull decimated
-// to 100 faces, convex, metres), and seed 000's compression sample of them written as an
+// to 100 faces, convex, metres), and Ouhbi et al.'s compression sample of them written as an
 // LMGC90 DATBOX with command.py and gen_sample.py beside it.
 //   grains_to_lmgc90 MESH... OUT_DIR        (exit status 1 on failure)
 #include <grainkit.hpp>

@@ -3,7 +3,7 @@ of 40 random ellipsoidal grains (mm) along 800 isotropic directions → POD → 
 from the kernel density estimate of 8 modes (and 40 more, compared with the 40 on twelve
 descriptors) → each decimated to 100 faces → DEM polyhedra
 (density 2700 kg/m³ in mesh units) resting on a plane; then the same grains as the
-compression test prepares them (metres), seed 000's sample of them written as an LMGC90 deck
+compression test prepares them (metres), Ouhbi et al.'s sample of them written as an LMGC90 deck
 (DATBOX, command.py) in OUT_DIR (default: a temporary folder), deposited in memory and the
 deck read back into grainkit's solver. Prints what it made; exit code 0."""
 import pathlib

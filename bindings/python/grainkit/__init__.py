@@ -155,7 +155,7 @@ class Mesh:
         return Mesh(out[0])
 
     def descriptors(self, skip_faces=False, **options):
-        """Every shape descriptor (seed 000): volume, area, mean_radius, sphericity, convexity,
+        """Every shape descriptor (Ouhbi et al. (2017)): volume, area, mean_radius, sphericity, convexity,
         dims (pca, obb, caliper L/I/S), flatness, elongation, aspect_ratio, obb ratios,
         large_faces and zeta_lf. `options`: k, epsilon, min_points, large_face_points,
         edge_sigma."""
@@ -358,7 +358,7 @@ def ks_2samp(a, b):
 
 
 class PodModel:
-    """The POD shape model (seed 000): mean grain, modes, singular values, coefficients."""
+    """The POD shape model (Ouhbi et al. (2017)): mean grain, modes, singular values, coefficients."""
 
     def __init__(self, handle):
         self._h = ffi.gc(handle, lib.gk_pod_model_free)
@@ -637,7 +637,7 @@ _INITIAL = {"spheres": 0, "lattice": 1}
 def compression_options():
     """The compression test's defaults (gk_compression_options_default) as a dict: friction,
     dt, compression_time, max_time, kinetic_threshold, force_tolerance, tolerance,
-    max_iterations, seed, section (0: sized to the grains), force (0: seed 000's stress),
+    max_iterations, seed, section (0: sized to the grains), force (0: Ouhbi et al.'s stress),
     initial ("spheres" or "lattice"), progress_every."""
     o = ffi.new("gk_compression_options *")
     _check(lib.gk_compression_options_default(o))

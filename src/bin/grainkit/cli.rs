@@ -70,7 +70,7 @@ pub enum Command {
     /// model (default): fragments cut by random fracture planes, with blunted edges, lobes and
     /// hollows; the ellipsoid model: cut ellipsoids, nearly convex.
     Synth(SynthArgs),
-    /// New grains from a POD model (seed 000 §3): Soize's kernel density estimate of the
+    /// New grains from a POD model (Ouhbi et al. 2017, §3): Soize's kernel density estimate of the
     /// coefficients (or the Gaussian baseline), written as star-shaped meshes or point clouds.
     Generate(GenerateArgs),
     /// Regularized α-shape of a point cloud (CGAL's Alpha_shape_3 semantics; α is a squared
@@ -79,17 +79,17 @@ pub enum Command {
     /// Scan preprocessing: outlier removal, surface reconstruction, principal frame.
     #[command(subcommand)]
     Scan(ScanCommand),
-    /// POD shape models (seed 000 §2): fit from grain meshes or scans, inspect, reconstruct.
+    /// POD shape models (Ouhbi et al. 2017, §2): fit from grain meshes or scans, inspect, reconstruct.
     #[command(subcommand)]
     Pod(PodCommand),
     /// Spherical-harmonic grains: meshes from anm files, fits of meshes.
     #[command(subcommand)]
     Sh(ShCommand),
-    /// Reproductions of the seed papers' studies: seed 001's simplification comparison and
-    /// the generation study (seed 000's Table 2 for every generator and descriptor).
+    /// Reproductions of the seed papers' studies: the simplification comparison's simplification comparison and
+    /// the generation study (Ouhbi et al.'s Table 2 for every generator and descriptor).
     #[command(subcommand)]
     Study(StudyCommand),
-    /// Discrete-element runs (seed 000 §4): the 1D compression test.
+    /// Discrete-element runs (Ouhbi et al. 2017, §4): the 1D compression test.
     #[command(subcommand)]
     Dem(DemCommand),
     /// Input decks for other codes.
@@ -123,11 +123,11 @@ pub struct GrainArgs {
     /// Grain–grain friction coefficient (walls are frictionless).
     #[arg(long, default_value_t = CompressionOptions::default().friction)]
     pub friction: f64,
-    /// Force on the upper wall (N) [default: seed 000's stress, 500 N over 0.3 × 0.3 m, on
+    /// Force on the upper wall (N) [default: Ouhbi et al.'s stress, 500 N over 0.3 × 0.3 m, on
     /// the section].
     #[arg(long)]
     pub force: Option<f64>,
-    /// Cell section side (m), periodic in x and y [default: sized to the grains: seed 000's
+    /// Cell section side (m), periodic in x and y [default: sized to the grains: Ouhbi et al.'s
     /// 2.15 grains per D² of section, D their mean volume-equivalent diameter; at least the
     /// smallest periodic cell the largest grain allows].
     #[arg(long)]
@@ -135,7 +135,7 @@ pub struct GrainArgs {
     /// Orientation seed of the initial state (and its deposition's jitter).
     #[arg(long, default_value_t = CompressionOptions::default().seed)]
     pub seed: u64,
-    /// Initial state: seed 000's circumscribed spheres deposited under gravity, each replaced
+    /// Initial state: Ouhbi et al.'s circumscribed spheres deposited under gravity, each replaced
     /// by its grain at a random orientation (spheres), or a dilute square lattice (lattice).
     #[arg(long, value_enum, default_value_t = InitialChoice::Spheres)]
     pub initial: InitialChoice,
@@ -291,7 +291,7 @@ pub enum ExportCommand {
 
 #[derive(Subcommand)]
 pub enum ShCommand {
-    /// Mesh an anm file: dense (--resolution K: 20·K² triangles) or seed 001's parametric
+    /// Mesh an anm file: dense (--resolution K: 20·K² triangles) or the simplification comparison's parametric
     /// grid (--method grid|equal-arc --divisions N: 2N(N−1) faces, 2N² as the paper counts).
     Mesh {
         anm: PathBuf,

@@ -1,4 +1,4 @@
-//! LMGC90 input decks (DESIGN.md §5, issue 19): the DATBOX folder that LMGC90's `ReadDatbox`
+//! LMGC90 input decks (docs/design.md §5): the DATBOX folder that LMGC90's `ReadDatbox`
 //! reads, as plain data ([`Deck`]), written and read in LMGC90's fixed-column layout.
 //!
 //! - [`format`](mod@format): the fixed-column fields (`1PE14.7` reals, keyed values at fixed columns);
@@ -8,7 +8,7 @@
 //! - [`read`]: a DATBOX back to a deck, reading each field at the columns LMGC90 reads it;
 //! - [`convert`]: a compression scene to a deck (walls as `PLANx` plates, the upper plate's mass
 //!   the one `dem compress` uses) and a deck to a scene (`grainkit dem run`);
-//! - [`scripts`]: the chipy `command.py` (seed 000's compression with the settings of
+//! - [`scripts`]: the chipy `command.py` (Ouhbi et al.'s compression with the settings of
 //!   `dem compress`) and `gen_sample.py` (pylmgc90.pre: the same DATBOX from LMGC90's own
 //!   pre-processor).
 //!

@@ -1,5 +1,5 @@
 //! The Python scripts beside an exported DATBOX:
-//! - `command.py` (pylmgc90.chipy): seed 000's compression of the deck with `dem compress`'s
+//! - `command.py` (pylmgc90.chipy): Ouhbi et al.'s compression of the deck with `dem compress`'s
 //!   settings — θ, dt, NLGS tolerance and iteration cap, PRPRx detection, the periodic cell,
 //!   and the stopping rule (K = E_c/(σD³) below a threshold and both walls carrying F0 to a
 //!   tolerance, averaged over a window) — printing and writing ρ, z1–z3 and x0 as grainkit

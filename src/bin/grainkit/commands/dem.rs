@@ -1,4 +1,4 @@
-//! `grainkit dem compress` and `grainkit export lmgc90`: seed 000's compression test on a
+//! `grainkit dem compress` and `grainkit export lmgc90`: Ouhbi et al.'s compression test on a
 //! directory of grain meshes, and its LMGC90 deck.
 
 use crate::cli::*;

@@ -84,7 +84,7 @@ pub fn run_demo(out: &Path, json: bool) -> Result<(), GkError> {
         4.0 / 3.0 * PI * 1000.0,
     );
     // 4. A real gravel particle (NIST IN-coarse 00005, built in): its spherical-harmonic
-    //    series meshed densely and by seed 001's two parametric methods.
+    //    series meshed densely and by the simplification comparison's two parametric methods.
     use grainkit::sh::{anm, eval::ShSurface, mesh::dense_mesh, parametric};
     let particle = anm::parse(NIST_00005, Path::new("IN-coarse-anm-00005.dat"))?;
     let surface = ShSurface::new(particle);

@@ -1,4 +1,4 @@
-//! `grainkit pipeline`: seed 000's whole chain on built-in synthetic scans (or the user's),
+//! `grainkit pipeline`: Ouhbi et al.'s whole chain on built-in synthetic scans (or the user's),
 //! scans → surfaces → POD → generation → descriptors and KS → meshing (α-shape → Loop →
 //! quadric decimation → hull) → DEM compression → LMGC90 deck, and a self-contained
 //! `report.html` with the papers' plots.
@@ -52,14 +52,14 @@ pub struct Args {
     /// Grains generated [default: as many as scanned, and at least the DEM's grains].
     #[arg(long)]
     pub generate: Option<usize>,
-    /// Isotropic directions of the radii (seed 000: d ≈ 800).
+    /// Isotropic directions of the radii (Ouhbi et al. 2017: d ≈ 800).
     #[arg(long, default_value_t = PipelineOptions::default().directions)]
     pub directions: usize,
     /// Generate from the fewest modes with ε(k) at most this.
     #[arg(long, default_value_t = PipelineOptions::default().error_level)]
     pub error_level: f64,
     /// Generated grains meshed for and compressed in the DEM [default: 40; 64 for --example
-    /// nist-gravel, enough for seed 000's grains per D² in the smallest periodic cell].
+    /// nist-gravel, enough for Ouhbi et al.'s grains per D² in the smallest periodic cell].
     #[arg(long)]
     pub dem_grains: Option<usize>,
     /// Grain–grain friction coefficient of the compression.

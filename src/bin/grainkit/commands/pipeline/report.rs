@@ -73,7 +73,7 @@ pub(super) fn fig(id: &str, caption: String, svg: String) -> Figure {
     }
 }
 
-/// Descriptors whose PDFs the report draws (seed 000 Table 2 / Fig. 13).
+/// Descriptors whose PDFs the report draws (Ouhbi et al. 2017, Table 2 / Fig. 13).
 pub(super) const PDFS: [(&str, &str); 8] = [
     ("volume", "volume (mm³)"),
     ("area", "area (mm²)"),
@@ -177,7 +177,7 @@ pub(super) fn pod_section(d: &ReportData) -> Result<Section, GkError> {
     };
     pod.figures.push(fig(
         "fig-epsilon",
-        "Truncation error ε(k) of the POD (seed 000, Fig. 5).".into(),
+        "Truncation error ε(k) of the POD (Ouhbi et al. 2017, Fig. 5).".into(),
         Chart::new("POD truncation error", "modes k", "ε(k)")
             .log_y()
             .with(Series::new("ε(k)", eps, SeriesKind::Line))
@@ -228,7 +228,7 @@ pub(super) fn pod_section(d: &ReportData) -> Result<Section, GkError> {
             &format!("fig-mode{}", l + 1),
             format!(
                 "Mode {}: r̄ − 2σ·φ{} (left) and r̄ + 2σ·φ{} (right), σ = {:.3} mm the \
-                 coefficients' RMS (seed 000, Fig. 8).",
+                 coefficients' RMS (Ouhbi et al. 2017, Fig. 8).",
                 l + 1,
                 l + 1,
                 l + 1,
@@ -261,7 +261,7 @@ pub(super) fn generation_section(d: &ReportData, bins: usize) -> Result<Section,
              compared with the scanned grains reconstructed with {k} modes (the population the \
              estimate models) and with all modes (truncation included), all as star-shaped \
              meshes over the same directions. Two-sample Kolmogorov–Smirnov statistics \
-             (seed 000, Table 2).",
+             (Ouhbi et al. 2017, Table 2).",
             model.epsilon(k)
         )],
         ..Default::default()
@@ -309,7 +309,7 @@ pub(super) fn generation_section(d: &ReportData, bins: usize) -> Result<Section,
         gen.figures.push(fig(
             &format!("fig-pdf-{key}"),
             format!(
-                "PDF of {label} (seed 000, Figs. 10 and 13): scanned (all modes, and {k} \
+                "PDF of {label} (Ouhbi et al. 2017, Figs. 10 and 13): scanned (all modes, and {k} \
                  modes) and generated; against \
                  {k} modes {}; against all modes {}.",
                 ks_text(d.ks, key),

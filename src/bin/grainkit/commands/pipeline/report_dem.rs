@@ -59,7 +59,7 @@ pub(super) fn meshing_section(d: &ReportData) -> Result<Section, GkError> {
         meshing.figures.push(fig(
             &format!("fig-mesh-{name}"),
             format!(
-                "Generated grain 0, {name}: {} faces (seed 000, Figs. 22–23).",
+                "Generated grain 0, {name}: {} faces (Ouhbi et al. 2017, Figs. 22–23).",
                 m.face_count()
             ),
             mesh_svg(
@@ -85,12 +85,12 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
     };
     let mut dem = Section {
         id: "dem".into(),
-        title: "DEM: 1D compression (seed 000, §4)".into(),
+        title: "DEM: 1D compression (Ouhbi et al. 2017, §4)".into(),
         paragraphs: vec![format!(
             "{} grains (the convex hulls above, in metres): their circumscribed spheres deposited \
              under gravity, each replaced by its grain at a random orientation, in a periodic \
              {:.3} × {:.3} m cell between two frictionless walls; the upper wall pushed by {:.1} N \
-             (the cell sized to the grains: seed 000's grains per D² of section and its stress, \
+             (the cell sized to the grains: Ouhbi et al.'s grains per D² of section and its stress, \
              500 N per 30 × 30 cm); non-smooth contact dynamics (Moreau–Jean θ = 0.5, \
              NLGS), grain friction μ = {}, dt = {} s. {} at t = {:.3} s after {} steps.",
             r.grains,
@@ -110,8 +110,9 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
         ..Default::default()
     };
     dem.tables.push(Table {
-        caption: "Final state (seed 000, Table 3; its row: 300 grains from 11 modes, μ = 0.3)"
-            .into(),
+        caption:
+            "Final state (Ouhbi et al. 2017, Table 3; its row: 300 grains from 11 modes, μ = 0.3)"
+                .into(),
         header: ["run", "grains", "μ", "ρ", "z1", "z2", "z3", "x0"]
             .map(String::from)
             .to_vec(),
@@ -131,7 +132,7 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
                 format!("{:.1} %", 100.0 * p.rattler_fraction),
             ],
             [
-                "seed 000, Table 3",
+                "Ouhbi et al. (2017), Table 3",
                 "300",
                 "0.3",
                 "0.594",
@@ -146,14 +147,14 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
     });
     dem.figures.push(fig(
         "fig-dem-rho",
-        "Solid fraction ρ(t) (seed 000, Fig. 26).".into(),
+        "Solid fraction ρ(t) (Ouhbi et al. 2017, Fig. 26).".into(),
         Chart::new("Solid fraction", "t (s)", "ρ")
             .with(Series::new("ρ", t(|s| s.solid_fraction), SeriesKind::Line))
             .to_svg(),
     ));
     dem.figures.push(fig(
         "fig-dem-z",
-        "Coordination numbers z1 (simple), z2 (double), z3 (triple) contacts per grain (seed 000, Figs. 27–29).".into(),
+        "Coordination numbers z1 (simple), z2 (double), z3 (triple) contacts per grain (Ouhbi et al. 2017, Figs. 27–29).".into(),
         Chart::new("Coordination", "t (s)", "z")
             .with(Series::new("z1", t(|s| s.z[0]), SeriesKind::Line))
             .with(Series::new("z2", t(|s| s.z[1]), SeriesKind::Line))
@@ -200,7 +201,7 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
         "fig-dem-forces-settled",
         format!(
             "Wall forces over F0 after the peak, averaged over the last {} s (the equilibrium \
-             test's window): both walls converge to the applied force (seed 000, §4: the \
+             test's window): both walls converge to the applied force (Ouhbi et al. 2017, §4: the \
              bottom wall carries F0 at equilibrium); the run stops when both are within {} % \
              of it and K is below its threshold.",
             compression::FORCE_WINDOW,
@@ -222,7 +223,7 @@ pub(super) fn dem_section(d: &ReportData) -> Result<Section, GkError> {
     dem.figures.push(fig(
         "fig-dem-connectivity",
         "Connectivity: fraction of grains with exactly Z force-carrying neighbours at the \
-         end (seed 000, Fig. 30)."
+         end (Ouhbi et al. 2017, Fig. 30)."
             .into(),
         Chart::new("Connectivity", "Z", "fraction of grains")
             .with(Series::histogram("P(Z)", &edges, &fractions))
@@ -239,7 +240,7 @@ pub(super) fn faces_section(d: &ReportData, bins: usize) -> Result<Section, GkEr
         title: "Large faces (DBSCAN on normals)".into(),
         paragraphs: vec![
             "Large flat faces per grain and ζ_LF, the fraction of the surface they cover \
-             (seed 000, Figs. 18–19), found by DBSCAN on the k-NN normals and surface variation."
+             (Ouhbi et al. 2017, Figs. 18–19), found by DBSCAN on the k-NN normals and surface variation."
                 .into(),
         ],
         ..Default::default()

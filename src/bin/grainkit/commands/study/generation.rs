@@ -1,4 +1,4 @@
-//! `grainkit study generation`: issue 20's study of the generators.
+//! `grainkit study generation`: the study of the generators.
 
 use crate::common::{value, with_fields};
 use grainkit::mesh::TriMesh;

@@ -1,4 +1,4 @@
-//! `grainkit study simplification`: seed 001's comparison on the 16 built-in NIST particles
+//! `grainkit study simplification`: the simplification comparison's comparison on the 16 built-in NIST particles
 //! (or a directory of anm files), with MeshLab through pymeshlab when asked and available.
 
 use grainkit::mesh::io::{read_mesh, write_mesh, WriteOptions};
@@ -175,7 +175,7 @@ pub fn simplification(args: Args) -> Result<(), GkError> {
         return Ok(());
     }
     println!(
-        "seed 001 simplification study: {} grains, dense meshes of {} faces; MeshLab: {}",
+        "the simplification comparison simplification study: {} grains, dense meshes of {} faces; MeshLab: {}",
         grains.len(),
         grains[0].dense.face_count(),
         meshlab_note
