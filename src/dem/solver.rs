@@ -442,16 +442,12 @@ pub fn recover(
 }
 
 /// Fixed-point steps of a sliding point's local problem per NLGS visit. Solving it to
-/// round-off at every visit (up to 50 steps, 12 on average in a pour) took 85 % of the
-/// solver's time, though the next sweep changes its q again; a few steps from the last
-/// impulse leave the converged answer as it was (at NLGS's convergence the fixed point's
-/// step changes nothing either) and need fewer sweeps, not more. Two: at 200 grains
-/// (benches/dem_vs_lmgc90.rs, 500 steps, one thread, a 2-core Xeon) a step took 22.4 ms with
-/// two (336 sweeps a step, 56 steps stopped at the 1000-sweep cap), 34.3 ms with three (463
-/// sweeps, 122 capped), 37.0 ms with five (395, 84) and 21.9 ms with one, no faster than two
-/// (29.5 against 48.7 ms for two and three on an AMD EPYC). The loading-rate test of tests/dem_compression.rs
-/// (16 paired deposits) gives the same packing with two as with three: mean ρ 0.570 / 0.569
-/// at T = 1.2 / 2.4 s against 0.568 / 0.564, neither rate effect significant.
+/// round-off at every visit spends most of the solver's time on a q the next sweep changes
+/// again; a few steps from the last impulse leave a converged answer as it was (at NLGS's
+/// convergence the fixed point's step changes nothing either) and need fewer sweeps, not
+/// more. Two was the fastest of one, two, three and five in `benches/dem_vs_lmgc90.rs`, and
+/// gives the same packing as three in the loading-rate test of `tests/dem_compression.rs`
+/// (the measurements are in CHANGELOG.md).
 pub const SLIP_STEPS: usize = 2;
 
 /// The impulse of one contact point given q, its local velocity without its own impulse
