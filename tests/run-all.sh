@@ -155,6 +155,10 @@ cc -std=c11 -Wall -Werror -Itests/cpp tests/cpp/c_smoke.c $(pkg-config --cflags 
 # The program records the SONAME, and runs through the installed symlink.
 readelf -d "$prefix/c_smoke" | grep -q "NEEDED.*\[libgrainkit.so.$abi\]"
 LD_LIBRARY_PATH="$prefix/lib" "$prefix/c_smoke" "$root/tests/data"
+# The build tree as cargo leaves it: linked against target/release, run from there (the
+# libgrainkit.so.<ABI> link build.rs makes).
+cc -std=c11 -Wall -Werror -Itests/cpp -Iinclude tests/cpp/c_smoke.c -Ltarget/release -lgrainkit -lm -o "$prefix/c_smoke_tree"
+LD_LIBRARY_PATH="$root/target/release" "$prefix/c_smoke_tree" "$root/tests/data"
 cmake -S tests/cpp/consumer -B "$prefix/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$prefix/consumer" -j 2 >/dev/null
 "$prefix/consumer/consumer_c" "$root/tests/data"
