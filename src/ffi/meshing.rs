@@ -332,51 +332,46 @@ pub struct gk_decimate_result {
     pub hausdorff: f64,
 }
 
+/// `$to { … }` with every field but `order` copied from `$o`, and `order` given.
+macro_rules! decimate_fields {
+    ($to:ident, $o:expr, $order:expr) => {
+        $to {
+            target_faces: $o.target_faces,
+            target_fraction: $o.target_fraction,
+            quality_threshold: $o.quality_threshold,
+            preserve_boundary: $o.preserve_boundary,
+            boundary_weight: $o.boundary_weight,
+            preserve_normal: $o.preserve_normal,
+            preserve_topology: $o.preserve_topology,
+            optimal_placement: $o.optimal_placement,
+            planar_quadric: $o.planar_quadric,
+            planar_weight: $o.planar_weight,
+            quality_weight: $o.quality_weight,
+            fit_iterations: $o.fit_iterations,
+            order: $order,
+        }
+    };
+}
+
 impl From<DecimateOptions> for gk_decimate_options {
     fn from(o: DecimateOptions) -> Self {
-        gk_decimate_options {
-            target_faces: o.target_faces,
-            target_fraction: o.target_fraction,
-            quality_threshold: o.quality_threshold,
-            preserve_boundary: o.preserve_boundary,
-            boundary_weight: o.boundary_weight,
-            preserve_normal: o.preserve_normal,
-            preserve_topology: o.preserve_topology,
-            optimal_placement: o.optimal_placement,
-            planar_quadric: o.planar_quadric,
-            planar_weight: o.planar_weight,
-            quality_weight: o.quality_weight,
-            fit_iterations: o.fit_iterations,
-            order: match o.order {
-                CollapseOrder::Greedy => GK_COLLAPSE_GREEDY,
-                CollapseOrder::Passes => GK_COLLAPSE_PASSES,
-            },
-        }
+        let order = match o.order {
+            CollapseOrder::Greedy => GK_COLLAPSE_GREEDY,
+            CollapseOrder::Passes => GK_COLLAPSE_PASSES,
+        };
+        decimate_fields!(gk_decimate_options, o, order)
     }
 }
 
 impl TryFrom<gk_decimate_options> for DecimateOptions {
     type Error = FfiError;
     fn try_from(o: gk_decimate_options) -> Result<Self, FfiError> {
-        Ok(DecimateOptions {
-            target_faces: o.target_faces,
-            target_fraction: o.target_fraction,
-            quality_threshold: o.quality_threshold,
-            preserve_boundary: o.preserve_boundary,
-            boundary_weight: o.boundary_weight,
-            preserve_normal: o.preserve_normal,
-            preserve_topology: o.preserve_topology,
-            optimal_placement: o.optimal_placement,
-            planar_quadric: o.planar_quadric,
-            planar_weight: o.planar_weight,
-            quality_weight: o.quality_weight,
-            fit_iterations: o.fit_iterations,
-            order: match o.order {
-                GK_COLLAPSE_GREEDY => CollapseOrder::Greedy,
-                GK_COLLAPSE_PASSES => CollapseOrder::Passes,
-                k => return Err(invalid(format!("order {k} is not a GK_COLLAPSE_ value"))),
-            },
-        })
+        let order = match o.order {
+            GK_COLLAPSE_GREEDY => CollapseOrder::Greedy,
+            GK_COLLAPSE_PASSES => CollapseOrder::Passes,
+            k => return Err(invalid(format!("order {k} is not a GK_COLLAPSE_ value"))),
+        };
+        Ok(decimate_fields!(DecimateOptions, o, order))
     }
 }
 

@@ -272,7 +272,8 @@ pub enum Update {
     Star,
 }
 
-fn target_faces(mesh: &TriMesh, o: &DecimateOptions) -> Result<usize> {
+/// The face count `o` aims at on `mesh` (its target, or its fraction of the faces).
+pub(crate) fn target_faces(mesh: &TriMesh, o: &DecimateOptions) -> Result<usize> {
     let f = mesh.face_count();
     if f == 0 {
         return Err(GkError::InvalidMesh("the mesh has no faces".into()));

@@ -98,7 +98,6 @@ pub fn fast_collapse(mesh: &TriMesh, target: usize) -> Result<Decimation> {
     let error_scale = diag.powi(-6);
     let length_scale = 1e-12 * diag.powi(-2);
     let area_eps = 1e-24 * diag * diag;
-    let mut alive = vec![true; n];
     let mut mark = vec![0u32; n];
     let mut lock = vec![0u32; n];
     let mut stamp = 0u32;
@@ -150,10 +149,9 @@ pub fn fast_collapse(mesh: &TriMesh, target: usize) -> Result<Decimation> {
         }
         candidates
             .par_sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then((x.1, x.2).cmp(&(y.1, y.2))));
-        let limit = needed;
         let mut done = 0usize;
         for &(_, from, to) in &candidates {
-            if done == limit {
+            if done == needed {
                 break;
             }
             let (a, b) = (from as usize, to as usize);
@@ -180,7 +178,6 @@ pub fn fast_collapse(mesh: &TriMesh, target: usize) -> Result<Decimation> {
             }
             let qa = quadric[a];
             quadric[b].add(&qa);
-            alive[a] = false;
             // Lock both one-rings for the rest of the pass: their adjacency is stale now.
             for &v in [a, b].iter() {
                 for &f in vf.of(v) {

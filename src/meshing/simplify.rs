@@ -4,7 +4,9 @@
 //! collapses run; the fit itself is parallel over samples and gives the same bits on any
 //! thread count. `fit_iterations = 0` is MeshLab's algorithm alone.
 
-use super::decimate::{CollapseOrder, DecimateOptions, Decimation, Decimator, Update};
+use super::decimate::{
+    target_faces, CollapseOrder, DecimateOptions, Decimation, Decimator, Update,
+};
 use super::fast_collapse::fast_collapse;
 use super::refit::{refit_to, RefitOptions, Surface};
 use crate::error::Result;
@@ -31,14 +33,24 @@ pub fn decimate_weighted(
     }
     let (pass, surface) = rayon::join(pass, || Surface::new(mesh));
     let pass = pass?;
-    let mut d = pass.decimation;
+    let fixed = options.preserve_boundary.then_some(pass.frozen.as_slice());
+    fit(pass.decimation, &surface, fixed, options)
+}
+
+/// The decimated mesh fitted to the input `surface` (`fit_iterations` rounds), with the
+/// fit's distances recorded.
+fn fit(
+    mut d: Decimation,
+    surface: &Surface,
+    fixed: Option<&[bool]>,
+    options: &DecimateOptions,
+) -> Result<Decimation> {
     if d.collapses > 0 && d.mesh.face_count() > 0 {
         let o = RefitOptions {
             iterations: options.fit_iterations,
             ..Default::default()
         };
-        let fixed = options.preserve_boundary.then_some(pass.frozen.as_slice());
-        let r = refit_to(&d.mesh, &surface, fixed, &o)?;
+        let r = refit_to(&d.mesh, surface, fixed, &o)?;
         d.mesh = r.mesh;
         d.hausdorff_before_fit = Some(r.hausdorff_before);
         d.hausdorff = Some(r.hausdorff_after);
@@ -48,27 +60,9 @@ pub fn decimate_weighted(
 
 /// The collapses in passes, then the fit when asked for.
 fn fast_path(mesh: &TriMesh, options: &DecimateOptions) -> Result<Decimation> {
-    let target = if options.target_fraction != 0.0 {
-        if !(options.target_fraction > 0.0 && options.target_fraction <= 1.0) {
-            return Err(crate::error::GkError::InvalidArgument(format!(
-                "target fraction {} must be in (0, 1]",
-                options.target_fraction
-            )));
-        }
-        (mesh.face_count() as f64 * options.target_fraction) as usize
-    } else {
-        options.target_faces
-    };
-    let mut d = fast_collapse(mesh, target)?;
-    if options.fit_iterations > 0 && d.collapses > 0 {
-        let o = RefitOptions {
-            iterations: options.fit_iterations,
-            ..Default::default()
-        };
-        let r = refit_to(&d.mesh, &Surface::new(mesh), None, &o)?;
-        d.mesh = r.mesh;
-        d.hausdorff_before_fit = Some(r.hausdorff_before);
-        d.hausdorff = Some(r.hausdorff_after);
+    let d = fast_collapse(mesh, target_faces(mesh, options)?)?;
+    if options.fit_iterations == 0 {
+        return Ok(d);
     }
-    Ok(d)
+    fit(d, &Surface::new(mesh), None, options)
 }

@@ -139,11 +139,11 @@ pub fn run(mut a: Args) -> Result<(), GkError> {
         total: Stage::ALL.len() + 1,
     };
     let ticks = progress.bar.clone();
-    let p = pipeline(&input.grains, &o, &mut progress, &|| ticks.inc(1)).map_err(|e| match e {
-        GkError::InvalidArgument(m) if m.contains("grains usable") => {
-            GkError::InvalidArgument(format!("{}: {m}", input.dir.display()))
-        }
-        e => e,
+    let p = pipeline(&input.grains, &o, &mut progress, &|| ticks.inc(1)).inspect_err(|_| {
+        eprintln!(
+            "grainkit: inputs: {} (grain i of the message is its i-th file in name order)",
+            input.dir.display()
+        )
     })?;
     progress.bar.finish_and_clear();
     write_files(&p, &mut progress.series, &out)?;
