@@ -1,7 +1,7 @@
 //! How grainkit's step cost grows with the number of grains: Ouhbi et al.'s
 //! compression test (`dem compress`'s defaults: μ = 0.3, dt = 2e-4 s, 100-face grains) at
-//! n = 100, 300, 1000, 3000 grains in the cell sized to them (`compression::sized`: seed
-//! 000's 2.15 grains per D² and 5.56 kPa), timed over the first `GK_BENCH_TIME` seconds
+//! n = 100, 300, 1000, 3000 grains in the cell sized to them (`compression::sized`: Ouhbi et al.
+//! (2017)'s 2.15 grains per D² and 5.56 kPa), timed over the first `GK_BENCH_TIME` seconds
 //! (0.3) of the compression on one thread, the grains' preparation and initial state
 //! excluded. The grains are 100 built-in crushed grains (`synth --seed 1`), cycled. Prints µs
 //! per grain-step, contact points and NLGS sweeps per step, and where the time goes

@@ -161,7 +161,7 @@
 #define GK_PIPELINE_DEM_GRAINS 4
 
 /**
- * Seed 000's initial state: the circumscribed spheres deposited under gravity, each replaced
+ * Ouhbi et al. (2017)'s initial state: the circumscribed spheres deposited under gravity, each replaced
  * by its grain at a random orientation.
  */
 #define GK_INITIAL_SPHERES 0
@@ -908,7 +908,7 @@ typedef struct {
 } gk_meshing_chain_result;
 
 /**
- * Seed 000's compression test (Ouhbi et al. 2017, §4). `gk_compression_options_default`
+ * The compression test of Ouhbi et al. (2017), §4. `gk_compression_options_default`
  * fills the library's defaults.
  */
 typedef struct {
@@ -2075,7 +2075,7 @@ gk_status gk_grain_prepare(const gk_mesh *mesh,
 gk_status gk_compression_options_default(gk_compression_options *out);
 
 /**
- * Seed 000's compression test of `count` grains (`gk_grain_prepare` makes them; SI units):
+ * Ouhbi et al. (2017)'s compression test of `count` grains (`gk_grain_prepare` makes them; SI units):
  * the cell, the deposited initial state, then the upper plate pushed to equilibrium under
  * the energy audit. `progress` (NULL: none) is called with `user` every
  * `options->progress_every` steps and may stop the run (`GK_ERR_CANCELLED`). The result
@@ -2212,11 +2212,14 @@ gk_status gk_sh_fit(const double *theta_phi,
 gk_status gk_sh_mesh_dense(const gk_sh *sh, size_t frequency, gk_mesh **out);
 
 /**
- * Seed 001's parametric mesh with `divisions` N in θ and φ: `GK_SH_GRID` (method 2) or
+ * The simplification comparison's parametric mesh with `divisions` N in θ and φ: `GK_SH_GRID` (method 2) or
  * `GK_SH_EQUAL_ARC` (method 3). Pole vertices are single, so the closed mesh has 2N(N−1)
  * faces; the paper's count 2N² adds the 2N zero-area pole triangles.
  */
-gk_status gk_sh_mesh_parametric(const gk_sh *sh, uint32_t method, size_t divisions, gk_mesh **out);
+gk_status gk_sh_mesh_parametric(const gk_sh *sh,
+                                uint32_t method,
+                                size_t divisions,
+                                gk_mesh **out);
 
 /**
  * The message of the most recent failing grainkit call on the calling thread ("" if none).

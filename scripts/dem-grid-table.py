@@ -8,7 +8,7 @@ import os
 import re
 import sys
 
-# Seed 000, Table 3: rho, z1, z2, z3, x0 (the "all modes" rows are for 800 grains).
+# Ouhbi et al. (2017), Table 3: rho, z1, z2, z3, x0 (the "all modes" rows are for 800 grains).
 PAPER = {
     ("11", "0"): "0.690, 4.36, 3.77, 0.32, 0 %",
     ("all", "0"): "0.697, 3.88, 1.00, 0.43, 0 % (800)",

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Seed 000's Table 3 at full size (issue 19's protocol): 300 grains generated (the
+# Ouhbi et al. (2017)'s Table 3 at full size (the true-sphere deposition protocol): 300 grains generated (the
 # face-preserving KDE) from a POD of 300 built-in crushed-rock grains for N = 1, 11 and all
 # modes, each compressed at μ = 0, 0.3 and 0.8 (100 faces, deposited spheres, F = 500 N,
 # T = 1.2 s). Two runs at a time, one thread each; finished runs are kept (resumable).

@@ -1531,7 +1531,7 @@ fn dem_compress_is_the_same_on_one_thread_and_two() {
     assert_eq!(run("1"), run("2"));
 }
 
-/// Issue 24: `pipeline --input` takes a folder of spherical-harmonic grains (NIST's
+/// `pipeline --input` takes a folder of spherical-harmonic grains (NIST's
 /// `*-anm-*.dat`), meshes them densely and runs the chain; NIST's geometry table beside them
 /// is not a grain and is not read.
 #[test]

@@ -1,4 +1,4 @@
-//! Seed 000's compression test at reduced size: 30 grains of 100 faces at half scale in a
+//! Ouhbi et al. (2017)'s compression test at reduced size: 30 grains of 100 faces at half scale in a
 //! cell whose section keeps the paper's grains-per-area (300 in 30 × 30 cm at full scale),
 //! σ = F0/S as the paper's, for μ = 0, 0.3, 0.8. Release builds only (about six minutes on
 //! two cores, most of it the loading-rate test's 32 compressions); `tests/run-all.sh` runs it
@@ -131,7 +131,7 @@ fn the_reduced_compression_grid_reaches_equilibrium_with_the_papers_trends() {
         assert!(deepest > -0.01 * d, "overlap {deepest} against D = {d}");
         rho.push((p.solid_fraction, p.rattler_fraction));
     }
-    // Seed 000 (Table 3): frictionless grains pack densest, ρ falls and x0 rises with μ.
+    // Ouhbi et al. (2017) (Table 3): frictionless grains pack densest, ρ falls and x0 rises with μ.
     assert!(
         rho[0].0 > rho[2].0 && rho[0].1 < rho[2].1,
         "(ρ, x0)(μ) = {rho:?}"
@@ -206,7 +206,7 @@ fn the_circumscribed_spheres_settle_under_gravity_without_overlap() {
 fn the_packing_converges_as_the_loading_slows() {
     use grainkit::dem::scene::WallMotion;
     use rayon::prelude::*;
-    // Seed 000's protocol at reduced size, μ = 0.3; the loading rate set by the compression
+    // Ouhbi et al. (2017)'s protocol at reduced size, μ = 0.3; the loading rate set by the compression
     // time T of the upper wall (M = F0 T²/2H0): two rates, one half the other, from the same
     // deposit (paired). With 30 grains one trajectory's ρ moves by ±0.015 with the initial
     // state alone, and the two rates' trajectories part after the first rearrangement, so a

@@ -500,3 +500,132 @@ fn lmgc90s_final_state_reads_back_with_its_plate_gaps() {
         window.rattler_fraction
     );
 }
+
+/// Each grain pair of LMGC90's Vloc_Rloc.LAST with its smallest point gapTT, its largest
+/// point normal force (rln/H, N) and the normal of its common plane (candidate to antagonist).
+fn lmgc90_pairs(text: &str) -> Vec<(usize, usize, f64, f64, nalgebra::Vector3<f64>)> {
+    let mut out: Vec<(usize, usize, f64, f64, nalgebra::Vector3<f64>)> = Vec::new();
+    for block in text.split("$icdan").skip(1) {
+        let lines: Vec<&str> = block.lines().collect();
+        if !lines[0].trim_start().starts_with("PRPRx") {
+            continue;
+        }
+        let f: Vec<&str> = lines[2].split_whitespace().collect();
+        let (a, b) = (f[1].parse().unwrap(), f[7].parse().unwrap());
+        let value = |key: &str| {
+            block
+                .lines()
+                .find_map(|l| l.split(key).nth(1))
+                .and_then(|g| parse_real(g.split_whitespace().next().unwrap()))
+                .unwrap()
+        };
+        let (gap, rln) = (value("gapTT"), value("rln/H"));
+        let n = nalgebra::Vector3::new(value("n(1)="), value("n(2)="), value("n(3)="));
+        match out.iter_mut().find(|(x, y, ..)| *x == a && *y == b) {
+            Some(e) => {
+                e.2 = e.2.min(gap);
+                e.3 = e.3.max(rln);
+            }
+            None => out.push((a, b, gap, rln, n)),
+        }
+    }
+    out
+}
+
+/// The grain pairs that carry a force in an LMGC90 run's final state, against grainkit's
+/// exact separating-axis gap of the same two grains in the same state: how many LMGC90 holds
+/// apart (it loads them while they are separated) and how many it lets overlap. Run on a
+/// deck that `command.py` has run: `GRAINKIT_LMGC90_STATE=DECK cargo test --release --test
+/// lmgc90 -- --ignored --nocapture holds_apart` (DECK holds DATBOX, OUTBOX/DOF.LAST,
+/// OUTBOX/Vloc_Rloc.LAST and command.py, whose LX is the periodic cell's side).
+#[test]
+#[ignore]
+fn the_pairs_lmgc90_holds_apart_in_its_final_state() {
+    let Ok(dir) = std::env::var("GRAINKIT_LMGC90_STATE") else {
+        println!("SKIPPED: set GRAINKIT_LMGC90_STATE to a deck that LMGC90 ran");
+        return;
+    };
+    let dir = PathBuf::from(dir);
+    let command = std::fs::read_to_string(dir.join("command.py")).unwrap();
+    let l: f64 = command
+        .lines()
+        .find_map(|c| c.strip_prefix("LX, LY = "))
+        .and_then(|c| c.split(',').next())
+        .and_then(|c| c.trim().parse().ok())
+        .expect("LX in command.py");
+    let mut deck = read_datbox(&dir.join("DATBOX")).unwrap();
+    grainkit::dem::lmgc90::read::read_dof_into(&mut deck, &dir.join("OUTBOX/DOF.LAST")).unwrap();
+    let settings = RunOptions {
+        solver: NlgsOptions::default(),
+        points: grainkit::dem::contact::PointRule::GRAINKIT,
+        gravity: Some([0.0; 3]),
+        cell: Some(grainkit::dem::broad::PeriodicCell { lx: l, ly: l }),
+    };
+    let d = scene_from_deck(&deck, &settings).unwrap();
+    let text = std::fs::read_to_string(dir.join("OUTBOX/Vloc_Rloc.LAST")).unwrap();
+    let diameter = {
+        let v: f64 =
+            d.scene.grains.iter().map(|g| g.body.volume).sum::<f64>() / d.scene.grains.len() as f64;
+        (6.0 * v / std::f64::consts::PI).cbrt()
+    };
+    let (mut loaded, mut apart, mut overlap, mut angles) = (0, Vec::new(), Vec::new(), Vec::new());
+    for (a, b, _, rln, normal) in lmgc90_pairs(&text) {
+        if rln <= 0.0 {
+            continue;
+        }
+        let (Placement::Grain(i), Placement::Grain(j)) = (d.placement[a - 1], d.placement[b - 1])
+        else {
+            panic!("bodies {a} and {b} are grains")
+        };
+        let (ga, gb) = (&d.scene.grains[i], &d.scene.grains[j]);
+        let pa = grainkit::dem::contact::Placed::new(&ga.body, &ga.pose);
+        let Some(c) = (-1..=1)
+            .flat_map(|x| (-1..=1).map(move |y| (x, y)))
+            .filter_map(|(x, y)| {
+                let mut pose = gb.pose;
+                pose.position += nalgebra::Vector3::new(x as f64 * l, y as f64 * l, 0.0);
+                let pb = grainkit::dem::contact::Placed::new(&gb.body, &pose);
+                grainkit::dem::contact::contact(&pa, &pb, 0.2 * diameter)
+            })
+            .min_by(|x, y| x.gap.total_cmp(&y.gap))
+        else {
+            panic!("grains {a} and {b}, loaded by LMGC90, are more than 0.2 D apart")
+        };
+        let exact = c.gap;
+        // LMGC90's normal points from the antagonist to the candidate, grainkit's from A to B.
+        angles.push(c.normal.dot(&-normal).clamp(-1.0, 1.0).acos().to_degrees());
+        loaded += 1;
+        if exact > 0.0 {
+            apart.push(exact / diameter);
+        } else {
+            overlap.push(-exact / diameter);
+        }
+    }
+    let describe = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let over = |t: f64| v.iter().filter(|&&x| x > t).count();
+        format!(
+            "{} (median {:.2e} D, {} beyond 0.5 % of D, {} beyond 2 %, largest {:.3} D)",
+            v.len(),
+            v.get(v.len() / 2).copied().unwrap_or(0.0),
+            over(0.005),
+            over(0.02),
+            v.last().copied().unwrap_or(0.0)
+        )
+    };
+    angles.sort_by(f64::total_cmp);
+    let beyond = |t: f64| angles.iter().filter(|&&x| x > t).count();
+    println!(
+        "{loaded} grain pairs carry a force in LMGC90's state (D = {:.2} mm): apart in grainkit's \
+         exact geometry {}; overlapping {}; the angle between LMGC90's common-plane normal and \
+         grainkit's: median {:.2}°, {} beyond 5°, {} beyond 20°, largest {:.1}°",
+        diameter * 1e3,
+        describe(&mut apart),
+        describe(&mut overlap),
+        angles[angles.len() / 2],
+        beyond(5.0),
+        beyond(20.0),
+        angles.last().unwrap()
+    );
+    assert!(loaded > 0, "no loaded grain pair in {}", dir.display());
+}

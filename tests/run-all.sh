@@ -1,5 +1,9 @@
 #!/usr/bin/env bash
-# Every grainkit test, on a fresh machine too: installs what is missing, then runs
+# Every grainkit test, on a fresh machine too: scripts/setup-test-deps.sh installs what is
+# missing, then two tiers run.
+#   ./tests/run-all.sh --fast   the fast tier: cargo test (the debug build and every Rust test)
+#   ./tests/run-all.sh          the full tier (what CI runs): the fast tier, then the release
+#                               suites and everything below
 #   1. cargo test (unit, integration, CLI, header staleness)
 #   2. the C/C++ suite (CMake + ctest: C11 smoke, misuse, C++ wrapper, CGAL cross-checks,
 #      valgrind memory checks) against target/release/libgrainkit.so
@@ -13,6 +17,13 @@
 # The C/C++ suite includes the C++ examples (bindings/cpp/examples) and the Fortran binding's
 # test program (bindings/fortran, gfortran).
 set -euo pipefail
+tier=full
+case "${1:-}" in
+  "") ;;
+  --fast) tier=fast ;;
+  --full) tier=full ;;
+  *) echo "usage: tests/run-all.sh [--fast|--full]" >&2; exit 2 ;;
+esac
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
@@ -26,35 +37,8 @@ section() {
   printf '\n==== %s ====\n' "$*"
 }
 
-section "dependencies"
-missing=()
-command -v cmake >/dev/null || missing+=(cmake)
-command -v g++ >/dev/null || missing+=(g++)
-command -v make >/dev/null || missing+=(make)
-command -v valgrind >/dev/null || missing+=(valgrind)
-command -v pkg-config >/dev/null || missing+=(pkg-config)
-[ -f /usr/include/CGAL/convex_hull_3.h ] || missing+=(libcgal-dev)
-[ -d /usr/include/OpenMesh ] || missing+=(libopenmesh-dev)
-command -v chromium >/dev/null || missing+=(chromium)
-command -v gfortran >/dev/null || missing+=(gfortran)
-python3 -c "import ensurepip, venv" 2>/dev/null || missing+=(python3-venv)
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "installing: ${missing[*]}"
-  sudo=""
-  [ "$(id -u)" -ne 0 ] && sudo=sudo
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
-if ! python3 -c "import pymeshlab, trimesh, pytest, numpy, scipy, cffi, vtk, maturin, mypy" 2>/dev/null; then
-  echo "installing Python packages: pymeshlab trimesh pytest numpy scipy cffi vtk maturin mypy"
-  python3 -m pip install -q pymeshlab trimesh pytest numpy scipy cffi vtk maturin mypy
-fi
-# Pinned: tests/python/compas_lmgc90_scene.py switches 0.1.11's detection method by address.
-if [ "$(python3 -c "import importlib.metadata as m; print(m.version('compas_lmgc90'))" 2>/dev/null)" != "0.1.11" ]; then
-  echo "installing compas_lmgc90 0.1.11 (LMGC90's Fortran core, for the LMGC90 cross-checks)"
-  python3 -m pip install -q compas_lmgc90==0.1.11
-fi
-echo "cmake $(cmake --version | head -1 | awk '{print $3}'), g++ $(g++ -dumpversion), CGAL $(grep -m1 'define CGAL_VERSION ' /usr/include/CGAL/version.h | awk '{print $3}')"
+section "dependencies (scripts/setup-test-deps.sh)"
+scripts/setup-test-deps.sh
 
 section "cargo test"
 rm -f target/tmp/generate_validation.txt
@@ -62,6 +46,12 @@ rm -f target/tmp/generate_validation.txt
 cargo test --locked --features fuzzing 2>&1
 echo "generation validation (two-sample KS, scanned vs generated; tests/generate.rs):"
 cat target/tmp/generate_validation.txt
+
+if [ "$tier" = fast ]; then
+  section "the fast tier passed (./tests/run-all.sh runs the full tier)"
+  echo "total: $((SECONDS - started)) s"
+  exit 0
+fi
 
 section "cargo build --release (libgrainkit.so, grainkit CLI); the library alone"
 cargo build --release --locked 2>&1

@@ -1,6 +1,6 @@
 //! Synthetic grains: deterministic, closed and star-shaped; the crushed-rock defaults in the
-//! range of real crushed aggregate on every shape descriptor, the ellipsoid model near seed
-//! 000's mean dimensions, both with large faces detectable; scans with noise and outliers.
+//! range of real crushed aggregate on every shape descriptor, the ellipsoid model near Ouhbi et al.
+//! (2017)'s mean dimensions, both with large faces detectable; scans with noise and outliers.
 #![allow(clippy::needless_range_loop)]
 
 use grainkit::descriptors::{describe, DescribeOptions};

@@ -139,7 +139,7 @@ class Mesh {
     check(gk_mesh_subdivide_loop(h_, iterations, &out));
     return Mesh(out);
   }
-  /// Every shape descriptor (Ouhbi et al. (2017)), with the default options when `options` is null.
+  /// Every shape descriptor (Ouhbi et al. 2017), with the default options when `options` is null.
   gk_descriptors descriptors(const gk_descriptor_options* options = nullptr) const {
     gk_descriptors d{};
     check(gk_mesh_descriptors(h_, options, &d));
@@ -364,7 +364,7 @@ struct ProgressCall {
 };
 }  // namespace detail
 
-/// Seed 000's compression test of `grains` (SI units: Polyhedron::prepare makes them);
+/// Ouhbi et al. (2017)'s compression test of `grains` (SI units: Polyhedron::prepare makes them);
 /// `progress(const gk_compression_sample&)` is called every `o.progress_every` steps and
 /// returns true to stop (grainkit::error with GK_ERR_CANCELLED).
 template <typename F>

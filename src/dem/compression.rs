@@ -1,8 +1,8 @@
-//! Seed 000's assembling test (§4, Table 3): one-dimensional compression of N convex grains
-//! between two planes, periodic in x and y, no gravity. The grains start at rest where seed
-//! 000 puts them — their circumscribed spheres deposited under gravity in the cell, each
-//! replaced by its grain at a random orientation ([`super::deposition`]; or, as before issue
-//! 19, on a dilute square lattice: [`InitialState`]); the frictionless upper wall, on rails
+//! Ouhbi et al. (2017)'s assembling test (§4, Table 3): one-dimensional compression of N convex grains
+//! between two planes, periodic in x and y, no gravity. The grains start at rest where Ouhbi et al.
+//! (2017) puts them — their circumscribed spheres deposited under gravity in the cell, each
+//! replaced by its grain at a random orientation ([`super::deposition`]; or, the earlier
+//! protocol, on a dilute square lattice: [`InitialState`]); the frictionless upper wall, on rails
 //! along z with mass M, is pushed down by a constant force F0. M = F0 T²/2H0 unless given: the
 //! mass the force alone would carry over the initial height H0 in the compression time T, so
 //! T sets the loading rate. The run ends when the kinetic energy ratio K = E_c / (σ D³) (E_c
@@ -82,7 +82,7 @@ pub struct CompressionOptions {
 /// Where the grains start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum InitialState {
-    /// Seed 000's: the circumscribed spheres deposited under gravity in the cell, each then
+    /// Ouhbi et al. (2017)'s: the circumscribed spheres deposited under gravity in the cell, each then
     /// replaced by its grain at a random orientation ([`super::deposition`]).
     #[default]
     DepositedSpheres,
@@ -186,7 +186,7 @@ pub struct Packing {
 /// Which grains count as rattlers (x0 and the normalisation of z1–z3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Rattlers {
-    /// Seed 000: grains carrying no force.
+    /// Ouhbi et al. (2017): grains carrying no force.
     #[default]
     Unloaded,
     /// Grains with fewer than two force-carrying contacts.
@@ -218,7 +218,7 @@ pub struct CompressionResult {
     pub energy_budget: f64,
 }
 
-/// Seed 000's cell in units of its own grains: 300 grains in a 0.3 × 0.3 m section pressed
+/// Ouhbi et al. (2017)'s cell in units of its own grains: 300 grains in a 0.3 × 0.3 m section pressed
 /// by F₀ = 500 N. The paper gives the grains' mean dimensions (L̄, Ī, S̄ = 29.6, 25.7, 21.6
 /// mm), not their diameter; D₀ = (L̄ Ī S̄)^(1/3) = 25.4 mm, the volume-equivalent diameter of
 /// an ellipsoid with those axes.
@@ -269,12 +269,12 @@ impl Cell {
     }
 }
 
-/// Seed 000's stress on the upper wall, σ₀ = F₀/S₀ (Pa).
+/// Ouhbi et al. (2017)'s stress on the upper wall, σ₀ = F₀/S₀ (Pa).
 pub fn seed000_stress() -> f64 {
     SEED000_FORCE / SEED000_SECTION
 }
 
-/// Seed 000's grains per D² of section, n D₀²/S₀.
+/// Ouhbi et al. (2017)'s grains per D² of section, n D₀²/S₀.
 pub fn seed000_grains_per_d2() -> f64 {
     let d0 = SEED000_DIMENSIONS.iter().product::<f64>().cbrt();
     SEED000_GRAINS * d0 * d0 / SEED000_SECTION
@@ -491,7 +491,7 @@ fn lattice(bodies: Vec<Polyhedron>, o: &CompressionOptions) -> Result<(Vec<Grain
     Ok((grains, top))
 }
 
-/// Seed 000's start: the circumscribed spheres deposited under gravity with the grains'
+/// Ouhbi et al. (2017)'s start: the circumscribed spheres deposited under gravity with the grains'
 /// friction and time step, each replaced by its grain; the top just above the highest sphere.
 fn deposited(
     bodies: Vec<Polyhedron>,

@@ -1083,8 +1083,8 @@ mod tests {
         Polyhedron::new(&hull.mesh, 1.0).unwrap()
     }
 
-    /// [`full_test`] as it was before its upper bound: every face axis and every
-    /// Minkowski-face edge pair, in the same order.
+    /// [`full_test`] without its upper bound, the reference it is checked against: every face
+    /// axis and every Minkowski-face edge pair, in the same order.
     fn full_test_every_axis(
         a: &Placed,
         b: &Placed,

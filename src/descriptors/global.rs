@@ -22,7 +22,7 @@ pub fn equivalent_diameter(volume: f64) -> f64 {
     (6.0 * volume / PI).cbrt()
 }
 
-/// Seed 000's eq. 11 from radii `r` on directions with quadrature weights `w` (Σ w = 4π):
+/// Ouhbi et al. (2017)'s eq. 11 from radii `r` on directions with quadrature weights `w` (Σ w = 4π):
 /// (S_r, Ω, R̄).
 pub fn radial_descriptors(r: &[f64], w: &[f64]) -> (f64, f64, f64) {
     let (mut s, mut v) = (0.0, 0.0);
@@ -33,7 +33,7 @@ pub fn radial_descriptors(r: &[f64], w: &[f64]) -> (f64, f64, f64) {
     (s, v, if s > 0.0 { 3.0 * v / s } else { 0.0 })
 }
 
-/// Seed 000's grid weights Δθ Δφ sin θ_j for an n_θ × n_φ midpoint grid, with the directions
+/// Ouhbi et al. (2017)'s grid weights Δθ Δφ sin θ_j for an n_θ × n_φ midpoint grid, with the directions
 /// (θ_j, φ_j): the quadrature eq. 11 is written for.
 pub fn grid_quadrature(n_theta: usize, n_phi: usize) -> (Vec<[f64; 2]>, Vec<f64>) {
     let (dt, dp) = (PI / n_theta as f64, 2.0 * PI / n_phi as f64);

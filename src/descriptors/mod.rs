@@ -77,7 +77,7 @@ pub struct Descriptors {
     pub flatness: f64,
     pub elongation: f64,
     pub aspect_ratio: f64,
-    /// Seed 001's OBB ratios with C the largest, A the middle and B the smallest side.
+    /// The simplification comparison's OBB ratios with C the largest, A the middle and B the smallest side.
     pub obb_ac: f64,
     pub obb_bc: f64,
     /// Faces on the mesh vertices (None when skipped).

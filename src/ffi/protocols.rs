@@ -1,4 +1,4 @@
-//! Seed 000's compression test across the C boundary (`crate::protocols`): grain meshes made
+//! Ouhbi et al. (2017)'s compression test across the C boundary (`crate::protocols`): grain meshes made
 //! DEM polyhedra (`gk_grain_prepare`), the whole test with a progress callback that can
 //! cancel (`gk_compression_run`), and its initial state as an LMGC90 deck
 //! (`gk_compression_export_lmgc90`).
@@ -15,7 +15,7 @@ use crate::error::GkError;
 use crate::protocols::{self, CompressionSetup, GrainPreparation, Observer};
 use std::ffi::{c_char, c_void};
 
-/// Seed 000's initial state: the circumscribed spheres deposited under gravity, each replaced
+/// Ouhbi et al. (2017)'s initial state: the circumscribed spheres deposited under gravity, each replaced
 /// by its grain at a random orientation.
 pub const GK_INITIAL_SPHERES: u32 = 0;
 /// A dilute square lattice of the circumscribed spheres.
@@ -82,7 +82,7 @@ unsafe fn grain_options(o: *const gk_grain_options) -> Result<GrainPreparation, 
     Ok(super::args::optional(o).map(Into::into).unwrap_or_default())
 }
 
-/// Seed 000's compression test (Ouhbi et al. 2017, §4). `gk_compression_options_default`
+/// The compression test of Ouhbi et al. (2017), §4. `gk_compression_options_default`
 /// fills the library's defaults.
 #[allow(non_camel_case_types)]
 #[repr(C)]
@@ -342,7 +342,7 @@ unsafe fn copy_grains(
         .collect()
 }
 
-/// Seed 000's compression test of `count` grains (`gk_grain_prepare` makes them; SI units):
+/// Ouhbi et al. (2017)'s compression test of `count` grains (`gk_grain_prepare` makes them; SI units):
 /// the cell, the deposited initial state, then the upper plate pushed to equilibrium under
 /// the energy audit. `progress` (NULL: none) is called with `user` every
 /// `options->progress_every` steps and may stop the run (`GK_ERR_CANCELLED`). The result

@@ -184,7 +184,7 @@ pub unsafe extern "C" fn gk_sh_mesh_dense(
     })
 }
 
-/// Seed 001's parametric mesh with `divisions` N in θ and φ: `GK_SH_GRID` (method 2) or
+/// The simplification comparison's parametric mesh with `divisions` N in θ and φ: `GK_SH_GRID` (method 2) or
 /// `GK_SH_EQUAL_ARC` (method 3). Pole vertices are single, so the closed mesh has 2N(N−1)
 /// faces; the paper's count 2N² adds the 2N zero-area pole triangles.
 #[no_mangle]

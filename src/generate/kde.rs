@@ -168,7 +168,7 @@ mod tests {
                 assert!((var - 1.0).abs() < 1e-14, "{n} {nu} {m}: {var}");
             }
         }
-        // Seed 000's setting: N = 1000, ν = 100.
+        // Ouhbi et al. (2017)'s setting: N = 1000, ν = 100.
         let w = widths(1000, 100, 1.0);
         assert!((w.s - 0.9069).abs() < 1e-3, "{}", w.s);
     }

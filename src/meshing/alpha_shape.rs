@@ -364,8 +364,8 @@ impl<'a> AlphaShape<'a> {
     /// [`AlphaShape::alpha_surface`] (steps of 2^¼) whose solid, its voids filled by facets
     /// ([`AlphaShape::wrapped_interior`]), holds every point (on its surface or inside) and is
     /// bounded by one closed, manifold, genus-0 surface; the smallest
-    /// such α keeps the most detail, i.e. the least shape error against the points (seed
-    /// 000's criterion). The ladder is searched by doubling, then bisection, which finds the
+    /// such α keeps the most detail, i.e. the least shape error against the points (Ouhbi et al.
+    /// (2017)'s criterion). The ladder is searched by doubling, then bisection, which finds the
     /// smallest such α when the property, once reached, holds for larger α (the usual case;
     /// the α returned always has it). Returns α and the surface.
     pub fn grain_alpha(&self) -> Result<(f64, crate::mesh::TriMesh)> {

@@ -1,4 +1,4 @@
-//! Seed 000's compression test from grain meshes to its packing statistics (Ouhbi et al.,
+//! Ouhbi et al. (2017)'s compression test from grain meshes to its packing statistics (Ouhbi et al.,
 //! "3D particle shape modelling and optimization through proper orthogonal decomposition",
 //! Granular Matter 2017, §4): each grain's convex hull decimated to a face count and made
 //! convex again, in metres ([`prepare_grains`]); the periodic cell sized to the grains; the
@@ -182,7 +182,7 @@ pub fn deposit(bodies: Vec<Polyhedron>, setup: &CompressionSetup) -> Result<Depo
     })
 }
 
-/// Seed 000's compression test of `bodies` (SI units; [`prepare_grains`] makes them from
+/// Ouhbi et al. (2017)'s compression test of `bodies` (SI units; [`prepare_grains`] makes them from
 /// meshes): the cell, the initial state, then the compression to equilibrium or
 /// `max_time`, each step shown to `observer`.
 pub fn compression_test(

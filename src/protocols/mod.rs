@@ -1,4 +1,4 @@
-//! Seed 000's protocols as library calls, above `dem`, `meshing` and `generate`: what the
+//! Ouhbi et al. (2017)'s protocols as library calls, above `dem`, `meshing` and `generate`: what the
 //! command line, the C ABI and the Python binding all run, so that each caller gets the same
 //! chain, the same loop and the same errors.
 //!

@@ -170,7 +170,7 @@ pub fn samples_from_mesh(
     (tp, r, w.into_iter().map(|x: f64| x.max(0.0)).collect())
 }
 
-/// Seed 000's relative squared error Σ w (r − r̂)² / Σ w (r − r_ref)² (r_ref = 0 when None).
+/// Ouhbi et al. (2017)'s relative squared error Σ w (r − r̂)² / Σ w (r − r_ref)² (r_ref = 0 when None).
 pub fn relative_squared_error(
     r: &[f64],
     fitted: &[f64],

@@ -1,4 +1,4 @@
-//! Seed 001's parametric meshes of an SH grain: an N × N division of (θ, φ) ∈ [0, π] × [0, 2π)
+//! The simplification comparison's parametric meshes of an SH grain: an N × N division of (θ, φ) ∈ [0, π] × [0, 2π)
 //! with two triangles per cell, the vertices at r(θ, φ)·u(θ, φ).
 //!
 //! - [`ParametricMethod::Grid`] (method 2): θ_i = iπ/N on every meridian.

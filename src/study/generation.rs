@@ -1,4 +1,4 @@
-//! Seed 000's Table 2 extended to generation and to every descriptor: for a population of
+//! Ouhbi et al. (2017)'s Table 2 extended to generation and to every descriptor: for a population of
 //! scanned grains (their radii along d isotropic directions and the POD fitted to them), k
 //! retained modes and a generator, the twelve shape descriptors of generated grains are
 //! compared by two-sample Kolmogorov–Smirnov tests with those of the scanned grains

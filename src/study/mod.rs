@@ -1,5 +1,5 @@
-//! Reproductions of the seed papers' studies:
-//! - [`simplification`]: the simplification comparison's comparison of mesh simplifications of SH grains;
+//! Reproductions of the two papers' studies:
+//! - [`simplification`]: the simplification comparison's study of mesh simplifications of SH grains;
 //! - [`generation`]: Ouhbi et al.'s Table 2 extended to generation and every descriptor.
 
 pub mod generation;

@@ -1,4 +1,4 @@
-//! Seed 001's simplification study: a dense mesh of each spherical-harmonic grain is reduced
+//! The simplification comparison's simplification study: a dense mesh of each spherical-harmonic grain is reduced
 //! to a few faces (18, 98, 200 as the paper counts them) by quadric edge collapse and by the
 //! two SH parametric methods (method 2, the θ–φ grid; method 3, equal chords per meridian),
 //! and each simplified grain's volume, area, sphericity, convexity and OBB ratios A/C, B/C
@@ -20,7 +20,7 @@ use rayon::prelude::*;
 pub enum Simplifier {
     /// grainkit's quadric edge collapse with these options (target set per face count).
     Decimate(DecimateOptions),
-    /// Seed 001's method 2 or 3 with N = √(faces/2) divisions.
+    /// The simplification comparison's method 2 or 3 with N = √(faces/2) divisions.
     Parametric(ParametricMethod),
     /// Meshes made elsewhere, looked up by (grain, faces).
     External,

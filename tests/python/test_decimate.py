@@ -70,7 +70,7 @@ def test_decimation_is_exact_closed_and_no_worse_than_meshlab(grains, tmp_path):
         nist = ratios[f][:16]
         print(f"{f:5d} faces: mean ratio {statistics.mean(ratios[f]):.3f} max {max(ratios[f]):.3f}; "
               f"NIST {statistics.mean(nist):.3f} max {max(nist):.3f}")
-        # Issue 22's bound on the 16 NIST particles: at most 0.75 of MeshLab's error on
+        # The bound on the 16 NIST particles: at most 0.75 of MeshLab's error on
         # average at each face count, and never above it.
         assert statistics.mean(nist) <= 0.75
         assert max(nist) <= 1.0
@@ -88,7 +88,7 @@ def test_seed_001_study_with_meshlab():
     assert {"meshlab-qec", "grainkit-qec", "sh-method2-grid", "sh-method3-equal-arc"} <= methods
     by = {(r["method"], r["faces"]): r for r in s["summary"]}
     for f in [18, 98, 200]:
-        # Seed 001's conclusion: quadric edge collapse beats the SH parametric methods.
+        # The simplification comparison's conclusion: quadric edge collapse beats the SH parametric methods.
         qec = min(by[("meshlab-qec", f)]["descriptor_error"], by[("grainkit-qec", f)]["descriptor_error"])
         sh = min(by[("sh-method2-grid", f)]["descriptor_error"],
                  by[("sh-method3-equal-arc", f)]["descriptor_error"])

@@ -47,7 +47,7 @@ def report(request, tmp_path_factory):
 
 
 def test_the_nist_example_converges_at_every_stage(tmp_path_factory):
-    """Issue 24: POD, generation, descriptors, meshing and DEM on real gravel, every stage
+    """POD, generation, descriptors, meshing and DEM on real gravel, every stage
     converged (no warning), the DEM at equilibrium with a plausible solid fraction, in a cell
     sized to the grains (Ouhbi et al.'s grains per D² of section and stress)."""
     out, s = pipeline("nist-gravel", tmp_path_factory)

@@ -1,4 +1,4 @@
-// Seed 000's compression test of grain meshes from C++: each mesh made a DEM polyhedron
+// Ouhbi et al. (2017)'s compression test of grain meshes from C++: each mesh made a DEM polyhedron
 // (hull decimated to 100 faces, convex, metres), the cell sized to the grains, the
 // circumscribed spheres deposited, the upper plate pushed to equilibrium; progress every
 // 1000 steps, then the packing's statistics (Ouhbi et al. 2017, Table 3's columns).

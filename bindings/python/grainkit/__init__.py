@@ -155,7 +155,7 @@ class Mesh:
         return Mesh(out[0])
 
     def descriptors(self, skip_faces=False, **options):
-        """Every shape descriptor (Ouhbi et al. (2017)): volume, area, mean_radius, sphericity, convexity,
+        """Every shape descriptor (Ouhbi et al. 2017): volume, area, mean_radius, sphericity, convexity,
         dims (pca, obb, caliper L/I/S), flatness, elongation, aspect_ratio, obb ratios,
         large_faces and zeta_lf. `options`: k, epsilon, min_points, large_face_points,
         edge_sigma."""
@@ -358,7 +358,7 @@ def ks_2samp(a, b):
 
 
 class PodModel:
-    """The POD shape model (Ouhbi et al. (2017)): mean grain, modes, singular values, coefficients."""
+    """The POD shape model (Ouhbi et al. 2017): mean grain, modes, singular values, coefficients."""
 
     def __init__(self, handle):
         self._h = ffi.gc(handle, lib.gk_pod_model_free)
@@ -681,7 +681,7 @@ def _grains(grains):
 
 
 def compress(grains, progress=None, return_scene=False, **options):
-    """Seed 000's compression test of DEM grains (prepare_grain makes them; SI units): the
+    """Ouhbi et al. (2017)'s compression test of DEM grains (prepare_grain makes them; SI units): the
     cell sized to the grains, the circumscribed spheres deposited, the upper plate pushed to
     equilibrium. `progress(sample)` (a dict: step, time, solid_fraction, kinetic_ratio,
     bottom_force, top_force, height, points, iterations) is called every `progress_every`

@@ -32,11 +32,11 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 pub enum StudyCommand {
-    /// Seed 001: dense SH meshes of the NIST particles simplified by quadric edge collapse
+    /// The simplification comparison: dense SH meshes of the NIST particles simplified by quadric edge collapse
     /// (grainkit's, and MeshLab's with --meshlab) and by SH methods 2 and 3, compared on
     /// volume, area, sphericity, convexity, A/C, B/C and Hausdorff distance.
     Simplification(StudySimplificationArgs),
-    /// Seed 000's Table 2 extended to generation: KS D and p of the twelve descriptors of
+    /// Ouhbi et al. (2017)'s Table 2 extended to generation: KS D and p of the twelve descriptors of
     /// generated grains against the scanned grains at k modes and at all modes, with the
     /// ratios of means and standard deviations, for each k, population size, seed and
     /// generator (KDE, KDE with faces kept planar, Gaussian, PLoM), on built-in crushed-rock grains and the 16 NIST
@@ -85,7 +85,7 @@ pub enum Command {
     /// Spherical-harmonic grains: meshes from anm files, fits of meshes.
     #[command(subcommand)]
     Sh(ShCommand),
-    /// Reproductions of the seed papers' studies: the simplification comparison's simplification comparison and
+    /// Reproductions of the two papers' studies: the simplification comparison's study and
     /// the generation study (Ouhbi et al.'s Table 2 for every generator and descriptor).
     #[command(subcommand)]
     Study(StudyCommand),
@@ -95,7 +95,7 @@ pub enum Command {
     /// Input decks for other codes.
     #[command(subcommand)]
     Export(ExportCommand),
-    /// Seed 000's whole chain on built-in synthetic scans (or --input): surfaces, POD,
+    /// Ouhbi et al. (2017)'s whole chain on built-in synthetic scans (or --input): surfaces, POD,
     /// generation, descriptors and KS, meshing (α-shape, Loop, decimation to 100 faces, hull),
     /// a DEM compression and an LMGC90 deck; writes DIR/report.html with the papers' plots
     /// and DIR/summary.json.
@@ -188,7 +188,7 @@ pub enum DemCommand {
     /// driven dofs, IQS_CLB laws and see tables) in grainkit's NSCD solver, under an energy
     /// audit; prints the plates' centres, contact points and timings.
     Run(DeckRunArgs),
-    /// Seed 000's compression: the grains' circumscribed spheres deposited under gravity (or a
+    /// Ouhbi et al. (2017)'s compression: the grains' circumscribed spheres deposited under gravity (or a
     /// lattice, --initial), each replaced by its grain, then the upper wall pushed by --force
     /// without gravity until the kinetic energy ratio and the wall forces settle. Writes
     /// timeseries.csv, result.json, contacts.csv (the last step's contact network) and

@@ -129,7 +129,7 @@ pub(super) fn document(d: &ReportData) -> Result<Document, GkError> {
         title: "grainkit pipeline report".into(),
         warnings: d.warnings.to_vec(),
         intro: vec![format!(
-            "Seed 000's chain run end to end by grainkit {} (seed {}): {} grains, {} \
+            "Ouhbi et al. (2017)'s chain run end to end by grainkit {} (seed {}): {} grains, {} \
              directions, {} modes, {} DEM grains.",
             env!("CARGO_PKG_VERSION"),
             d.a.seed,

@@ -1,4 +1,4 @@
-//! `grainkit study`: the simplification comparison's simplification comparison and the generation study, on
+//! `grainkit study`: the simplification comparison's study and the generation study, on
 //! built-in grains and the 16 NIST particles bundled from tests/data (MIT licence there).
 
 mod generation;
