@@ -2,7 +2,7 @@
 //! the row of the radii matrix (read, statistical outlier removal, surface, centre of mass
 //! and principal axes, 800 ray-cast radii), grains in parallel so both cores are busy, for
 //! both meshers: the α-shape (default) and radial binning. Goal: under 1 s per grain (met by
-//! radial binning; the α-shape mesher costs a few seconds, see the README).
+//! radial binning; the α-shape mesher costs a few seconds, see docs/benchmarks.md).
 //! `cargo bench --bench scan`; GK_BENCH_SCANS (40) and GK_BENCH_POINTS (300000) change the
 //! sizes. The scans are written first (not timed).
 

@@ -1,7 +1,7 @@
 //! One cell of Ouhbi et al. (2017)'s Table 3 end to end, as a user waits for it: 300 grains
 //! generated from the POD of the built-in crushed rock (`synth --grains 300 --seed 1
 //! --resolution 12`, the POD on 800 directions, 300 grains at N = 11 modes by the
-//! face-keeping KDE, seed 7: the README's full-size decks), each made a 100-face DEM
+//! face-keeping KDE, seed 7: the full-size decks of docs/dem.md), each made a 100-face DEM
 //! polyhedron, then the compression test (`protocols::compression_test`: the cell sized to
 //! the grains, the circumscribed spheres deposited, the upper plate pushed to equilibrium at
 //! the default loading time) for each friction and thread count. Prints the wall time of the

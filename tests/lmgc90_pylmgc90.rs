@@ -1,5 +1,5 @@
 //! The scripts `grainkit export lmgc90` writes, run in a real LMGC90 (pylmgc90 built from
-//! LMGC90's source; the README says how): `gen_sample.py` rebuilds the DATBOX with LMGC90's
+//! LMGC90's source; docs/dem.md says how): `gen_sample.py` rebuilds the DATBOX with LMGC90's
 //! pre-processor, and its files must equal grainkit's; `command.py` compresses the exported
 //! deck to equilibrium, and its result must agree with `grainkit dem compress` on the same
 //! deck.

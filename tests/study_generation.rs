@@ -113,7 +113,7 @@ fn the_bar_needs_every_descriptor_the_spreads_and_no_copies() {
 }
 
 /// The generation bar's own case: 200 built-in crushed grains, k = 50, 400 generated, five
-/// seeds. Measured (README): the face-preserving KDE (`kde-faces`) clears the bar: every
+/// seeds. Measured (docs/generation.md): the face-preserving KDE (`kde-faces`) clears the bar: every
 /// descriptor's median KS p above 0.05 against the scanned grains at k modes, the convexity
 /// and large-face spreads within a factor 1.25, and no generated grain within half the
 /// scanned grains' median nearest-neighbour distance of a scanned grain. Soize's KDE alone

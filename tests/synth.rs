@@ -120,7 +120,7 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 fn crushed_rock_defaults_look_like_crushed_aggregate() {
     // The defaults' descriptors in the range the issue sets for real crushed aggregate (the
     // 16 NIST gravel particles give convexity 0.87, sphericity 0.75, flatness 0.65 and
-    // elongation 0.76 on average; the README's table sets them side by side).
+    // elongation 0.76 on average; docs/seeds.md's table sets them side by side).
     let o = SynthOptions {
         points: 10,
         ..SynthOptions::default()

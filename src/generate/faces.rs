@@ -15,14 +15,14 @@
 //!
 //! The plane is fitted to the drawn points, so the face keeps the draw's position and tilt
 //! (the grain stays as new as the draw); only the noise across the face is removed. Measured
-//! on the generation study's case (200 built-in crushed grains, k = 50, 400 generated, five seeds; README,
+//! on the generation study's case (200 built-in crushed grains, k = 50, 400 generated, five seeds; docs/generation.md,
 //! `tests/study_generation.rs`): every descriptor's median KS p above 0.05 against the scanned
 //! grains at k modes (the smallest 0.057, convexity), convexity and large-face spreads ×1.12
 //! and ×0.91, and with the multiplier
 //! [`Kernel::default_multiplier`](super::kde::Kernel::default_multiplier) = 1.7 no generated
 //! grain within half the scanned grains' median nearest-neighbour distance of a scanned grain.
 //! With 1000 training grains the KS test sees what the flattening costs: S/I and S/L about
-//! 2 % low (README, the generation study).
+//! 2 % low (docs/generation.md).
 
 use crate::descriptors::faces::{detect_faces, FaceOptions};
 use crate::descriptors::local::local_features;

@@ -21,7 +21,7 @@
 //! burn-in from 50 to 1,500 steps; on a curve the samples stay near the data (the test). On
 //! 200 crushed-rock grains at k = 50 the concentration shows as smoothed grains (convexity
 //! and ζ_LF high) near the training grains; a wider basis moves PLoM towards the plain
-//! kernel (m = N samples Soize's kernel column by column): README, "generation study".
+//! kernel (m = N samples Soize's kernel column by column): docs/generation.md.
 
 use super::kde::widths;
 use crate::error::{GkError, Result};

@@ -32,7 +32,7 @@ def test_decimation_side_by_side(fine, faces):
     r = meshlab.compare_decimation(fine, faces, preserve_topology=True)
     assert r["meshlab"]["faces"] == r["grainkit"]["faces"] == faces
     assert r["grainkit"]["mesh"].report()["closed"]
-    # grainkit's default fit lands closer to the input than MeshLab (README: 0.57–0.99×).
+    # grainkit's default fit lands closer to the input than MeshLab (docs/meshing.md: 0.58–0.97×).
     assert 0 < r["ratio"] < 1.0, r["ratio"]
     v_in = fine.mass_properties()["volume"]
     for side in ("meshlab", "grainkit"):

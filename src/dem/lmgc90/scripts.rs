@@ -7,7 +7,7 @@
 //! - `gen_sample.py` (pylmgc90.pre): the same DATBOX from LMGC90's own pre-processor.
 //!
 //! Both are run in a real LMGC90 by `tests/lmgc90_pylmgc90.rs` when `GRAINKIT_PYLMGC90` names
-//! a pylmgc90 build (the README says how to build one).
+//! a pylmgc90 build (docs/dem.md says how to build one).
 
 use super::convert::GRAIN_MATERIAL;
 use super::{Contactor, Deck, DrivenKind};
