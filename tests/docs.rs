@@ -267,13 +267,16 @@ fn commands(text: &str) -> Vec<Vec<String>> {
         if !shell {
             continue;
         }
-        let code = line.split(" #").next().unwrap().trim();
-        let code = code
-            .strip_prefix("cargo run --release -- ")
-            .map(|c| format!("grainkit {c}"))
-            .unwrap_or_else(|| code.to_string());
-        if let Some(args) = code.strip_prefix("grainkit ") {
-            out.push(args.split_whitespace().map(str::to_string).collect());
+        let code = line.split(" #").next().unwrap();
+        // Each command of a list (`a && b`, `a; b`, `a | b`) on its own.
+        for code in code.split(['&', ';', '|']).map(str::trim) {
+            let code = code
+                .strip_prefix("cargo run --release -- ")
+                .map(|c| format!("grainkit {c}"))
+                .unwrap_or_else(|| code.to_string());
+            if let Some(args) = code.strip_prefix("grainkit ") {
+                out.push(args.split_whitespace().map(str::to_string).collect());
+            }
         }
     }
     out

@@ -366,28 +366,76 @@ fn restart() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lmgc90-restart")
 }
 
-/// Each contact of kind `kind` (PRPLx: grain–plate, PRPRx: grain–grain) of LMGC90's
-/// Vloc_Rloc.LAST, as (candidate body, antagonist body, its smallest point gapTT).
-fn lmgc90_gaps(text: &str, kind: &str) -> Vec<(usize, usize, f64)> {
-    let mut out: Vec<(usize, usize, f64)> = Vec::new();
+/// One interaction of LMGC90's Vloc_Rloc.LAST, per body pair: its smallest point gapTT,
+/// its largest point normal force (rln/H, N) and the normal of its first point (from the
+/// antagonist to the candidate).
+struct Lmgc90Pair {
+    candidate: usize,
+    antagonist: usize,
+    gap: f64,
+    rln: f64,
+    normal: nalgebra::Vector3<f64>,
+}
+
+/// The interactions of kind `kind` (PRPLx: grain–plate, PRPRx: grain–grain), points of one
+/// body pair merged.
+fn lmgc90_pairs(text: &str, kind: &str) -> Vec<Lmgc90Pair> {
+    let mut out: Vec<Lmgc90Pair> = Vec::new();
     for block in text.split("$icdan").skip(1) {
         let lines: Vec<&str> = block.lines().collect();
         if !lines[0].trim_start().starts_with(kind) {
             continue;
         }
         let f: Vec<&str> = lines[2].split_whitespace().collect();
-        let (grain, plate) = (f[1].parse().unwrap(), f[7].parse().unwrap());
-        let gap = block
-            .lines()
-            .find_map(|l| l.trim().strip_prefix("gapTT"))
-            .and_then(|g| parse_real(g.trim()))
-            .unwrap();
-        match out.iter_mut().find(|(g, p, _)| *g == grain && *p == plate) {
-            Some(e) => e.2 = e.2.min(gap),
-            None => out.push((grain, plate, gap)),
+        let (candidate, antagonist) = (f[1].parse().unwrap(), f[7].parse().unwrap());
+        let value = |key: &str| {
+            block
+                .lines()
+                .find_map(|l| l.split(key).nth(1))
+                .and_then(|g| parse_real(g.split_whitespace().next().unwrap()))
+                .unwrap_or_else(|| panic!("{key} in {kind} {candidate}–{antagonist}"))
+        };
+        let (gap, rln) = (value("gapTT"), value("rln/H"));
+        match out
+            .iter_mut()
+            .find(|e| e.candidate == candidate && e.antagonist == antagonist)
+        {
+            Some(e) => {
+                e.gap = e.gap.min(gap);
+                e.rln = e.rln.max(rln);
+            }
+            None => out.push(Lmgc90Pair {
+                candidate,
+                antagonist,
+                gap,
+                rln,
+                normal: nalgebra::Vector3::new(value("n(1)="), value("n(2)="), value("n(3)=")),
+            }),
         }
     }
     out
+}
+
+/// grainkit's contact of grains `i` and `j` of a periodic scene (cell side `l`): the
+/// nearest of j's images, by the exact separating-axis gap; `None` beyond `alert`.
+fn periodic_contact(
+    d: &grainkit::dem::lmgc90::convert::DeckScene,
+    i: usize,
+    j: usize,
+    l: f64,
+    alert: f64,
+) -> Option<grainkit::dem::contact::Contact> {
+    let (ga, gb) = (&d.scene.grains[i], &d.scene.grains[j]);
+    let pa = grainkit::dem::contact::Placed::new(&ga.body, &ga.pose);
+    (-1..=1)
+        .flat_map(|x| (-1..=1).map(move |y| (x, y)))
+        .filter_map(|(x, y)| {
+            let mut pose = gb.pose;
+            pose.position += nalgebra::Vector3::new(x as f64 * l, y as f64 * l, 0.0);
+            let pb = grainkit::dem::contact::Placed::new(&gb.body, &pose);
+            grainkit::dem::contact::contact(&pa, &pb, alert)
+        })
+        .min_by(|x, y| x.gap.total_cmp(&y.gap))
 }
 
 /// LMGC90's record of the state it reached (DOF.LAST: displacements, velocities and the
@@ -417,10 +465,11 @@ fn lmgc90s_final_state_reads_back_with_its_plate_gaps() {
     };
     let mut d = scene_from_deck(&deck, &settings).unwrap();
     let text = std::fs::read_to_string(dir.join("OUTBOX/Vloc_Rloc.LAST")).unwrap();
-    let gaps = lmgc90_gaps(&text, "PRPLx");
+    let gaps = lmgc90_pairs(&text, "PRPLx");
     assert!(gaps.len() >= 30, "{} grain–plate contacts", gaps.len());
     let mut worst = 0.0f64;
-    for &(grain, plate, lmgc90) in &gaps {
+    for e in &gaps {
+        let (grain, plate, lmgc90) = (e.candidate, e.antagonist, e.gap);
         let Placement::Grain(i) = d.placement[grain - 1] else {
             panic!("body {grain} is a grain")
         };
@@ -456,22 +505,16 @@ fn lmgc90s_final_state_reads_back_with_its_plate_gaps() {
     // Grain pairs: grainkit's exact separating-axis gap of the nearest periodic image
     // against the gap of LMGC90's PRPRx (its Cundall common plane).
     let mut diffs = Vec::new();
-    for (a, b, lmgc90) in lmgc90_gaps(&text, "PRPRx") {
-        let (Placement::Grain(i), Placement::Grain(j)) = (d.placement[a - 1], d.placement[b - 1])
+    for e in lmgc90_pairs(&text, "PRPRx") {
+        let (Placement::Grain(i), Placement::Grain(j)) =
+            (d.placement[e.candidate - 1], d.placement[e.antagonist - 1])
         else {
-            panic!("bodies {a} and {b} are grains")
+            panic!("bodies {} and {} are grains", e.candidate, e.antagonist)
         };
-        let (ga, gb) = (&d.scene.grains[i], &d.scene.grains[j]);
-        let pa = grainkit::dem::contact::Placed::new(&ga.body, &ga.pose);
-        let ours = (-1..=1)
-            .flat_map(|x| (-1..=1).map(move |y| (x, y)))
-            .filter_map(|(x, y)| {
-                let mut pose = gb.pose;
-                pose.position += nalgebra::Vector3::new(x as f64 * l, y as f64 * l, 0.0);
-                let pb = grainkit::dem::contact::Placed::new(&gb.body, &pose);
-                grainkit::dem::contact::contact(&pa, &pb, 5e-3).map(|c| c.gap)
-            })
-            .fold(f64::INFINITY, f64::min);
+        let (ours, lmgc90) = (
+            periodic_contact(&d, i, j, l, 5e-3).map_or(f64::INFINITY, |c| c.gap),
+            e.gap,
+        );
         diffs.push((ours - lmgc90).abs());
     }
     diffs.sort_by(f64::total_cmp);
@@ -499,37 +542,6 @@ fn lmgc90s_final_state_reads_back_with_its_plate_gaps() {
         "x0 over the window {}",
         window.rattler_fraction
     );
-}
-
-/// Each grain pair of LMGC90's Vloc_Rloc.LAST with its smallest point gapTT, its largest
-/// point normal force (rln/H, N) and the normal of its common plane (candidate to antagonist).
-fn lmgc90_pairs(text: &str) -> Vec<(usize, usize, f64, f64, nalgebra::Vector3<f64>)> {
-    let mut out: Vec<(usize, usize, f64, f64, nalgebra::Vector3<f64>)> = Vec::new();
-    for block in text.split("$icdan").skip(1) {
-        let lines: Vec<&str> = block.lines().collect();
-        if !lines[0].trim_start().starts_with("PRPRx") {
-            continue;
-        }
-        let f: Vec<&str> = lines[2].split_whitespace().collect();
-        let (a, b) = (f[1].parse().unwrap(), f[7].parse().unwrap());
-        let value = |key: &str| {
-            block
-                .lines()
-                .find_map(|l| l.split(key).nth(1))
-                .and_then(|g| parse_real(g.split_whitespace().next().unwrap()))
-                .unwrap()
-        };
-        let (gap, rln) = (value("gapTT"), value("rln/H"));
-        let n = nalgebra::Vector3::new(value("n(1)="), value("n(2)="), value("n(3)="));
-        match out.iter_mut().find(|(x, y, ..)| *x == a && *y == b) {
-            Some(e) => {
-                e.2 = e.2.min(gap);
-                e.3 = e.3.max(rln);
-            }
-            None => out.push((a, b, gap, rln, n)),
-        }
-    }
-    out
 }
 
 /// The grain pairs that carry a force in an LMGC90 run's final state, against grainkit's
@@ -569,31 +581,30 @@ fn the_pairs_lmgc90_holds_apart_in_its_final_state() {
         (6.0 * v / std::f64::consts::PI).cbrt()
     };
     let (mut loaded, mut apart, mut overlap, mut angles) = (0, Vec::new(), Vec::new(), Vec::new());
-    for (a, b, _, rln, normal) in lmgc90_pairs(&text) {
-        if rln <= 0.0 {
+    for e in lmgc90_pairs(&text, "PRPRx") {
+        if e.rln <= 0.0 {
             continue;
         }
-        let (Placement::Grain(i), Placement::Grain(j)) = (d.placement[a - 1], d.placement[b - 1])
+        let (Placement::Grain(i), Placement::Grain(j)) =
+            (d.placement[e.candidate - 1], d.placement[e.antagonist - 1])
         else {
-            panic!("bodies {a} and {b} are grains")
+            panic!("bodies {} and {} are grains", e.candidate, e.antagonist)
         };
-        let (ga, gb) = (&d.scene.grains[i], &d.scene.grains[j]);
-        let pa = grainkit::dem::contact::Placed::new(&ga.body, &ga.pose);
-        let Some(c) = (-1..=1)
-            .flat_map(|x| (-1..=1).map(move |y| (x, y)))
-            .filter_map(|(x, y)| {
-                let mut pose = gb.pose;
-                pose.position += nalgebra::Vector3::new(x as f64 * l, y as f64 * l, 0.0);
-                let pb = grainkit::dem::contact::Placed::new(&gb.body, &pose);
-                grainkit::dem::contact::contact(&pa, &pb, 0.2 * diameter)
-            })
-            .min_by(|x, y| x.gap.total_cmp(&y.gap))
-        else {
-            panic!("grains {a} and {b}, loaded by LMGC90, are more than 0.2 D apart")
+        let Some(c) = periodic_contact(&d, i, j, l, 0.2 * diameter) else {
+            panic!(
+                "grains {} and {}, loaded by LMGC90, are more than 0.2 D apart",
+                e.candidate, e.antagonist
+            )
         };
         let exact = c.gap;
         // LMGC90's normal points from the antagonist to the candidate, grainkit's from A to B.
-        angles.push(c.normal.dot(&-normal).clamp(-1.0, 1.0).acos().to_degrees());
+        angles.push(
+            c.normal
+                .dot(&-e.normal)
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees(),
+        );
         loaded += 1;
         if exact > 0.0 {
             apart.push(exact / diameter);
@@ -601,6 +612,9 @@ fn the_pairs_lmgc90_holds_apart_in_its_final_state() {
             overlap.push(-exact / diameter);
         }
     }
+    assert!(loaded > 0, "no loaded grain pair in {}", dir.display());
+    let mut gaps: Vec<f64> = apart.iter().chain(&overlap).copied().collect();
+    gaps.sort_by(f64::total_cmp);
     let describe = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         let over = |t: f64| v.iter().filter(|&&x| x > t).count();
@@ -627,5 +641,14 @@ fn the_pairs_lmgc90_holds_apart_in_its_final_state() {
         beyond(20.0),
         angles.last().unwrap()
     );
-    assert!(loaded > 0, "no loaded grain pair in {}", dir.display());
+    // What the comparison rests on: the state is read as LMGC90 left it, so the pairs it
+    // loads touch in exact geometry (measured: a median 6e-5 D on the full-size decks) and
+    // most normals agree (median 0.04°); a frame or a periodic shift read wrong moves both.
+    let median_gap = gaps[gaps.len() / 2];
+    assert!(
+        median_gap < 1e-3,
+        "loaded pairs a median {median_gap:e} D from touching"
+    );
+    let median_angle = angles[angles.len() / 2];
+    assert!(median_angle < 1.0, "normals a median {median_angle}° apart");
 }
