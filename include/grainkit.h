@@ -115,8 +115,8 @@
 #define GK_COLLAPSE_GREEDY 0
 
 /**
- * `gk_decimate_options.order`: collapses in passes, each endpoint moved onto the other
- * (meshoptimizer's speed; `gk_decimate_options_fast` fills the preset).
+ * `gk_decimate_options.order`: collapses in passes, each vertex at most once a pass
+ * (meshoptimizer's approach; `gk_decimate_options_fast` fills the preset).
  */
 #define GK_COLLAPSE_PASSES 1
 
@@ -221,6 +221,11 @@
  * it is refused before the pointer is read.
  */
 #define GK_MAX_ARRAY_ELEMENTS 2147483648
+
+/**
+ * The optimal placement starts when the mesh has at most this many times the target faces.
+ */
+#define OPTIMAL_WITHIN 8.0
 
 /**
  * Result of every grainkit C function. `GK_OK` is 0; every failure is non-zero and leaves a
@@ -859,7 +864,8 @@ typedef struct {
   size_t fit_iterations;
   /**
    * `GK_COLLAPSE_GREEDY` (MeshLab's order, with the options above) or `GK_COLLAPSE_PASSES`
-   * (the fast preset's: closed 2-manifolds, only the target and the fit are used).
+   * (the fast preset's: closed 2-manifolds, only the target, `optimal_placement` and the
+   * fit are used).
    */
   uint32_t order;
 } gk_decimate_options;
@@ -1862,7 +1868,7 @@ gk_status gk_decimate_options_default(gk_decimate_options *out);
 
 /**
  * Fills `*out` with the fast preset (no target yet): collapses in passes, no fit; for
- * closed 2-manifolds, at meshoptimizer's speed.
+ * closed 2-manifolds, at about twice meshoptimizer's time with a lower error.
  */
 gk_status gk_decimate_options_fast(gk_decimate_options *out);
 

@@ -303,14 +303,15 @@ pub struct gk_decimate_options {
     /// Rounds fitting the result to the input surface (8; 0: MeshLab's algorithm alone).
     pub fit_iterations: usize,
     /// `GK_COLLAPSE_GREEDY` (MeshLab's order, with the options above) or `GK_COLLAPSE_PASSES`
-    /// (the fast preset's: closed 2-manifolds, only the target and the fit are used).
+    /// (the fast preset's: closed 2-manifolds, only the target, `optimal_placement` and the
+    /// fit are used).
     pub order: u32,
 }
 
 /// `gk_decimate_options.order`: one collapse at a time, cheapest first (MeshLab's).
 pub const GK_COLLAPSE_GREEDY: u32 = 0;
-/// `gk_decimate_options.order`: collapses in passes, each endpoint moved onto the other
-/// (meshoptimizer's speed; `gk_decimate_options_fast` fills the preset).
+/// `gk_decimate_options.order`: collapses in passes, each vertex at most once a pass
+/// (meshoptimizer's approach; `gk_decimate_options_fast` fills the preset).
 pub const GK_COLLAPSE_PASSES: u32 = 1;
 
 /// What `gk_mesh_decimate` did.
@@ -388,7 +389,7 @@ pub unsafe extern "C" fn gk_decimate_options_default(out: *mut gk_decimate_optio
 }
 
 /// Fills `*out` with the fast preset (no target yet): collapses in passes, no fit; for
-/// closed 2-manifolds, at meshoptimizer's speed.
+/// closed 2-manifolds, at about twice meshoptimizer's time with a lower error.
 #[no_mangle]
 pub unsafe extern "C" fn gk_decimate_options_fast(out: *mut gk_decimate_options) -> gk_status {
     boundary(|| {

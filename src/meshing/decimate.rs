@@ -70,8 +70,8 @@ pub struct DecimateOptions {
     /// distance; 8 by default). 0 gives MeshLab's algorithm alone.
     pub fit_iterations: usize,
     /// How collapses are ordered: MeshLab's one at a time, cheapest first (the default), or
-    /// in passes ([`super::fast_collapse`], closed 2-manifolds only; the MeshLab options
-    /// above other than the target are not used).
+    /// in passes ([`super::fast_collapse`], closed 2-manifolds only; of the MeshLab options
+    /// above only the target and `optimal_placement` are used).
     pub order: CollapseOrder,
 }
 
@@ -82,9 +82,8 @@ pub enum CollapseOrder {
     /// algorithm, with its options).
     #[default]
     Greedy,
-    /// Every edge costed once a pass, sorted, and collapsed cheapest first away from each
-    /// other's neighbourhoods, each endpoint moved onto the other ([`super::fast_collapse`]):
-    /// meshoptimizer's speed.
+    /// Edges costed a pass at a time, sorted, and collapsed cheapest first, each vertex at
+    /// most once a pass ([`super::fast_collapse`]): meshoptimizer's approach.
     Passes,
 }
 

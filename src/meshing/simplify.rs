@@ -60,7 +60,11 @@ fn fit(
 
 /// The collapses in passes, then the fit when asked for.
 fn fast_path(mesh: &TriMesh, options: &DecimateOptions) -> Result<Decimation> {
-    let d = fast_collapse(mesh, target_faces(mesh, options)?)?;
+    let d = fast_collapse(
+        mesh,
+        target_faces(mesh, options)?,
+        options.optimal_placement,
+    )?;
     if options.fit_iterations == 0 {
         return Ok(d);
     }

@@ -174,9 +174,9 @@ class Mesh:
         """Quadric edge collapse with MeshLab's options (quality_threshold, preserve_boundary,
         boundary_weight, preserve_normal, preserve_topology, optimal_placement,
         planar_quadric, planar_weight, fit_iterations). preset "quality": MeshLab's collapse
-        and the fit (the default); "fast": collapses in passes, no fit (closed meshes, at
-        meshoptimizer's speed; the MeshLab options are not used). Returns (mesh, result
-        dict)."""
+        and the fit (the default); "fast": collapses in passes, no fit (closed meshes;
+        meshoptimizer's approach; of the MeshLab options only optimal_placement is used).
+        Returns (mesh, result dict)."""
         o = ffi.new("gk_decimate_options *")
         _check(_choice("preset", preset, {"quality": lib.gk_decimate_options_default,
                                           "fast": lib.gk_decimate_options_fast})(o))

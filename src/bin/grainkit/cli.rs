@@ -539,8 +539,8 @@ pub struct DecimateArgs {
     #[arg(long)]
     pub fit_iterations: Option<usize>,
     /// quality: MeshLab's quadric edge collapse with its options, then the fit (the
-    /// default); fast: collapses in passes, each endpoint moved onto the other, no fit
-    /// (closed meshes; meshoptimizer's speed; the MeshLab options are not used).
+    /// default); fast: collapses in passes, no fit (closed meshes; meshoptimizer's approach,
+    /// MeshLab's error; of the MeshLab options only --no-optimal-placement is used).
     #[arg(long, value_enum, default_value = "quality")]
     pub preset: Preset,
     #[arg(long, short)]
