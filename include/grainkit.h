@@ -1868,7 +1868,8 @@ gk_status gk_decimate_options_default(gk_decimate_options *out);
 
 /**
  * Fills `*out` with the fast preset (no target yet): collapses in passes, no fit; for
- * closed 2-manifolds, at about twice meshoptimizer's time with a lower error.
+ * closed 2-manifolds, at about twice meshoptimizer's time with a lower mean error on
+ * most inputs.
  */
 gk_status gk_decimate_options_fast(gk_decimate_options *out);
 

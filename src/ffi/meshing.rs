@@ -389,7 +389,8 @@ pub unsafe extern "C" fn gk_decimate_options_default(out: *mut gk_decimate_optio
 }
 
 /// Fills `*out` with the fast preset (no target yet): collapses in passes, no fit; for
-/// closed 2-manifolds, at about twice meshoptimizer's time with a lower error.
+/// closed 2-manifolds, at about twice meshoptimizer's time with a lower mean error on
+/// most inputs.
 #[no_mangle]
 pub unsafe extern "C" fn gk_decimate_options_fast(out: *mut gk_decimate_options) -> gk_status {
     boundary(|| {

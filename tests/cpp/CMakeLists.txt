@@ -80,7 +80,7 @@ add_executable(openmesh_decimate openmesh_decimate.cpp)
 target_compile_definitions(openmesh_decimate PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(openmesh_decimate PRIVATE grainkit ${OPENMESH_TOOLS} ${OPENMESH_CORE})
 
-# Benchmark (not a test): benches/decimate.py runs it beside pymeshlab.
+# Benchmark helper (not a test): benches/decimate.py times OpenMesh's decimation with it.
 add_executable(bench_decimate bench_decimate.cpp)
 target_compile_definitions(bench_decimate PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(bench_decimate PRIVATE grainkit ${OPENMESH_TOOLS} ${OPENMESH_CORE})

@@ -4,39 +4,11 @@
 // closed meshes, and grainkit's symmetric Hausdorff error (grainkit's sampler on both, 20,000
 // face samples) no worse than OpenMesh's on average nor 1.1 times on any case.
 // Usage: openmesh_decimate DATA_DIR
-#include <grainkit.hpp>
-
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include "openmesh_convert.hpp"
 
 #include <cstdio>
 #include <string>
 #include <vector>
-
-using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
-
-static OMesh to_openmesh(const grainkit::Mesh& m) {
-  OMesh om;
-  auto v = m.vertices();
-  auto f = m.faces();
-  std::vector<OMesh::VertexHandle> vh;
-  for (std::size_t i = 0; i < v.size(); i += 3) vh.push_back(om.add_vertex(OMesh::Point(v[i], v[i + 1], v[i + 2])));
-  for (std::size_t i = 0; i < f.size(); i += 3) om.add_face(vh[f[i]], vh[f[i + 1]], vh[f[i + 2]]);
-  return om;
-}
-
-static grainkit::Mesh from_openmesh(const OMesh& om) {
-  std::vector<double> xyz;
-  for (auto v : om.vertices()) {
-    auto p = om.point(v);
-    xyz.insert(xyz.end(), {p[0], p[1], p[2]});
-  }
-  std::vector<std::uint32_t> tri;
-  for (auto f : om.faces())
-    for (auto v : om.fv_range(f)) tri.push_back(static_cast<std::uint32_t>(v.idx()));
-  return grainkit::Mesh(xyz, tri);
-}
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -56,15 +28,7 @@ int main(int argc, char** argv) {
     gk_sh_free(sh);
     grainkit::Mesh dense(dm);
     for (std::size_t faces : {18, 98, 200, 1000}) {
-      OMesh om = to_openmesh(dense);
-      OpenMesh::Decimater::DecimaterT<OMesh> dec(om);
-      OpenMesh::Decimater::ModQuadricT<OMesh>::Handle hq;
-      dec.add(hq);
-      dec.module(hq).unset_max_err();
-      dec.initialize();
-      dec.decimate_to_faces(0, faces);
-      om.garbage_collection();
-      grainkit::Mesh om_out = from_openmesh(om);
+      grainkit::Mesh om_out = from_openmesh(openmesh_decimate(dense, faces));
       gk_decimate_result r{};
       grainkit::Mesh gk_out = dense.decimate(faces, nullptr, &r);
       gk_mesh_check_result rep = gk_out.report();
