@@ -288,6 +288,12 @@ unsafe fn ffi_mesh_calls(data: &[u8]) {
     o.preserve_topology = b.u8() % 2 == 0;
     o.preserve_boundary = b.u8() % 2 == 0;
     o.fit_iterations = (b.u8() % 3) as usize;
+    // Both collapse orders (the passes take closed meshes only and refuse the rest).
+    o.order = if b.u8() % 2 == 0 {
+        meshing::GK_COLLAPSE_GREEDY
+    } else {
+        meshing::GK_COLLAPSE_PASSES
+    };
     let mut r = unsafe { std::mem::zeroed() };
     let mut dm: *mut gk_mesh = null_mut();
     if no_panic(

@@ -551,6 +551,22 @@ mod tests {
         ));
     }
 
+    #[test]
+    fn a_degenerate_closed_mesh_ends_without_a_collapse() {
+        // Every vertex at one point: each collapse would leave a zero-area face, so none is
+        // done and the pass loop stops (no hang, no panic), above the target.
+        let t = regular_tetrahedron(1.0);
+        let mut b = t.clone();
+        for _ in 0..2 {
+            b = split(&b);
+        }
+        let flat =
+            TriMesh::new(vec![[1.0, 2.0, 3.0]; b.vertex_count()], b.faces().to_vec()).unwrap();
+        let d = fast_collapse(&flat, 4, true).unwrap();
+        assert_eq!(d.collapses, 0);
+        assert!(!d.reached && d.mesh.face_count() == b.face_count());
+    }
+
     /// Each face split in four at its edges' midpoints (shared by both faces of an edge).
     fn split(m: &TriMesh) -> TriMesh {
         let mut vertices = m.vertices().to_vec();
