@@ -214,18 +214,13 @@
 /**
  * Grains a population (scanned or generated) may hold in one run.
  */
-#define MAX_GRAINS 100000
+#define GK_MAX_GRAINS 100000
 
 /**
  * Elements of any one array passed to the C ABI (2³¹, 16 GiB of doubles): a length above
  * it is refused before the pointer is read.
  */
 #define GK_MAX_ARRAY_ELEMENTS 2147483648
-
-/**
- * The optimal placement starts when the mesh has at most this many times the target faces.
- */
-#define OPTIMAL_WITHIN 8.0
 
 /**
  * Result of every grainkit C function. `GK_OK` is 0; every failure is non-zero and leaves a

@@ -48,6 +48,36 @@ fn every_function_is_documented() {
     }
 }
 
+/// Every macro is a `GK_` integer constant: a library-internal `pub const` that cbindgen picks
+/// up leaks into every C user's namespace, and cffi (the Python binding's build) rejects any
+/// #define that is not an integer (`8.0` stopped the wheel's build once).
+#[test]
+fn every_macro_is_a_gk_integer() {
+    let header =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/grainkit.h"))
+            .unwrap();
+    // The include guard (`#define GRAINKIT_H`, no value) aside.
+    for l in header.lines().filter(|l| l.starts_with("#define ")) {
+        let mut parts = l.split_whitespace().skip(1);
+        let (name, value) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""));
+        if value.is_empty() && name == "GRAINKIT_H" {
+            continue;
+        }
+        assert!(
+            name.starts_with("GK_"),
+            "macro outside the GK_ namespace: {l}"
+        );
+        let integer = match value.strip_prefix("0x") {
+            Some(hex) => !hex.is_empty() && hex.chars().all(|c| c.is_ascii_hexdigit()),
+            None => {
+                let d = value.strip_prefix('-').unwrap_or(value);
+                !d.is_empty() && d.chars().all(|c| c.is_ascii_digit())
+            }
+        };
+        assert!(integer, "macro cffi cannot parse (not an integer): {l}");
+    }
+}
+
 /// The header's integer macros as the Python package's `_constants.py` (cffi's generated
 /// module carries no #defines): the file must be what the current header gives.
 #[test]

@@ -12,8 +12,8 @@
 //! makes it degenerate.
 //!
 //! Where the merged vertex goes: with `optimal_placement`, at the merged quadric's minimum as
-//! vcglib places it ([`Quadric::placement`]) once the mesh is within [`OPTIMAL_WITHIN`] times
-//! the target; before that, and without `optimal_placement`, on the cheaper endpoint (no 3 × 3
+//! vcglib places it ([`Quadric::placement`]) once the mesh is within 8 times the target
+//! (`OPTIMAL_WITHIN`); before that, and without `optimal_placement`, on the cheaper endpoint (no 3 × 3
 //! solve: the dense stage's collapses move the surface far less than the final error, and on
 //! the NIST gravel meshes the optimal placement from the start gave no lower Hausdorff
 //! distance at 1.7× the time).
@@ -35,8 +35,10 @@ use rayon::prelude::*;
 const PASS_FRACTION: usize = 6;
 const PASS_SLACK: f64 = 1.0;
 
-/// The optimal placement starts when the mesh has at most this many times the target faces.
-pub const OPTIMAL_WITHIN: f64 = 8.0;
+/// The optimal placement starts when the mesh has at most this many times the target faces
+/// (private: cbindgen would put a public float constant in the C header, which cffi cannot
+/// parse).
+const OPTIMAL_WITHIN: f64 = 8.0;
 
 /// Faces around each vertex in one flat array (compressed rows).
 struct VertexFaces {
