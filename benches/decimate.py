@@ -186,9 +186,10 @@ def main():
                 paths.append(str(out))
             # Every method's outputs: (mesh, target) → name → (seconds, vertices, faces).
             results = {(p, t): {} for p in paths for t in targets}
+            arrays = {}
             for p in paths:
                 m = grainkit.Mesh.read(p)
-                v, f = m.vertices, m.faces.astype(np.int32)
+                v, f = arrays[p] = m.vertices, m.faces.astype(np.int32)
                 for t in targets:
                     for name, fn in methods.items():
                         s, (dv, df) = best(lambda: fn(v, f, t), a.repeats)
@@ -215,8 +216,7 @@ def main():
                 reached = {n: [] for n in names}
                 ml_t, ml_e = [], []
                 for p in paths:
-                    m = grainkit.Mesh.read(p)
-                    v, f = m.vertices, m.faces.astype(np.int32)
+                    v, f = arrays[p]
                     r = results[p, t]
                     errors = {}
                     for n in names:

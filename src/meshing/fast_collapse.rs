@@ -26,6 +26,7 @@ use super::decimate::Decimation;
 use super::quadric::Quadric;
 use crate::error::{GkError, Result};
 use crate::kernel::vector::{cross, dot, norm, sub};
+use crate::mesh::halfedge::{closed_manifold_check, VertexStar};
 use crate::mesh::{bbox_diagonal, Point3, TriMesh};
 use rayon::prelude::*;
 
@@ -102,14 +103,16 @@ pub fn fast_collapse(mesh: &TriMesh, target: usize, optimal_placement: bool) -> 
     let mut pos: Vec<Point3> = mesh.vertices().to_vec();
     let mut faces: Vec<[u32; 3]> = mesh.faces().to_vec();
     let n = pos.len();
-    let mut vf = VertexFaces::new(n, &faces);
-    if !closed_manifold(&vf, &faces) {
+    // The half-edge gate the mesh checks use (cross-checked against the full edge-table
+    // report in tests/validate_repair.rs).
+    if !closed_manifold_check(mesh, &VertexStar::new(mesh)).is_clean() {
         return Err(GkError::InvalidMesh(
             "the fast decimation needs a closed, consistently oriented 2-manifold (repair the \
              mesh, or use the default decimation)"
                 .into(),
         ));
     }
+    let mut vf = VertexFaces::new(n, &faces);
     let mut quadric: Vec<Quadric> = (0..n)
         .into_par_iter()
         .with_min_len(4096)
@@ -394,40 +397,6 @@ fn collapse_cost(
     } else {
         (scale.error * ca + len, b, a, pa)
     }
-}
-
-/// Whether `faces` (no repeated index allowed) is a closed, consistently oriented
-/// 2-manifold: around every used vertex v the faces (v, x, y) chain x → y into one cycle,
-/// each x once (every edge in exactly two faces of opposite orientation, no pinched vertex).
-fn closed_manifold(vf: &VertexFaces, faces: &[[u32; 3]]) -> bool {
-    if faces.iter().any(dead) {
-        return false;
-    }
-    let mut ring: Vec<(u32, u32)> = Vec::new();
-    (0..vf.start.len() - 1).all(|v| {
-        ring.clear();
-        ring.extend(vf.of(v).iter().map(|&f| {
-            let t = faces[f as usize];
-            let i = t.iter().position(|&w| w as usize == v).unwrap_or(0);
-            (t[(i + 1) % 3], t[(i + 2) % 3])
-        }));
-        let Some(&first) = ring.first() else {
-            return true;
-        };
-        if ring.iter().filter(|e| e.0 == first.0).count() != 1 {
-            return false;
-        }
-        let (mut cur, mut steps) = (first, 1);
-        while cur.1 != first.0 {
-            let mut next = ring.iter().filter(|e| e.0 == cur.1);
-            match (next.next(), next.next()) {
-                (Some(&e), None) if steps < ring.len() => cur = e,
-                _ => return false,
-            }
-            steps += 1;
-        }
-        steps == ring.len()
-    })
 }
 
 #[cfg(test)]
