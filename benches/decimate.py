@@ -2,8 +2,9 @@
 (pymeshlab's quadric edge collapse, its defaults), OpenMesh (DecimaterT + ModQuadricT, timed
 by tests/cpp/build/bench_decimate), open3d (simplify_quadric_decimation), meshoptimizer
 (meshopt_simplify), fast-simplification (Fast-Quadric-Mesh-Simplification) and grainkit's
-default (MeshLab's collapse and the fit), fit 0 (MeshLab's algorithm alone), fast preset
-(collapses in passes) and fast preset with the default's 8 rounds of fit.
+default (collapses in passes and the fit), quality preset (MeshLab's greedy collapse and the
+fit on every input vertex), quality with fit 0 (MeshLab's algorithm alone) and fast preset
+(collapses in passes, no fit).
 
 Inputs: the dense spherical-harmonic meshes of the NIST gravel particles (tests/data/nist-anm)
 at K = 32 and 90 (20,480 and 162,000 triangles), decimated to 18, 100, 200 and 1000 faces.
@@ -38,9 +39,9 @@ BIN = ROOT / "target" / "release" / "grainkit"
 OPENMESH = ROOT / "tests" / "cpp" / "build" / "bench_decimate"
 GRAINKIT = {
     "grainkit": {},
-    "grainkit fit 0": {"fit_iterations": 0},
+    "grainkit quality": {"preset": "quality"},
+    "grainkit fit 0": {"preset": "quality", "fit_iterations": 0},
     "grainkit fast": {"preset": "fast"},
-    "grainkit fast, fit 8": {"preset": "fast", "fit_iterations": 8},
 }
 
 

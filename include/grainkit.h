@@ -121,6 +121,13 @@
 #define GK_COLLAPSE_PASSES 1
 
 /**
+ * `gk_decimate_options.order`: passes on a closed 2-manifold when no option only the
+ * greedy order honours is set (`preserve_normal`, `planar_quadric`, `quality_weight`, a
+ * `quality_threshold` other than 0.3), else greedy (the default).
+ */
+#define GK_COLLAPSE_AUTO 2
+
+/**
  * `gk_pipeline_event::stage` values, in the order the stages run.
  */
 #define GK_PIPELINE_STAGE_SURFACES 0
@@ -854,13 +861,15 @@ typedef struct {
    */
   bool quality_weight;
   /**
-   * Rounds fitting the result to the input surface (8; 0: MeshLab's algorithm alone).
+   * Rounds fitting the result to the input surface (8; 0 with `GK_COLLAPSE_GREEDY`:
+   * MeshLab's algorithm alone).
    */
   size_t fit_iterations;
   /**
-   * `GK_COLLAPSE_GREEDY` (MeshLab's order, with the options above) or `GK_COLLAPSE_PASSES`
-   * (the fast preset's: closed 2-manifolds, only the target, `optimal_placement` and the
-   * fit are used).
+   * `GK_COLLAPSE_AUTO` (the default: passes on closed 2-manifolds unless an option only
+   * the greedy order honours is set), `GK_COLLAPSE_GREEDY` (MeshLab's order, with the
+   * options above; the quality preset) or `GK_COLLAPSE_PASSES` (closed 2-manifolds, only
+   * the target, `optimal_placement` and the fit are used; the fast preset).
    */
   uint32_t order;
 } gk_decimate_options;
@@ -1857,9 +1866,17 @@ gk_status gk_hausdorff(const gk_mesh *a,
                        gk_hausdorff_result *out);
 
 /**
- * Fills `*out` with MeshLab's defaults (no target yet) and grainkit's fit.
+ * Fills `*out` with the default (no target yet): MeshLab's option defaults, the collapses
+ * in passes on closed 2-manifolds (MeshLab's greedy order otherwise), and grainkit's fit.
  */
 gk_status gk_decimate_options_default(gk_decimate_options *out);
+
+/**
+ * Fills `*out` with the quality preset (no target yet): MeshLab's defaults and greedy
+ * order on any input, then the fit on every input vertex (the lowest error, at about
+ * MeshLab's time).
+ */
+gk_status gk_decimate_options_quality(gk_decimate_options *out);
 
 /**
  * Fills `*out` with the fast preset (no target yet): collapses in passes, no fit; for

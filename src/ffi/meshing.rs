@@ -300,11 +300,13 @@ pub struct gk_decimate_options {
     pub planar_weight: f64,
     /// `qualityweight` (false): needs `vertex_quality` in `gk_mesh_decimate`.
     pub quality_weight: bool,
-    /// Rounds fitting the result to the input surface (8; 0: MeshLab's algorithm alone).
+    /// Rounds fitting the result to the input surface (8; 0 with `GK_COLLAPSE_GREEDY`:
+    /// MeshLab's algorithm alone).
     pub fit_iterations: usize,
-    /// `GK_COLLAPSE_GREEDY` (MeshLab's order, with the options above) or `GK_COLLAPSE_PASSES`
-    /// (the fast preset's: closed 2-manifolds, only the target, `optimal_placement` and the
-    /// fit are used).
+    /// `GK_COLLAPSE_AUTO` (the default: passes on closed 2-manifolds unless an option only
+    /// the greedy order honours is set), `GK_COLLAPSE_GREEDY` (MeshLab's order, with the
+    /// options above; the quality preset) or `GK_COLLAPSE_PASSES` (closed 2-manifolds, only
+    /// the target, `optimal_placement` and the fit are used; the fast preset).
     pub order: u32,
 }
 
@@ -313,6 +315,10 @@ pub const GK_COLLAPSE_GREEDY: u32 = 0;
 /// `gk_decimate_options.order`: collapses in passes, each vertex at most once a pass
 /// (meshoptimizer's approach; `gk_decimate_options_fast` fills the preset).
 pub const GK_COLLAPSE_PASSES: u32 = 1;
+/// `gk_decimate_options.order`: passes on a closed 2-manifold when no option only the
+/// greedy order honours is set (`preserve_normal`, `planar_quadric`, `quality_weight`, a
+/// `quality_threshold` other than 0.3), else greedy (the default).
+pub const GK_COLLAPSE_AUTO: u32 = 2;
 
 /// What `gk_mesh_decimate` did.
 #[allow(non_camel_case_types)]
@@ -359,6 +365,7 @@ impl From<DecimateOptions> for gk_decimate_options {
         let order = match o.order {
             CollapseOrder::Greedy => GK_COLLAPSE_GREEDY,
             CollapseOrder::Passes => GK_COLLAPSE_PASSES,
+            CollapseOrder::Auto => GK_COLLAPSE_AUTO,
         };
         decimate_fields!(gk_decimate_options, o, order)
     }
@@ -370,19 +377,35 @@ impl TryFrom<gk_decimate_options> for DecimateOptions {
         let order = match o.order {
             GK_COLLAPSE_GREEDY => CollapseOrder::Greedy,
             GK_COLLAPSE_PASSES => CollapseOrder::Passes,
+            GK_COLLAPSE_AUTO => CollapseOrder::Auto,
             k => return Err(invalid(format!("order {k} is not a GK_COLLAPSE_ value"))),
         };
         Ok(decimate_fields!(DecimateOptions, o, order))
     }
 }
 
-/// Fills `*out` with MeshLab's defaults (no target yet) and grainkit's fit.
+/// Fills `*out` with the default (no target yet): MeshLab's option defaults, the collapses
+/// in passes on closed 2-manifolds (MeshLab's greedy order otherwise), and grainkit's fit.
 #[no_mangle]
 pub unsafe extern "C" fn gk_decimate_options_default(out: *mut gk_decimate_options) -> gk_status {
     boundary(|| {
         put(
             out,
             gk_decimate_options::from(DecimateOptions::default()),
+            "out",
+        )
+    })
+}
+
+/// Fills `*out` with the quality preset (no target yet): MeshLab's defaults and greedy
+/// order on any input, then the fit on every input vertex (the lowest error, at about
+/// MeshLab's time).
+#[no_mangle]
+pub unsafe extern "C" fn gk_decimate_options_quality(out: *mut gk_decimate_options) -> gk_status {
+    boundary(|| {
+        put(
+            out,
+            gk_decimate_options::from(DecimateOptions::quality(0)),
             "out",
         )
     })

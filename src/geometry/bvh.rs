@@ -203,36 +203,54 @@ fn box_distance2(lo: Point3, hi: Point3, q: Point3) -> f64 {
 
 /// The point of triangle t closest to p (Ericson's Voronoi-region walk).
 pub fn closest_on_triangle(p: Point3, t: &[Point3; 3]) -> Point3 {
+    closest_on_triangle_region(p, t).0
+}
+
+/// Where on a triangle its closest point to a query lies (corners and edges numbered as
+/// the triangle's: edge k runs from corner k to corner k + 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Region {
+    Vertex(usize),
+    Edge(usize),
+    Inside,
+    /// A zero-area triangle (the closest point of its edges).
+    Degenerate,
+}
+
+/// [`closest_on_triangle`] with the region the point lies in (Ericson, "Real-Time
+/// Collision Detection", §5.1.5: the Voronoi regions of the corners, edges and face).
+#[inline]
+pub fn closest_on_triangle_region(p: Point3, t: &[Point3; 3]) -> (Point3, Region) {
     let [a, b, c] = *t;
     let (ab, ac, ap) = (sub(b, a), sub(c, a), sub(p, a));
     let (d1, d2) = (dot(ab, ap), dot(ac, ap));
     if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
+        return (a, Region::Vertex(0));
     }
     let bp = sub(p, b);
     let (d3, d4) = (dot(ab, bp), dot(ac, bp));
     if d3 >= 0.0 && d4 <= d3 {
-        return b;
+        return (b, Region::Vertex(1));
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
         let v = d1 / (d1 - d3);
-        return add(a, scale(ab, v));
+        return (add(a, scale(ab, v)), Region::Edge(0));
     }
     let cp = sub(p, c);
     let (d5, d6) = (dot(ab, cp), dot(ac, cp));
     if d6 >= 0.0 && d5 <= d6 {
-        return c;
+        return (c, Region::Vertex(2));
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
         let w = d2 / (d2 - d6);
-        return add(a, scale(ac, w));
+        return (add(a, scale(ac, w)), Region::Edge(2));
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
         let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return add(b, scale(sub(c, b), w));
+        return (add(b, scale(sub(c, b), w)), Region::Edge(1));
     }
     let denom = va + vb + vc;
     if denom == 0.0 || !denom.is_finite() {
@@ -248,13 +266,14 @@ pub fn closest_on_triangle(p: Point3, t: &[Point3; 3]) -> Point3 {
             add(u, scale(e, s))
         };
         let d2 = |x: Point3| dot(sub(x, p), sub(x, p));
-        return [on_segment(a, b), on_segment(b, c), on_segment(c, a)]
+        let c = [on_segment(a, b), on_segment(b, c), on_segment(c, a)]
             .into_iter()
             .min_by(|x, y| d2(*x).total_cmp(&d2(*y)))
             .expect("three edges");
+        return (c, Region::Degenerate);
     }
     let (v, w) = (vb / denom, vc / denom);
-    add(a, add(scale(ab, v), scale(ac, w)))
+    (add(a, add(scale(ab, v), scale(ac, w))), Region::Inside)
 }
 
 fn bounds(tris: &[([Point3; 3], u32)]) -> (Point3, Point3) {
@@ -358,6 +377,7 @@ fn intersect(o: Point3, u: Point3, t: &[Point3; 3]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::vector::norm;
     use crate::mesh::primitives::{icosphere, unit_cube};
 
     #[test]
@@ -396,6 +416,26 @@ mod tests {
                 (d2.sqrt() - truth.sqrt()).abs() <= 1e-12,
                 "{q:?}: {d2} vs {truth}"
             );
+        }
+    }
+
+    #[test]
+    fn the_region_names_the_corner_edge_or_inside() {
+        // The triangle (0,0,0), (1,0,0), (0,1,0) and points above its Voronoi regions.
+        let t = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        let cases = [
+            ([-1.0, -1.0, 0.5], Region::Vertex(0), [0.0, 0.0, 0.0]),
+            ([2.0, -0.1, 0.5], Region::Vertex(1), [1.0, 0.0, 0.0]),
+            ([-0.1, 2.0, -0.5], Region::Vertex(2), [0.0, 1.0, 0.0]),
+            ([0.5, -1.0, 0.3], Region::Edge(0), [0.5, 0.0, 0.0]),
+            ([1.0, 1.0, 0.0], Region::Edge(1), [0.5, 0.5, 0.0]),
+            ([-2.0, 0.25, 1.0], Region::Edge(2), [0.0, 0.25, 0.0]),
+            ([0.2, 0.3, -4.0], Region::Inside, [0.2, 0.3, 0.0]),
+        ];
+        for (q, region, c) in cases {
+            let (p, r) = closest_on_triangle_region(q, &t);
+            assert_eq!(r, region, "{q:?}");
+            assert!(norm(sub(p, c)) < 1e-15, "{q:?}: {p:?}");
         }
     }
 

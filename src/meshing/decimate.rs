@@ -33,8 +33,9 @@ use crate::mesh::{bbox_diagonal, validate, Point3, TriMesh};
 use rayon::prelude::*;
 use std::collections::BinaryHeap;
 
-/// MeshLab's `meshing_decimation_quadric_edge_collapse` parameters; `Default` is MeshLab's
-/// defaults with no target (set `target_faces` or `target_fraction`).
+/// MeshLab's `meshing_decimation_quadric_edge_collapse` parameters and grainkit's; `Default`
+/// is MeshLab's defaults with no target (set `target_faces` or `target_fraction`), the fit,
+/// and the collapse order chosen for the input ([`CollapseOrder::Auto`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DecimateOptions {
     /// Faces to reach (`targetfacenum`); used when `target_fraction` is 0.
@@ -67,20 +68,25 @@ pub struct DecimateOptions {
     pub quality_weight: bool,
     /// grainkit's addition: rounds of fitting the decimated vertices to the input surface
     /// ([`super::refit`]: connectivity kept, never worse in the sampled symmetric Hausdorff
-    /// distance; 8 by default). 0 gives MeshLab's algorithm alone.
+    /// distance; 8 by default). 0 with the greedy order gives MeshLab's algorithm alone.
     pub fit_iterations: usize,
-    /// How collapses are ordered: MeshLab's one at a time, cheapest first (the default), or
-    /// in passes ([`super::fast_collapse`], closed 2-manifolds only; of the MeshLab options
-    /// above only the target and `optimal_placement` are used).
+    /// How collapses are ordered: MeshLab's one at a time, cheapest first, or in passes
+    /// ([`super::fast_collapse`], closed 2-manifolds only; of the MeshLab options above only
+    /// the target and `optimal_placement` are used), or (the default) in passes where they
+    /// apply.
     pub order: CollapseOrder,
 }
 
 /// The order of the edge collapses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum CollapseOrder {
+    /// `Passes` on a closed 2-manifold when no option only `Greedy` honours is set
+    /// (`preserve_normal`, `planar_quadric`, `quality_weight`, a `quality_threshold` other
+    /// than 0.3), else `Greedy`: the default.
+    #[default]
+    Auto,
     /// One collapse at a time from a priority queue, costs updated around each (MeshLab's
     /// algorithm, with its options).
-    #[default]
     Greedy,
     /// Edges costed a pass at a time, sorted, and collapsed cheapest first, each vertex at
     /// most once a pass ([`super::fast_collapse`]): meshoptimizer's approach.
@@ -102,7 +108,7 @@ impl Default for DecimateOptions {
             planar_weight: 0.001,
             quality_weight: false,
             fit_iterations: RefitOptions::default().iterations,
-            order: CollapseOrder::Greedy,
+            order: CollapseOrder::Auto,
         }
     }
 }
@@ -112,6 +118,16 @@ impl DecimateOptions {
     pub fn to_faces(target_faces: usize) -> Self {
         DecimateOptions {
             target_faces,
+            ..Default::default()
+        }
+    }
+
+    /// The quality preset with a face target: MeshLab's greedy order on any input, then the
+    /// fit on every input vertex (the lowest error, at about MeshLab's time).
+    pub fn quality(target_faces: usize) -> Self {
+        DecimateOptions {
+            target_faces,
+            order: CollapseOrder::Greedy,
             ..Default::default()
         }
     }

@@ -91,15 +91,13 @@ impl VertexFaces {
     }
 }
 
-/// Collapses `mesh` (a closed 2-manifold) to `target` faces (even, ≥ 4; an odd target ends
-/// one below), the merged vertices placed as the module doc says. Stops above the target
+/// Collapses `mesh` (a closed 2-manifold) to `target` faces (an odd target ends one below;
+/// a closed mesh keeps at least 4, so a target below ends there, not reached, as the greedy
+/// order does), the merged vertices placed as the module doc says. Stops above the target
 /// when no collapse is allowed.
 pub fn fast_collapse(mesh: &TriMesh, target: usize, optimal_placement: bool) -> Result<Decimation> {
-    if target < 4 {
-        return Err(GkError::InvalidArgument(format!(
-            "a closed mesh keeps at least 4 faces (target {target})"
-        )));
-    }
+    let requested = target;
+    let target = target.max(4);
     let mut pos: Vec<Point3> = mesh.vertices().to_vec();
     let mut faces: Vec<[u32; 3]> = mesh.faces().to_vec();
     let n = pos.len();
@@ -278,10 +276,10 @@ pub fn fast_collapse(mesh: &TriMesh, target: usize, optimal_placement: bool) -> 
             *v = remap[i];
         }
     }
-    let reached = faces.len() == target;
+    let reached = faces.len() == requested;
     Ok(Decimation {
         mesh: TriMesh::new(vertices, faces)?,
-        target_faces: target,
+        target_faces: requested,
         reached,
         collapses,
         topology_checked: true,
@@ -516,10 +514,12 @@ mod tests {
             fast_collapse(&spare, 4, true).unwrap().mesh.vertex_count(),
             4
         );
-        assert!(matches!(
-            fast_collapse(&icosphere(2, 1.0), 3, true),
-            Err(GkError::InvalidArgument(_))
-        ));
+        // Below a tetrahedron: it ends at 4 faces, not reached (as the greedy order).
+        let d = fast_collapse(&icosphere(2, 1.0), 3, true).unwrap();
+        assert_eq!(
+            (d.mesh.face_count(), d.reached, d.target_faces),
+            (4, false, 3)
+        );
     }
 
     #[test]

@@ -8,13 +8,16 @@
 //! distance, so a large p pulls on the worst samples the way the Hausdorff distance does;
 //! each sample's weight is averaged with its last one, which removes plain IRLS's period-two
 //! swing and lets a few rounds converge. Projections are exact (BVH) at the start and every
-//! 8 rounds, and walks over the faces from the last closest face in between.
+//! 8 rounds, and walks over the faces from the last closest face in between (a walk stops at a
+//! local minimum of the distance, which a far start may mistake for the closest point: on
+//! crushed grains with sharp corners, walking the first projections too raised the worst
+//! grain's error at 1000 faces from 0.94 to 1.44 of MeshLab's).
 //! A step that would flip or degenerate a face is halved until it does not; the iterate with
 //! the lowest sampled symmetric Hausdorff distance wins, so the result is never worse than
 //! the input by that measure.
 
 use crate::error::{GkError, Result};
-use crate::geometry::bvh::{closest_on_triangle, Bvh};
+use crate::geometry::bvh::{closest_on_triangle_region, Bvh, Region};
 use crate::kernel::vector::{cross, dot, norm, sub};
 use crate::mesh::halfedge::VertexStar;
 use crate::mesh::{bbox_diagonal, Point3, TriMesh};
@@ -42,6 +45,10 @@ pub struct RefitOptions {
     /// pull hard, overshoot, and let go the round after. Averaging each sample's weight over
     /// rounds damps the swing, so the fit converges in a few rounds.
     pub weight_memory: f64,
+    /// At most about this many dense vertices are sampled (a fixed pseudo-random subset;
+    /// `None`: all of them). The fit's cost grows with the samples, its accuracy hardly
+    /// beyond a few tens per coarse vertex.
+    pub forward_budget: Option<usize>,
 }
 
 impl Default for RefitOptions {
@@ -51,6 +58,7 @@ impl Default for RefitOptions {
             power: 6.0,
             damping: 0.25,
             weight_memory: 0.5,
+            forward_budget: None,
         }
     }
 }
@@ -109,17 +117,16 @@ pub fn refit_to(
             "refit needs faces on both meshes".into(),
         ));
     }
-    let samples = dense.mesh.vertices();
     let diag = bbox_diagonal(coarse.vertices());
     let graph = Graph::new(coarse);
     let mut current = coarse.clone();
     // The best iterate and its distance (exact at round 0, an upper bound after a walk).
     let mut best: Option<(TriMesh, f64)> = None;
     let mut before = 0.0;
-    let mut hints = Hints::new(coarse, samples.len());
+    let coarse_adjacency = Adjacency::new(coarse);
+    let mut hints = Hints::new(coarse, dense.mesh.vertex_count(), o.forward_budget);
     let mut stale = 0;
     let mut weights = Vec::new();
-    let coarse_adjacency = Adjacency::new(coarse);
     for it in 0..=o.iterations {
         // Exact BVH projections at the start and now and then; walks from the last closest
         // faces between and at the end (the last round only picks the best iterate).
@@ -155,6 +162,17 @@ pub fn refit_to(
     })
 }
 
+/// SplitMix64's finaliser: a fixed pseudo-random choice of the sampled dense vertices.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Dense vertices per parallel task of the forward projections.
+const FORWARD_CHUNK: usize = 512;
+
 /// Rounds between exact (BVH) projections (the walks' starts are reset to the true closest
 /// faces).
 const EXACT_EVERY: usize = 8;
@@ -178,60 +196,49 @@ impl Adjacency {
     }
 }
 
-/// The closest point to `q` found by walking over `m` from face `start`: to the closest
-/// edge neighbour while one is closer, then, where the closest point lies on an edge or a
-/// vertex of the face, over the faces sharing a vertex with it, until none is closer.
+/// The closest point to `q` found by walking over `m` from face `start`, by descent: while
+/// the closest point on the current face lies on one of its edges, to the face across it if
+/// that is closer; on a corner, to the closest face around the corner; inside the face it is
+/// a local minimum of the distance (the surface near it is that face), and so is a point of
+/// an edge whose other face is no closer.
 fn walk(m: &TriMesh, adj: &Adjacency, q: Point3, start: usize) -> (f64, Point3, usize) {
     let dist = |f: usize| {
-        let c = closest_on_triangle(q, &m.triangle(f));
+        let (c, r) = closest_on_triangle_region(q, &m.triangle(f));
         let d = sub(c, q);
-        (dot(d, d), c)
+        (dot(d, d), c, r)
     };
-    let (mut d2, mut c) = dist(start);
+    let (mut d2, mut c, mut region) = dist(start);
     let mut f = start;
-    let mut ring = Vec::with_capacity(32);
     for _ in 0..256 {
-        let mut next = f;
-        for &g in &adj.across[f] {
-            if g != u32::MAX {
-                let (dg, cg) = dist(g as usize);
-                if dg < d2 {
-                    (d2, c, next) = (dg, cg, g as usize);
+        let mut next = (f, d2, c, region);
+        let mut try_face = |g: u32| {
+            if g != u32::MAX && g as usize != f {
+                let (dg, cg, rg) = dist(g as usize);
+                if dg < next.1 {
+                    next = (g as usize, dg, cg, rg);
+                }
+            }
+        };
+        match region {
+            Region::Inside => break,
+            Region::Edge(k) => try_face(adj.across[f][k]),
+            Region::Vertex(k) => {
+                for &(_, g) in adj.star.of(m.faces()[f][k]) {
+                    try_face(g);
+                }
+            }
+            Region::Degenerate => {
+                for &v in &m.faces()[f] {
+                    for &(_, g) in adj.star.of(v) {
+                        try_face(g);
+                    }
                 }
             }
         }
-        if next != f {
-            f = next;
-            continue;
-        }
-        // Inside the face (all barycentric weights clear of 0), no neighbour can be closer
-        // on a locally convex patch; on an edge or a vertex the umbrella may be.
-        let b = barycentric(c, m.triangle(f));
-        if b.iter().all(|&w| w > 1e-9) {
+        if next.0 == f {
             break;
         }
-        ring.clear();
-        for &v in &m.faces()[f] {
-            ring.extend(
-                adj.star
-                    .of(v)
-                    .iter()
-                    .map(|&(_, g)| g)
-                    .filter(|&g| g as usize != f),
-            );
-        }
-        ring.sort_unstable();
-        ring.dedup();
-        for &g in &ring {
-            let (dg, cg) = dist(g as usize);
-            if dg < d2 {
-                (d2, c, next) = (dg, cg, g as usize);
-            }
-        }
-        if next == f {
-            break;
-        }
-        f = next;
+        (f, d2, c, region) = next;
     }
     (d2, c, f)
 }
@@ -250,24 +257,30 @@ fn project(
     exact: bool,
 ) -> Vec<Pair> {
     let bvh = exact.then(|| Bvh::new(m));
-    let mut proj: Vec<Pair> = dense
-        .mesh
-        .vertices()
-        .par_iter()
-        .zip(hints.forward.par_iter_mut())
-        .with_min_len(512)
-        .map(|(&x, hint)| {
-            let (d2, c, f) = match (&bvh, *hint) {
-                (None, Some(h)) => walk(m, adjacency, x, h),
-                (Some(b), _) => b.closest_face_near(x, *hint).expect("faces"),
-                (None, None) => unreachable!("walks start from an exact projection"),
-            };
-            *hint = Some(f);
-            (f, barycentric(c, m.triangle(f)), x, d2.sqrt())
+    let samples = dense.mesh.vertices();
+    // In fixed chunks (the same on any thread count), each sample's first exact search
+    // starts from the last sample's face: consecutive vertices of a mesh are mostly near
+    // each other, and a near start prunes the search from the first box.
+    let bvh = bvh.as_ref();
+    let mut proj: Vec<Pair> = hints
+        .forward
+        .par_chunks_mut(FORWARD_CHUNK)
+        .flat_map_iter(|chunk| {
+            let mut last = None;
+            chunk.iter_mut().map(move |(s, hint)| {
+                let x = samples[*s as usize];
+                let (d2, c, f) = match bvh {
+                    None => walk(m, adjacency, x, hint.unwrap_or(0)),
+                    Some(b) => b.closest_face_near(x, hint.or(last)).expect("faces"),
+                };
+                *hint = Some(f);
+                last = Some(f);
+                (f, barycentric(c, m.triangle(f)), x, d2.sqrt())
+            })
         })
         .collect();
-    if exact && hints.back.iter().any(|b| b.2.is_none()) {
-        seed_back(&proj, &dense.adjacency.star, m.face_count(), hints);
+    if hints.back.iter().any(|b| b.2.is_none()) {
+        seed_back(&proj, &dense.adjacency.star, hints);
     }
     let back: Vec<(Point3, f64)> = hints
         .back
@@ -296,31 +309,75 @@ fn project(
 /// moves a little per iteration), and the fixed barycentric sample points of the coarse
 /// faces.
 struct Hints {
-    forward: Vec<Option<usize>>,
+    /// The dense vertices sampled, each with its last closest coarse face.
+    forward: Vec<(u32, Option<usize>)>,
     /// The distinct points of the faces' grids (a coarse vertex or a point of an edge that
     /// both faces grid alike is one point), each on one face, with its last closest face.
     back: Vec<(usize, [f64; 3], Option<usize>)>,
     /// Every face's grid points: face, weights and which of `back` it is. A point shared by
     /// k faces pulls on each of them, so it is projected once and used k times.
     uses: Vec<(usize, [f64; 3], u32)>,
+    /// Each face's grid order r.
+    order: Vec<u8>,
 }
 
 /// Starting faces for the back samples' first projection, which has no last closest face:
-/// on each coarse face, a dense face at the dense vertex that projected closest to it. A
-/// near start bounds the search from the first box on.
-fn seed_back(forward: &[Pair], dense_star: &VertexStar, faces: usize, hints: &mut Hints) {
-    let mut nearest = vec![(f64::INFINITY, u32::MAX); faces];
-    for (s, &(f, _, _, d)) in forward.iter().enumerate() {
-        if d < nearest[f].0 {
-            nearest[f] = (d, s as u32);
+/// for a grid point, a dense face at the dense vertex whose projection on the grid point's
+/// face landed in the grid cell of the point or of a neighbour (the nearest such; none
+/// when no dense vertex landed there). A near start bounds the BVH search from the first
+/// box on.
+fn seed_back(forward: &[Pair], dense_star: &VertexStar, hints: &mut Hints) {
+    // Each face's grid nodes, in one flat array: the nearest forward sample to each.
+    let mut start = Vec::with_capacity(hints.order.len() + 1);
+    start.push(0usize);
+    for &r in &hints.order {
+        let r = r as usize;
+        start.push(start.last().unwrap() + (r + 1) * (r + 1));
+    }
+    let node = |f: usize, w: [f64; 3]| {
+        let r = hints.order[f] as usize;
+        let rf = r as f64;
+        let mut i = (w[0] * rf).round().clamp(0.0, rf) as usize;
+        let mut j = (w[1] * rf).round().clamp(0.0, rf) as usize;
+        while i + j > r {
+            if i > j {
+                i -= 1;
+            } else {
+                j -= 1;
+            }
+        }
+        (i, j)
+    };
+    let mut nearest = vec![(f64::INFINITY, u32::MAX); *start.last().unwrap()];
+    for (s, p) in forward.iter().enumerate() {
+        let (f, w) = (p.0, p.1);
+        let r = hints.order[f] as usize;
+        let (i, j) = node(f, w);
+        let d2 = (w[0] - i as f64 / r as f64).powi(2) + (w[1] - j as f64 / r as f64).powi(2);
+        let cell = &mut nearest[start[f] + i * (r + 1) + j];
+        if d2 < cell.0 {
+            *cell = (d2, s as u32);
         }
     }
-    for (f, _, hint) in hints.back.iter_mut().filter(|b| b.2.is_none()) {
-        let (_, v) = nearest[*f];
-        if v != u32::MAX {
-            *hint = dense_star.of(v).first().map(|&(_, g)| g as usize);
-        }
-    }
+    let first = |v: u32| dense_star.of(v).first().map(|&(_, g)| g as usize);
+    let (sampled, order) = (&hints.forward, &hints.order);
+    hints
+        .back
+        .par_iter_mut()
+        .with_min_len(256)
+        .filter(|b| b.2.is_none())
+        .for_each(|(f, b, hint)| {
+            let r = order[*f] as isize;
+            let (i, j) = node(*f, *b);
+            let (i, j) = (i as isize, j as isize);
+            let near = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1), (1, -1), (-1, 1)]
+                .iter()
+                .map(|&(di, dj)| (i + di, j + dj))
+                .filter(|&(a, c)| a >= 0 && c >= 0 && a + c <= r)
+                .map(|(a, c)| nearest[start[*f] + (a * (r + 1) + c) as usize])
+                .find(|c| c.1 != u32::MAX);
+            *hint = near.and_then(|(_, s)| first(sampled[s as usize].0));
+        });
 }
 
 /// Where a grid point lies: on a coarse vertex, on an edge (its ends sorted, the grid order
@@ -351,9 +408,16 @@ fn grid_point(t: [u32; 3], steps: [usize; 3], r: usize) -> GridPoint {
 }
 
 impl Hints {
-    /// Coarse faces get barycentric grids of order r ≥ 2 with about as many points in all
-    /// as there are dense samples, spread by area.
-    fn new(m: &TriMesh, samples: usize) -> Self {
+    /// The dense vertices, or about `budget` of them (a fixed pseudo-random subset); coarse
+    /// faces get barycentric grids of order r ≥ 2 with about as many points in all as there
+    /// are dense samples, spread by area.
+    fn new(m: &TriMesh, dense_vertices: usize, budget: Option<usize>) -> Self {
+        let stride = budget.map_or(1, |b| dense_vertices.div_ceil(b.max(1)).max(1)) as u64;
+        let forward: Vec<(u32, Option<usize>)> = (0..dense_vertices as u32)
+            .filter(|&v| stride == 1 || mix(v as u64) % stride == 0)
+            .map(|v| (v, None))
+            .collect();
+        let samples = forward.len();
         let areas: Vec<f64> = (0..m.face_count())
             .map(|f| {
                 let t = m.triangle(f);
@@ -365,8 +429,10 @@ impl Hints {
         let mut back = Vec::new();
         let mut uses = Vec::new();
         let mut seen = std::collections::HashMap::new();
+        let mut order = Vec::with_capacity(areas.len());
         for (f, &a) in areas.iter().enumerate() {
             let r = ((2.0 * budget * a / total).sqrt().ceil() as usize).clamp(2, 64);
+            order.push(r as u8);
             for i in 0..=r {
                 for j in 0..=r - i {
                     let steps = [i, j, r - i - j];
@@ -386,9 +452,10 @@ impl Hints {
             }
         }
         Hints {
-            forward: vec![None; samples],
+            forward,
             back,
             uses,
+            order,
         }
     }
 }
@@ -632,6 +699,23 @@ mod tests {
         let radius = norm(r.mesh.vertices()[0]);
         assert!(radius > 1.0, "{radius}");
         assert_eq!(r.mesh.faces(), ico.faces());
+    }
+
+    #[test]
+    fn a_subset_of_the_samples_fits_too_and_always_the_same_one() {
+        let ico = icosahedron();
+        let sphere = geodesic_sphere(24);
+        let o = RefitOptions {
+            forward_budget: Some(200),
+            ..Default::default()
+        };
+        assert!(sphere.vertex_count() > 1000);
+        let r = refit(&ico, &sphere, None, &o).unwrap();
+        assert!(r.hausdorff_after < 0.8 * r.hausdorff_before, "{r:?}");
+        let again = refit(&ico, &sphere, None, &o).unwrap();
+        assert_eq!(r.mesh.vertices(), again.mesh.vertices());
+        let all = refit(&ico, &sphere, None, &RefitOptions::default()).unwrap();
+        assert_ne!(r.mesh.vertices(), all.mesh.vertices());
     }
 
     #[test]

@@ -225,7 +225,7 @@ pub fn standard_methods() -> Vec<Method> {
             name: "grainkit-qec-nofit".into(),
             simplifier: Simplifier::Decimate(DecimateOptions {
                 fit_iterations: 0,
-                ..Default::default()
+                ..DecimateOptions::quality(0)
             }),
         },
         Method {

@@ -57,6 +57,16 @@ int main(int argc, char **argv) {
   gk_mesh_check_result drep;
   CHECK(gk_mesh_check(dec, &drep) == GK_OK && drep.closed && drep.oriented && drep.genus == 0);
   gk_mesh_free(dec);
+  /* The default chooses the order per input; the quality preset is MeshLab's greedy order
+     with the same fit. */
+  gk_decimate_options qopt;
+  CHECK(gk_decimate_options_default(&dopt) == GK_OK && dopt.order == GK_COLLAPSE_AUTO);
+  CHECK(gk_decimate_options_quality(&qopt) == GK_OK && qopt.order == GK_COLLAPSE_GREEDY &&
+        qopt.fit_iterations == dopt.fit_iterations);
+  qopt.target_faces = 12;
+  CHECK(gk_mesh_decimate(sub, &qopt, NULL, 0, &dec, &dres) == GK_OK && dec != NULL);
+  CHECK(gk_mesh_face_count(dec, &df) == GK_OK && df == 12 && dres.reached && dres.topology_checked);
+  gk_mesh_free(dec);
   /* The fast preset: collapses in passes, no fit; the same box, still closed, genus 0. */
   CHECK(gk_decimate_options_fast(&dopt) == GK_OK && dopt.order == GK_COLLAPSE_PASSES && dopt.fit_iterations == 0);
   dopt.target_faces = 12;

@@ -170,15 +170,19 @@ class Mesh:
         _check(lib.gk_mesh_subdivide_loop_threshold(self._h, iterations, threshold, out))
         return Mesh(out[0])
 
-    def decimate(self, faces=None, fraction=None, preset="quality", **options):
+    def decimate(self, faces=None, fraction=None, preset="default", **options):
         """Quadric edge collapse with MeshLab's options (quality_threshold, preserve_boundary,
         boundary_weight, preserve_normal, preserve_topology, optimal_placement,
-        planar_quadric, planar_weight, fit_iterations). preset "quality": MeshLab's collapse
-        and the fit (the default); "fast": collapses in passes, no fit (closed meshes;
-        meshoptimizer's approach; of the MeshLab options only optimal_placement is used).
-        Returns (mesh, result dict)."""
+        planar_quadric, planar_weight, fit_iterations, order). preset "default": collapses
+        in passes on closed 2-manifolds (MeshLab's greedy order otherwise, or when
+        preserve_normal, planar_quadric or quality_threshold is set), then the fit;
+        "quality": MeshLab's greedy order with its options on any mesh, then the fit on every
+        input vertex (the lowest error, about MeshLab's time); "fast": collapses in passes, no
+        fit (closed meshes; meshoptimizer's approach; of the MeshLab options only
+        optimal_placement is used). Returns (mesh, result dict)."""
         o = ffi.new("gk_decimate_options *")
-        _check(_choice("preset", preset, {"quality": lib.gk_decimate_options_default,
+        _check(_choice("preset", preset, {"default": lib.gk_decimate_options_default,
+                                          "quality": lib.gk_decimate_options_quality,
                                           "fast": lib.gk_decimate_options_fast})(o))
         if faces is not None:
             o.target_faces = faces

@@ -61,7 +61,7 @@ def _write_script(path, filters):
 
 
 def decimation_script(path, faces, **options):
-    """A MeshLab filter script (.mlx) doing what `Mesh.decimate(faces, fit_iterations=0,
+    """A MeshLab filter script (.mlx) doing what `Mesh.decimate(faces, preset="quality", fit_iterations=0,
     **options)` does: MeshLab's quadric edge collapse with the same parameters (grainkit's
     default fit to the input surface has no MeshLab equivalent)."""
     o = _options(options)
@@ -112,7 +112,8 @@ def _describe(mesh, reference, face_samples, seed):
 
 def compare_decimation(mesh, faces, fit_iterations=None, face_samples=20000, seed=1, **options):
     """Decimates `mesh` to `faces` in pymeshlab and in grainkit with the same options
-    (`fit_iterations=None`: grainkit's default fit; 0: MeshLab's algorithm alone). Returns
+    (`fit_iterations=None`: grainkit's default; 0: MeshLab's algorithm alone, its greedy order
+    without the fit). Returns
     {"meshlab": r, "grainkit": r, "ratio": grainkit/meshlab Hausdorff}, each r with mesh, faces,
     descriptors and the Hausdorff distance to the input (absolute and / diagonal)."""
     o = _options(options)
@@ -120,7 +121,8 @@ def compare_decimation(mesh, faces, fit_iterations=None, face_samples=20000, see
     ms.meshing_decimation_quadric_edge_collapse(
         targetfacenum=int(faces), **{py: o[gk] for gk, _, py, _ in _DECIMATION})
     extra = {} if fit_iterations is None else {"fit_iterations": fit_iterations}
-    gk, result = mesh.decimate(faces, **o, **extra)
+    preset = "quality" if fit_iterations == 0 else "default"
+    gk, result = mesh.decimate(faces, preset=preset, **o, **extra)
     out = {"meshlab": _describe(_from_meshset(ms), mesh, face_samples, seed),
            "grainkit": _describe(gk, mesh, face_samples, seed)}
     out["grainkit"]["result"] = result

@@ -538,5 +538,12 @@ def test_the_fast_preset_reaches_the_target_as_a_closed_genus_0_surface():
     hull_volume = scipy.spatial.ConvexHull(d.vertices).volume
     ball = 4 / 3 * math.pi * 1000
     assert 0.9 * ball < d.mass_properties()["volume"] <= hull_volume * (1 + 1e-12) < ball
+    # The default takes the passes on this closed mesh and fits; the quality preset is the
+    # greedy order with the same fit.
+    dd, rd = m.decimate(200)
+    dq, rq = m.decimate(200, preset="quality")
+    assert len(dd) == len(dq) == 200 and rd["reached"] and rq["reached"]
+    assert rd["hausdorff"] <= rd["hausdorff_before_fit"] and rq["hausdorff"] <= rq["hausdorff_before_fit"]
+    assert not np.array_equal(dd.vertices, dq.vertices)
     with pytest.raises(ValueError, match="preset"):
         m.decimate(200, preset="sloppy")

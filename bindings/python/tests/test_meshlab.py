@@ -58,7 +58,8 @@ def test_decimation_script_reproduces_the_filter_in_meshlab(tmp_path, fine):
     assert np.array_equal(a.vertex_matrix(), b.vertex_matrix())
     assert np.array_equal(a.face_matrix(), b.face_matrix())
     # And grainkit's MeshLab-alone decimation with the same options reaches the same count.
-    ours, _ = fine.decimate(150, fit_iterations=0, preserve_topology=True, quality_threshold=0.4)
+    ours, _ = fine.decimate(150, preset="quality", fit_iterations=0, preserve_topology=True,
+                            quality_threshold=0.4)
     assert len(ours) == 150
 
 

@@ -499,6 +499,7 @@ pub struct SubdivideArgs {
 /// `grainkit decimate --preset`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Preset {
+    Default,
     Quality,
     Fast,
 }
@@ -538,10 +539,13 @@ pub struct DecimateArgs {
     /// `DecimateOptions::default()` or `DecimateOptions::fast()`].
     #[arg(long)]
     pub fit_iterations: Option<usize>,
-    /// quality: MeshLab's quadric edge collapse with its options, then the fit (the
-    /// default); fast: collapses in passes, no fit (closed meshes; meshoptimizer's approach,
-    /// MeshLab's error; of the MeshLab options only --no-optimal-placement is used).
-    #[arg(long, value_enum, default_value = "quality")]
+    /// default: collapses in passes on closed 2-manifolds (MeshLab's greedy order on other
+    /// meshes, or when --preserve-normal, --planar-quadric or --quality-threshold is set),
+    /// then the fit; quality: MeshLab's greedy order with its options on any mesh, then the
+    /// fit on every input vertex (the lowest error, about MeshLab's time); fast: collapses in
+    /// passes, no fit (closed meshes; meshoptimizer's approach; of the MeshLab options only
+    /// --no-optimal-placement is used).
+    #[arg(long, value_enum, default_value = "default")]
     pub preset: Preset,
     #[arg(long, short)]
     pub out: PathBuf,

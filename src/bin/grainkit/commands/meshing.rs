@@ -61,7 +61,8 @@ pub fn decimate(a: DecimateArgs) -> Result<(), GkError> {
         planar_weight,
         quality_weight: false,
         ..match preset {
-            crate::cli::Preset::Quality => DecimateOptions::default(),
+            crate::cli::Preset::Default => DecimateOptions::default(),
+            crate::cli::Preset::Quality => DecimateOptions::quality(0),
             crate::cli::Preset::Fast => DecimateOptions::fast(0),
         }
     };
