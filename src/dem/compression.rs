@@ -338,13 +338,17 @@ pub fn sized(
 }
 
 /// A grain ready for the test: its convex hull decimated to `faces` (when it has more) and
-/// made convex again (decimation can dent a convex surface slightly).
+/// made convex again (decimation can dent a convex surface slightly). The decimation is the
+/// quality preset (MeshLab's greedy order, then the fit): the hulls are small, so the
+/// default's passes save no time here (300 grains of 2000 points: 2.7 s on 2 threads
+/// either way), and at 30 faces they moved a grain's volume by 3 %, past what the DEM
+/// tests measured on these grains allow.
 pub fn prepare_grain(mesh: &TriMesh, faces: usize) -> Result<TriMesh> {
     let hull = convex_hull(mesh.vertices())?.mesh;
     if hull.face_count() <= faces {
         return Ok(hull);
     }
-    let d = decimate(&hull, &DecimateOptions::to_faces(faces))?;
+    let d = decimate(&hull, &DecimateOptions::quality(faces))?;
     Ok(convex_hull(d.mesh.vertices())?.mesh)
 }
 
