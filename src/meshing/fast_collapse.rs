@@ -96,20 +96,33 @@ impl VertexFaces {
 /// order does), the merged vertices placed as the module doc says. Stops above the target
 /// when no collapse is allowed.
 pub fn fast_collapse(mesh: &TriMesh, target: usize, optimal_placement: bool) -> Result<Decimation> {
-    let requested = target;
-    let target = target.max(4);
-    let mut pos: Vec<Point3> = mesh.vertices().to_vec();
-    let mut faces: Vec<[u32; 3]> = mesh.faces().to_vec();
-    let n = pos.len();
-    // The half-edge gate the mesh checks use (cross-checked against the full edge-table
-    // report in tests/validate_repair.rs).
-    if !closed_manifold_check(mesh, &VertexStar::new(mesh)).is_clean() {
+    if !is_closed_manifold(mesh) {
         return Err(GkError::InvalidMesh(
             "the fast decimation needs a closed, consistently oriented 2-manifold (repair the \
              mesh, or use the default decimation)"
                 .into(),
         ));
     }
+    collapse_closed(mesh, target, optimal_placement)
+}
+
+/// Whether the passes apply: the half-edge gate the mesh checks use (cross-checked against
+/// the full edge-table report in tests/validate_repair.rs).
+pub(crate) fn is_closed_manifold(mesh: &TriMesh) -> bool {
+    closed_manifold_check(mesh, &VertexStar::new(mesh)).is_clean()
+}
+
+/// [`fast_collapse`] on a mesh [`is_closed_manifold`] accepted.
+pub(crate) fn collapse_closed(
+    mesh: &TriMesh,
+    target: usize,
+    optimal_placement: bool,
+) -> Result<Decimation> {
+    let requested = target;
+    let target = target.max(4);
+    let mut pos: Vec<Point3> = mesh.vertices().to_vec();
+    let mut faces: Vec<[u32; 3]> = mesh.faces().to_vec();
+    let n = pos.len();
     let mut vf = VertexFaces::new(n, &faces);
     let mut quadric: Vec<Quadric> = (0..n)
         .into_par_iter()

@@ -10,10 +10,9 @@
 use super::decimate::{
     target_faces, CollapseOrder, DecimateOptions, Decimation, Decimator, Update,
 };
-use super::fast_collapse::fast_collapse;
+use super::fast_collapse::{collapse_closed, fast_collapse, is_closed_manifold};
 use super::refit::{refit_to, RefitOptions, Surface};
 use crate::error::Result;
-use crate::mesh::halfedge::{closed_manifold_check, VertexStar};
 use crate::mesh::TriMesh;
 
 /// After the passes, the fit samples this many input vertices per output vertex, within
@@ -40,7 +39,9 @@ pub fn decimate_weighted(
         CollapseOrder::Auto => passes_apply(mesh, options, vertex_quality),
     };
     if passes {
-        return fast_path(mesh, options);
+        // Auto checked closedness already; the passes order checks it here.
+        let checked = options.order == CollapseOrder::Auto;
+        return fast_path(mesh, options, checked);
     }
     let pass = || Decimator::new(mesh, options, vertex_quality)?.into_pass(Update::StarAndLink);
     if options.fit_iterations == 0 {
@@ -60,7 +61,7 @@ fn passes_apply(mesh: &TriMesh, o: &DecimateOptions, vertex_quality: Option<&[f6
         && !o.planar_quadric
         && !o.quality_weight
         && o.quality_threshold == DecimateOptions::default().quality_threshold
-        && closed_manifold_check(mesh, &VertexStar::new(mesh)).is_clean()
+        && is_closed_manifold(mesh)
 }
 
 /// The decimated mesh fitted to the input `surface` (`fit_iterations` rounds), with the
@@ -87,9 +88,12 @@ fn fit(
 }
 
 /// The collapses in passes, then the fit when asked for.
-fn fast_path(mesh: &TriMesh, options: &DecimateOptions) -> Result<Decimation> {
+fn fast_path(mesh: &TriMesh, options: &DecimateOptions, checked: bool) -> Result<Decimation> {
     let target = target_faces(mesh, options)?;
-    let collapse = || fast_collapse(mesh, target, options.optimal_placement);
+    let collapse = || match checked {
+        true => collapse_closed(mesh, target, options.optimal_placement),
+        false => fast_collapse(mesh, target, options.optimal_placement),
+    };
     if options.fit_iterations == 0 {
         return collapse();
     }
