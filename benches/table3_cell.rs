@@ -9,7 +9,8 @@
 //! where the compression's time goes (detection, assembly, solve, update) and ρ.
 //!
 //! Run: `cargo bench --bench table3_cell` (GK_BENCH_FRICTIONS="0 0.3 0.8",
-//! GK_BENCH_THREADS="1 2", GK_BENCH_GRAINS=300).
+//! GK_BENCH_THREADS="1 2", GK_BENCH_GRAINS=300; GK_BENCH_DEPOSITION_ONLY=1 stops after the
+//! deposition).
 
 use grainkit::protocols::{compression_test, CompressionSetup, Observer};
 use grainkit::synth::{population, SynthOptions};
@@ -116,10 +117,10 @@ fn main() {
         clock.elapsed().as_secs_f64()
     );
     println!(
-        "| μ | threads | deposition s | compression s | steps | points/step | NLGS it/step | \
+        "| μ | threads | deposition s | dep. steps | dep. NLGS it/step | compression s | steps | points/step | NLGS it/step | \
          detection | assembly | solve | update | ρ | equilibrium t (s) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &mu in &frictions {
         for &t in &threads {
             let pool = rayon::ThreadPoolBuilder::new()
@@ -134,6 +135,20 @@ fn main() {
                 sample_every: 100,
                 ..Default::default()
             };
+            if std::env::var_os("GK_BENCH_DEPOSITION_ONLY").is_some() {
+                let d = pool
+                    .install(|| grainkit::protocols::deposit(bodies.clone(), &setup))
+                    .expect("deposition");
+                let dep = d.deposit.expect("a deposition");
+                println!(
+                    "| {mu} | {t} | {:.1} | {} | {:.0} | (deposition only; {:.0} points/step) |",
+                    d.seconds,
+                    dep.steps,
+                    dep.nlgs_iterations as f64 / dep.steps.max(1) as f64,
+                    dep.contact_points as f64 / dep.steps.max(1) as f64,
+                );
+                continue;
+            }
             let mut phases = Phases::default();
             let r = pool
                 .install(|| compression_test(bodies.clone(), &setup, &mut phases))
@@ -142,8 +157,12 @@ fn main() {
             let total = phases.detection + phases.assembly + phases.solver + phases.update;
             let share = |x: f64| format!("{:.0} %", 100.0 * x / total.max(f64::MIN_POSITIVE));
             println!(
-                "| {mu} | {t} | {:.1} | {:.1} | {} | {:.0} | {:.0} | {} | {} | {} | {} | {:.3} | {} |",
+                "| {mu} | {t} | {:.1} | {} | {:.0} | {:.1} | {} | {:.0} | {:.0} | {} | {} | {} | {} | {:.3} | {} |",
                 r.deposition_seconds,
+                r.deposition.as_ref().map_or(0, |d| d.steps),
+                r.deposition.as_ref().map_or(0.0, |d| {
+                    d.nlgs_iterations as f64 / d.steps.max(1) as f64
+                }),
                 r.compression_seconds,
                 r.result.steps,
                 r.contact_points as f64 / steps,

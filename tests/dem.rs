@@ -232,6 +232,74 @@ fn a_column_of_stacked_blocks_carries_the_load() {
 }
 
 #[test]
+fn a_row_of_columns_swept_in_slabs_carries_the_load_the_same_on_any_thread_count() {
+    // Twelve columns of three blocks side by side, 0.5 mm apart (within the alert distance:
+    // open contacts across them, no load; touching, the corners' edge contacts would take
+    // a diagonal normal) in a periodic cell 1.206 m long: wide enough for the solver's
+    // slabs, so the sweeps run side by side, the points across slab boundaries in their own
+    // phase. Each interface carries
+    // the weight above it as in the single column, and one and two threads give the same
+    // bits.
+    let (columns, high) = (12, 3);
+    const PITCH: f64 = SIDE + 5e-4;
+    let run = |threads: usize| {
+        let grains: Vec<Grain> = (0..columns * high)
+            .map(|k| {
+                let mut pose = at(SIDE / 2.0 + (k % high) as f64 * SIDE);
+                pose.position[0] = PITCH * ((k / high) as f64 + 0.5);
+                Grain::at_rest(block(), pose)
+            })
+            .collect();
+        let cell = grainkit::dem::broad::PeriodicCell {
+            lx: columns as f64 * PITCH,
+            ly: 0.4,
+        };
+        let p = params([0.0, 0.0, -G], 0.3);
+        let mut s = Scene::new(grains, vec![floor(0.0)], Some(cell), p).unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            for _ in 0..200 {
+                let r = s.step().unwrap();
+                assert!(r.nlgs.converged, "{r:?}");
+                assert_eq!(r.slabs, 4);
+            }
+        });
+        s
+    };
+    let s = run(2);
+    let m = s.grains[0].body.mass;
+    let f = s.wall_forces()[0];
+    let weight = (columns * high) as f64 * m * G;
+    assert!((f - weight).abs() < 1e-8 * weight, "{f} vs {weight}");
+    let mut across = 0;
+    for c in s.contacts() {
+        if let (Entity::Grain(a), Entity::Grain(b)) = (c.a, c.b) {
+            let load: f64 = c.normal_impulses().sum::<f64>() / 1e-3;
+            if a / high != b / high {
+                across += 1;
+                assert!(load.abs() < 1e-9 * m * G, "{a}-{b} across columns: {load}");
+                continue;
+            }
+            assert_eq!(b, a + 1);
+            let above = (high - b % high) as f64 * m * G;
+            assert!(
+                (load - above).abs() < 1e-8 * above,
+                "{a}-{b}: {load} vs {above}"
+            );
+        }
+    }
+    assert!(across >= columns * high, "{across} contacts across columns");
+    let one = run(1);
+    for (x, y) in s.grains.iter().zip(&one.grains) {
+        assert_eq!(x.pose, y.pose);
+        assert_eq!(x.velocity.map(f64::to_bits), y.velocity.map(f64::to_bits));
+    }
+}
+
+#[test]
 fn a_compression_deck_reads_back_to_the_same_scene() {
     use grainkit::dem::compression::{
         command_settings, deposit, prepare_grain, CompressionOptions,

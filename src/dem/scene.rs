@@ -1,7 +1,8 @@
 //! A DEM scene: rigid convex grains, planar walls (fixed, or on rails along their normal under
 //! an imposed force), an optional cell periodic in x and y, and the time step that ties the
 //! broad phase, the narrow phase (both parallel over pairs with rayon, collected in a fixed
-//! order) and the NSCD solver ([`super::solver`]) together.
+//! order) and the NSCD solver ([`super::solver`], its sweeps side by side over slabs along x
+//! when four or more fit across the scene) together.
 //!
 //! Each contact point carries its own gap; impulses are warm-started from the previous step's
 //! at the nearest point of the same pair. Positions follow the θ-scheme,
@@ -13,7 +14,9 @@ use super::contact::{
     contact_by_hinted, contact_plane_by, points_by, with_near_points, Axis, Contact, ContactClass,
     Placed, PointRule,
 };
-use super::solver::{local_frame, recover, solve, ContactPoint, Dof, NlgsOptions, NlgsResult};
+use super::solver::{
+    local_frame, recover, solve, solve_in_slabs, ContactPoint, Dof, NlgsOptions, NlgsResult, Slabs,
+};
 use crate::error::{GkError, Result};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
@@ -206,6 +209,9 @@ pub struct StepResult {
     pub contacts: usize,
     pub points: usize,
     pub nlgs: NlgsResult,
+    /// The slabs the solver's sweeps ran over side by side (`solver::solve_in_slabs`), 0
+    /// when they ran in sequence (fewer than four fit across the scene).
+    pub slabs: usize,
 }
 
 /// A scene and its clock.
@@ -545,6 +551,26 @@ impl Scene {
         }
     }
 
+    /// The solver's slabs along x for this step's bodies (grains, then walls, which lie in
+    /// none: a fixed wall is read by any slab, a wall on rails is swept last), as wide as the
+    /// farthest two grains in contact can be apart: `None` when fewer than four fit across
+    /// the scene.
+    fn slabs(&self) -> Option<Slabs> {
+        let rmax = self
+            .grains
+            .iter()
+            .map(|g| g.body.radius)
+            .fold(0.0, f64::max);
+        let reach = 2.0 * rmax + self.effective_alert();
+        let x: Vec<Option<f64>> = self
+            .grains
+            .iter()
+            .map(|g| Some(g.pose.position[0]))
+            .chain(self.walls.iter().map(|_| None))
+            .collect();
+        Slabs::along(&x, reach, self.cell.map(|c| c.lx))
+    }
+
     /// Advance one time step. On an error (a periodic cell too small for the grains, a
     /// non-finite solution) the scene is left as it was.
     pub fn step(&mut self) -> Result<StepResult> {
@@ -676,7 +702,11 @@ impl Scene {
             }
         }
         let assembled = clock.elapsed().as_secs_f64();
-        let report = solve(&mut dofs, &mut points, &p.solver);
+        let slabs = self.slabs();
+        let report = match &slabs {
+            Some(s) => solve_in_slabs(&mut dofs, &mut points, &p.solver, s),
+            None => solve(&mut dofs, &mut points, &p.solver),
+        };
         let pseudo = recover(&dofs, &points, &p.solver);
         let solved = clock.elapsed().as_secs_f64();
         // Records for statistics and the next warm start.
@@ -751,6 +781,7 @@ impl Scene {
             contacts: self.contacts.len(),
             points: points.len(),
             nlgs: report,
+            slabs: slabs.map_or(0, |s| s.count()),
         })
     }
 

@@ -19,8 +19,14 @@
 //! until the relative change of the impulses over a sweep falls below a tolerance or an
 //! iteration cap is hit. An open point is passed over without reading its bodies while a
 //! bound on how far the sweeps have moved them since its last evaluation (Σ|Δv| + Σ|Δω| |r|)
-//! stays below its margin to closing: what evaluating it would decide, bit for bit. The sweep is
-//! sequential and in a fixed order: results do not depend on the thread count.
+//! stays below its margin to closing: what evaluating it would decide, bit for bit.
+//!
+//! A sweep runs either in the points' order ([`solve`]) or by blocks of slabs side by side on
+//! rayon's threads ([`solve_in_slabs`]: a red–black Gauss–Seidel over pairs of neighbouring
+//! slabs of the scene, as wide as a contact can reach, so that the blocks run at once touch
+//! no common body that moves; the points of a wall on rails, which touches a whole layer,
+//! last and in order). Both orders are fixed by the input alone: the results do not depend
+//! on the thread count.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -126,40 +132,362 @@ pub fn local_frame(n: Vector3<f64>) -> Matrix3<f64> {
 
 /// Solve the contact impulses of one step. On entry `dofs` hold the free velocities and
 /// `points` their warm-start impulses; on return the velocities are v⁺ and the impulses
-/// satisfy the contact laws to the tolerance.
+/// satisfy the contact laws to the tolerance. The sweeps visit the points in their order.
 pub fn solve(dofs: &mut [Dof], points: &mut [ContactPoint], p: &NlgsOptions) -> NlgsResult {
-    sweeps(dofs, points, p, true).0
+    sweeps(dofs, points, p, None, true).0
 }
 
-/// [`solve`], skipping open points by their [`Open`] bound or not (the same answer, bit for
-/// bit), and how many visits the bound skipped.
+/// [`solve`] with each sweep run side by side on rayon's threads, by blocks of slabs: first
+/// the points within the slab pairs {0, 1}, {2, 3}, … (no two of these blocks share a body
+/// that moves, so they run at once), then those across {1, 2}, {3, 4}, … (and {K − 1, 0} in a
+/// periodic cell), then, one by one, the points of bodies outside every slab (a wall on
+/// rails that touches a whole layer) and of bodies two or more slabs apart. The order is
+/// fixed by the slabs alone, so the impulses and velocities are the same, bit for bit, on any
+/// number of threads; it is not [`solve`]'s order (a red–black Gauss–Seidel over the blocks),
+/// so the answer is another one within the tolerance.
+pub fn solve_in_slabs(
+    dofs: &mut [Dof],
+    points: &mut [ContactPoint],
+    p: &NlgsOptions,
+    slabs: &Slabs,
+) -> NlgsResult {
+    sweeps(dofs, points, p, Some(slabs), true).0
+}
+
+/// Where the bodies lie for [`solve_in_slabs`]: each body's slab among `count` slabs of one
+/// width along one axis, a width no contact spans (so a contact joins bodies in the same or
+/// neighbouring slabs), `count` a multiple of 4 so that each phase holds an even number of
+/// blocks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Slabs {
+    slab: Vec<Option<usize>>,
+    count: usize,
+    periodic: bool,
+}
+
+impl Slabs {
+    /// Slabs at least `reach` wide (the largest distance between the reference points of two
+    /// bodies in contact: 2 r_max + the alert distance) for bodies at coordinates `x` along
+    /// the axis (`None` or non-finite: a body whose points are swept last, one by one), over
+    /// `period` in a periodic cell or over the span of the coordinates. `None` when fewer than
+    /// four slabs fit: nothing to run side by side.
+    pub fn along(x: &[Option<f64>], reach: f64, period: Option<f64>) -> Option<Slabs> {
+        if !(reach.is_finite() && reach > 0.0) {
+            return None;
+        }
+        let finite = || x.iter().flatten().copied().filter(|v| v.is_finite());
+        let (lo, span) = match period {
+            Some(l) if l.is_finite() && l > 0.0 => (0.0, l),
+            Some(_) => return None,
+            None => {
+                let lo = finite().fold(f64::INFINITY, f64::min);
+                let hi = finite().fold(f64::NEG_INFINITY, f64::max);
+                (lo, hi - lo)
+            }
+        };
+        if !(span.is_finite() && span > 0.0) {
+            return None;
+        }
+        let fit = (span / reach).floor().min(1e6) as usize;
+        let count = fit - fit % 4;
+        if count < 4 {
+            return None;
+        }
+        let width = span / count as f64;
+        let slab = x
+            .iter()
+            .map(|v| {
+                let v = (*v)?;
+                if !v.is_finite() {
+                    return None;
+                }
+                let along = match period {
+                    Some(l) => v.rem_euclid(l),
+                    None => v - lo,
+                };
+                Some(((along / width).floor().max(0.0) as usize).min(count - 1))
+            })
+            .collect();
+        Some(Slabs {
+            slab,
+            count,
+            periodic: period.is_some(),
+        })
+    }
+
+    /// The number of slabs.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// The block a point between bodies `a` and `b` is swept in (block k holds slabs k and
+    /// k + 1; even blocks in the first phase, odd in the second), `None` for the last,
+    /// sequential one. A body held still (`held`) belongs to no slab: any block may read it.
+    fn block_of(&self, a: usize, b: usize, held: impl Fn(usize) -> bool) -> Option<usize> {
+        let side = |i: usize| -> Option<Option<usize>> {
+            if held(i) {
+                return Some(None);
+            }
+            match self.slab.get(i).copied().flatten() {
+                Some(s) if s < self.count => Some(Some(s)),
+                _ => None,
+            }
+        };
+        let home = |s: usize| s - s % 2;
+        let next = |s: usize| {
+            if self.periodic {
+                (s + 1) % self.count
+            } else {
+                s + 1
+            }
+        };
+        match (side(a)?, side(b)?) {
+            (None, None) => None,
+            (Some(s), None) | (None, Some(s)) => Some(home(s)),
+            (Some(s), Some(t)) if s == t => Some(home(s)),
+            (Some(s), Some(t)) if next(s) == t => Some(s),
+            (Some(s), Some(t)) if next(t) == s => Some(t),
+            _ => None,
+        }
+    }
+}
+
+/// What the sweeps read of a body and never change.
+struct Inertia {
+    inv_mass: Matrix3<f64>,
+    inv_inertia: Matrix3<f64>,
+    motion: Motion,
+    /// Bounds per unit impulse on |Δv| and per unit moment on |Δω| (see [`State::drift`]).
+    rate: [f64; 2],
+}
+
+impl Inertia {
+    fn of(d: &Dof) -> Self {
+        let motion = Motion::of(d);
+        let rate = match motion {
+            Motion::Held { .. } => [0.0, 0.0],
+            Motion::Isotropic(inv) => [inv.abs(), d.inv_inertia.norm()],
+            Motion::General => [d.inv_mass.norm(), d.inv_inertia.norm()],
+        };
+        Inertia {
+            inv_mass: d.inv_mass,
+            inv_inertia: d.inv_inertia,
+            motion,
+            rate,
+        }
+    }
+}
+
+/// What the sweeps change of a body.
+#[derive(Clone, Copy)]
+struct State {
+    v: Vector3<f64>,
+    w: Vector3<f64>,
+    /// How far the sweeps may have moved the velocity and the spin: Σ|Δv| and Σ|Δω| over the
+    /// pushes so far, bounded above (‖M⁻¹‖_F |p| and ‖I⁻¹‖_F |r| |p|, the Frobenius norms
+    /// bounding the spectral ones, |p| = |Δr| ≤ |Δr|₁). Both only grow.
+    drift: [f64; 2],
+}
+
+impl State {
+    /// [`Dof::velocity_at`], zero for a body held at rest.
+    #[inline]
+    fn velocity(&self, f: &Inertia, r: &Vector3<f64>) -> Vector3<f64> {
+        match f.motion {
+            Motion::Held { at_rest: true } => Vector3::zeros(),
+            _ => self.v + self.w.cross(r),
+        }
+    }
+
+    /// [`Dof::push`] by what the body's inverse mass reduces to, and its drift: a push of
+    /// size `size` (|Δr|₁) at lever arm `lever` (|r|).
+    #[inline]
+    fn push(&mut self, f: &Inertia, p: &Vector3<f64>, r: &Vector3<f64>, lever: f64, size: f64) {
+        match f.motion {
+            Motion::Held { .. } => {}
+            Motion::Isotropic(inv) => {
+                self.v += p * inv;
+                self.w += f.inv_inertia * r.cross(p);
+            }
+            Motion::General => {
+                self.v += f.inv_mass * p;
+                self.w += f.inv_inertia * r.cross(p);
+            }
+        }
+        self.drift[0] += f.rate[0] * size;
+        self.drift[1] += f.rate[1] * lever * size;
+    }
+}
+
+/// One point as a block sweeps it: the point, where its bodies are among the block's, and
+/// what does not change over the sweeps.
+struct Item {
+    c: ContactPoint,
+    /// The point's index in the caller's slice.
+    index: usize,
+    /// Its bodies among the block's and its contact among the block's.
+    la: usize,
+    lb: usize,
+    group: usize,
+    /// The Delassus block W and W⁻¹ for the stick trial.
+    w: Matrix3<f64>,
+    w_inv: Option<Matrix3<f64>>,
+    /// The gap term added to q_n.
+    offset: f64,
+    /// |r_a|, |r_b|.
+    levers: [f64; 2],
+    open: Open,
+}
+
+/// Points swept in order on a copy of their bodies' states.
+struct Block {
+    items: Vec<Item>,
+    /// The block's bodies (indices into the solve's) and their states during a sweep.
+    bodies: Vec<usize>,
+    local: Vec<State>,
+    /// Per contact: the change of its resultant impulse over a sweep, and the resultant.
+    delta: Vec<Vector3<f64>>,
+    resultant: Vec<Vector3<f64>>,
+    skipped: usize,
+}
+
+impl Block {
+    /// A block of `items` (their `la`, `lb` and `group` still the solve's indices, made the
+    /// block's here).
+    fn new(mut items: Vec<Item>, bodies_in_solve: usize, groups_in_solve: usize) -> Block {
+        let mut body_at = vec![usize::MAX; bodies_in_solve];
+        let mut group_at = vec![usize::MAX; groups_in_solve];
+        let mut bodies = Vec::new();
+        let mut groups = 0;
+        for it in &mut items {
+            for l in [&mut it.la, &mut it.lb] {
+                if body_at[*l] == usize::MAX {
+                    body_at[*l] = bodies.len();
+                    bodies.push(*l);
+                }
+                *l = body_at[*l];
+            }
+            if group_at[it.group] == usize::MAX {
+                group_at[it.group] = groups;
+                groups += 1;
+            }
+            it.group = group_at[it.group];
+        }
+        let rest = State {
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+            drift: [0.0; 2],
+        };
+        Block {
+            items,
+            local: vec![rest; bodies.len()],
+            bodies,
+            delta: vec![Vector3::zeros(); groups],
+            resultant: vec![Vector3::zeros(); groups],
+            skipped: 0,
+        }
+    }
+
+    fn gather(&mut self, state: &[State]) {
+        for (l, &g) in self.local.iter_mut().zip(&self.bodies) {
+            *l = state[g];
+        }
+    }
+
+    /// The block's states back, but for bodies held still (the same in every block).
+    fn scatter(&self, state: &mut [State], inertia: &[Inertia]) {
+        for (l, &g) in self.local.iter().zip(&self.bodies) {
+            if !matches!(inertia[g].motion, Motion::Held { .. }) {
+                state[g] = *l;
+            }
+        }
+    }
+
+    /// One Gauss–Seidel sweep over the block's points: Σ‖ΔR‖ and Σ‖R‖ over its contacts.
+    fn sweep(&mut self, inertia: &[Inertia], bounded: bool) -> (f64, f64) {
+        self.delta.iter_mut().for_each(|d| *d = Vector3::zeros());
+        self.resultant
+            .iter_mut()
+            .for_each(|d| *d = Vector3::zeros());
+        let local = &mut self.local;
+        for it in self.items.iter_mut() {
+            let c = &mut it.c;
+            let (fa, fb) = (&inertia[c.a], &inertia[c.b]);
+            let lv = it.levers;
+            let closed = c.r != Vector3::zeros();
+            let travel = if closed {
+                0.0
+            } else {
+                let (a, b) = (local[it.la].drift, local[it.lb].drift);
+                a[0] + a[1] * lv[0] + b[0] + b[1] * lv[1]
+            };
+            if bounded && !closed && it.open.holds(travel) {
+                self.skipped += 1;
+                continue;
+            }
+            let (sa, sb) = (local[it.la], local[it.lb]);
+            let rel = sb.velocity(fb, &c.rb) - sa.velocity(fa, &c.ra);
+            if !closed {
+                // An open point with no impulse stays so while its normal velocity and gap
+                // term are not negative: its normal row alone decides (the row of the frame
+                // product below, summed in the same order).
+                let frame = &c.frame;
+                let un = frame[(2, 0)] * rel.x + frame[(2, 1)] * rel.y + frame[(2, 2)] * rel.z;
+                if un + it.offset >= 0.0 {
+                    let size = l1(&sb.v) + l1(&sb.w) * lv[1] + l1(&sa.v) + l1(&sa.w) * lv[0];
+                    it.open = Open {
+                        slack: un + it.offset,
+                        seen: travel,
+                        margin: 1e-9 * (size + it.offset.abs()),
+                    };
+                    continue;
+                }
+            }
+            let u = c.frame * rel;
+            let mut q = u - it.w * c.r;
+            q.z += it.offset;
+            let r = local_solve(&it.w, it.w_inv.as_ref(), &q, c.friction, &c.r, SLIP_STEPS);
+            let dr = r - c.r;
+            if dr != Vector3::zeros() {
+                let imp = c.frame.transpose() * dr;
+                let size = l1(&dr);
+                local[it.lb].push(fb, &imp, &c.rb, lv[1], size);
+                local[it.la].push(fa, &-imp, &c.ra, lv[0], size);
+                c.r = r;
+                self.delta[it.group] += imp;
+            }
+            self.resultant[it.group] += c.frame.transpose() * r;
+        }
+        let change: f64 = self.delta.iter().map(|d| d.norm()).sum();
+        let total: f64 = self.resultant.iter().map(|d| d.norm()).sum();
+        (change, total)
+    }
+}
+
+/// [`solve`] (`slabs` None) or [`solve_in_slabs`], skipping open points by their [`Open`]
+/// bound or not (the same answer, bit for bit), and how many visits the bound skipped.
 fn sweeps(
     dofs: &mut [Dof],
     points: &mut [ContactPoint],
     p: &NlgsOptions,
+    slabs: Option<&Slabs>,
     bounded: bool,
 ) -> (NlgsResult, usize) {
     let h = p.dt;
-    // Delassus blocks and the gap terms.
-    let mut w_loc = Vec::with_capacity(points.len());
-    // W⁻¹ for the stick trial, once per point (W does not change during the sweeps).
-    let mut w_inv = Vec::with_capacity(points.len());
-    let mut offset = Vec::with_capacity(points.len());
-    for c in points.iter_mut() {
+    let mut items = Vec::with_capacity(points.len());
+    for (index, c) in points.iter_mut().enumerate() {
         let k = dofs[c.a].compliance(&c.ra) + dofs[c.b].compliance(&c.rb);
         let w = c.frame * k * c.frame.transpose();
-        w_inv.push(w.try_inverse());
-        w_loc.push(w);
         // An open contact may close by at most its predicted gap over h (LMGC90's IQS_CLB:
         // the end gap g_p + hθu⁺ ≥ (1 − θ) g_p, so an approach slows and lands without the
         // θ-scheme's overshoot); an overlap is only kept from growing (u⁺ ≥ 0): its recovery
         // is a separate, position-only step ([`recover`]) that adds no kinetic energy.
         let predicted = c.gap + h * (1.0 - p.theta) * c.un_begin;
-        offset.push(if p.velocity_recovery {
+        let offset = if p.velocity_recovery {
             predicted.max(-p.max_correction) / (h * p.theta)
         } else {
             predicted.max(0.0) / h
-        });
+        };
         if !(c.r.iter().all(|x| x.is_finite()) && c.r.z >= 0.0) {
             c.r = Vector3::zeros();
         }
@@ -167,6 +495,18 @@ fn sweeps(
         let imp = c.frame.transpose() * c.r;
         dofs[c.b].push(&imp, &c.rb);
         dofs[c.a].push(&-imp, &c.ra);
+        items.push(Item {
+            c: *c,
+            index,
+            la: c.a,
+            lb: c.b,
+            group: c.group,
+            w,
+            w_inv: w.try_inverse(),
+            offset,
+            levers: [c.ra.norm(), c.rb.norm()],
+            open: Open::NONE,
+        });
     }
     let mut report = NlgsResult::default();
     if points.is_empty() {
@@ -174,67 +514,54 @@ fn sweeps(
         return (report, 0);
     }
     let groups = points.iter().map(|c| c.group + 1).max().unwrap_or(0);
-    let mut delta = vec![Vector3::zeros(); groups];
-    let mut resultant = vec![Vector3::zeros(); groups];
-    // What each body's pushes and velocities reduce to in the sweeps: nothing for a body
-    // that cannot move, a scalar for a grain's m⁻¹I (the same sums without the zero terms).
-    let motion: Vec<Motion> = dofs.iter().map(Motion::of).collect();
-    let mut drift = Drift::new(dofs, &motion);
-    let levers: Vec<[f64; 2]> = points.iter().map(|c| [c.ra.norm(), c.rb.norm()]).collect();
-    let mut open = vec![Open::NONE; points.len()];
-    let mut skipped = 0;
+    let inertia: Vec<Inertia> = dofs.iter().map(Inertia::of).collect();
+    let mut state: Vec<State> = dofs
+        .iter()
+        .map(|d| State {
+            v: d.v,
+            w: d.w,
+            drift: [0.0; 2],
+        })
+        .collect();
+    let (mut blocks, phases) = schedule(items, &inertia, slabs, groups);
+    // One block: its states are the solve's for the whole solve.
+    let single = blocks.len() == 1;
+    if single {
+        blocks[0].gather(&state);
+    }
     for it in 1..=p.max_iterations.max(1) {
-        delta.iter_mut().for_each(|d| *d = Vector3::zeros());
-        resultant.iter_mut().for_each(|d| *d = Vector3::zeros());
-        for (i, c) in points.iter_mut().enumerate() {
-            let closed = c.r != Vector3::zeros();
-            let travel = if closed {
-                0.0
+        let (mut change, mut total) = (0.0, 0.0);
+        for phase in &phases {
+            let run = &mut blocks[phase.clone()];
+            let sums: Vec<(f64, f64)> = if single {
+                vec![run[0].sweep(&inertia, bounded)]
+            } else if let [one] = run {
+                one.gather(&state);
+                let sums = one.sweep(&inertia, bounded);
+                one.scatter(&mut state, &inertia);
+                vec![sums]
             } else {
-                drift.travel(c, levers[i])
-            };
-            if bounded && !closed && open[i].holds(travel) {
-                skipped += 1;
-                continue;
-            }
-            let rel =
-                velocity(&dofs[c.b], motion[c.b], &c.rb) - velocity(&dofs[c.a], motion[c.a], &c.ra);
-            if !closed {
-                // An open point with no impulse stays so while its normal velocity and gap
-                // term are not negative: its normal row alone decides (the row of the frame
-                // product below, summed in the same order).
-                let frame = &c.frame;
-                let un = frame[(2, 0)] * rel.x + frame[(2, 1)] * rel.y + frame[(2, 2)] * rel.z;
-                if un + offset[i] >= 0.0 {
-                    let (da, db) = (&dofs[c.a], &dofs[c.b]);
-                    let size =
-                        l1(&db.v) + l1(&db.w) * levers[i][1] + l1(&da.v) + l1(&da.w) * levers[i][0];
-                    open[i] = Open {
-                        slack: un + offset[i],
-                        seen: travel,
-                        margin: 1e-9 * (size + offset[i].abs()),
-                    };
-                    continue;
+                use rayon::prelude::*;
+                let st = &state;
+                let fx = &inertia;
+                let sums = run
+                    .par_iter_mut()
+                    .with_max_len(1)
+                    .map(|b| {
+                        b.gather(st);
+                        b.sweep(fx, bounded)
+                    })
+                    .collect();
+                for b in run.iter() {
+                    b.scatter(&mut state, &inertia);
                 }
+                sums
+            };
+            for (c, t) in sums {
+                change += c;
+                total += t;
             }
-            let u = c.frame * rel;
-            let w = &w_loc[i];
-            let mut q = u - w * c.r;
-            q.z += offset[i];
-            let r = local_solve(w, w_inv[i].as_ref(), &q, c.friction, &c.r, SLIP_STEPS);
-            let dr = r - c.r;
-            if dr != Vector3::zeros() {
-                let imp = c.frame.transpose() * dr;
-                push(&mut dofs[c.b], motion[c.b], &imp, &c.rb);
-                push(&mut dofs[c.a], motion[c.a], &-imp, &c.ra);
-                drift.pushed(c, levers[i], l1(&dr));
-                c.r = r;
-                delta[c.group] += imp;
-            }
-            resultant[c.group] += c.frame.transpose() * r;
         }
-        let change: f64 = delta.iter().map(|d| d.norm()).sum();
-        let total: f64 = resultant.iter().map(|d| d.norm()).sum();
         report.iterations = it;
         report.residual = if total > 0.0 { change / total } else { 0.0 };
         if report.residual <= p.tolerance {
@@ -242,7 +569,73 @@ fn sweeps(
             break;
         }
     }
+    if single {
+        blocks[0].scatter(&mut state, &inertia);
+    }
+    let mut skipped = 0;
+    for b in &blocks {
+        skipped += b.skipped;
+        for it in &b.items {
+            points[it.index].r = it.c.r;
+        }
+    }
+    for (d, s) in dofs.iter_mut().zip(&state) {
+        d.v = s.v;
+        d.w = s.w;
+    }
     (report, skipped)
+}
+
+/// The blocks a solve sweeps and its phases (ranges of blocks run side by side, in order):
+/// with slabs, the even blocks, the odd ones, then the rest in order; without, one block.
+fn schedule(
+    items: Vec<Item>,
+    inertia: &[Inertia],
+    slabs: Option<&Slabs>,
+    groups: usize,
+) -> (Vec<Block>, Vec<std::ops::Range<usize>>) {
+    let bodies = inertia.len();
+    let mut blocks = Vec::new();
+    let mut phases = Vec::new();
+    match slabs {
+        None => {
+            blocks.push(Block::new(items, bodies, groups));
+            phases.push(0..1);
+        }
+        Some(s) => {
+            let held = |i: usize| matches!(inertia[i].motion, Motion::Held { .. });
+            let mut by_block: Vec<Vec<Item>> = (0..=s.count).map(|_| Vec::new()).collect();
+            for it in items {
+                let k = s.block_of(it.c.a, it.c.b, held).unwrap_or(s.count);
+                by_block[k].push(it);
+            }
+            let rest = by_block.pop().unwrap_or_default();
+            // A phase of one block runs in sequence: its points go to the last block.
+            let mut last = Vec::new();
+            for parity in [0, 1] {
+                let ks: Vec<usize> = (parity..s.count)
+                    .step_by(2)
+                    .filter(|&k| !by_block[k].is_empty())
+                    .collect();
+                if ks.len() == 1 {
+                    last.append(&mut by_block[ks[0]]);
+                } else if ks.len() > 1 {
+                    let start = blocks.len();
+                    for k in ks {
+                        let b = std::mem::take(&mut by_block[k]);
+                        blocks.push(Block::new(b, bodies, groups));
+                    }
+                    phases.push(start..blocks.len());
+                }
+            }
+            last.extend(rest);
+            if !last.is_empty() {
+                blocks.push(Block::new(last, bodies, groups));
+                phases.push(blocks.len() - 1..blocks.len());
+            }
+        }
+    }
+    (blocks, phases)
 }
 
 /// |x| + |y| + |z|, a bound on the Euclidean norm without a square root.
@@ -251,55 +644,11 @@ fn l1(v: &Vector3<f64>) -> f64 {
     v.x.abs() + v.y.abs() + v.z.abs()
 }
 
-/// How far the sweeps may have moved each body's velocity and spin: Σ|Δv| and Σ|Δω| over its
-/// pushes so far, bounded above (‖M⁻¹‖_F |p| and ‖I⁻¹‖_F |r| |p|, the Frobenius norms bounding
-/// the spectral ones, |p| = |Δr| ≤ |Δr|₁). Both only grow.
-struct Drift {
-    /// Per body: the bounds per unit impulse on |Δv| and per unit moment on |Δω|.
-    rate: Vec<[f64; 2]>,
-    /// Per body: Σ|Δv| and Σ|Δω| so far.
-    sum: Vec<[f64; 2]>,
-}
-
-impl Drift {
-    fn new(dofs: &[Dof], motion: &[Motion]) -> Self {
-        let rate = dofs
-            .iter()
-            .zip(motion)
-            .map(|(d, m)| match m {
-                Motion::Held { .. } => [0.0, 0.0],
-                Motion::Isotropic(inv) => [inv.abs(), d.inv_inertia.norm()],
-                Motion::General => [d.inv_mass.norm(), d.inv_inertia.norm()],
-            })
-            .collect();
-        Drift {
-            rate,
-            sum: vec![[0.0; 2]; dofs.len()],
-        }
-    }
-
-    /// A push of size `size` (|Δr|₁) at point `c`, lever arms `levers` (|r_a|, |r_b|).
-    #[inline]
-    fn pushed(&mut self, c: &ContactPoint, levers: [f64; 2], size: f64) {
-        for (body, lever) in [(c.a, levers[0]), (c.b, levers[1])] {
-            let (rate, sum) = (self.rate[body], &mut self.sum[body]);
-            sum[0] += rate[0] * size;
-            sum[1] += rate[1] * lever * size;
-        }
-    }
-
-    /// A running total whose growth bounds how much point `c`'s relative velocity has changed.
-    #[inline]
-    fn travel(&self, c: &ContactPoint, levers: [f64; 2]) -> f64 {
-        let (a, b) = (self.sum[c.a], self.sum[c.b]);
-        a[0] + a[1] * levers[0] + b[0] + b[1] * levers[1]
-    }
-}
-
 /// An open point's last evaluation: its normal velocity plus gap term then (`slack`, ≥ 0),
-/// the [`Drift::travel`] then, and a margin far above the rounding of both. While the travel
-/// since is below slack − margin the point's normal row is still ≥ 0 and the point stays
-/// open: the sweep skips it without reading the bodies, exactly as evaluating it would.
+/// the bodies' drift then (`seen`: Σ of [`State::drift`] weighted by the lever arms), and a
+/// margin far above the rounding of both. While the drift since is below slack − margin the
+/// point's normal row is still ≥ 0 and the point stays open: the sweep skips it without
+/// reading the bodies, exactly as evaluating it would.
 #[derive(Clone, Copy)]
 struct Open {
     slack: f64,
@@ -343,28 +692,6 @@ impl Motion {
         } else {
             Motion::General
         }
-    }
-}
-
-/// [`Dof::velocity_at`], zero for a body held at rest.
-#[inline]
-fn velocity(d: &Dof, m: Motion, r: &Vector3<f64>) -> Vector3<f64> {
-    match m {
-        Motion::Held { at_rest: true } => Vector3::zeros(),
-        _ => d.velocity_at(r),
-    }
-}
-
-/// [`Dof::push`] by what the body's inverse mass reduces to.
-#[inline]
-fn push(d: &mut Dof, m: Motion, p: &Vector3<f64>, r: &Vector3<f64>) {
-    match m {
-        Motion::Held { .. } => {}
-        Motion::Isotropic(inv) => {
-            d.v += p * inv;
-            d.w += d.inv_inertia * r.cross(p);
-        }
-        Motion::General => d.push(p, r),
     }
 }
 
@@ -441,7 +768,7 @@ pub fn recover(
     Some(pseudo.iter().map(|d| (d.v, d.w)).collect())
 }
 
-/// Fixed-point steps of a sliding point's local problem per NLGS visit. Solving it to
+/// Inertia-point steps of a sliding point's local problem per NLGS visit. Solving it to
 /// round-off at every visit spends most of the solver's time on a q the next sweep changes
 /// again; a few steps from the last impulse leave a converged answer as it was (at NLGS's
 /// convergence the fixed point's step changes nothing either) and need fewer sweeps, not
@@ -608,8 +935,8 @@ mod tests {
             ..Default::default()
         };
         let (mut d1, mut p1) = (dofs.clone(), points.clone());
-        let (plain, none) = sweeps(&mut d1, &mut p1, &p, false);
-        let (bounded, skipped) = sweeps(&mut dofs, &mut points, &p, true);
+        let (plain, none) = sweeps(&mut d1, &mut p1, &p, None, false);
+        let (bounded, skipped) = sweeps(&mut dofs, &mut points, &p, None, true);
         assert_eq!(none, 0);
         assert_eq!(plain, bounded);
         let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
@@ -622,6 +949,200 @@ mod tests {
         let visits = bounded.iterations * points.len();
         assert!(bounded.iterations > 10, "{bounded:?}");
         assert!(skipped * 4 > visits, "{skipped} of {visits} visits skipped");
+    }
+
+    /// A periodic strip 10 long in x: 240 grains, a fixed floor and a wall on rails, points
+    /// between grains less than 1 apart in x (pairs a step apart, some across the period),
+    /// grains to the floor and the wall; the grains' x for slabs.
+    fn strip(mu: f64) -> (Vec<Dof>, Vec<ContactPoint>, Vec<Option<f64>>) {
+        use rand::Rng;
+        let mut rng = crate::random::stream(9, 4);
+        let n = 240;
+        let mut xs: Vec<f64> = (0..n).map(|_| rng.gen_range(0.0..10.0)).collect();
+        xs.sort_by(f64::total_cmp);
+        let rand3 = |rng: &mut rand_chacha::ChaCha8Rng, s: f64| {
+            Vector3::new(
+                rng.gen_range(-s..s),
+                rng.gen_range(-s..s),
+                rng.gen_range(-s..s),
+            )
+        };
+        let mut dofs: Vec<Dof> = (0..n)
+            .map(|_| {
+                let a = rand3(&mut rng, 1.0);
+                Dof {
+                    inv_mass: Matrix3::identity() * 150.0,
+                    inv_inertia: Matrix3::identity() * 2e4 + a * a.transpose() * 1e4,
+                    v: rand3(&mut rng, 0.1),
+                    w: rand3(&mut rng, 5.0),
+                }
+            })
+            .collect();
+        dofs.push(fixed());
+        let up = Vector3::z();
+        dofs.push(Dof {
+            inv_mass: up * up.transpose() / 2.0,
+            inv_inertia: Matrix3::zeros(),
+            v: up * -0.05,
+            w: Vector3::zeros(),
+        });
+        let mut points = Vec::new();
+        let mut add = |a: usize, b: usize, rng: &mut rand_chacha::ChaCha8Rng, group: usize| {
+            let mut c = point(a, b, 0.0, 0.0, mu);
+            c.ra = rand3(rng, 3e-3);
+            c.rb = rand3(rng, 3e-3);
+            c.frame = local_frame(rand3(rng, 1.0).normalize());
+            c.gap = rng.gen_range(-1e-5..2e-4);
+            c.un_begin = rng.gen_range(-0.3..0.1);
+            c.group = group;
+            if rng.gen_range(0.0..1.0) < 0.3 {
+                c.r = Vector3::new(0.0, 0.0, rng.gen_range(0.0..1e-4));
+            }
+            points.push(c);
+        };
+        let mut group = 0;
+        for i in 0..n {
+            for step in [1, 3, 7] {
+                let j = (i + step) % n;
+                let dx = (xs[j] - xs[i]).rem_euclid(10.0);
+                if dx < 1.0 {
+                    for _ in 0..2 {
+                        add(i, j, &mut rng, group);
+                    }
+                    group += 1;
+                }
+            }
+            if i % 9 == 0 {
+                add(n, i, &mut rng, group);
+                group += 1;
+            }
+            if i % 11 == 0 {
+                add(i, n + 1, &mut rng, group);
+                group += 1;
+            }
+        }
+        let x = xs.iter().map(|&x| Some(x)).chain([None, None]).collect();
+        (dofs, points, x)
+    }
+
+    #[test]
+    fn slabs_count_in_fours_and_wrap() {
+        let x: Vec<Option<f64>> = vec![Some(0.5), Some(9.9), Some(-0.1), Some(4.0), None];
+        let s = Slabs::along(&x, 1.0, Some(10.0)).unwrap();
+        assert_eq!(s.count(), 8);
+        // Width 1.25: −0.1 wraps to 9.9, the last slab.
+        assert_eq!(s.slab, vec![Some(0), Some(7), Some(7), Some(3), None]);
+        // Three slabs fit: none.
+        assert!(Slabs::along(&x, 2.6, Some(10.0)).is_none());
+        // Spanning the coordinates: 10 wide, 4 slabs of 2.5.
+        let s = Slabs::along(&x, 2.4, None).unwrap();
+        assert_eq!(s.count(), 4);
+        assert_eq!(s.slab, vec![Some(0), Some(3), Some(0), Some(1), None]);
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(Slabs::along(&x, bad, Some(10.0)).is_none());
+        }
+        assert!(Slabs::along(&x, 1.0, Some(f64::NAN)).is_none());
+        assert!(Slabs::along(&[None, Some(1.0)], 0.1, None).is_none());
+    }
+
+    #[test]
+    fn blocks_run_side_by_side_share_no_moving_body() {
+        // The strip's schedule: two phases of several blocks each and the last; within a
+        // phase no grain or the wall on rails is in two blocks; every point is swept once.
+        let (dofs, points, x) = strip(0.3);
+        let slabs = Slabs::along(&x, 1.0, Some(10.0)).unwrap();
+        let inertia: Vec<Inertia> = dofs.iter().map(Inertia::of).collect();
+        let items = points
+            .iter()
+            .enumerate()
+            .map(|(index, c)| Item {
+                c: *c,
+                index,
+                la: c.a,
+                lb: c.b,
+                group: c.group,
+                w: Matrix3::identity(),
+                w_inv: None,
+                offset: 0.0,
+                levers: [0.0; 2],
+                open: Open::NONE,
+            })
+            .collect();
+        let groups = points.iter().map(|c| c.group + 1).max().unwrap();
+        let (blocks, phases) = schedule(items, &inertia, Some(&slabs), groups);
+        assert_eq!(phases.len(), 3, "{phases:?}");
+        assert!(phases[0].len() >= 2 && phases[1].len() >= 2);
+        let mut swept = vec![0; points.len()];
+        for phase in &phases {
+            let mut owner = vec![usize::MAX; dofs.len()];
+            for k in phase.clone() {
+                for it in &blocks[k].items {
+                    swept[it.index] += 1;
+                    for body in [it.c.a, it.c.b] {
+                        if matches!(inertia[body].motion, Motion::Held { .. }) {
+                            continue;
+                        }
+                        assert!(owner[body] == usize::MAX || owner[body] == k, "{body}");
+                        owner[body] = k;
+                    }
+                }
+            }
+        }
+        assert!(swept.iter().all(|&n| n == 1));
+        // The wall on rails' points are all in the last block.
+        let last = &blocks[phases[2].start];
+        let lid = dofs.len() - 1;
+        let on_lid = points.iter().filter(|c| c.b == lid).count();
+        assert!(on_lid > 10);
+        assert_eq!(last.items.iter().filter(|it| it.c.b == lid).count(), on_lid);
+    }
+
+    #[test]
+    fn slabs_give_the_same_bits_on_any_thread_count_and_the_sequential_answer() {
+        let p = NlgsOptions {
+            tolerance: 1e-9,
+            max_iterations: 50000,
+            ..Default::default()
+        };
+        let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
+        for mu in [0.0, 0.3] {
+            let (dofs, points, x) = strip(mu);
+            let slabs = Slabs::along(&x, 1.0, Some(10.0)).unwrap();
+            let run = |threads: usize| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let (mut d, mut c) = (dofs.clone(), points.clone());
+                let rep = pool.install(|| solve_in_slabs(&mut d, &mut c, &p, &slabs));
+                (d, c, rep)
+            };
+            let (d1, c1, r1) = run(1);
+            assert!(r1.converged, "{r1:?}");
+            for t in [2, 3] {
+                let (d, c, r) = run(t);
+                assert_eq!(r, r1);
+                for (x, y) in d.iter().zip(&d1) {
+                    assert_eq!((bits(&x.v), bits(&x.w)), (bits(&y.v), bits(&y.w)));
+                }
+                for (x, y) in c.iter().zip(&c1) {
+                    assert_eq!(bits(&x.r), bits(&y.r));
+                }
+            }
+            // The sequential order reaches the same velocities without friction (the
+            // frictionless problem's velocities are unique), and with it within the
+            // tolerance's reach; the order differs, so the bits do.
+            let (mut d0, mut c0) = (dofs.clone(), points.clone());
+            let r0 = solve(&mut d0, &mut c0, &p);
+            assert!(r0.converged);
+            let scale = d0.iter().map(|d| d.v.norm()).fold(0.0, f64::max);
+            let off = d0
+                .iter()
+                .zip(&d1)
+                .map(|(a, b)| (a.v - b.v).norm())
+                .fold(0.0, f64::max);
+            assert!(off > 0.0 && off < 1e-5 * scale, "μ {mu}: {off} of {scale}");
+        }
     }
 
     #[test]
