@@ -27,10 +27,6 @@ pub struct Polyhedron {
     pub radius: f64,
     /// Distinct outward face normals (unit, body frame): the separating-axis candidates.
     pub normals: Vec<Vector3<f64>>,
-    /// Each normal's support in the body frame, max over the vertices of n·v: the face
-    /// planes' offsets, which a pose only shifts by n·position (so placing a body costs no
-    /// support search).
-    pub offsets: Vec<f64>,
     /// The edges between faces that are not coplanar, with their two outward face normals
     /// (body frame): the edge–edge separating-axis candidates (Gauss-map arcs).
     pub edges: Vec<Edge>,
@@ -76,18 +72,8 @@ impl Polyhedron {
             .collect();
         let radius = vertices.iter().map(|p| p.norm()).fold(0.0, f64::max);
         let (normals, edges) = directions(&vertices, mesh.faces());
-        let offsets = normals
-            .iter()
-            .map(|n| {
-                vertices
-                    .iter()
-                    .map(|v| n.dot(v))
-                    .fold(f64::NEG_INFINITY, f64::max)
-            })
-            .collect();
         Ok(Polyhedron {
             normals,
-            offsets,
             edges,
             vertices,
             faces: mesh.faces().to_vec(),

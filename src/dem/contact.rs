@@ -130,17 +130,11 @@ impl Placed {
             })
             .collect();
         let normals: Vec<Vector3<f64>> = body.normals.iter().map(|&n| r(n)).collect();
-        // max_v (R n)·(R v + x) = max_v n·v + (R n)·x: the body frame's supports shifted.
-        let offsets: Vec<f64> = normals
+        let offsets: Vec<f64> = normals.iter().map(|&n| support_max(&vertices, n)).collect();
+        let inner = normals
             .iter()
-            .zip(&body.offsets)
-            .map(|(n, o)| o + n.dot(&pose.position))
-            .collect();
-        // The centroid is the body frame's origin: its distance to the nearest face plane.
-        let inner = body
-            .offsets
-            .iter()
-            .copied()
+            .zip(&offsets)
+            .map(|(n, o)| o - n.dot(&pose.position))
             .fold(f64::INFINITY, f64::min)
             .max(0.0);
         Placed {
@@ -460,10 +454,7 @@ fn spheres_apart(a: &Placed, b: &Placed, alert: f64) -> bool {
 fn separation(a: &Placed, b: &Placed, axis: Axis) -> Option<f64> {
     let along = |n: Vector3<f64>| support_min(&b.vertices, n) - support_max(&a.vertices, n);
     match axis {
-        Axis::FaceA(k) => {
-            let (n, o) = (a.normals.get(k as usize)?, a.offsets.get(k as usize)?);
-            Some(support_min(&b.vertices, *n) - o)
-        }
+        Axis::FaceA(k) => a.normals.get(k as usize).map(|&n| along(n)),
         Axis::FaceB(k) => b.normals.get(k as usize).map(|&m| along(-m)),
         Axis::Edges(i, j) => {
             let (ea, eb) = (a.edges.get(i as usize)?, b.edges.get(j as usize)?);
@@ -1103,7 +1094,7 @@ mod tests {
         let mut best: (f64, Vector3<f64>) = (f64::NEG_INFINITY, Vector3::z());
         let sep = |n: Vector3<f64>| support_min(&b.vertices, n) - support_max(&a.vertices, n);
         for (k, &n) in a.normals.iter().enumerate() {
-            let s = support_min(&b.vertices, n) - a.offsets[k];
+            let s = sep(n);
             if s > alert {
                 return Err(Some(Axis::FaceA(k as u32)));
             }
