@@ -423,9 +423,9 @@ impl Scene {
     /// The contacts within the alert distance, in a fixed order (grain pairs by index, then
     /// walls by grain), and the axis that separates each candidate pair that is apart (the
     /// next step's hints).
-    fn detect(&self) -> Result<(Vec<Detected>, HashMap<PairKey, Axis>)> {
+    fn detect(&self, alert: f64) -> Result<(Vec<Detected>, HashMap<PairKey, Axis>)> {
         let mut p = self.params;
-        p.alert = self.effective_alert();
+        p.alert = alert;
         let p = &p;
         let placed: Vec<Placed> = self
             .grains
@@ -555,13 +555,13 @@ impl Scene {
     /// none: a fixed wall is read by any slab, a wall on rails is swept last), as wide as the
     /// farthest two grains in contact can be apart: `None` when fewer than four fit across
     /// the scene.
-    fn slabs(&self) -> Option<Slabs> {
+    fn slabs(&self, alert: f64) -> Option<Slabs> {
         let rmax = self
             .grains
             .iter()
             .map(|g| g.body.radius)
             .fold(0.0, f64::max);
-        let reach = 2.0 * rmax + self.effective_alert();
+        let reach = 2.0 * rmax + alert;
         let x: Vec<Option<f64>> = self
             .grains
             .iter()
@@ -578,7 +578,9 @@ impl Scene {
         let h = p.solver.dt;
         let theta = p.solver.theta;
         let clock = std::time::Instant::now();
-        let (found, separations) = self.detect()?;
+        // The step's alert distance, for the detection and the solver's slabs.
+        let alert = self.effective_alert();
+        let (found, separations) = self.detect(alert)?;
         let detected = clock.elapsed().as_secs_f64();
         // Bodies at the beginning of the step.
         let mut dofs: Vec<Dof> = self
@@ -702,7 +704,7 @@ impl Scene {
             }
         }
         let assembled = clock.elapsed().as_secs_f64();
-        let slabs = self.slabs();
+        let slabs = self.slabs(alert);
         let report = match &slabs {
             Some(s) => solve_in_slabs(&mut dofs, &mut points, &p.solver, s),
             None => solve(&mut dofs, &mut points, &p.solver),
