@@ -91,16 +91,18 @@
 #define GK_KERNEL_PLOM 2
 
 /**
- * `gk_sampler_options.kernel`: Soize's kernel with each draw's parent's planar regions made
- * planar again and the grain projected back onto the k modes (keeps the flat faces of
- * crushed rock; its default bandwidth multiplier is 1.7, the one at which the generation
- * study finds no copies of the training grains).
+ * `gk_sampler_options.kernel` (the default): Soize's kernel with each draw's parent's planar
+ * regions made as planar as the scanned grains' faces are at k modes and the grain projected
+ * back onto the k modes; a draw nearer a training grain than half the training grains'
+ * median nearest-neighbour distance is drawn again. Keeps the flat faces of crushed rock.
+ * Setting the sampler up finds the training grains' faces and calibrates the flattening on
+ * one draw per training grain (256 to 1024 draws).
  */
 #define GK_KERNEL_SOIZE_FACES 3
 
 /**
  * `gk_sampler_options.bandwidth`: the kernel's own multiplier (1, the paper's, for every
- * kernel but `GK_KERNEL_SOIZE_FACES`, 1.7).
+ * kernel).
  */
 #define GK_BANDWIDTH_KERNEL_DEFAULT -1
 
@@ -1645,7 +1647,8 @@ gk_status gk_population_ks(const gk_mesh *const *a,
                            size_t *count);
 
 /**
- * Fills `*out` with the defaults: 100 modes, Soize kernel, the kernel's own bandwidth
+ * Fills `*out` with the defaults: 100 modes, the face-preserving kernel
+ * (`GK_KERNEL_SOIZE_FACES`), the kernel's own bandwidth
  * multiplier, positive radii, 1000 draws per grain.
  */
 gk_status gk_sampler_options_default(gk_sampler_options *out);

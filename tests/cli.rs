@@ -734,7 +734,12 @@ fn synth_pod_fit_generate_compare_round_trip() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["grains"], 60);
     assert_eq!(v["modes"], 10);
-    assert_eq!(v["rejection_rate"], 0.0);
+    // The default generator draws again what would be a copy of one of the 40 grains (no
+    // radius floor here), and keeps faces, its flattening calibrated in [0, 1].
+    let rejected = v["rejection_rate"].as_f64().unwrap();
+    assert!((0.0..0.5).contains(&rejected), "{rejected}");
+    let keep = v["face_keep"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&keep), "{keep}");
     let csv = std::fs::read_to_string(dir.path().join("gen/radii.csv")).unwrap();
     assert_eq!(csv.lines().count(), 60);
     assert_eq!(csv.lines().next().unwrap().split(',').count(), 300);

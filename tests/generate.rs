@@ -380,20 +380,12 @@ fn kde_faces_draws_are_k_mode_grains_that_keep_faces() {
         .collect();
     let (m, q) = model_of_meshes(&meshes, 400).unwrap();
     let k = 20;
-    let gen = |kernel| {
-        Generator::new(
-            &m,
-            &GenerateOptions {
-                modes: k,
-                kernel,
-                ..Default::default()
-            },
-        )
-        .unwrap()
-    };
+    let gen = |kernel| generator(&m, k, kernel, Bandwidth::KernelDefault);
     let (faces, plain) = (gen(Kernel::SoizeFaces), gen(Kernel::Soize));
-    assert_eq!(faces.multiplier(), 1.7);
+    assert_eq!(faces.multiplier(), 1.0);
     assert_eq!(plain.multiplier(), 1.0);
+    let keep = faces.face_keep().unwrap();
+    assert!((0.0..=1.0).contains(&keep) && plain.face_keep().is_none());
     let two = faces.draw_many(7, 0, 60).unwrap();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -428,4 +420,43 @@ fn kde_faces_draws_are_k_mode_grains_that_keep_faces() {
     );
     println!("ζ_LF at k = {k}: scanned {scanned:.3}, kde {blurred:.3}, kde-faces {with_faces:.3}");
     assert!((with_faces / scanned - 1.0).abs() < (blurred / scanned - 1.0).abs());
+}
+
+/// The face-preserving kernel draws again any grain nearer a training grain than half the
+/// training grains' median nearest-neighbour distance (what the generation study counts as
+/// a copy), where Soize's kernel as narrow makes many.
+#[test]
+fn kde_faces_draws_no_copies() {
+    use grainkit::study::generation::distinctness;
+    let (m, _) = model(60, false);
+    let k = 20;
+    let gen = |kernel| generator(&m, k, kernel, Bandwidth::Fixed(0.3));
+    let own: Vec<Vec<f64>> = m.coefficients.iter().map(|c| c[..k].to_vec()).collect();
+    let copies = |g: &Generator| {
+        let drawn: Vec<Vec<f64>> = g
+            .draw_many(5, 0, 200)
+            .unwrap()
+            .into_iter()
+            .map(|x| x.coefficients)
+            .collect();
+        distinctness(&drawn, &own).unwrap().copies
+    };
+    let (faces, plain) = (gen(Kernel::SoizeFaces), gen(Kernel::Soize));
+    let (with_faces, soize) = (copies(&faces), copies(&plain));
+    println!("copies at multiplier 0.3: kde {soize:.3}, kde-faces {with_faces:.3}");
+    assert!(soize > 0.1, "{soize}");
+    assert_eq!(with_faces, 0.0);
+}
+
+fn generator(m: &PodModel, modes: usize, kernel: Kernel, bandwidth: Bandwidth) -> Generator {
+    Generator::new(
+        m,
+        &GenerateOptions {
+            modes,
+            kernel,
+            bandwidth,
+            ..Default::default()
+        },
+    )
+    .unwrap()
 }

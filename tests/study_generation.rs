@@ -126,33 +126,20 @@ fn the_bar_needs_every_descriptor_the_spreads_and_no_copies() {
     ignore = "release only: run with cargo test --release"
 )]
 fn the_bar_case_as_measured() {
-    let o = StudyOptions {
-        modes: vec![50],
-        methods: vec![Method::Kde, Method::KdeFaces, Method::Plom],
-        generated: 400,
-        directions: 800,
-        plom: Default::default(),
-    };
-    let mut cells = Vec::new();
-    for seed in 1..=5 {
-        for c in study_builtin(&SynthOptions::default(), 200, seed, &o).unwrap() {
-            cells.push(("crushed".to_string(), seed, c));
-        }
-    }
-    let s = summarize(&cells);
+    let s = summaries(
+        200,
+        1..=5,
+        vec![50],
+        vec![Method::Kde, Method::KdeFaces, Method::Plom],
+    );
     assert_eq!(s.len(), 3);
     for x in &s {
-        let p: Vec<String> = x
-            .rows
-            .iter()
-            .map(|r| format!("{} {:.3}", r.descriptor, r.p_k))
-            .collect();
         eprintln!(
             "{}: {}/12 p > 0.05 ({}), sd× convexity {:.2}, large faces {:.2}, copies {:.2} %, \
              nearest scanned {:.1} (scanned-scanned {:.1}): bar {}",
             x.method.name(),
             x.bar.passing,
-            p.join(", "),
+            p_values(x),
             x.bar.convexity_sd,
             x.bar.large_faces_sd,
             100.0 * x.bar.copies,
@@ -187,6 +174,34 @@ fn the_bar_case_as_measured() {
     assert!(kde.distinctness.generated_median > 0.7 * kde.distinctness.scanned_median);
     // PLoM's samples stay nearer the data than the KDE's.
     assert!(plom.distinctness.generated_median < 0.7 * kde.distinctness.generated_median);
+}
+
+/// Ouhbi et al. (2017)'s own scale: 1000 scanned crushed-rock grains, k = 11, 25 and 50,
+/// 400 generated, seeds 1–3. The default generator (Soize's kernel with faces kept as planar
+/// as the scanned grains' at k modes) keeps all twelve descriptors (median p over the seeds
+/// above 0.05 against the scanned grains at k modes), the spreads of convexity and of the
+/// large-face count within 1.25, and makes no copy. (Before its flattening was calibrated,
+/// the regions made fully planar: 11, 9 and 7 of 12; docs/generation.md.) About five minutes.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: run with cargo test --release"
+)]
+fn a_thousand_scanned_grains_keep_every_descriptor_at_k_11_25_and_50() {
+    let s = summaries(1000, 1..=3, vec![11, 25, 50], vec![Method::KdeFaces]);
+    assert_eq!(s.len(), 3);
+    for x in &s {
+        eprintln!(
+            "k = {}: {}/12 ({}), copies {:.2} %",
+            x.modes,
+            x.bar.passing,
+            p_values(x),
+            100.0 * x.bar.copies
+        );
+        assert_eq!((x.seeds, x.method), (3, Method::KdeFaces));
+        assert!(x.bar.holds, "k = {}: {:?}", x.modes, x.bar);
+        assert_eq!((x.bar.passing, x.bar.copies), (12, 0.0));
+    }
 }
 
 #[test]
@@ -245,4 +260,37 @@ fn a_prepared_study_gives_each_cell_on_its_own_as_the_whole_study_gives_it() {
     assert!(study
         .cell(3, Method::Kde, 1, Default::default(), 5)
         .is_err());
+}
+
+/// The study's summaries on `grains` built-in crushed grains for `seeds`, 400 generated.
+fn summaries(
+    grains: usize,
+    seeds: std::ops::RangeInclusive<u64>,
+    modes: Vec<usize>,
+    methods: Vec<Method>,
+) -> Vec<grainkit::study::generation::Summary> {
+    let o = StudyOptions {
+        modes,
+        methods,
+        generated: 400,
+        directions: 800,
+        plom: Default::default(),
+    };
+    let mut cells = Vec::new();
+    for seed in seeds {
+        for c in study_builtin(&SynthOptions::default(), grains, seed, &o).unwrap() {
+            cells.push(("crushed".to_string(), seed, c));
+        }
+    }
+    summarize(&cells)
+}
+
+/// "descriptor p, …" of a summary's medians.
+fn p_values(x: &grainkit::study::generation::Summary) -> String {
+    let p: Vec<String> = x
+        .rows
+        .iter()
+        .map(|r| format!("{} {:.3}", r.descriptor, r.p_k))
+        .collect();
+    p.join(", ")
 }

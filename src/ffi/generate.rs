@@ -16,13 +16,15 @@ pub const GK_KERNEL_GAUSSIAN: u32 = 1;
 /// (f0 1.5, Δr = 2πŝ/20, 300 Störmer–Verlet steps per chain). A chain draws N grains at once
 /// (N the model's grains): grain i is column i mod N of chain i / N.
 pub const GK_KERNEL_PLOM: u32 = 2;
-/// `gk_sampler_options.kernel`: Soize's kernel with each draw's parent's planar regions made
-/// planar again and the grain projected back onto the k modes (keeps the flat faces of
-/// crushed rock; its default bandwidth multiplier is 1.7, the one at which the generation
-/// study finds no copies of the training grains).
+/// `gk_sampler_options.kernel` (the default): Soize's kernel with each draw's parent's planar
+/// regions made as planar as the scanned grains' faces are at k modes and the grain projected
+/// back onto the k modes; a draw nearer a training grain than half the training grains'
+/// median nearest-neighbour distance is drawn again. Keeps the flat faces of crushed rock.
+/// Setting the sampler up finds the training grains' faces and calibrates the flattening on
+/// one draw per training grain (256 to 1024 draws).
 pub const GK_KERNEL_SOIZE_FACES: u32 = 3;
 /// `gk_sampler_options.bandwidth`: the kernel's own multiplier (1, the paper's, for every
-/// kernel but `GK_KERNEL_SOIZE_FACES`, 1.7).
+/// kernel).
 pub const GK_BANDWIDTH_KERNEL_DEFAULT: i32 = -1;
 
 /// Sampler options (`gk_sampler_options_default` fills the defaults).
@@ -53,7 +55,8 @@ pub struct gk_sampler {
     dimension: usize,
 }
 
-/// Fills `*out` with the defaults: 100 modes, Soize kernel, the kernel's own bandwidth
+/// Fills `*out` with the defaults: 100 modes, the face-preserving kernel
+/// (`GK_KERNEL_SOIZE_FACES`), the kernel's own bandwidth
 /// multiplier, positive radii, 1000 draws per grain.
 #[no_mangle]
 pub unsafe extern "C" fn gk_sampler_options_default(out: *mut gk_sampler_options) -> gk_status {
@@ -63,7 +66,7 @@ pub unsafe extern "C" fn gk_sampler_options_default(out: *mut gk_sampler_options
             out,
             gk_sampler_options {
                 modes: o.modes,
-                kernel: GK_KERNEL_SOIZE,
+                kernel: GK_KERNEL_SOIZE_FACES,
                 bandwidth: GK_BANDWIDTH_KERNEL_DEFAULT.into(),
                 min_radius_fraction: o.min_radius_fraction,
                 max_attempts: o.max_attempts,

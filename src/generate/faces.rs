@@ -3,28 +3,32 @@
 //! directions; on crushed rock that noise bends the flat faces, so the generated grains have
 //! fewer large faces and a smaller ζ_LF than the scanned ones, and no bandwidth fixes it (a
 //! narrow kernel copies the training grains, a wide one blurs more). Here the draw is made
-//! the same way, and then the planar regions of its parent j are made planar again:
+//! the same way, and then the planar regions of its parent j are made as planar as the
+//! scanned grains' faces are at k modes:
 //! 1. each training grain's faces are found as the descriptors find them
 //!    ([`crate::descriptors::faces`]: DBSCAN on k-NN normals of its surface points over the
 //!    d directions), and every cluster of at least [`MIN_REGION`] directions is a region;
-//! 2. over each region of the parent, the drawn grain's surface points are replaced by the
-//!    plane that fits them best (least squares; each ray meets the plane), except where that
-//!    would move a point by more than a fifth of its radius;
+//! 2. over each region of the parent, the drawn grain's surface points are moved towards the
+//!    plane that fits them best (least squares, along the rays), keeping a share of their
+//!    distance from it ([`flatten`]; a point the plane would move by more than a fifth of its
+//!    radius stays);
 //! 3. the grain is projected back onto the k modes, so a generated grain is represented
 //!    exactly as the scanned grains at k modes are (truncation is not what is compared).
 //!
-//! The plane is fitted to the drawn points, so the face keeps the draw's position and tilt
-//! (the grain stays as new as the draw); only the noise across the face is removed. Measured
-//! on the generation study's case (200 built-in crushed grains, k = 50, 400 generated, five seeds; docs/generation.md,
-//! `tests/study_generation.rs`): every descriptor's median KS p above 0.05 against the scanned
-//! grains at k modes (the smallest 0.057, convexity), convexity and large-face spreads ×1.12
-//! and ×0.91, and with the multiplier
-//! [`Kernel::default_multiplier`](super::kde::Kernel::default_multiplier) = 1.7 no generated
-//! grain within half the scanned grains' median nearest-neighbour distance of a scanned grain.
-//! With 1000 training grains the KS test sees what the flattening costs: S/I and S/L about
-//! 2 % low (docs/generation.md).
+//! The share kept is calibrated once per generator ([`crate::generate::Generator::face_keep`]):
+//! the one at which the draws have, on average, as much of their surface on large faces as the
+//! training grains at k modes. It depends on k: at a few modes the projection undoes any
+//! flattening and the plain kernel's faces are already the scanned grains' (share 1); at
+//! k = 50 of 1000 grains about half the distance is kept; at k = 100 even planar regions fall
+//! short (share 0). Making the regions fully planar at every k (the first version) made the
+//! faces flatter than the scanned grains' at k modes and the grains thinner (S/I, S/L 2 % low):
+//! with 1000 training grains the KS test saw it (7 of 12 descriptors at k = 50,
+//! docs/generation.md).
+//!
+//! The plane is fitted to the drawn points, so a face keeps the draw's position and tilt (the
+//! grain stays as new as the draw); only noise across the face goes.
 
-use crate::descriptors::faces::{detect_faces, FaceOptions};
+use crate::descriptors::faces::{detect_faces, FaceAnalysis, FaceOptions};
 use crate::descriptors::local::local_features;
 use crate::kernel::vector::dot;
 use crate::mesh::Point3;
@@ -40,15 +44,20 @@ const NEIGHBOURS: usize = 9;
 /// A point keeps its radius when the fitted plane is farther than this fraction of it.
 const MAX_MOVE: f64 = 0.2;
 
-/// The planar regions (direction indices) of the star surface `radii` over `directions`.
-pub fn planar_regions(directions: &[Point3], radii: &[f64]) -> Vec<Vec<u32>> {
+/// The face analysis of the star surface `radii` over `directions`, as the descriptors make it.
+fn analyse(directions: &[Point3], radii: &[f64]) -> FaceAnalysis {
     let points: Vec<Point3> = directions
         .iter()
         .zip(radii)
         .map(|(u, &r)| u.map(|x| x * r))
         .collect();
     let features = local_features(&points, NEIGHBOURS, [0.0; 3]);
-    let faces = detect_faces(&features, &FaceOptions::default());
+    detect_faces(&features, &FaceOptions::default())
+}
+
+/// The planar regions (direction indices) of the star surface `radii` over `directions`.
+pub fn planar_regions(directions: &[Point3], radii: &[f64]) -> Vec<Vec<u32>> {
+    let faces = analyse(directions, radii);
     let mut regions = vec![Vec::new(); faces.clusters];
     for (i, &l) in faces.labels.iter().enumerate() {
         if l >= 0 {
@@ -57,6 +66,12 @@ pub fn planar_regions(directions: &[Point3], radii: &[f64]) -> Vec<Vec<u32>> {
     }
     regions.retain(|r| r.len() >= MIN_REGION);
     regions
+}
+
+/// ζ_LF of the star surface `radii` over `directions`: the share of its points on large
+/// faces, as the descriptors measure it.
+pub fn large_face_share(directions: &[Point3], radii: &[f64]) -> f64 {
+    analyse(directions, radii).zeta_lf
 }
 
 /// The planar regions of every training grain of `model` (its own radii, all modes).
@@ -68,10 +83,11 @@ pub fn training_regions(model: &PodModel) -> Vec<Vec<Vec<u32>>> {
         .collect()
 }
 
-/// Replaces the surface points of `radii` over each region by their least-squares plane,
-/// along the rays (a point whose ray meets the plane more than a fifth of its radius away, or
-/// not at all, keeps its radius).
-pub fn flatten(directions: &[Point3], radii: &mut [f64], regions: &[Vec<u32>]) {
+/// Moves the surface points of `radii` over each region towards their least-squares plane,
+/// along the rays, keeping the fraction `keep` of each point's distance from it (0: onto
+/// the plane; 1: unchanged). A point whose ray meets the plane more than a fifth of its
+/// radius away, or not at all, keeps its radius.
+pub fn flatten(directions: &[Point3], radii: &mut [f64], regions: &[Vec<u32>], keep: f64) {
     for region in regions {
         let points: Vec<Point3> = region
             .iter()
@@ -88,7 +104,7 @@ pub fn flatten(directions: &[Point3], radii: &mut [f64], regions: &[Vec<u32>]) {
             }
             let t = offset / c;
             if t > 0.0 && (t / radii[l] - 1.0).abs() < MAX_MOVE {
-                radii[l] = t;
+                radii[l] = t + keep * (radii[l] - t);
             }
         }
     }
@@ -141,7 +157,7 @@ mod tests {
             .collect();
         let all: Vec<u32> = (0..200).collect();
         let noisy_spread = spread(&dirs, &radii);
-        flatten(&dirs, &mut radii, &[all]);
+        flatten(&dirs, &mut radii, &[all], 0.0);
         // Every point on one plane (to rounding), near z = 2 (tilted at most by the noise).
         let points: Vec<Point3> = dirs
             .iter()
@@ -172,7 +188,7 @@ mod tests {
         let mut radii: Vec<f64> = dirs.iter().map(|u| 1.0 / u[2]).collect();
         radii[30] *= 1.5;
         let far = radii[30];
-        flatten(&dirs, &mut radii, &[(0..61).collect()]);
+        flatten(&dirs, &mut radii, &[(0..61).collect()], 0.0);
         assert_eq!(radii[30], far);
         // The others are moved onto one plane (tilted a little by the outlier's pull).
         let others: Vec<Point3> = (0..61)
@@ -198,10 +214,10 @@ mod tests {
         let mut r = vec![1.0, 1.1, 0.9, 3.0];
         let before = r.clone();
         // Two points make no plane.
-        flatten(&dirs, &mut r, &[vec![0, 1]]);
+        flatten(&dirs, &mut r, &[vec![0, 1]], 0.0);
         assert_eq!(r, before);
         // A plane fitted to three points through them moves none of them.
-        flatten(&dirs, &mut r, &[vec![0, 1, 2]]);
+        flatten(&dirs, &mut r, &[vec![0, 1, 2]], 0.0);
         for (a, b) in r.iter().zip(&before) {
             assert!((a - b).abs() < 1e-12);
         }

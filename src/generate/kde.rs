@@ -29,20 +29,20 @@ pub enum Kernel {
     /// Soize's kernel restricted to the data's manifold by PLoM ([`super::plom`]): drawn by
     /// the generator's chains; [`sample`] draws the unrestricted kernel for it.
     Plom,
-    /// Soize's kernel with the parent's planar regions made planar again
-    /// ([`super::faces`]); [`sample`] draws the kernel for it.
+    /// Soize's kernel with the parent's planar regions made as planar as the scanned grains'
+    /// faces are at k modes ([`super::faces`]); [`sample`] draws the kernel for it.
     SoizeFaces,
 }
 
 impl Kernel {
-    /// The bandwidth multiplier used when none is given: 1 (the paper's) for Soize's kernel,
-    /// the Gaussian and PLoM; 1.7 for [`Kernel::SoizeFaces`], the smallest of the multipliers
-    /// tried (1.0, 1.3, 1.5, 1.7) at which no grain of the generation study's case (200 crushed grains,
-    /// k = 50, 400 generated, five seeds) was a copy.
+    /// The bandwidth multiplier used when none is given: 1, the paper's, for every kernel.
+    /// ([`Kernel::SoizeFaces`] drew at 1.7 while a wider kernel was its only guard against
+    /// copies; it now draws a copy again, and the narrower kernel bends the surface less:
+    /// with 1000 crushed grains at k = 50, held-out seeds, convexity's median KS p rose
+    /// from 0.007 at 1.7 to 0.052 at 1, docs/generation.md.)
     pub fn default_multiplier(self) -> f64 {
         match self {
-            Kernel::SoizeFaces => 1.7,
-            _ => 1.0,
+            Kernel::Soize | Kernel::Gaussian | Kernel::Plom | Kernel::SoizeFaces => 1.0,
         }
     }
 }
@@ -95,13 +95,17 @@ pub fn sample_with_parent(
         Kernel::Gaussian => (None, (0..nu).map(|_| rng.sample(StandardNormal)).collect()),
         Kernel::Soize | Kernel::Plom | Kernel::SoizeFaces => {
             let j = rng.gen_range(0..eta.len());
-            let e = eta[j]
-                .iter()
-                .map(|&x| w.centre_scale * x + w.s_hat * rng.sample::<f64, _>(StandardNormal))
-                .collect();
-            (Some(j), e)
+            (Some(j), sample_from(&eta[j], w, rng))
         }
     }
+}
+
+/// One draw (ŝ/s)·η_j + ŝ·ξ from the kernel of sample `eta_j`.
+pub fn sample_from(eta_j: &[f64], w: &KernelWidths, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    eta_j
+        .iter()
+        .map(|&x| w.centre_scale * x + w.s_hat * rng.sample::<f64, _>(StandardNormal))
+        .collect()
 }
 
 /// Mean leave-one-out log-likelihood of the Soize mixture with this multiplier.

@@ -58,7 +58,7 @@ impl Default for GenerateOptions {
     fn default() -> Self {
         GenerateOptions {
             modes: 100,
-            kernel: Kernel::Soize,
+            kernel: Kernel::SoizeFaces,
             bandwidth: Bandwidth::KernelDefault,
             min_radius_fraction: 0.0,
             max_attempts: 1000,
@@ -99,12 +99,26 @@ pub struct Generator {
     faces: Option<Faces>,
 }
 
-/// The training grains' planar regions and the k-mode model to project onto.
+/// The training grains' planar regions, the k-mode model to project onto, the share of each
+/// point's distance from its region's plane that a draw keeps, and what makes a draw new.
 #[derive(Clone, Debug)]
 struct Faces {
     regions: Vec<Vec<Vec<u32>>>,
     model: PodModel,
+    keep: f64,
+    /// The training grains' k coefficients, and half their median nearest-neighbour
+    /// distance: a draw nearer than that to a training grain is a copy and is drawn again.
+    training: Vec<Vec<f64>>,
+    novelty: f64,
 }
+
+/// Kernel draws the face-preserving kernel's strength is calibrated on (one per training
+/// grain, at least the first and at most the second), from their own stream (so the generator
+/// does not depend on the seed a population is drawn with).
+const CALIBRATION_DRAWS: (usize, usize) = (256, 1024);
+const CALIBRATION_SEED: u64 = 0x6661_6365_735f_6b65;
+/// Regula falsi steps on the kept share between 0 and 1.
+const CALIBRATION_STEPS: usize = 3;
 
 impl Generator {
     /// Whitens the model's training coefficients and sets the kernel up.
@@ -172,8 +186,11 @@ impl Generator {
         let faces = (o.kernel == Kernel::SoizeFaces).then(|| Faces {
             regions: faces::training_regions(model),
             model: model.truncated(k),
+            keep: 0.0,
+            novelty: 0.5 * median_nearest_distance(&coefs),
+            training: coefs.clone(),
         });
-        Ok(Generator {
+        let mut g = Generator {
             modes: k,
             kernel: o.kernel,
             widths: kde::widths(n, nu, multiplier),
@@ -186,7 +203,93 @@ impl Generator {
             max_attempts: o.max_attempts,
             plom,
             faces,
-        })
+        };
+        if let Some(keep) = g.faces.is_some().then(|| g.calibrated_keep()) {
+            g.faces.as_mut().expect("faces").keep = keep;
+        }
+        Ok(g)
+    }
+
+    /// Under [`Kernel::SoizeFaces`], the share of a point's distance from its parent region's
+    /// plane that a draw keeps (0: the regions made planar; 1: the plain kernel), None under
+    /// the other kernels.
+    pub fn face_keep(&self) -> Option<f64> {
+        self.faces.as_ref().map(|f| f.keep)
+    }
+
+    /// The kept share at which the kernel's draws have, on average, as much of their surface
+    /// on large faces (ζ_LF) as the training grains at k modes, solved for on a fixed set of
+    /// draws (ζ_LF falls as the share kept grows): 1 if the plain kernel already has as
+    /// much; if even planar regions have less, 0 where the flattening makes up at least half
+    /// of the plain kernel's shortfall and 1 where it does not.
+    fn calibrated_keep(&self) -> f64 {
+        let f = self.faces.as_ref().expect("the face-preserving kernel");
+        let dirs = &f.model.directions;
+        let training: Vec<f64> = (0..f.model.grains())
+            .into_par_iter()
+            .map(|i| faces::large_face_share(dirs, &f.model.reconstruct_grain(i, self.modes)))
+            .collect();
+        let target = training.iter().sum::<f64>() / training.len() as f64;
+        // Every training grain a parent in turn: the parents' own spread does not add to the
+        // calibration's noise.
+        let n = self.eta.len();
+        let draws: Vec<(usize, Vec<f64>)> = (0..n.clamp(CALIBRATION_DRAWS.0, CALIBRATION_DRAWS.1))
+            .filter_map(|i| {
+                let j = i % n;
+                let eta = kde::sample_from(
+                    &self.eta[j],
+                    &self.widths,
+                    &mut stream(CALIBRATION_SEED, i as u64),
+                );
+                self.admissible(&self.unchecked_radii(&eta))
+                    .then_some((j, eta))
+            })
+            .collect();
+        if draws.is_empty() {
+            return 0.0;
+        }
+        let share = |keep: f64| {
+            let each: Vec<f64> = draws
+                .par_iter()
+                .map(|(j, eta)| faces::large_face_share(dirs, &self.flattened(f, *j, eta, keep)))
+                .collect();
+            each.iter().sum::<f64>() / each.len() as f64
+        };
+        let (plain, planar) = (share(1.0), share(0.0));
+        if plain >= target {
+            return 1.0;
+        }
+        if planar <= target {
+            // No share kept reaches the target: flatten only where the flattening is what the
+            // plain kernel misses (it makes up at least half the shortfall); at a few modes
+            // the projection undoes it and it would only thin the grains.
+            return if planar - plain >= 0.5 * (target - plain) {
+                0.0
+            } else {
+                1.0
+            };
+        }
+        // Regula falsi (Illinois) on share(keep) − target, positive at 0 and negative at 1.
+        let (mut a, mut fa, mut b, mut fb) = (0.0, planar - target, 1.0, plain - target);
+        let mut side = 0;
+        for _ in 0..CALIBRATION_STEPS {
+            let c = b - fb * (b - a) / (fb - fa);
+            let fc = share(c) - target;
+            if fc > 0.0 {
+                (a, fa) = (c, fc);
+                if side == 1 {
+                    fb *= 0.5;
+                }
+                side = 1;
+            } else {
+                (b, fb) = (c, fc);
+                if side == -1 {
+                    fa *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        b - fb * (b - a) / (fb - fa)
     }
 
     pub fn modes(&self) -> usize {
@@ -262,11 +365,18 @@ impl Generator {
     }
 
     fn no_draw(&self, index: u64) -> GkError {
-        GkError::Numerical(format!(
-            "grain {index}: no draw in {} had all radii above {:.4}; lower the bandwidth or \
-             the number of modes",
-            self.max_attempts, self.min_radius
-        ))
+        match &self.faces {
+            Some(f) => GkError::Numerical(format!(
+                "grain {index}: no draw in {} had all radii above {:.4} and was at least {:.4} \
+                 from every training grain; widen the bandwidth or lower the number of modes",
+                self.max_attempts, self.min_radius, f.novelty
+            )),
+            None => GkError::Numerical(format!(
+                "grain {index}: no draw in {} had all radii above {:.4}; lower the bandwidth \
+                 or the number of modes",
+                self.max_attempts, self.min_radius
+            )),
+        }
     }
 
     /// The grain of whitened coefficients `eta` drawn from training grain `parent`'s kernel,
@@ -279,15 +389,36 @@ impl Generator {
         eta: &[f64],
         attempt: usize,
     ) -> Option<GeneratedGrain> {
-        let mut r = self.unchecked_radii(eta);
-        faces::flatten(&f.model.directions, &mut r, &f.regions[parent]);
-        let coefficients = f.model.project(&r).expect("d radii");
-        let radii = f.model.reconstruct(&coefficients, self.modes);
-        self.admissible(&radii).then_some(GeneratedGrain {
+        let (coefficients, radii) = self.flattened_grain(f, parent, eta, f.keep);
+        let new = f
+            .training
+            .iter()
+            .all(|t| distance(t, &coefficients) >= f.novelty);
+        (new && self.admissible(&radii)).then_some(GeneratedGrain {
             radii,
             coefficients,
             attempts: attempt,
         })
+    }
+
+    /// The k coefficients and the radii of the draw `eta` of parent `parent`, its parent's
+    /// regions flattened keeping the share `keep`, projected onto the k modes.
+    fn flattened_grain(
+        &self,
+        f: &Faces,
+        parent: usize,
+        eta: &[f64],
+        keep: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let mut r = self.unchecked_radii(eta);
+        faces::flatten(&f.model.directions, &mut r, &f.regions[parent], keep);
+        let coefficients = f.model.project(&r).expect("d radii");
+        let radii = f.model.reconstruct(&coefficients, self.modes);
+        (coefficients, radii)
+    }
+
+    fn flattened(&self, f: &Faces, parent: usize, eta: &[f64], keep: f64) -> Vec<f64> {
+        self.flattened_grain(f, parent, eta, keep).1
     }
 
     /// Grain `index` of population `seed` (at most `max_attempts` draws).
@@ -340,6 +471,45 @@ impl Generator {
             .into_par_iter()
             .map(|i| self.draw(seed, i))
             .collect()
+    }
+}
+
+/// The Euclidean distance of two coefficient vectors.
+pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The median over `points` of the distance to the nearest other point (0 for fewer than 2).
+fn median_nearest_distance(points: &[Vec<f64>]) -> f64 {
+    if points.len() < 2 {
+        return 0.0;
+    }
+    let nearest: Vec<f64> = (0..points.len())
+        .into_par_iter()
+        .map(|i| {
+            points
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(_, q)| distance(&points[i], q))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    median(nearest)
+}
+
+/// The median of `v` (the mean of the middle two for an even count; `v` not empty).
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 

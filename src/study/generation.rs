@@ -13,7 +13,7 @@ use crate::descriptors::stats::ks_2samp;
 use crate::descriptors::{describe, DescribeOptions, Descriptors};
 use crate::error::{GkError, Result};
 use crate::generate::kde::Kernel;
-use crate::generate::{Bandwidth, GenerateOptions, Generator};
+use crate::generate::{distance, median, Bandwidth, GenerateOptions, Generator};
 use crate::pod::PodModel;
 use rayon::prelude::*;
 
@@ -98,24 +98,6 @@ pub struct Distinctness {
     pub generated_median: f64,
     /// The share of generated grains nearer a scanned grain than half `scanned_median`.
     pub copies: f64,
-}
-
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 /// The nearest-neighbour distances of `generated` to `scanned` against those of `scanned`

@@ -31,7 +31,9 @@ int main(void) {
   gk_pod_model *m = NULL;
   CHECK(gk_pod_fit(radii, N, dirs, w, D, &m) == GK_OK);
   gk_sampler_options o;
-  CHECK(gk_sampler_options_default(&o) == GK_OK && o.modes == 100 && o.kernel == GK_KERNEL_SOIZE);
+  /* The default keeps faces; the draws below are Soize's kernel alone, named. */
+  CHECK(gk_sampler_options_default(&o) == GK_OK && o.modes == 100 && o.kernel == GK_KERNEL_SOIZE_FACES);
+  o.kernel = GK_KERNEL_SOIZE;
   o.modes = 3;
   gk_sampler *smp = NULL;
   CHECK(gk_sampler_new(m, &o, 7, &smp) == GK_OK);
@@ -39,7 +41,7 @@ int main(void) {
   double mult = 0, sw = 0, sh = 0;
   CHECK(gk_sampler_info(smp, &modes, &mult, &sw, &sh) == GK_OK && modes == 3 && mult == 1.0);
   CHECK(sh < sw && sh > 0);
-  /* The default bandwidth is the kernel's own: 1 for Soize's kernel, 1.7 with the faces kept. */
+  /* The default bandwidth is the kernel's own: 1, the paper's, with the faces kept too. */
   CHECK(o.bandwidth == GK_BANDWIDTH_KERNEL_DEFAULT);
   {
     gk_sampler_options f = o;
@@ -47,7 +49,7 @@ int main(void) {
     gk_sampler *faces = NULL;
     double fm = 0;
     CHECK(gk_sampler_new(m, &f, 7, &faces) == GK_OK);
-    CHECK(gk_sampler_info(faces, NULL, &fm, NULL, NULL) == GK_OK && fm == 1.7);
+    CHECK(gk_sampler_info(faces, NULL, &fm, NULL, NULL) == GK_OK && fm == 1.0);
     gk_sampler_free(faces);
     f.bandwidth = 1.3;
     CHECK(gk_sampler_new(m, &f, 7, &faces) == GK_OK);

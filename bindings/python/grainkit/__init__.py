@@ -447,13 +447,15 @@ _KERNELS = {"soize": "GK_KERNEL_SOIZE", "kde": "GK_KERNEL_SOIZE", "gaussian": "G
 
 class Sampler:
     """New grains from a kernel density estimate of the first `modes` POD coefficients
-    (kernel 'soize' or 'kde' keeps the data's covariance; 'gaussian' is the baseline; 'plom'
-    restricts Soize's kernel to the data's manifold, Soize & Ghanem 2016; 'kde-faces' makes
-    each draw's parent's planar regions planar again, keeping crushed rock's flat faces).
-    `bandwidth` multiplies Silverman's width ('loo': leave-one-out choice; None: 1, or 1.7
-    for 'kde-faces')."""
+    (kernel 'kde-faces', the default, is Soize's kernel with each draw's parent's planar
+    regions made as planar as the scanned grains' faces are at `modes` modes, keeping crushed
+    rock's flat faces; 'soize' or 'kde' is Soize's kernel alone, which keeps the data's
+    covariance; 'gaussian' is the baseline; 'plom' restricts Soize's kernel to the data's
+    manifold, Soize & Ghanem 2016).
+    `bandwidth` multiplies Silverman's width ('loo': leave-one-out choice; None: 1, the
+    paper's)."""
 
-    def __init__(self, model, seed, modes=100, kernel="soize", bandwidth=None, min_radius_fraction=0.0):
+    def __init__(self, model, seed, modes=100, kernel="kde-faces", bandwidth=None, min_radius_fraction=0.0):
         o = ffi.new("gk_sampler_options *")
         _check(lib.gk_sampler_options_default(o))
         o.modes = min(modes, model.info()["modes"])

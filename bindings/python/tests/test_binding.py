@@ -172,7 +172,7 @@ def test_sampler_is_deterministic_and_centred_on_the_data():
     assert p.shape == (50, 150) and (p > 0).all()
     assert np.array_equal(plom.draw(6, first=37), p[37:43])
     assert p.mean(0) == pytest.approx(radii.mean(0), rel=0.05)
-    # The face-preserving kernel: its own default width, the same grains in any range.
+    # The face-preserving kernel (the default, named): the same grains in any range.
     faces = gk.Sampler(model, seed=11, modes=10, kernel="kde-faces")
     f = faces.draw(30)
     assert f.shape == (30, 150) and (f > 0).all()
@@ -234,7 +234,7 @@ def test_handles_print_what_they_hold():
     model = gk.PodModel.fit(radii, d, w)
     assert repr(model).startswith("<grainkit.PodModel: 6 grains, 200 directions, ")
     s = gk.Sampler(model, seed=4, modes=3)
-    assert repr(s) == "<grainkit.Sampler: kernel 'soize', 3 modes, seed 4, 200 directions>"
+    assert repr(s) == "<grainkit.Sampler: kernel 'kde-faces', 3 modes, seed 4, 200 directions>"
     p = gk.Polyhedron(m)
     assert repr(p).startswith("<grainkit.Polyhedron: volume ") and "mass" in repr(p)
     # An open mesh says so rather than a volume it does not have.

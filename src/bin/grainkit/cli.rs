@@ -71,7 +71,8 @@ pub enum Command {
     /// hollows; the ellipsoid model: cut ellipsoids, nearly convex.
     Synth(SynthArgs),
     /// New grains from a POD model (Ouhbi et al. 2017, §3): Soize's kernel density estimate of the
-    /// coefficients (or the Gaussian baseline), written as star-shaped meshes or point clouds.
+    /// coefficients, keeping the scanned grains' flat faces by default (or the plain kernel, the
+    /// Gaussian baseline, PLoM), written as star-shaped meshes or point clouds.
     Generate(GenerateArgs),
     /// Regularized α-shape of a point cloud (CGAL's Alpha_shape_3 semantics; α is a squared
     /// radius): its boundary as a mesh.
@@ -449,8 +450,9 @@ pub enum KernelArg {
     Gaussian,
     /// Soize's kernel restricted to the data's manifold (PLoM, Soize & Ghanem 2016).
     Plom,
-    /// Soize's kernel with each draw's parent's planar regions made planar again, projected
-    /// back onto the k modes: keeps the flat faces of crushed rock (default bandwidth 1.7).
+    /// Soize's kernel with each draw's parent's planar regions made as planar as the scanned
+    /// grains' faces are at k modes, projected back onto the k modes, copies of a training
+    /// grain drawn again: keeps the flat faces of crushed rock (the default generator).
     #[value(name = "kde-faces")]
     KdeFaces,
 }
@@ -661,10 +663,10 @@ pub struct GenerateArgs {
     #[arg(long, default_value = "ply")]
     pub format: String,
     /// The generator (`--kernel` is an alias; `soize` of `kde`).
-    #[arg(long, alias = "kernel", value_enum, default_value = "kde")]
+    #[arg(long, alias = "kernel", value_enum, default_value = "kde-faces")]
     pub method: KernelArg,
     /// Multiplier of Silverman's width, `loo` for the leave-one-out likelihood choice, or
-    /// `auto`: 1 (the paper's), 1.7 for kde-faces.
+    /// `auto`: the kernel's own, 1 (the paper's).
     #[arg(long, default_value = "auto")]
     pub bandwidth: String,
     /// Reject grains with a radius at or below this fraction of the mean radius.

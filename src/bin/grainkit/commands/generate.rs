@@ -95,7 +95,8 @@ pub fn write_generated(
     }
     let w = g.widths();
     let v = json!({"grains": count, "modes": g.modes(), "seed": seed, "multiplier": g.multiplier(),
-                    "s": w.s, "s_hat": w.s_hat, "rejection_rate": rejection_rate(&grains),
+                    "s": w.s, "s_hat": w.s_hat, "face_keep": g.face_keep(),
+                    "rejection_rate": rejection_rate(&grains),
                     "out": out.display().to_string(), "seconds": t.elapsed().as_secs_f64()});
     emit(as_json, &v, || print_text(out, &v));
     Ok(())
