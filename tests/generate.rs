@@ -384,8 +384,9 @@ fn kde_faces_draws_are_k_mode_grains_that_keep_faces() {
     let (faces, plain) = (gen(Kernel::SoizeFaces), gen(Kernel::Soize));
     assert_eq!(faces.multiplier(), 1.0);
     assert_eq!(plain.multiplier(), 1.0);
+    // The plain kernel blurs these faces (below), so the calibration flattens: keep < 1.
     let keep = faces.face_keep().unwrap();
-    assert!((0.0..=1.0).contains(&keep) && plain.face_keep().is_none());
+    assert!(keep < 1.0 && plain.face_keep().is_none(), "{keep}");
     let two = faces.draw_many(7, 0, 60).unwrap();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)

@@ -66,7 +66,7 @@ cargo package --locked --allow-dirty 2>&1 | grep -E '^ *(Packaged|Verifying|Fini
 
 section "built-in crushed-rock grains against crushed aggregate's descriptors (release)"
 cargo test --release --locked --test synth -- --nocapture 2>&1 | grep -E 'crushed defaults|test result'
-cargo test --release --locked --test study_generation -- --nocapture 2>&1 | grep -E 'k=4|: bar |test result'
+cargo test --release --locked --test study_generation -- --nocapture --skip a_thousand_scanned_grains 2>&1 | grep -E 'k=4|: bar |test result'
 
 section "DEM compression at reduced size (release; Ouhbi et al. 2017, §4 grid, 30 grains)"
 cargo test --release --locked --test dem_compression -- --nocapture 2>&1

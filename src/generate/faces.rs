@@ -18,9 +18,9 @@
 //! The share kept is calibrated once per generator ([`crate::generate::Generator::face_keep`]):
 //! the one at which the draws have, on average, as much of their surface on large faces as the
 //! training grains at k modes. It depends on k: at a few modes the projection undoes any
-//! flattening and the plain kernel's faces are already the scanned grains' (share 1); at
-//! k = 50 of 1000 grains about half the distance is kept; at k = 100 even planar regions fall
-//! short (share 0). Making the regions fully planar at every k (the first version) made the
+//! flattening and the plain kernel's faces are already the scanned grains' (share 1); with
+//! many modes the share falls towards 0 (`grainkit generate --json` reports it as
+//! `face_keep`). Making the regions fully planar at every k (the first version) made the
 //! faces flatter than the scanned grains' at k modes and the grains thinner (S/I, S/L 2 % low):
 //! with 1000 training grains the KS test saw it (7 of 12 descriptors at k = 50,
 //! docs/generation.md).

@@ -41,9 +41,8 @@ impl Kernel {
     /// with 1000 crushed grains at k = 50, held-out seeds, convexity's median KS p rose
     /// from 0.007 at 1.7 to 0.052 at 1, docs/generation.md.)
     pub fn default_multiplier(self) -> f64 {
-        match self {
-            Kernel::Soize | Kernel::Gaussian | Kernel::Plom | Kernel::SoizeFaces => 1.0,
-        }
+        let _ = self;
+        1.0
     }
 }
 

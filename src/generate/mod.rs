@@ -30,8 +30,7 @@ use whiten::Whitening;
 /// How the kernel's bandwidth multiplier is set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Bandwidth {
-    /// The kernel's own default ([`Kernel::default_multiplier`]: 1, the paper's choice, but
-    /// for [`Kernel::SoizeFaces`]).
+    /// The kernel's own default ([`Kernel::default_multiplier`]: 1, the paper's choice).
     KernelDefault,
     /// A fixed multiplier of Silverman's width (1 is the paper's choice).
     Fixed(f64),
